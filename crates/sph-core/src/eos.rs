@@ -1,0 +1,207 @@
+//! Equations of state: pressure and sound speed from density (and internal energy).
+//!
+//! Docs page `eos.md`. The seed's eq. 35 (and its copy eq. 73) writes `(γ/γ0)^γ`; the ratio
+//! is the density ratio `(ρ/ρ0)^γ` (errata eq. 35).
+
+use crate::error::{Result, SphError, finite, positive};
+
+/// A barotropic or caloric equation of state.
+pub trait EquationOfState: Copy + Send + Sync + core::fmt::Debug + 'static {
+    /// Pressure from density `rho` and specific internal energy `u`.
+    fn pressure(&self, rho: f64, u: f64) -> f64;
+    /// Adiabatic sound speed.
+    fn sound_speed(&self, rho: f64, u: f64) -> f64;
+    /// Whether the scheme must integrate the energy equation.
+    const NEEDS_ENERGY: bool;
+}
+
+/// Tait (Cole) equation, corrected seed eq. 35:
+/// `P = P0 + ρ0 c0²/γ [(ρ/ρ0)^γ − 1]`, `c² = dP/dρ = c0² (ρ/ρ0)^(γ−1)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tait {
+    rho0: f64,
+    c0: f64,
+    gamma: f64,
+    p0: f64,
+    b: f64,
+    inv_rho0: f64,
+}
+
+impl Tait {
+    /// Validated constructor: `rho0 > 0`, `c0 > 0`, `gamma > 0`, `p0` finite.
+    pub fn new(rho0: f64, c0: f64, gamma: f64, p0: f64) -> Result<Self> {
+        positive("rho0", rho0)?;
+        positive("c0", c0)?;
+        positive("gamma", gamma)?;
+        finite("p0", p0)?;
+        Ok(Self { rho0, c0, gamma, p0, b: rho0 * c0 * c0 / gamma, inv_rho0: 1.0 / rho0 })
+    }
+    /// Reference density ρ0.
+    pub fn rho0(&self) -> f64 {
+        self.rho0
+    }
+    /// Reference sound speed c0.
+    pub fn c0(&self) -> f64 {
+        self.c0
+    }
+    /// Polytropic exponent γ.
+    pub fn gamma(&self) -> f64 {
+        self.gamma
+    }
+    /// Background pressure P0.
+    pub fn p0(&self) -> f64 {
+        self.p0
+    }
+    /// Inverse: `ρ(P) = ρ0 [1 + γ (P − P0)/(ρ0 c0²)]^(1/γ)`; error where the bracket is ≤ 0
+    /// (tension beyond the cavitation limit `P0 − ρ0c0²/γ`).
+    pub fn density(&self, p: f64) -> Result<f64> {
+        let arg = 1.0 + (p - self.p0) / self.b;
+        if !(arg > 0.0) || !p.is_finite() {
+            return Err(SphError::InvalidParameter {
+                name: "p",
+                value: p,
+                reason: "below the Tait cavitation limit P0 − ρ0 c0²/γ",
+            });
+        }
+        Ok(self.rho0 * arg.powf(1.0 / self.gamma))
+    }
+}
+
+impl EquationOfState for Tait {
+    const NEEDS_ENERGY: bool = false;
+    #[inline(always)]
+    fn pressure(&self, rho: f64, _u: f64) -> f64 {
+        let ratio = rho * self.inv_rho0;
+        // γ = 7 is the common case: integer power avoids powf in the hot loop.
+        let pow = if self.gamma == 7.0 {
+            let r2 = ratio * ratio;
+            r2 * r2 * r2 * ratio
+        } else {
+            ratio.powf(self.gamma)
+        };
+        self.p0 + self.b * (pow - 1.0)
+    }
+    #[inline(always)]
+    fn sound_speed(&self, rho: f64, _u: f64) -> f64 {
+        let ratio = rho * self.inv_rho0;
+        self.c0 * ratio.powf(0.5 * (self.gamma - 1.0))
+    }
+}
+
+/// The linear (γ = 1) weakly compressible law `P = P0 + c0² (ρ − ρ0)`, constant sound speed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearEos {
+    rho0: f64,
+    c0: f64,
+    p0: f64,
+}
+
+impl LinearEos {
+    /// Validated constructor.
+    pub fn new(rho0: f64, c0: f64, p0: f64) -> Result<Self> {
+        positive("rho0", rho0)?;
+        positive("c0", c0)?;
+        finite("p0", p0)?;
+        Ok(Self { rho0, c0, p0 })
+    }
+    /// Inverse `ρ(P) = ρ0 + (P − P0)/c0²`.
+    pub fn density(&self, p: f64) -> f64 {
+        self.rho0 + (p - self.p0) / (self.c0 * self.c0)
+    }
+    /// Reference density.
+    pub fn rho0(&self) -> f64 {
+        self.rho0
+    }
+    /// Sound speed.
+    pub fn c0(&self) -> f64 {
+        self.c0
+    }
+}
+
+impl EquationOfState for LinearEos {
+    const NEEDS_ENERGY: bool = false;
+    #[inline(always)]
+    fn pressure(&self, rho: f64, _u: f64) -> f64 {
+        self.p0 + self.c0 * self.c0 * (rho - self.rho0)
+    }
+    #[inline(always)]
+    fn sound_speed(&self, _rho: f64, _u: f64) -> f64 {
+        self.c0
+    }
+}
+
+/// Ideal gas `P = (γ − 1) ρ u`, `c = √(γ P/ρ)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IdealGas {
+    gamma: f64,
+}
+
+impl IdealGas {
+    /// Validated constructor: `gamma > 1`.
+    pub fn new(gamma: f64) -> Result<Self> {
+        if !(gamma.is_finite() && gamma > 1.0) {
+            return Err(SphError::InvalidParameter {
+                name: "gamma",
+                value: gamma,
+                reason: "an ideal gas needs a finite γ > 1",
+            });
+        }
+        Ok(Self { gamma })
+    }
+    /// Ratio of specific heats.
+    pub fn gamma(&self) -> f64 {
+        self.gamma
+    }
+    /// Specific internal energy from pressure and density, `u = P / ((γ − 1) ρ)`.
+    pub fn energy(&self, rho: f64, p: f64) -> f64 {
+        p / ((self.gamma - 1.0) * rho)
+    }
+}
+
+impl EquationOfState for IdealGas {
+    const NEEDS_ENERGY: bool = true;
+    #[inline(always)]
+    fn pressure(&self, rho: f64, u: f64) -> f64 {
+        (self.gamma - 1.0) * rho * u
+    }
+    #[inline(always)]
+    fn sound_speed(&self, _rho: f64, u: f64) -> f64 {
+        // c² = γ P/ρ = γ(γ−1) u; clamp so a transiently negative u cannot produce NaN here
+        // (the health check reports it instead).
+        (self.gamma * (self.gamma - 1.0) * u.max(0.0)).sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tait_sound_speed_is_the_pressure_derivative() {
+        let e = Tait::new(1000.0, 20.0, 7.0, 0.0).unwrap();
+        let rho = 1013.0;
+        let d = 1e-4;
+        let dp = (e.pressure(rho + d, 0.0) - e.pressure(rho - d, 0.0)) / (2.0 * d);
+        assert!((dp.sqrt() - e.sound_speed(rho, 0.0)).abs() < 1e-6);
+        assert_eq!(e.pressure(1000.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn ideal_gas_sound_speed() {
+        let g = IdealGas::new(1.4).unwrap();
+        let (rho, u) = (1.0, 2.5);
+        let p = g.pressure(rho, u);
+        assert!((p - 1.0).abs() < 1e-15);
+        assert!((g.sound_speed(rho, u) - (1.4f64).sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bad_eos_parameters_are_named() {
+        let e = Tait::new(1000.0, 0.0, 7.0, 0.0).unwrap_err();
+        assert!(e.to_string().contains("`c0` = 0"));
+        let e = Tait::new(1000.0, 10.0, -1.0, 0.0).unwrap_err();
+        assert!(e.to_string().contains("`gamma` = -1"));
+        assert!(IdealGas::new(f64::NAN).is_err());
+        assert!(Tait::new(f64::INFINITY, 1.0, 1.0, 0.0).is_err());
+    }
+}

@@ -1,0 +1,36 @@
+//! The Gaussian kernel truncated at 3h, with its normalisation renormalised for the cut.
+
+use super::Kernel;
+
+/// Gaussian `f(q) = exp(−q²)` for `q < 3`, zero beyond.
+///
+/// The untruncated normalisation is `π^(−d/2)`; the cut at `q = 3` removes the mass
+/// `erfc 3` (1D), `e^{−9}` (2D) and `erfc 3 + 6 e^{−9}/√π` (3D), so the constants below are
+/// `π^(−d/2) / (1 − missing)`, evaluated in 30-digit arithmetic (docs page `kernels.md`).
+/// The kernel is discontinuous at the cut by `e^{−9} ≈ 1.2e-4` of its peak.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TruncatedGaussian;
+
+impl Kernel for TruncatedGaussian {
+    const NAME: &'static str = "gaussian-3h";
+    const SUPPORT: f64 = 3.0;
+
+    #[inline(always)]
+    fn shape(q: f64, _dim: usize) -> f64 {
+        if q < 3.0 { (-q * q).exp() } else { 0.0 }
+    }
+
+    #[inline(always)]
+    fn shape_derivative(q: f64, _dim: usize) -> f64 {
+        if q < 3.0 { -2.0 * q * (-q * q).exp() } else { 0.0 }
+    }
+
+    #[inline(always)]
+    fn normalisation(dim: usize) -> f64 {
+        match dim {
+            1 => 0.564_202_047_051_383_271_3,
+            2 => 0.318_349_173_592_934_932_0,
+            _ => 0.179_666_148_218_087_176_9,
+        }
+    }
+}

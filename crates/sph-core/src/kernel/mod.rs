@@ -1,0 +1,227 @@
+//! Smoothing kernels as zero-sized types behind one trait.
+//!
+//! A kernel is `W(r, h) = σ_d / h^d · f(q)`, `q = r/h`, with `f` a dimensionless shape of
+//! compact support `q ≤ K::SUPPORT` and `σ_d` the normalisation that makes `∫W dV = 1` in `d`
+//! dimensions (seed eqs. 16–17; derivations on the docs page `kernels.md`).
+//! The gradient with respect to the first particle is
+//! `∇_i W_ij = σ_d / h^(d+1) · f'(q) · x_ij / r`, `x_ij = x_i − x_j` (seed eqs. 74–88, with
+//! the seed's sign and prefactor corrected: see the errata page).
+
+mod cubic_spline;
+mod gaussian;
+mod quintic_spline;
+mod wendland;
+
+pub use cubic_spline::CubicSpline;
+pub use gaussian::TruncatedGaussian;
+pub use quintic_spline::QuinticSpline;
+pub use wendland::{WendlandC2, WendlandC4};
+
+use crate::vector::Vector;
+
+/// A radially symmetric smoothing kernel.
+///
+/// Implementors are zero-sized: every method is an associated function, so a kernel choice
+/// is resolved at compile time and costs nothing per pair.
+pub trait Kernel: Copy + Default + Send + Sync + core::fmt::Debug + 'static {
+    /// Human-readable name (used in reports).
+    const NAME: &'static str;
+    /// Support radius in units of h: `W = 0` for `q > SUPPORT`.
+    const SUPPORT: f64;
+
+    /// Dimensionless shape `f(q)` in `dim` dimensions (Wendland shapes differ in 1D).
+    fn shape(q: f64, dim: usize) -> f64;
+    /// Derivative `df/dq`.
+    fn shape_derivative(q: f64, dim: usize) -> f64;
+    /// Normalisation `σ_d` such that `∫ σ_d f(|x|) d^d x = 1`.
+    fn normalisation(dim: usize) -> f64;
+
+    /// Kernel value `W(r, h)` in the dimension of `V`.
+    #[inline(always)]
+    fn value<V: Vector>(r: f64, h: f64) -> f64 {
+        let inv_h = 1.0 / h;
+        Self::normalisation(V::DIM) * inv_h.powi(V::DIM as i32) * Self::shape(r * inv_h, V::DIM)
+    }
+
+    /// Radial derivative `∂W/∂r`.
+    #[inline(always)]
+    fn dw_dr<V: Vector>(r: f64, h: f64) -> f64 {
+        let inv_h = 1.0 / h;
+        Self::normalisation(V::DIM)
+            * inv_h.powi(V::DIM as i32 + 1)
+            * Self::shape_derivative(r * inv_h, V::DIM)
+    }
+
+    /// `F(r) = (1/r) ∂W/∂r`, so that `∇_i W_ij = F · x_ij`. Finite at `r → 0` for every
+    /// kernel here since `f'(0) = 0`; returns 0 at `r = 0` exactly.
+    #[inline(always)]
+    fn gradient_factor<V: Vector>(r: f64, h: f64) -> f64 {
+        if r > 0.0 { Self::dw_dr::<V>(r, h) / r } else { 0.0 }
+    }
+
+    /// Kernel gradient with respect to particle i: `∇_i W(|x_ij|, h)`, `x_ij = x_i − x_j`.
+    #[inline(always)]
+    fn gradient<V: Vector>(x_ij: V, h: f64) -> V {
+        let r = x_ij.norm();
+        x_ij * Self::gradient_factor::<V>(r, h)
+    }
+
+    /// Support radius `SUPPORT · h`.
+    #[inline(always)]
+    fn radius(h: f64) -> f64 {
+        Self::SUPPORT * h
+    }
+}
+
+/// The kernels shipped with the crate, for runtime selection in runners and reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum KernelKind {
+    /// [`CubicSpline`]
+    CubicSpline,
+    /// [`QuinticSpline`]
+    QuinticSpline,
+    /// [`WendlandC2`]
+    WendlandC2,
+    /// [`WendlandC4`]
+    WendlandC4,
+    /// [`TruncatedGaussian`]
+    TruncatedGaussian,
+}
+
+impl KernelKind {
+    /// Every kernel, in a fixed order.
+    pub const ALL: [KernelKind; 5] = [
+        KernelKind::CubicSpline,
+        KernelKind::QuinticSpline,
+        KernelKind::WendlandC2,
+        KernelKind::WendlandC4,
+        KernelKind::TruncatedGaussian,
+    ];
+    /// The kernel's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            KernelKind::CubicSpline => CubicSpline::NAME,
+            KernelKind::QuinticSpline => QuinticSpline::NAME,
+            KernelKind::WendlandC2 => WendlandC2::NAME,
+            KernelKind::WendlandC4 => WendlandC4::NAME,
+            KernelKind::TruncatedGaussian => TruncatedGaussian::NAME,
+        }
+    }
+}
+
+/// Calls `$body` with the type alias `$k` bound to the kernel type selected by `$kind`.
+/// This is the one dispatch per scene that turns a runtime choice into a monomorphised run.
+#[macro_export]
+macro_rules! with_kernel {
+    ($kind:expr, $k:ident => $body:expr) => {
+        match $kind {
+            $crate::kernel::KernelKind::CubicSpline => {
+                type $k = $crate::kernel::CubicSpline;
+                $body
+            }
+            $crate::kernel::KernelKind::QuinticSpline => {
+                type $k = $crate::kernel::QuinticSpline;
+                $body
+            }
+            $crate::kernel::KernelKind::WendlandC2 => {
+                type $k = $crate::kernel::WendlandC2;
+                $body
+            }
+            $crate::kernel::KernelKind::WendlandC4 => {
+                type $k = $crate::kernel::WendlandC4;
+                $body
+            }
+            $crate::kernel::KernelKind::TruncatedGaussian => {
+                type $k = $crate::kernel::TruncatedGaussian;
+                $body
+            }
+        }
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::{DVec2, DVec3};
+
+    /// Radial quadrature of `∫ W dV` by composite Gauss–Legendre on unit sub-intervals of q.
+    fn integral<K: Kernel>(dim: usize) -> f64 {
+        const X: [f64; 5] = [
+            -0.906_179_845_938_664,
+            -0.538_469_310_105_683,
+            0.0,
+            0.538_469_310_105_683,
+            0.906_179_845_938_664,
+        ];
+        const W: [f64; 5] = [
+            0.236_926_885_056_189,
+            0.478_628_670_499_366,
+            0.568_888_888_888_889,
+            0.478_628_670_499_366,
+            0.236_926_885_056_189,
+        ];
+        let n = 400;
+        let dq = K::SUPPORT / n as f64;
+        let mut s = 0.0;
+        for k in 0..n {
+            let a = k as f64 * dq;
+            for (x, w) in X.iter().zip(W) {
+                let q = a + 0.5 * dq * (1.0 + x);
+                let shell = match dim {
+                    1 => 2.0,
+                    2 => 2.0 * core::f64::consts::PI * q,
+                    _ => 4.0 * core::f64::consts::PI * q * q,
+                };
+                s += 0.5 * dq * w * shell * K::shape(q, dim);
+            }
+        }
+        s * K::normalisation(dim)
+    }
+
+    fn check<K: Kernel>() {
+        for dim in 1..=3 {
+            let i = integral::<K>(dim);
+            assert!((i - 1.0).abs() < 1e-10, "{} dim {dim}: ∫W = {i}", K::NAME);
+            assert_eq!(K::shape(K::SUPPORT + 1e-9, dim), 0.0);
+            assert_eq!(K::shape_derivative(K::SUPPORT + 1e-9, dim), 0.0);
+            for k in 1..60 {
+                let q = k as f64 * K::SUPPORT / 60.0;
+                let e = 1e-6;
+                let fd = (K::shape(q + e, dim) - K::shape(q - e, dim)) / (2.0 * e);
+                let d = K::shape_derivative(q, dim);
+                assert!((fd - d).abs() < 1e-6 * (1.0 + d.abs()), "{} q={q} {fd} {d}", K::NAME);
+            }
+        }
+    }
+
+    #[test]
+    fn every_kernel_is_normalised_and_differentiated_consistently() {
+        check::<CubicSpline>();
+        check::<QuinticSpline>();
+        check::<WendlandC2>();
+        check::<WendlandC4>();
+        check::<TruncatedGaussian>();
+    }
+
+    #[test]
+    fn gradient_is_antisymmetric_and_points_inward() {
+        let x = DVec3::new(0.3, -0.2, 0.5);
+        let g1 = CubicSpline::gradient(x, 0.7);
+        let g2 = CubicSpline::gradient(-x, 0.7);
+        assert_eq!(g1, -g2);
+        assert!(g1.dot(x) < 0.0);
+        let x2 = DVec2::new(1e-300, 0.0);
+        assert!(WendlandC2::gradient(x2, 1.0).is_finite());
+        assert_eq!(QuinticSpline::gradient(DVec2::ZERO, 1.0), DVec2::ZERO);
+    }
+
+    #[test]
+    fn cubic_spline_matches_seed_eq16_in_2d() {
+        // Seed eq. 16 with alpha = 10/(7 pi) and h^2: the 2D form.
+        let h: f64 = 0.5;
+        let q: f64 = 0.6;
+        let seed = 10.0 / (7.0 * core::f64::consts::PI) / (h * h)
+            * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+        assert!((CubicSpline::value::<DVec2>(q * h, h) - seed).abs() < 1e-14);
+    }
+}

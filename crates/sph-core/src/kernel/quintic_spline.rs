@@ -1,0 +1,47 @@
+//! The quintic B-spline M6 (Schoenberg 1946; Morris 1996).
+
+use super::Kernel;
+
+/// Quintic spline M6, support 3h.
+///
+/// `f(q) = (3 − q)⁵₊ − 6 (2 − q)⁵₊ + 15 (1 − q)⁵₊`; normalisation 1/120, 7/(478π), 1/(120π).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct QuinticSpline;
+
+#[inline(always)]
+fn p5(t: f64) -> f64 {
+    let t = t.max(0.0);
+    let t2 = t * t;
+    t2 * t2 * t
+}
+
+#[inline(always)]
+fn p4(t: f64) -> f64 {
+    let t = t.max(0.0);
+    let t2 = t * t;
+    t2 * t2
+}
+
+impl Kernel for QuinticSpline {
+    const NAME: &'static str = "quintic-spline";
+    const SUPPORT: f64 = 3.0;
+
+    #[inline(always)]
+    fn shape(q: f64, _dim: usize) -> f64 {
+        p5(3.0 - q) - 6.0 * p5(2.0 - q) + 15.0 * p5(1.0 - q)
+    }
+
+    #[inline(always)]
+    fn shape_derivative(q: f64, _dim: usize) -> f64 {
+        -5.0 * (p4(3.0 - q) - 6.0 * p4(2.0 - q) + 15.0 * p4(1.0 - q))
+    }
+
+    #[inline(always)]
+    fn normalisation(dim: usize) -> f64 {
+        match dim {
+            1 => 1.0 / 120.0,
+            2 => 7.0 / (478.0 * core::f64::consts::PI),
+            _ => 1.0 / (120.0 * core::f64::consts::PI),
+        }
+    }
+}

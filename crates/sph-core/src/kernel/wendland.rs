@@ -1,0 +1,82 @@
+//! Wendland (1995) compactly supported kernels, in the support-2h scaling of Dehnen & Aly (2012).
+
+use super::Kernel;
+
+/// Wendland C2, support 2h.
+///
+/// 2D/3D: `f(q) = (1 − q/2)⁴ (2q + 1)`, normalisation 7/(4π) and 21/(16π).
+/// 1D (the C2 function of the 1D family): `f(q) = (1 − q/2)³ (3q/2 + 1)`, normalisation 5/8.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct WendlandC2;
+
+/// Wendland C4, support 2h.
+///
+/// 2D/3D: `f(q) = (1 − q/2)⁶ (35q²/12 + 3q + 1)`, normalisation 9/(4π) and 495/(256π).
+/// 1D: `f(q) = (1 − q/2)⁵ (2q² + 5q/2 + 1)`, normalisation 3/4.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct WendlandC4;
+
+impl Kernel for WendlandC2 {
+    const NAME: &'static str = "wendland-c2";
+    const SUPPORT: f64 = 2.0;
+
+    #[inline(always)]
+    fn shape(q: f64, dim: usize) -> f64 {
+        let t = (1.0 - 0.5 * q).max(0.0);
+        if dim == 1 { t * t * t * (1.5 * q + 1.0) } else { (t * t) * (t * t) * (2.0 * q + 1.0) }
+    }
+
+    #[inline(always)]
+    fn shape_derivative(q: f64, dim: usize) -> f64 {
+        let t = (1.0 - 0.5 * q).max(0.0);
+        // d/dq[t³ (3q/2 + 1)] = −3 q t² (1D);  d/dq[t⁴ (2q + 1)] = −5 q t³ (2D/3D)
+        if dim == 1 { -3.0 * q * t * t } else { -5.0 * q * t * t * t }
+    }
+
+    #[inline(always)]
+    fn normalisation(dim: usize) -> f64 {
+        match dim {
+            1 => 5.0 / 8.0,
+            2 => 7.0 / (4.0 * core::f64::consts::PI),
+            _ => 21.0 / (16.0 * core::f64::consts::PI),
+        }
+    }
+}
+
+impl Kernel for WendlandC4 {
+    const NAME: &'static str = "wendland-c4";
+    const SUPPORT: f64 = 2.0;
+
+    #[inline(always)]
+    fn shape(q: f64, dim: usize) -> f64 {
+        let t = (1.0 - 0.5 * q).max(0.0);
+        let t2 = t * t;
+        if dim == 1 {
+            t2 * t2 * t * ((2.0 * q + 2.5) * q + 1.0)
+        } else {
+            t2 * t2 * t2 * ((35.0 / 12.0 * q + 3.0) * q + 1.0)
+        }
+    }
+
+    #[inline(always)]
+    fn shape_derivative(q: f64, dim: usize) -> f64 {
+        let t = (1.0 - 0.5 * q).max(0.0);
+        let t2 = t * t;
+        if dim == 1 {
+            // d/dq[t⁵ (2q² + 5q/2 + 1)] = −(7/2) q (2q + 1) t⁴
+            -3.5 * q * (2.0 * q + 1.0) * t2 * t2
+        } else {
+            // d/dq[t⁶ (35q²/12 + 3q + 1)] = −(7/3) q (5q + 2) t⁵
+            -(7.0 / 3.0) * q * (5.0 * q + 2.0) * t2 * t2 * t
+        }
+    }
+
+    #[inline(always)]
+    fn normalisation(dim: usize) -> f64 {
+        match dim {
+            1 => 0.75,
+            2 => 9.0 / (4.0 * core::f64::consts::PI),
+            _ => 495.0 / (256.0 * core::f64::consts::PI),
+        }
+    }
+}

@@ -1,0 +1,42 @@
+//! # sph-core
+//!
+//! Smoothed particle hydrodynamics in 1D, 2D and 3D (dimension chosen by type: `f64`,
+//! [`glam::DVec2`], [`glam::DVec3`]): kernels, equations of state, a cell-list neighbour
+//! search with periodic axes, the Cartesian SPH operators (σ-family continuity and
+//! momentum, artificial and laminar viscosity, stress divergence, δ-SPH density diffusion,
+//! gradient estimators and their renormalisation), particle shifting and time integration.
+//!
+//! The crate knows nothing of walls or axisymmetry and does no file I/O: walls plug in
+//! through [`GhostSource`], and the axisymmetric crate reuses the 2D types.
+//! Equation numbers refer to the seed report; derivations are on the docs site.
+//!
+//! ```
+//! use glam::DVec2;
+//! use sph_core::{kernel::{CubicSpline, Kernel}, lattice};
+//! let pts = lattice::regular(DVec2::ZERO, DVec2::ONE, 0.1).unwrap();
+//! assert_eq!(pts.len(), 100);
+//! assert!(CubicSpline::value::<DVec2>(0.0, 0.1) > 0.0);
+//! ```
+
+pub mod eos;
+pub mod error;
+pub mod gather;
+pub mod gradient;
+pub mod kernel;
+pub mod lattice;
+pub mod neighbour;
+pub mod particles;
+pub mod shifting;
+pub mod solver;
+pub mod terms;
+pub mod vector;
+
+pub use error::{Result, SphError};
+pub use glam;
+pub use neighbour::{CellGrid, Domain};
+pub use particles::{ParticleInit, ParticleKind, Particles};
+pub use solver::{
+    GhostSource, HealthLimits, Integrator, NoGhosts, SmoothingLength, Solver, SolverConfig, StressModel,
+    TimeStepControl,
+};
+pub use vector::{Matrix, Vector};

@@ -1,0 +1,352 @@
+//! Cell-linked-list neighbour search with optional periodicity per axis.
+//!
+//! Cells are at least one kernel support wide, so the neighbours of a particle lie in the
+//! 3^d cells around its own. Entries are stored in cell order (a counting sort), with a copy
+//! of the positions in that order so the distance test streams through memory. The build
+//! reuses its buffers: once warm it allocates nothing. Iteration order is fixed by the cell
+//! order and the (stable) sort, so sums over neighbours give the same bits on any number of
+//! threads. Docs page `neighbours.md`.
+
+use crate::error::{Result, SphError};
+use crate::vector::Vector;
+use rayon::prelude::*;
+
+/// The simulation box: per-axis periodicity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Domain {
+    /// `Some((lo, hi))` makes the axis periodic on `[lo, hi)`.
+    pub periodic: [Option<(f64, f64)>; 3],
+}
+
+impl Domain {
+    /// No periodic axis.
+    pub const OPEN: Domain = Domain { periodic: [None; 3] };
+
+    /// Every axis of `V` periodic on `[lo, hi)`.
+    pub fn periodic_box<V: Vector>(lo: V, hi: V) -> Result<Self> {
+        let mut d = Domain::OPEN;
+        for a in 0..V::DIM {
+            d = d.with_periodic_axis(a, lo.get(a), hi.get(a))?;
+        }
+        Ok(d)
+    }
+
+    /// Makes axis `axis` periodic on `[lo, hi)`.
+    pub fn with_periodic_axis(mut self, axis: usize, lo: f64, hi: f64) -> Result<Self> {
+        if !(lo.is_finite() && hi.is_finite() && hi > lo) {
+            return Err(SphError::InvalidParameter {
+                name: "periodic box",
+                value: hi - lo,
+                reason: "needs finite bounds with hi > lo",
+            });
+        }
+        self.periodic[axis] = Some((lo, hi));
+        Ok(self)
+    }
+
+    /// Wraps a position into the periodic box.
+    #[inline]
+    pub fn wrap<V: Vector>(&self, mut x: V) -> V {
+        for a in 0..V::DIM {
+            if let Some((lo, hi)) = self.periodic[a] {
+                let l = hi - lo;
+                let mut c = x.get(a);
+                if c < lo || c >= hi {
+                    c = lo + (c - lo).rem_euclid(l);
+                    if c >= hi {
+                        c = lo;
+                    }
+                    x.set(a, c);
+                }
+            }
+        }
+        x
+    }
+
+    /// Minimum-image separation `a − b`.
+    #[inline]
+    pub fn separation<V: Vector>(&self, a: V, b: V) -> V {
+        let mut d = a - b;
+        for ax in 0..V::DIM {
+            if let Some((lo, hi)) = self.periodic[ax] {
+                let l = hi - lo;
+                let c = d.get(ax);
+                d.set(ax, c - l * (c / l).round());
+            }
+        }
+        d
+    }
+}
+
+/// Upper bound on the number of cells, relative to the particle count (plus a floor), so a
+/// runaway particle gives an error instead of an enormous allocation.
+const CELLS_PER_PARTICLE_LIMIT: u64 = 64;
+const CELL_FLOOR: u64 = 1 << 20;
+
+/// A cell-linked list over a particle set.
+#[derive(Clone, Debug, Default)]
+pub struct CellGrid<V: Vector> {
+    radius: f64,
+    origin: [f64; 3],
+    inv_cell: [f64; 3],
+    dims: [usize; 3],
+    lengths: [f64; 3],
+    periodic: [bool; 3],
+    cell_start: Vec<u32>,
+    entries: Vec<u32>,
+    sorted_x: Vec<V>,
+    cell_of: Vec<u32>,
+    counts: Vec<u32>,
+}
+
+impl<V: Vector> CellGrid<V> {
+    /// An empty grid; call [`CellGrid::build`].
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The search radius the grid was built for.
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+    /// Number of cells per axis.
+    pub fn dims(&self) -> [usize; 3] {
+        self.dims
+    }
+    /// Particle indices in cell order (a permutation of `0..n`).
+    pub fn cell_order(&self) -> &[u32] {
+        &self.entries
+    }
+
+    /// Builds the cell list for positions `x` and search radius `radius` (> 0).
+    pub fn build(&mut self, x: &[V], radius: f64, domain: &Domain) -> Result<()> {
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(SphError::InvalidParameter {
+                name: "search radius",
+                value: radius,
+                reason: "must be finite and > 0",
+            });
+        }
+        self.radius = radius;
+        let n = x.len();
+        // Bounding box of the non-periodic axes.
+        let (lo, hi) = x
+            .par_iter()
+            .fold(
+                || ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
+                |(mut lo, mut hi), p| {
+                    for a in 0..V::DIM {
+                        lo[a] = lo[a].min(p.get(a));
+                        hi[a] = hi[a].max(p.get(a));
+                    }
+                    (lo, hi)
+                },
+            )
+            .reduce(
+                || ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
+                |(l1, h1), (l2, h2)| {
+                    (core::array::from_fn(|a| l1[a].min(l2[a])), core::array::from_fn(|a| h1[a].max(h2[a])))
+                },
+            );
+        let mut total: u64 = 1;
+        for a in 0..3 {
+            if a >= V::DIM {
+                self.dims[a] = 1;
+                self.origin[a] = 0.0;
+                self.inv_cell[a] = 0.0;
+                self.periodic[a] = false;
+                self.lengths[a] = 0.0;
+                continue;
+            }
+            if let Some((plo, phi)) = domain.periodic[a] {
+                let l = phi - plo;
+                let nc = (l / radius).floor();
+                if nc < 3.0 {
+                    return Err(SphError::PeriodicBoxTooSmall { axis: a, length: l, support: radius });
+                }
+                self.dims[a] = nc as usize;
+                self.origin[a] = plo;
+                self.inv_cell[a] = nc / l;
+                self.periodic[a] = true;
+                self.lengths[a] = l;
+            } else {
+                if n > 0 && !(lo[a].is_finite() && hi[a].is_finite()) {
+                    return Err(SphError::DomainTooSparse { cells: u64::MAX, limit: 0, extent: vec![f64::INFINITY] });
+                }
+                let (l0, h0) = if n == 0 { (0.0, 0.0) } else { (lo[a], hi[a]) };
+                let nc = ((h0 - l0) / radius).floor() + 1.0;
+                self.dims[a] = nc.min(u32::MAX as f64) as usize;
+                self.origin[a] = l0;
+                self.inv_cell[a] = 1.0 / radius;
+                self.periodic[a] = false;
+                self.lengths[a] = 0.0;
+            }
+            total = total.saturating_mul(self.dims[a] as u64);
+        }
+        let limit = CELL_FLOOR.max(CELLS_PER_PARTICLE_LIMIT * n as u64);
+        if total > limit {
+            return Err(SphError::DomainTooSparse {
+                cells: total,
+                limit,
+                extent: (0..V::DIM).map(|a| hi[a] - lo[a]).collect(),
+            });
+        }
+        let ncells = total as usize;
+
+        // Cell of every particle, in parallel.
+        self.cell_of.resize(n, 0);
+        let mut cell_of = core::mem::take(&mut self.cell_of);
+        let grid = &*self;
+        cell_of.par_iter_mut().zip(x.par_iter()).for_each(|(c, p)| *c = grid.cell_index(*p) as u32);
+        self.cell_of = cell_of;
+
+        // Stable counting sort (serial: deterministic, O(n)).
+        self.counts.clear();
+        self.counts.resize(ncells + 1, 0);
+        for &c in &self.cell_of {
+            self.counts[c as usize + 1] += 1;
+        }
+        for k in 0..ncells {
+            self.counts[k + 1] += self.counts[k];
+        }
+        self.cell_start.clear();
+        self.cell_start.extend_from_slice(&self.counts);
+        self.entries.resize(n, 0);
+        self.sorted_x.resize(n, V::zero());
+        for (k, &c) in self.cell_of.iter().enumerate() {
+            let slot = &mut self.counts[c as usize];
+            self.entries[*slot as usize] = k as u32;
+            self.sorted_x[*slot as usize] = x[k];
+            *slot += 1;
+        }
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn axis_cell(&self, a: usize, c: f64) -> usize {
+        let k = ((c - self.origin[a]) * self.inv_cell[a]).floor();
+        // Clamp: positions exactly on the upper periodic bound, or rounding at the edge.
+        (k.max(0.0) as usize).min(self.dims[a] - 1)
+    }
+
+    #[inline(always)]
+    fn cell_index(&self, p: V) -> usize {
+        let mut idx = 0;
+        let mut stride = 1;
+        for a in 0..V::DIM {
+            idx += self.axis_cell(a, p.get(a)) * stride;
+            stride *= self.dims[a];
+        }
+        idx
+    }
+
+    /// Calls `f(j, x_ij, r²)` for every indexed particle `j` with `|x_i − x_j| ≤ radius`
+    /// (periodic images included, `x_ij = x_i − x_j` of the nearest image), in a fixed
+    /// order. The point itself is included when it is indexed (`r² = 0`).
+    #[inline(always)]
+    pub fn for_each_neighbour(&self, xi: V, mut f: impl FnMut(usize, V, f64)) {
+        let r2max = self.radius * self.radius;
+        let mut c = [0usize; 3];
+        for a in 0..V::DIM {
+            c[a] = self.axis_cell(a, xi.get(a));
+        }
+        let span = |a: usize| -> (isize, isize) { if a < V::DIM { (-1, 1) } else { (0, 0) } };
+        let (z0, z1) = span(2);
+        let (y0, y1) = span(1);
+        for oz in z0..=z1 {
+            let Some((cz, sz)) = self.neighbour_cell(2, c[2], oz) else { continue };
+            for oy in y0..=y1 {
+                let Some((cy, sy)) = self.neighbour_cell(1, c[1], oy) else { continue };
+                let row = (cz * self.dims[1] + cy) * self.dims[0];
+                let mut shift = V::zero();
+                if V::DIM > 1 {
+                    shift.set(1, sy);
+                }
+                if V::DIM > 2 {
+                    shift.set(2, sz);
+                }
+                let cx = c[0];
+                let nx = self.dims[0];
+                if cx >= 1 && cx + 1 < nx || !self.periodic[0] {
+                    // The three cells along x are contiguous: one range.
+                    let a = cx.saturating_sub(1);
+                    let b = (cx + 1).min(nx - 1);
+                    let (s, e) = (self.cell_start[row + a] as usize, self.cell_start[row + b + 1] as usize);
+                    self.scan(s, e, xi, shift, r2max, &mut f);
+                } else {
+                    for ox in -1..=1isize {
+                        let Some((ccx, sx)) = self.neighbour_cell(0, cx, ox) else { continue };
+                        let mut sh = shift;
+                        sh.set(0, sx);
+                        let (s, e) =
+                            (self.cell_start[row + ccx] as usize, self.cell_start[row + ccx + 1] as usize);
+                        self.scan(s, e, xi, sh, r2max, &mut f);
+                    }
+                }
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn scan(&self, s: usize, e: usize, xi: V, shift: V, r2max: f64, f: &mut impl FnMut(usize, V, f64)) {
+        let xs = &self.sorted_x[s..e];
+        let js = &self.entries[s..e];
+        for (xj, &j) in xs.iter().zip(js) {
+            let d = xi - (*xj + shift);
+            let r2 = d.norm2();
+            if r2 <= r2max {
+                f(j as usize, d, r2);
+            }
+        }
+    }
+
+    /// Neighbour cell along axis `a` at offset `o`, with the image shift to add to the
+    /// neighbour's position (`±L` when the offset wraps a periodic axis).
+    #[inline(always)]
+    fn neighbour_cell(&self, a: usize, c: usize, o: isize) -> Option<(usize, f64)> {
+        let n = self.dims[a] as isize;
+        let k = c as isize + o;
+        if k >= 0 && k < n {
+            Some((k as usize, 0.0))
+        } else if self.periodic[a] {
+            if k < 0 { Some(((k + n) as usize, -self.lengths[a])) } else { Some(((k - n) as usize, self.lengths[a])) }
+        } else {
+            None
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec2;
+
+    #[test]
+    fn periodic_box_too_small_is_an_error() {
+        let d = Domain::periodic_box(DVec2::ZERO, DVec2::ONE).unwrap();
+        let mut g = CellGrid::<DVec2>::new();
+        let err = g.build(&[DVec2::splat(0.5)], 0.4, &d).unwrap_err();
+        assert!(matches!(err, SphError::PeriodicBoxTooSmall { axis: 0, .. }));
+    }
+
+    #[test]
+    fn finds_periodic_image_across_the_boundary() {
+        let d = Domain::periodic_box(DVec2::ZERO, DVec2::ONE).unwrap();
+        let x = vec![DVec2::new(0.01, 0.5), DVec2::new(0.99, 0.5), DVec2::new(0.5, 0.5)];
+        let mut g = CellGrid::new();
+        g.build(&x, 0.1, &d).unwrap();
+        let mut found = vec![];
+        g.for_each_neighbour(x[0], |j, dx, _| found.push((j, dx)));
+        found.sort_by_key(|p| p.0);
+        assert_eq!(found.len(), 2);
+        assert_eq!(found[1].0, 1);
+        assert!((found[1].1.x - 0.02).abs() < 1e-12);
+    }
+
+    #[test]
+    fn runaway_particle_gives_an_error_not_an_allocation() {
+        let x = vec![DVec2::ZERO, DVec2::new(1e12, 1e12)];
+        let mut g = CellGrid::new();
+        assert!(matches!(g.build(&x, 0.1, &Domain::OPEN), Err(SphError::DomainTooSparse { .. })));
+    }
+}

@@ -1,0 +1,204 @@
+//! Particle storage: structure of arrays with stable ids.
+//!
+//! Fluid particles occupy indices `0..n_fluid()`; ghost (boundary) particles, regenerated
+//! every step by a [`crate::GhostSource`], follow them. Re-ordering (by cell, for locality)
+//! permutes every field together, so `id` stays attached to its particle.
+
+use crate::error::{Result, SphError};
+use crate::vector::Vector;
+
+/// What a particle is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[repr(u8)]
+pub enum ParticleKind {
+    /// Integrated fluid particle.
+    #[default]
+    Fluid = 0,
+    /// Ghost or boundary particle: a neighbour in every sum, never integrated.
+    Ghost = 1,
+}
+
+/// The initial state of one particle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParticleInit<V> {
+    /// Position.
+    pub x: V,
+    /// Velocity.
+    pub v: V,
+    /// Mass (> 0).
+    pub m: f64,
+    /// Density (> 0).
+    pub rho: f64,
+    /// Smoothing length (> 0).
+    pub h: f64,
+    /// Specific internal energy (only used by caloric equations of state).
+    pub u: f64,
+}
+
+/// Structure-of-arrays particle storage.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Particles<V: Vector> {
+    /// Stable ids, unchanged by re-ordering.
+    pub id: Vec<u64>,
+    /// Particle kinds.
+    pub kind: Vec<ParticleKind>,
+    /// Positions.
+    pub x: Vec<V>,
+    /// Velocities.
+    pub v: Vec<V>,
+    /// Masses.
+    pub m: Vec<f64>,
+    /// Densities.
+    pub rho: Vec<f64>,
+    /// Pressures (from the equation of state).
+    pub p: Vec<f64>,
+    /// Sound speeds (from the equation of state).
+    pub c: Vec<f64>,
+    /// Specific internal energies.
+    pub u: Vec<f64>,
+    /// Smoothing lengths.
+    pub h: Vec<f64>,
+    n_fluid: usize,
+}
+
+impl<V: Vector> Particles<V> {
+    /// Validated construction of a fluid set: rejects an empty set and any non-finite or
+    /// non-positive mass, density or smoothing length, and non-finite positions, velocities
+    /// or energies, naming the particle and field.
+    pub fn from_init(init: &[ParticleInit<V>]) -> Result<Self> {
+        if init.is_empty() {
+            return Err(SphError::EmptyParticleSet);
+        }
+        let mut p = Self::default();
+        for (k, pi) in init.iter().enumerate() {
+            let id = k as u64;
+            check_vec(id, "x", pi.x)?;
+            check_vec(id, "v", pi.v)?;
+            check_pos(id, "m", pi.m)?;
+            check_pos(id, "rho", pi.rho)?;
+            check_pos(id, "h", pi.h)?;
+            if !pi.u.is_finite() {
+                return Err(bad(id, "u", pi.u, "must be finite"));
+            }
+            p.push(id, ParticleKind::Fluid, pi, 0.0, 0.0);
+        }
+        p.n_fluid = init.len();
+        Ok(p)
+    }
+
+    fn push(&mut self, id: u64, kind: ParticleKind, pi: &ParticleInit<V>, pr: f64, c: f64) {
+        self.id.push(id);
+        self.kind.push(kind);
+        self.x.push(pi.x);
+        self.v.push(pi.v);
+        self.m.push(pi.m);
+        self.rho.push(pi.rho);
+        self.p.push(pr);
+        self.c.push(c);
+        self.u.push(pi.u);
+        self.h.push(pi.h);
+    }
+
+    /// Total number of particles (fluid and ghosts).
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+    /// Number of fluid particles (they come first).
+    #[inline]
+    pub fn n_fluid(&self) -> usize {
+        self.n_fluid
+    }
+    /// Removes every ghost, keeping the fluid (capacity is kept: no allocation when warm).
+    pub fn clear_ghosts(&mut self) {
+        let n = self.n_fluid;
+        self.id.truncate(n);
+        self.kind.truncate(n);
+        self.x.truncate(n);
+        self.v.truncate(n);
+        self.m.truncate(n);
+        self.rho.truncate(n);
+        self.p.truncate(n);
+        self.c.truncate(n);
+        self.u.truncate(n);
+        self.h.truncate(n);
+    }
+    /// Appends a ghost particle with the given state and pressure (the EOS refreshes `p`
+    /// and `c` before the force pass). `source_id` is the id of its fluid image, offset
+    /// by `u64::MAX/2` so ghosts never collide with fluid ids.
+    pub fn push_ghost(&mut self, source_id: u64, state: &ParticleInit<V>) {
+        self.push(source_id | (1u64 << 63), ParticleKind::Ghost, state, 0.0, 0.0);
+    }
+
+    /// Total fluid mass.
+    pub fn fluid_mass(&self) -> f64 {
+        self.m[..self.n_fluid].iter().sum()
+    }
+    /// Total fluid linear momentum.
+    pub fn fluid_momentum(&self) -> V {
+        let mut s = V::zero();
+        for k in 0..self.n_fluid {
+            s += self.v[k] * self.m[k];
+        }
+        s
+    }
+    /// Total fluid kinetic energy.
+    pub fn fluid_kinetic_energy(&self) -> f64 {
+        (0..self.n_fluid).map(|k| 0.5 * self.m[k] * self.v[k].norm2()).sum()
+    }
+
+    /// Re-orders the fluid particles so that fluid slot `k` receives old slot `perm[k]`.
+    /// `perm` must be a permutation of `0..n_fluid()`; ghosts must have been cleared.
+    /// `scratch` buffers are reused, so a warm call allocates nothing.
+    pub fn permute_fluid(&mut self, perm: &[u32], scratch: &mut PermuteScratch<V>) {
+        debug_assert_eq!(perm.len(), self.n_fluid);
+        debug_assert_eq!(self.len(), self.n_fluid);
+        fn apply<T: Copy>(v: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
+            tmp.clear();
+            tmp.extend(perm.iter().map(|&k| v[k as usize]));
+            core::mem::swap(v, tmp);
+        }
+        apply(&mut self.id, perm, &mut scratch.u64s);
+        apply(&mut self.kind, perm, &mut scratch.kinds);
+        apply(&mut self.x, perm, &mut scratch.vecs);
+        apply(&mut self.v, perm, &mut scratch.vecs);
+        for f in [&mut self.m, &mut self.rho, &mut self.p, &mut self.c, &mut self.u, &mut self.h] {
+            apply(f, perm, &mut scratch.f64s);
+        }
+    }
+
+    /// Index of the particle with stable id `id`, if any (linear search; for tests/tools).
+    pub fn index_of(&self, id: u64) -> Option<usize> {
+        self.id.iter().position(|&k| k == id)
+    }
+}
+
+/// Reusable buffers for [`Particles::permute_fluid`].
+#[derive(Clone, Debug, Default)]
+pub struct PermuteScratch<V> {
+    u64s: Vec<u64>,
+    kinds: Vec<ParticleKind>,
+    vecs: Vec<V>,
+    f64s: Vec<f64>,
+}
+
+fn bad(id: u64, field: &'static str, value: f64, reason: &'static str) -> SphError {
+    SphError::InvalidParticle { id, field, value, reason }
+}
+
+fn check_pos(id: u64, field: &'static str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(bad(id, field, v, "must be finite and > 0")) }
+}
+
+fn check_vec<V: Vector>(id: u64, field: &'static str, v: V) -> Result<()> {
+    for a in 0..V::DIM {
+        if !v.get(a).is_finite() {
+            return Err(bad(id, field, v.get(a), "must be finite"));
+        }
+    }
+    Ok(())
+}

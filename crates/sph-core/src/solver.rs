@@ -1,0 +1,732 @@
+//! The time-stepping solver: neighbours → density → EOS → forces → integrate.
+//!
+//! A [`Solver`] is generic over the dimension `V`, the kernel `K`, the equation of state
+//! `E`, the tuple of pair terms `T` and the ghost source `G`; choosing them is the one
+//! dispatch per scene. Docs pages `time-integration.md` and `conservation.md`.
+
+use crate::error::{Result, SphError};
+use crate::eos::EquationOfState;
+use crate::gather::{Neighbourhood, gather};
+use crate::gradient::{GradientKind, gradient, renormalisation, strain_rate, velocity_gradient};
+use crate::kernel::Kernel;
+use crate::neighbour::{CellGrid, Domain};
+use crate::particles::{ParticleKind, Particles, PermuteScratch};
+use crate::shifting::ParticleShifting;
+use crate::terms::{Fields, Pair, PairTerm, Rate};
+use crate::vector::{Matrix, Vector};
+use rayon::prelude::*;
+
+/// Something that supplies ghost (boundary) particles each step. Implemented by the walls
+/// crate; core never knows what the ghosts stand for.
+pub trait GhostSource<V: Vector>: Send + Sync {
+    /// Appends ghost particles (with every field set) for the fluid state at `time`.
+    /// The fluid occupies `0..particles.n_fluid()`; ghosts must be pushed with
+    /// [`Particles::push_ghost`].
+    fn generate(&mut self, time: f64, particles: &mut Particles<V>) -> Result<()>;
+    /// Called after summation density has updated the fluid densities, so ghosts that copy
+    /// or extrapolate density can refresh theirs. The default does nothing.
+    fn refresh(&mut self, _time: f64, _particles: &mut Particles<V>) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// No boundaries: open or periodic domains.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoGhosts;
+
+impl<V: Vector> GhostSource<V> for NoGhosts {
+    fn generate(&mut self, _time: f64, _particles: &mut Particles<V>) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// The time integrator (one `match` per step).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Integrator {
+    /// Kick–drift–kick leapfrog, one force evaluation per step; rates are evaluated with
+    /// a predicted velocity and density so the scheme stays second order with
+    /// velocity-dependent forces (viscosity).
+    Leapfrog,
+    /// Midpoint predictor–corrector (Monaghan 1989 form): two force evaluations per step.
+    PredictorCorrector,
+}
+
+impl Integrator {
+    /// Short name for reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::Leapfrog => "leapfrog",
+            Integrator::PredictorCorrector => "predictor-corrector",
+        }
+    }
+}
+
+/// How smoothing lengths evolve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SmoothingLength {
+    /// Keep the initial `h` of every particle.
+    Fixed,
+    /// `h_i = η (m_i/ρ_i)^(1/d)`, updated from the current density before each evaluation.
+    Adaptive {
+        /// η = h/Δx (1.2–1.5 for the cubic spline).
+        eta: f64,
+    },
+}
+
+/// Time-step control: `Δt = min(C_cfl h/(c + |v|) (1+1.2α)⁻¹, C_f √(h/|a|), C_ν h²/ν)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeStepControl {
+    /// Acoustic CFL coefficient.
+    pub cfl: f64,
+    /// Force-criterion coefficient.
+    pub force: f64,
+    /// Viscous-criterion coefficient.
+    pub viscous: f64,
+    /// A fixed step overrides the criteria when set.
+    pub fixed: Option<f64>,
+}
+
+impl Default for TimeStepControl {
+    fn default() -> Self {
+        Self { cfl: 0.25, force: 0.25, viscous: 0.125, fixed: None }
+    }
+}
+
+/// How a stress tensor is produced when a term reads [`Fields::stress`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StressModel {
+    /// `σ = −P I` (inviscid).
+    Pressure,
+    /// Newtonian fluid, seed eq. 30: `σ = −(P + 2μ/3 tr d) I + 2μ d`, `d` from the
+    /// renormalised velocity gradient.
+    Newtonian {
+        /// Dynamic viscosity μ.
+        mu: f64,
+    },
+}
+
+/// Numerical health limits checked after every step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HealthLimits {
+    /// Allowed band of `ρ/ρ_ref` (e.g. `(0.5, 2.0)` for a weakly compressible liquid).
+    pub density_band: Option<(f64, f64, f64)>,
+    /// Largest allowed speed.
+    pub max_speed: Option<f64>,
+}
+
+impl Default for HealthLimits {
+    fn default() -> Self {
+        Self { density_band: None, max_speed: None }
+    }
+}
+
+/// Everything about a run that is not a type.
+#[derive(Clone, Copy, Debug)]
+pub struct SolverConfig<V: Vector> {
+    /// Periodicity.
+    pub domain: Domain,
+    /// Uniform body force (gravity), if any.
+    pub body_force: Option<V>,
+    /// Time-step control.
+    pub timestep: TimeStepControl,
+    /// Integrator.
+    pub integrator: Integrator,
+    /// Smoothing-length evolution.
+    pub smoothing: SmoothingLength,
+    /// Re-sort the fluid by cell every this many steps (0: never).
+    pub resort_interval: u32,
+    /// Health checks.
+    pub health: HealthLimits,
+    /// Particle shifting, if any.
+    pub shifting: Option<ParticleShifting>,
+    /// Stress model, used only when a term needs stress.
+    pub stress: StressModel,
+}
+
+impl<V: Vector> Default for SolverConfig<V> {
+    fn default() -> Self {
+        Self {
+            domain: Domain::OPEN,
+            body_force: None,
+            timestep: TimeStepControl::default(),
+            integrator: Integrator::Leapfrog,
+            smoothing: SmoothingLength::Fixed,
+            resort_interval: 10,
+            health: HealthLimits::default(),
+            shifting: None,
+            stress: StressModel::Pressure,
+        }
+    }
+}
+
+/// Caller-owned scratch space of a solver, reused every step.
+#[derive(Clone, Debug)]
+struct Scratch<V: Vector> {
+    x0: Vec<V>,
+    v0: Vec<V>,
+    rho0: Vec<f64>,
+    u0: Vec<f64>,
+    old_rates: Vec<Rate<V>>,
+    grad_rho: Vec<V>,
+    renorm: Vec<V::Matrix>,
+    stress: Vec<V::Matrix>,
+    vgrad: Vec<V::Matrix>,
+    shift: Vec<V>,
+    perm: Vec<u32>,
+    permute: PermuteScratch<V>,
+    rate_tmp: Vec<Rate<V>>,
+    rho_tmp: Vec<f64>,
+}
+
+impl<V: Vector> Default for Scratch<V> {
+    fn default() -> Self {
+        Self {
+            x0: Vec::new(),
+            v0: Vec::new(),
+            rho0: Vec::new(),
+            u0: Vec::new(),
+            old_rates: Vec::new(),
+            grad_rho: Vec::new(),
+            renorm: Vec::new(),
+            stress: Vec::new(),
+            vgrad: Vec::new(),
+            shift: Vec::new(),
+            perm: Vec::new(),
+            permute: PermuteScratch::default(),
+            rate_tmp: Vec::new(),
+            rho_tmp: Vec::new(),
+        }
+    }
+}
+
+/// The SPH solver.
+pub struct Solver<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V> = NoGhosts> {
+    particles: Particles<V>,
+    config: SolverConfig<V>,
+    eos: E,
+    terms: T,
+    ghosts: G,
+    grid: CellGrid<V>,
+    rates: Vec<Rate<V>>,
+    rates_valid: bool,
+    time: f64,
+    step: u64,
+    scratch: Scratch<V>,
+    _kernel: core::marker::PhantomData<K>,
+}
+
+impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>> Solver<V, K, E, T, G> {
+    /// Builds a solver. Validates the configuration and the particles (positions inside
+    /// the periodic box are wrapped).
+    pub fn new(mut particles: Particles<V>, config: SolverConfig<V>, eos: E, terms: T, ghosts: G) -> Result<Self> {
+        if particles.n_fluid() == 0 {
+            return Err(SphError::EmptyParticleSet);
+        }
+        let ts = config.timestep;
+        for (name, v) in [("cfl", ts.cfl), ("force coefficient", ts.force), ("viscous coefficient", ts.viscous)] {
+            crate::error::positive(name, v)?;
+        }
+        if let Some(dt) = ts.fixed {
+            crate::error::positive("fixed dt", dt)?;
+        }
+        if let SmoothingLength::Adaptive { eta } = config.smoothing {
+            crate::error::positive("eta", eta)?;
+        }
+        if let Some(g) = config.body_force {
+            for a in 0..V::DIM {
+                crate::error::finite("body force", g.get(a))?;
+            }
+        }
+        for k in 0..particles.n_fluid() {
+            particles.x[k] = config.domain.wrap(particles.x[k]);
+        }
+        let n = particles.n_fluid();
+        Ok(Self {
+            particles,
+            config,
+            eos,
+            terms,
+            ghosts,
+            grid: CellGrid::new(),
+            rates: vec![Rate::default(); n],
+            rates_valid: false,
+            time: 0.0,
+            step: 0,
+            scratch: Scratch::default(),
+            _kernel: core::marker::PhantomData,
+        })
+    }
+
+    /// The particles (fluid first, then the ghosts of the last evaluation).
+    pub fn particles(&self) -> &Particles<V> {
+        &self.particles
+    }
+    /// Mutable access to the particles; invalidates the cached rates.
+    pub fn particles_mut(&mut self) -> &mut Particles<V> {
+        self.rates_valid = false;
+        &mut self.particles
+    }
+    /// The rates of the last evaluation, one per fluid particle.
+    pub fn rates(&self) -> &[Rate<V>] {
+        &self.rates
+    }
+    /// The cell list of the last evaluation.
+    pub fn grid(&self) -> &CellGrid<V> {
+        &self.grid
+    }
+    /// Simulated time.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Steps taken.
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+    /// The configuration.
+    pub fn config(&self) -> &SolverConfig<V> {
+        &self.config
+    }
+    /// The equation of state.
+    pub fn eos(&self) -> &E {
+        &self.eos
+    }
+    /// The ghost source.
+    pub fn ghosts(&self) -> &G {
+        &self.ghosts
+    }
+    /// Restores time and step counter (checkpoint restart).
+    pub fn set_clock(&mut self, time: f64, step: u64) {
+        self.time = time;
+        self.step = step;
+        self.rates_valid = false;
+    }
+
+    /// Evaluates every rate at the current state: ghosts, cell list, density (summation
+    /// unless a term integrates it), EOS, optional density gradients and stress, then the
+    /// pair pass. Public so tests and studies can inspect a single right-hand side.
+    pub fn evaluate(&mut self) -> Result<()> {
+        let nf = self.particles.n_fluid();
+        self.particles.clear_ghosts();
+        if let SmoothingLength::Adaptive { eta } = self.config.smoothing {
+            let inv_d = 1.0 / V::DIM as f64;
+            let p = &mut self.particles;
+            p.h[..nf]
+                .par_iter_mut()
+                .zip(p.m[..nf].par_iter().zip(p.rho[..nf].par_iter()))
+                .for_each(|(h, (m, rho))| *h = eta * (m / rho).powf(inv_d));
+        }
+        self.ghosts.generate(self.time, &mut self.particles)?;
+        let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
+        self.grid.build(&self.particles.x, K::SUPPORT * h_max, &self.config.domain)?;
+
+        if !T::INTEGRATES_DENSITY {
+            let mut rho = core::mem::take(&mut self.scratch.rho_tmp);
+            rho.resize(nf, 0.0);
+            {
+                let p = &self.particles;
+                let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
+                gather(&nb, K::SUPPORT, &mut rho, |_| 0.0, |_, n, acc: &mut f64| {
+                    *acc += p.m[n.j] * K::value::<V>(n.r2.sqrt(), n.h);
+                });
+            }
+            self.particles.rho[..nf].copy_from_slice(&rho);
+            self.scratch.rho_tmp = rho;
+            self.ghosts.refresh(self.time, &mut self.particles)?;
+        }
+
+        // Equation of state for fluid and ghosts.
+        {
+            let eos = self.eos;
+            let p = &mut self.particles;
+            p.p.par_iter_mut()
+                .zip(p.c.par_iter_mut())
+                .zip(p.rho.par_iter().zip(p.u.par_iter()))
+                .for_each(|((pr, c), (rho, u))| {
+                    *pr = eos.pressure(*rho, *u);
+                    *c = eos.sound_speed(*rho, *u);
+                });
+        }
+
+        let n_all = self.particles.len();
+        if T::NEEDS_DENSITY_GRADIENT || T::NEEDS_STRESS {
+            let p = &self.particles;
+            let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
+            self.scratch.renorm.resize(n_all, V::Matrix::zero());
+            renormalisation::<V, K>(&nb, &mut self.scratch.renorm);
+            if T::NEEDS_DENSITY_GRADIENT {
+                self.scratch.grad_rho.resize(n_all, V::zero());
+                gradient::<V, K>(&nb, &p.rho, GradientKind::Renormalised, &self.scratch.renorm, &mut self.scratch.grad_rho);
+            }
+            if T::NEEDS_STRESS {
+                self.scratch.stress.resize(n_all, V::Matrix::zero());
+                match self.config.stress {
+                    StressModel::Pressure => {
+                        for (s, pr) in self.scratch.stress.iter_mut().zip(&p.p) {
+                            *s = V::Matrix::identity() * (-pr);
+                        }
+                    }
+                    StressModel::Newtonian { mu } => {
+                        self.scratch.vgrad.resize(n_all, V::Matrix::zero());
+                        velocity_gradient::<V, K>(
+                            &nb,
+                            &p.v,
+                            GradientKind::Renormalised,
+                            &self.scratch.renorm,
+                            &mut self.scratch.vgrad,
+                        );
+                        for ((s, g), pr) in self.scratch.stress.iter_mut().zip(&self.scratch.vgrad).zip(&p.p) {
+                            let d = strain_rate::<V>(g);
+                            let iso = -(pr + 2.0 * mu / 3.0 * d.trace());
+                            *s = V::Matrix::identity() * iso + d * (2.0 * mu);
+                        }
+                    }
+                }
+            }
+        }
+
+        // The pair pass.
+        let p = &self.particles;
+        let fields = Fields {
+            x: &p.x,
+            v: &p.v,
+            m: &p.m,
+            rho: &p.rho,
+            p: &p.p,
+            c: &p.c,
+            u: &p.u,
+            h: &p.h,
+            grad_rho: &self.scratch.grad_rho,
+            stress: &self.scratch.stress,
+        };
+        let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
+        let terms = self.terms;
+        let g = self.config.body_force;
+        self.rates.resize(nf, Rate::default());
+        gather(&nb, K::SUPPORT, &mut self.rates, |_| Rate::default(), |i, n, acc: &mut Rate<V>| {
+            let r = n.r2.sqrt();
+            let pair = Pair {
+                i,
+                j: n.j,
+                x_ij: n.x_ij,
+                r2: n.r2,
+                h: n.h,
+                grad: n.x_ij * K::gradient_factor::<V>(r, n.h),
+                v_ij: fields.v[i] - fields.v[n.j],
+                f: &fields,
+            };
+            terms.pair(&pair, acc);
+        });
+        if let Some(g) = g {
+            self.rates.par_iter_mut().for_each(|r| r.dv += g);
+        }
+        self.rates_valid = true;
+        Ok(())
+    }
+
+    /// The time step the criteria allow at the current state (rates must be valid).
+    pub fn stable_dt(&self) -> Result<f64> {
+        let ts = self.config.timestep;
+        if let Some(dt) = ts.fixed {
+            return Ok(dt);
+        }
+        let p = &self.particles;
+        let nf = p.n_fluid();
+        let (alpha, _beta) = self.terms.artificial_viscosity();
+        let av = 1.0 + 1.2 * alpha;
+        let nu = self.terms.kinematic_viscosity();
+        let dt = (0..nf)
+            .into_par_iter()
+            .map(|k| {
+                let h = p.h[k];
+                let mut dt = ts.cfl * h / (av * p.c[k] + p.v[k].norm());
+                let a = self.rates[k].dv.norm();
+                if a > 0.0 {
+                    dt = dt.min(ts.force * (h / a).sqrt());
+                }
+                if nu > 0.0 {
+                    dt = dt.min(ts.viscous * h * h / nu);
+                }
+                dt
+            })
+            .reduce(|| f64::INFINITY, f64::min);
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(SphError::BadTimeStep { dt, time: self.time, reason: "no finite positive criterion" });
+        }
+        Ok(dt)
+    }
+
+    /// Advances one step of size `dt` (or of the stable step when `dt` is `None`).
+    /// Returns the step taken.
+    pub fn step(&mut self, dt: Option<f64>) -> Result<f64> {
+        if self.config.resort_interval > 0 && self.step % self.config.resort_interval as u64 == 0 {
+            self.resort()?;
+        }
+        if !self.rates_valid {
+            self.evaluate()?;
+        }
+        let dt = match dt {
+            Some(dt) => crate::error::positive("dt", dt)?,
+            None => self.stable_dt()?,
+        };
+        match self.config.integrator {
+            Integrator::Leapfrog => self.leapfrog(dt)?,
+            Integrator::PredictorCorrector => self.predictor_corrector(dt)?,
+        }
+        self.time += dt;
+        self.step += 1;
+        self.check_health()?;
+        if let Some(s) = self.config.shifting {
+            self.shift(s, dt)?;
+        }
+        Ok(dt)
+    }
+
+    /// Runs until `t_end` (the last step is shortened to land on it exactly).
+    pub fn run_until(&mut self, t_end: f64, mut on_step: impl FnMut(&Self)) -> Result<()> {
+        while self.time < t_end * (1.0 - 1e-12) {
+            if !self.rates_valid {
+                self.evaluate()?;
+            }
+            let dt = self.stable_dt()?.min(t_end - self.time);
+            self.step(Some(dt))?;
+            on_step(self);
+        }
+        Ok(())
+    }
+
+    fn leapfrog(&mut self, dt: f64) -> Result<()> {
+        let nf = self.particles.n_fluid();
+        let half = 0.5 * dt;
+        let dom = self.config.domain;
+        let cont = T::INTEGRATES_DENSITY;
+        let energy = E::NEEDS_ENERGY;
+        let s = &mut self.scratch;
+        s.v0.resize(nf, V::zero());
+        s.rho0.resize(nf, 0.0);
+        s.u0.resize(nf, 0.0);
+        s.old_rates.clear();
+        s.old_rates.extend_from_slice(&self.rates);
+        let p = &mut self.particles;
+        // Kick, drift, and predict the end-of-step velocity/density for the evaluation.
+        for k in 0..nf {
+            let r = self.rates[k];
+            let vh = p.v[k] + r.dv * half;
+            s.v0[k] = vh;
+            p.x[k] = dom.wrap(p.x[k] + vh * dt);
+            p.v[k] = vh + r.dv * half;
+            if cont {
+                s.rho0[k] = p.rho[k] + r.drho * half;
+                p.rho[k] = s.rho0[k] + r.drho * half;
+            }
+            if energy {
+                s.u0[k] = p.u[k] + r.du * half;
+                p.u[k] = s.u0[k] + r.du * half;
+            }
+        }
+        self.evaluate()?;
+        let p = &mut self.particles;
+        let s = &self.scratch;
+        for k in 0..nf {
+            let r = self.rates[k];
+            p.v[k] = s.v0[k] + r.dv * half;
+            if cont {
+                p.rho[k] = s.rho0[k] + r.drho * half;
+            }
+            if energy {
+                p.u[k] = s.u0[k] + r.du * half;
+            }
+        }
+        // The rates were evaluated at the predicted state; keep them as the next step's
+        // first kick (one evaluation per step).
+        Ok(())
+    }
+
+    fn predictor_corrector(&mut self, dt: f64) -> Result<()> {
+        let nf = self.particles.n_fluid();
+        let half = 0.5 * dt;
+        let dom = self.config.domain;
+        let cont = T::INTEGRATES_DENSITY;
+        let energy = E::NEEDS_ENERGY;
+        {
+            let s = &mut self.scratch;
+            let p = &mut self.particles;
+            s.x0.clear();
+            s.x0.extend_from_slice(&p.x[..nf]);
+            s.v0.clear();
+            s.v0.extend_from_slice(&p.v[..nf]);
+            s.rho0.clear();
+            s.rho0.extend_from_slice(&p.rho[..nf]);
+            s.u0.clear();
+            s.u0.extend_from_slice(&p.u[..nf]);
+            for k in 0..nf {
+                let r = self.rates[k];
+                p.x[k] = dom.wrap(p.x[k] + p.v[k] * half);
+                p.v[k] += r.dv * half;
+                if cont {
+                    p.rho[k] += r.drho * half;
+                }
+                if energy {
+                    p.u[k] += r.du * half;
+                }
+            }
+        }
+        self.evaluate()?;
+        let s = &self.scratch;
+        let p = &mut self.particles;
+        for k in 0..nf {
+            let r = self.rates[k];
+            // Midpoint rule: the drift uses the midpoint velocity.
+            p.x[k] = dom.wrap(s.x0[k] + p.v[k] * dt);
+            p.v[k] = s.v0[k] + r.dv * dt;
+            if cont {
+                p.rho[k] = s.rho0[k] + r.drho * dt;
+            }
+            if energy {
+                p.u[k] = s.u0[k] + r.du * dt;
+            }
+        }
+        self.rates_valid = false;
+        Ok(())
+    }
+
+    /// Re-orders the fluid by cell for memory locality (rates travel with the particles).
+    fn resort(&mut self) -> Result<()> {
+        let nf = self.particles.n_fluid();
+        self.particles.clear_ghosts();
+        let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
+        self.grid.build(&self.particles.x, K::SUPPORT * h_max, &self.config.domain)?;
+        let s = &mut self.scratch;
+        s.perm.clear();
+        s.perm.extend_from_slice(self.grid.cell_order());
+        self.particles.permute_fluid(&s.perm, &mut s.permute);
+        if self.rates.len() == nf {
+            s.rate_tmp.clear();
+            s.rate_tmp.extend(s.perm.iter().map(|&k| self.rates[k as usize]));
+            core::mem::swap(&mut self.rates, &mut s.rate_tmp);
+        }
+        // The cell list now indexes the old order; the next evaluation rebuilds it.
+        self.rates_valid = self.rates_valid && self.rates.len() == nf && self.particles.len() == nf;
+        // Ghosts were removed: the evaluation regenerates them, so force it.
+        self.rates_valid = false;
+        Ok(())
+    }
+
+    /// Checks every fluid particle for non-finite or runaway values; the error names the
+    /// first offending particle (lowest index, so the report is deterministic).
+    pub fn check_health(&self) -> Result<()> {
+        let p = &self.particles;
+        let nf = p.n_fluid();
+        let hl = self.config.health;
+        let bad = (0..nf).into_par_iter().find_first(|&k| self.particle_fault(k, &hl).is_some());
+        if let Some(k) = bad {
+            let (field, value, reason) = self.particle_fault(k, &hl).unwrap_or(("?", f64::NAN, "?"));
+            return Err(SphError::Diverged { step: self.step, time: self.time, id: p.id[k], field, value, reason });
+        }
+        Ok(())
+    }
+
+    fn particle_fault(&self, k: usize, hl: &HealthLimits) -> Option<(&'static str, f64, &'static str)> {
+        let p = &self.particles;
+        for a in 0..V::DIM {
+            if !p.x[k].get(a).is_finite() {
+                return Some(("x", p.x[k].get(a), "non-finite"));
+            }
+            if !p.v[k].get(a).is_finite() {
+                return Some(("v", p.v[k].get(a), "non-finite"));
+            }
+        }
+        let rho = p.rho[k];
+        if !(rho.is_finite() && rho > 0.0) {
+            return Some(("rho", rho, "non-finite or non-positive"));
+        }
+        if E::NEEDS_ENERGY && !p.u[k].is_finite() {
+            return Some(("u", p.u[k], "non-finite"));
+        }
+        if !p.p[k].is_finite() {
+            return Some(("p", p.p[k], "non-finite"));
+        }
+        if let Some((rho_ref, lo, hi)) = hl.density_band {
+            let r = rho / rho_ref;
+            if r < lo || r > hi {
+                return Some(("rho", rho, "outside the allowed density band"));
+            }
+        }
+        if let Some(vmax) = hl.max_speed {
+            let s = p.v[k].norm();
+            if s > vmax {
+                return Some(("v", s, "speed above the allowed maximum"));
+            }
+        }
+        None
+    }
+
+    /// Particle shifting (Lind et al. 2012; Sun et al. 2017), applied after the step.
+    fn shift(&mut self, s: ParticleShifting, dt: f64) -> Result<()> {
+        let nf = self.particles.n_fluid();
+        let u_max = self.particles.v[..nf].iter().fold(0.0f64, |a, v| a.max(v.norm()));
+        if u_max == 0.0 {
+            return Ok(());
+        }
+        // Regenerate ghosts and the cell list at the new positions.
+        self.particles.clear_ghosts();
+        self.ghosts.generate(self.time, &mut self.particles)?;
+        let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
+        self.grid.build(&self.particles.x, K::SUPPORT * h_max, &self.config.domain)?;
+        let p = &self.particles;
+        let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
+        let sc = &mut self.scratch;
+        sc.shift.resize(nf, V::zero());
+        let w_dx = |h: f64| K::value::<V>(s.dx_over_h * h, h);
+        gather(&nb, K::SUPPORT, &mut sc.shift, |_| V::zero(), |_, n, acc: &mut V| {
+            let r = n.r2.sqrt();
+            let w = K::value::<V>(r, n.h) / w_dx(n.h);
+            let anti = 1.0 + s.r * w.powi(s.n);
+            *acc += n.x_ij * (K::gradient_factor::<V>(r, n.h) * anti * p.m[n.j] / p.rho[n.j]);
+        });
+        if s.free_surface.is_some() {
+            sc.renorm.resize(nf, V::Matrix::zero());
+            renormalisation::<V, K>(&nb, &mut sc.renorm);
+        }
+        let p = &mut self.particles;
+        for k in 0..nf {
+            let h = p.h[k];
+            let grad_c = sc.shift[k];
+            let mut dr = grad_c * (-s.a * h * u_max * dt);
+            if let Some((splash, surface)) = s.free_surface {
+                let binv = sc.renorm[k].try_inverse().unwrap_or_else(V::Matrix::zero);
+                let lambda = binv.min_sym_eigenvalue();
+                if lambda < splash {
+                    dr = V::zero();
+                } else if lambda < surface {
+                    // Normal from the renormalised gradient of the unit field, pointing out.
+                    let nvec = -sc.renorm[k].transpose().mul_vec(grad_c);
+                    let len = nvec.norm();
+                    if len > 0.0 {
+                        let nn = nvec * (1.0 / len);
+                        dr -= nn * dr.dot(nn);
+                    }
+                }
+            }
+            let cap = s.max_fraction * h;
+            let len = dr.norm();
+            if len > cap {
+                dr = dr * (cap / len);
+            }
+            p.x[k] = self.config.domain.wrap(p.x[k] + dr);
+        }
+        self.particles.clear_ghosts();
+        self.rates_valid = false;
+        Ok(())
+    }
+}
+
+/// Sum of `m_i a_i` over the fluid: zero to round-off for momentum-conserving terms
+/// without body force or ghosts.
+pub fn total_force<V: Vector>(particles: &Particles<V>, rates: &[Rate<V>]) -> V {
+    let mut s = V::zero();
+    for k in 0..particles.n_fluid() {
+        debug_assert_eq!(particles.kind[k], ParticleKind::Fluid);
+        s += rates[k].dv * particles.m[k];
+    }
+    s
+}

@@ -1,0 +1,137 @@
+//! Pair terms: the physics a scene composes, as types.
+//!
+//! The force pass visits every fluid particle `i` and its neighbours `j` once, builds a
+//! [`Pair`] (separation, symmetrised smoothing length, kernel gradient, velocity
+//! difference) and hands it to the scene's terms. A scene's physics is a tuple of terms,
+//! e.g. `(Continuity<SigmaTwo>, Pressure<SigmaTwo, false>, MonaghanViscosity)`; the pass is
+//! generic over it, so each term is inlined into the loop and a term the scene does not use
+//! is simply not in the tuple: it costs nothing, with no per-pair branch on options.
+//! Docs page `conservation.md` (σ-family), `viscosity.md`, `density-diffusion.md`.
+
+mod continuity;
+mod delta_sph;
+mod momentum;
+mod monaghan1992_viscosity;
+mod morris1997_viscosity;
+mod stress_divergence;
+
+pub use continuity::Continuity;
+pub use delta_sph::{AntuonoDiffusion, FourtakasDiffusion, MolteniColagrossiDiffusion};
+pub use momentum::{Pressure, Sigma, SigmaForm, SigmaOne, SigmaTwo};
+pub use monaghan1992_viscosity::MonaghanViscosity;
+pub use morris1997_viscosity::MorrisViscosity;
+pub use stress_divergence::StressDivergence;
+
+use crate::vector::Vector;
+
+/// Read-only views of the particle fields seen by the pair loop.
+#[derive(Clone, Copy, Debug)]
+pub struct Fields<'a, V: Vector> {
+    /// Positions.
+    pub x: &'a [V],
+    /// Velocities.
+    pub v: &'a [V],
+    /// Masses.
+    pub m: &'a [f64],
+    /// Densities.
+    pub rho: &'a [f64],
+    /// Pressures.
+    pub p: &'a [f64],
+    /// Sound speeds.
+    pub c: &'a [f64],
+    /// Specific internal energies.
+    pub u: &'a [f64],
+    /// Smoothing lengths.
+    pub h: &'a [f64],
+    /// Renormalised density gradients (empty unless a term asks for them).
+    pub grad_rho: &'a [V],
+    /// Stress tensors (empty unless a term asks for them).
+    pub stress: &'a [V::Matrix],
+}
+
+/// One interacting pair, as seen from particle `i`.
+#[derive(Clone, Copy, Debug)]
+pub struct Pair<'a, V: Vector> {
+    /// Index of the particle being updated.
+    pub i: usize,
+    /// Index of its neighbour.
+    pub j: usize,
+    /// `x_i − x_j` (nearest periodic image).
+    pub x_ij: V,
+    /// `|x_ij|²`.
+    pub r2: f64,
+    /// Symmetrised smoothing length `(h_i + h_j)/2`.
+    pub h: f64,
+    /// `∇_i W(|x_ij|, h)`; antisymmetric in i, j.
+    pub grad: V,
+    /// `v_i − v_j`.
+    pub v_ij: V,
+    /// The fields.
+    pub f: &'a Fields<'a, V>,
+}
+
+/// Per-particle rates accumulated by the pair terms.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rate<V> {
+    /// `dρ/dt`.
+    pub drho: f64,
+    /// `dv/dt` (without the body force).
+    pub dv: V,
+    /// `du/dt`.
+    pub du: f64,
+}
+
+/// One pair contribution to the rates.
+pub trait PairTerm<V: Vector>: Copy + Send + Sync + core::fmt::Debug {
+    /// True when the term reads [`Fields::grad_rho`] (the solver then computes it first).
+    const NEEDS_DENSITY_GRADIENT: bool = false;
+    /// True when the term reads [`Fields::stress`].
+    const NEEDS_STRESS: bool = false;
+    /// True when the term integrates density (a continuity equation); with none, the solver
+    /// uses summation density.
+    const INTEGRATES_DENSITY: bool = false;
+    /// Adds the pair's contribution to particle i's rates.
+    fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>);
+    /// Largest kinematic viscosity the term applies (for the viscous time-step limit).
+    fn kinematic_viscosity(&self) -> f64 {
+        0.0
+    }
+    /// Artificial-viscosity `(α, β)`, for the Monaghan time-step criterion.
+    fn artificial_viscosity(&self) -> (f64, f64) {
+        (0.0, 0.0)
+    }
+}
+
+impl<V: Vector> PairTerm<V> for () {
+    #[inline(always)]
+    fn pair(&self, _p: &Pair<'_, V>, _acc: &mut Rate<V>) {}
+}
+
+macro_rules! tuple_terms {
+    ($($t:ident $n:tt),+) => {
+        impl<V: Vector, $($t: PairTerm<V>),+> PairTerm<V> for ($($t,)+) {
+            const NEEDS_DENSITY_GRADIENT: bool = false $(|| $t::NEEDS_DENSITY_GRADIENT)+;
+            const NEEDS_STRESS: bool = false $(|| $t::NEEDS_STRESS)+;
+            const INTEGRATES_DENSITY: bool = false $(|| $t::INTEGRATES_DENSITY)+;
+            #[inline(always)]
+            fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
+                $(self.$n.pair(p, acc);)+
+            }
+            fn kinematic_viscosity(&self) -> f64 {
+                0.0f64 $(.max(self.$n.kinematic_viscosity()))+
+            }
+            fn artificial_viscosity(&self) -> (f64, f64) {
+                let mut ab = (0.0f64, 0.0f64);
+                $(let t = self.$n.artificial_viscosity(); ab = (ab.0.max(t.0), ab.1.max(t.1));)+
+                ab
+            }
+        }
+    };
+}
+tuple_terms!(A 0);
+tuple_terms!(A 0, B 1);
+tuple_terms!(A 0, B 1, C 2);
+tuple_terms!(A 0, B 1, C 2, D 3);
+tuple_terms!(A 0, B 1, C 2, D 3, E 4);
+tuple_terms!(A 0, B 1, C 2, D 3, E 4, F 5);
+tuple_terms!(A 0, B 1, C 2, D 3, E 4, F 5, G 6);

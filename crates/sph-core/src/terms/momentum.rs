@@ -1,0 +1,86 @@
+//! The σ-family of symmetric pressure-gradient forms, seed eqs. 42, 46, 48, 50.
+//!
+//! `∇P/ρ = P/ρ^σ ∇(ρ^{σ−1}) + ρ^{σ−2} ∇(P/ρ^{σ−1})` (eq. 42, checked on the docs page
+//! `conservation.md`) discretised gives
+//! `dv_i/dt = −Σ_j m_j [P_i/(ρ_i^σ ρ_j^{2−σ}) + P_j/(ρ_i^{2−σ} ρ_j^σ)] ∇_i W_ij` (eq. 46; the
+//! seed's `ρ − i^σ` is a typo for `ρ_i^σ`). The bracket is symmetric under i ↔ j, so with
+//! the antisymmetric gradient the pair forces cancel and linear momentum is conserved
+//! exactly. σ = 2 is eq. 48, σ = 1 eq. 50.
+
+use super::{Pair, PairTerm, Rate};
+use crate::vector::Vector;
+
+/// A member of the σ-family: the density weights of the continuity and momentum sums.
+pub trait SigmaForm: Copy + Send + Sync + core::fmt::Debug + Default {
+    /// `(ρ_i/ρ_j)^{2−σ}`, the continuity weight of eq. 45.
+    fn continuity_weight(&self, rho_i: f64, rho_j: f64) -> f64;
+    /// `(1/(ρ_i^σ ρ_j^{2−σ}), 1/(ρ_i^{2−σ} ρ_j^σ))`, the weights of `P_i` and `P_j` in eq. 46.
+    fn pressure_weights(&self, rho_i: f64, rho_j: f64) -> (f64, f64);
+}
+
+/// σ = 2 (seed eqs. 47–48): `P_i/ρ_i² + P_j/ρ_j²`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SigmaTwo;
+/// σ = 1 (seed eqs. 49–50): `(P_i + P_j)/(ρ_i ρ_j)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SigmaOne;
+/// A general real σ (eqs. 45–46); slower (two `powf` per pair).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sigma(pub f64);
+
+impl SigmaForm for SigmaTwo {
+    #[inline(always)]
+    fn continuity_weight(&self, _ri: f64, _rj: f64) -> f64 {
+        1.0
+    }
+    #[inline(always)]
+    fn pressure_weights(&self, ri: f64, rj: f64) -> (f64, f64) {
+        (1.0 / (ri * ri), 1.0 / (rj * rj))
+    }
+}
+
+impl SigmaForm for SigmaOne {
+    #[inline(always)]
+    fn continuity_weight(&self, ri: f64, rj: f64) -> f64 {
+        ri / rj
+    }
+    #[inline(always)]
+    fn pressure_weights(&self, ri: f64, rj: f64) -> (f64, f64) {
+        let w = 1.0 / (ri * rj);
+        (w, w)
+    }
+}
+
+impl SigmaForm for Sigma {
+    #[inline(always)]
+    fn continuity_weight(&self, ri: f64, rj: f64) -> f64 {
+        (ri / rj).powf(2.0 - self.0)
+    }
+    #[inline(always)]
+    fn pressure_weights(&self, ri: f64, rj: f64) -> (f64, f64) {
+        let ratio = (ri / rj).powf(1.0 - self.0); // (ρ_i/ρ_j)^{1−σ}
+        let base = 1.0 / (ri * rj);
+        (base / ratio, base * ratio)
+    }
+}
+
+/// Pressure gradient in the σ-family (seed eq. 46). With `ENERGY = true` it also adds the
+/// matching compression work `du_i/dt = Σ_j m_j P_i/(ρ_i^σ ρ_j^{2−σ}) v_ij·∇_i W_ij`, which
+/// makes total energy conserved pairwise (derivation on `conservation.md`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Pressure<S: SigmaForm, const ENERGY: bool>(pub S);
+
+impl<V: Vector, S: SigmaForm, const ENERGY: bool> PairTerm<V> for Pressure<S, ENERGY> {
+    #[inline(always)]
+    fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
+        let f = p.f;
+        let (wi, wj) = self.0.pressure_weights(f.rho[p.i], f.rho[p.j]);
+        let ai = f.p[p.i] * wi;
+        let aj = f.p[p.j] * wj;
+        let mj = f.m[p.j];
+        acc.dv -= p.grad * (mj * (ai + aj));
+        if ENERGY {
+            acc.du += mj * ai * p.v_ij.dot(p.grad);
+        }
+    }
+}

@@ -1,0 +1,43 @@
+//! Monaghan's artificial viscosity (Monaghan & Gingold 1983; Monaghan 1992), seed eqs. 53–54.
+
+use super::{Pair, PairTerm, Rate};
+use crate::error::{Result, non_negative};
+use crate::vector::Vector;
+
+/// `Π_ij = (−α c̄_ij μ_ij + β μ_ij²)/ρ̄_ij`, `μ_ij = h v_ij·x_ij/(r_ij² + 0.01 h²)` when
+/// `v_ij·x_ij < 0`, else 0; added to the pressure bracket: `dv_i/dt −= Σ m_j Π_ij ∇_i W_ij`.
+/// The seed's eq. 54 has `r² + h²` in the denominator: the regulariser is `η² = 0.01 h²`
+/// (errata eq. 54). With `ENERGY = true` it adds the viscous heating
+/// `du_i/dt += ½ Σ m_j Π_ij v_ij·∇_i W_ij`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MonaghanViscosity<const ENERGY: bool = false> {
+    alpha: f64,
+    beta: f64,
+}
+
+impl<const ENERGY: bool> MonaghanViscosity<ENERGY> {
+    /// Validated constructor (`α, β ≥ 0`).
+    pub fn new(alpha: f64, beta: f64) -> Result<Self> {
+        Ok(Self { alpha: non_negative("alpha", alpha)?, beta: non_negative("beta", beta)? })
+    }
+}
+
+impl<V: Vector, const ENERGY: bool> PairTerm<V> for MonaghanViscosity<ENERGY> {
+    #[inline(always)]
+    fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
+        let f = p.f;
+        let vr = p.v_ij.dot(p.x_ij).min(0.0); // approaching pairs only, branch-free
+        let mu = p.h * vr / (p.r2 + 0.01 * p.h * p.h);
+        let c_bar = 0.5 * (f.c[p.i] + f.c[p.j]);
+        let rho_bar = 0.5 * (f.rho[p.i] + f.rho[p.j]);
+        let pi_ij = (-self.alpha * c_bar * mu + self.beta * mu * mu) / rho_bar;
+        let mj = f.m[p.j];
+        acc.dv -= p.grad * (mj * pi_ij);
+        if ENERGY {
+            acc.du += 0.5 * mj * pi_ij * p.v_ij.dot(p.grad);
+        }
+    }
+    fn artificial_viscosity(&self) -> (f64, f64) {
+        (self.alpha, self.beta)
+    }
+}
