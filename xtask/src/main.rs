@@ -1,1 +1,67 @@
-fn main(){}
+//! `cargo xtask`: the runner of the sph workspace.
+//!
+//! - `verify`: convergence studies with asserted orders (quick by default, `--full` for
+//!   the long ones), writing `target/verify/report.{json,md}` and one SVG plot per study;
+//! - `proptest`: every property test of the workspace with a large case count.
+
+mod exact;
+mod proptest_runner;
+mod studies;
+mod verify;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "xtask", about = "Runner for the sph workspace")]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run the convergence studies and assert their observed orders.
+    Verify {
+        /// Only studies whose id contains this pattern.
+        #[arg(long)]
+        only: Option<String>,
+        /// Add the long studies and resolutions.
+        #[arg(long)]
+        full: bool,
+        /// List the study ids and exit.
+        #[arg(long)]
+        list: bool,
+        /// Output directory (default target/verify).
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+    },
+    /// Run every property test of the workspace with a large case count (release mode).
+    Proptest {
+        /// Cases per property test.
+        #[arg(long, default_value_t = 10_000)]
+        cases: u32,
+        /// Only tests whose name contains this pattern.
+        #[arg(long)]
+        only: Option<String>,
+        /// Replay with this RNG seed.
+        #[arg(long)]
+        seed: Option<u64>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.cmd {
+        Cmd::Verify { only, full, list, out } => verify::run(only.as_deref(), full, list, out),
+        Cmd::Proptest { cases, only, seed } => proptest_runner::run(cases, only.as_deref(), seed),
+    };
+    match result {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -27,6 +27,10 @@ pub struct ParticleShifting {
     /// shift, below `λ_surface` the shift is projected on the surface tangent. `None` for
     /// flows without a free surface (periodic boxes, closed tanks).
     pub free_surface: Option<(f64, f64)>,
+    /// Correct the velocity (and integrated density) of a shifted particle by the
+    /// first-order Taylor expansion `φ(x + δr) ≈ φ + δr·∇φ` with renormalised gradients
+    /// (Lind et al. 2012). Without it, shifting diffuses momentum.
+    pub correct_fields: bool,
 }
 
 impl ParticleShifting {
@@ -39,6 +43,7 @@ impl ParticleShifting {
             dx_over_h: positive("dx/h", dx_over_h)?,
             max_fraction: 0.1,
             free_surface: None,
+            correct_fields: true,
         })
     }
     /// Turns on the Sun et al. (2017) free-surface treatment with thresholds 0.4 and 0.75.

@@ -166,12 +166,11 @@ struct Scratch<V: Vector> {
     v0: Vec<V>,
     rho0: Vec<f64>,
     u0: Vec<f64>,
-    old_rates: Vec<Rate<V>>,
     grad_rho: Vec<V>,
     renorm: Vec<V::Matrix>,
     stress: Vec<V::Matrix>,
     vgrad: Vec<V::Matrix>,
-    shift: Vec<V>,
+    shift_acc: Vec<ShiftAcc<V>>,
     perm: Vec<u32>,
     permute: PermuteScratch<V>,
     rate_tmp: Vec<Rate<V>>,
@@ -185,12 +184,11 @@ impl<V: Vector> Default for Scratch<V> {
             v0: Vec::new(),
             rho0: Vec::new(),
             u0: Vec::new(),
-            old_rates: Vec::new(),
             grad_rho: Vec::new(),
             renorm: Vec::new(),
             stress: Vec::new(),
             vgrad: Vec::new(),
-            shift: Vec::new(),
+            shift_acc: Vec::new(),
             perm: Vec::new(),
             permute: PermuteScratch::default(),
             rate_tmp: Vec::new(),
@@ -504,8 +502,6 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
         s.v0.resize(nf, V::zero());
         s.rho0.resize(nf, 0.0);
         s.u0.resize(nf, 0.0);
-        s.old_rates.clear();
-        s.old_rates.extend_from_slice(&self.rates);
         let p = &mut self.particles;
         // Kick, drift, and predict the end-of-step velocity/density for the evaluation.
         for k in 0..nf {
@@ -661,45 +657,61 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
     }
 
     /// Particle shifting (Lind et al. 2012; Sun et al. 2017), applied after the step.
+    ///
+    /// One gather pass accumulates the concentration gradient, the renormalisation matrix
+    /// and the raw velocity and density gradients together; the Taylor correction then uses
+    /// the renormalised gradients. After a leapfrog step the particles sit where the last
+    /// evaluation built its cell list and ghosts, so those are reused; after the
+    /// predictor–corrector they are rebuilt.
     fn shift(&mut self, s: ParticleShifting, dt: f64) -> Result<()> {
         let nf = self.particles.n_fluid();
         let u_max = self.particles.v[..nf].iter().fold(0.0f64, |a, v| a.max(v.norm()));
         if u_max == 0.0 {
             return Ok(());
         }
-        // Regenerate ghosts and the cell list at the new positions.
-        self.particles.clear_ghosts();
-        self.ghosts.generate(self.time, &mut self.particles)?;
-        let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
-        self.grid.build(&self.particles.x, K::SUPPORT * h_max, &self.config.domain)?;
+        if self.config.integrator != Integrator::Leapfrog {
+            self.particles.clear_ghosts();
+            self.ghosts.generate(self.time, &mut self.particles)?;
+            let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
+            self.grid.build(&self.particles.x, K::SUPPORT * h_max, &self.config.domain)?;
+        }
         let p = &self.particles;
         let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
         let sc = &mut self.scratch;
-        sc.shift.resize(nf, V::zero());
+        sc.shift_acc.resize(nf, ShiftAcc::zero());
         let w_dx = |h: f64| K::value::<V>(s.dx_over_h * h, h);
-        gather(&nb, K::SUPPORT, &mut sc.shift, |_| V::zero(), |_, n, acc: &mut V| {
+        let need_l = s.free_surface.is_some() || s.correct_fields;
+        let correct = s.correct_fields;
+        let cont = T::INTEGRATES_DENSITY;
+        gather(&nb, K::SUPPORT, &mut sc.shift_acc, |_| ShiftAcc::zero(), |i, n, acc: &mut ShiftAcc<V>| {
             let r = n.r2.sqrt();
             let w = K::value::<V>(r, n.h) / w_dx(n.h);
-            let anti = 1.0 + s.r * w.powi(s.n);
-            *acc += n.x_ij * (K::gradient_factor::<V>(r, n.h) * anti * p.m[n.j] / p.rho[n.j]);
+            let vj = p.m[n.j] / p.rho[n.j];
+            let g = n.x_ij * (K::gradient_factor::<V>(r, n.h) * vj);
+            acc.grad_c += g * (1.0 + s.r * w.powi(s.n));
+            if need_l {
+                acc.l += (-n.x_ij).outer(g);
+            }
+            if correct {
+                acc.grad_v += (p.v[n.j] - p.v[i]).outer(g);
+                if cont {
+                    acc.grad_rho += g * (p.rho[n.j] - p.rho[i]);
+                }
+            }
         });
-        if s.free_surface.is_some() {
-            sc.renorm.resize(nf, V::Matrix::zero());
-            renormalisation::<V, K>(&nb, &mut sc.renorm);
-        }
         let p = &mut self.particles;
         for k in 0..nf {
+            let acc = sc.shift_acc[k];
             let h = p.h[k];
-            let grad_c = sc.shift[k];
-            let mut dr = grad_c * (-s.a * h * u_max * dt);
+            let b = if need_l { acc.l.try_inverse().unwrap_or_else(V::Matrix::identity) } else { V::Matrix::identity() };
+            let mut dr = acc.grad_c * (-s.a * h * u_max * dt);
             if let Some((splash, surface)) = s.free_surface {
-                let binv = sc.renorm[k].try_inverse().unwrap_or_else(V::Matrix::zero);
-                let lambda = binv.min_sym_eigenvalue();
+                let lambda = acc.l.min_sym_eigenvalue();
                 if lambda < splash {
                     dr = V::zero();
                 } else if lambda < surface {
-                    // Normal from the renormalised gradient of the unit field, pointing out.
-                    let nvec = -sc.renorm[k].transpose().mul_vec(grad_c);
+                    // Outward normal from the renormalised gradient of the unit field.
+                    let nvec = -b.transpose().mul_vec(acc.grad_c);
                     let len = nvec.norm();
                     if len > 0.0 {
                         let nn = nvec * (1.0 / len);
@@ -713,10 +725,34 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
                 dr = dr * (cap / len);
             }
             p.x[k] = self.config.domain.wrap(p.x[k] + dr);
+            if correct {
+                // Renormalised gradients: G B and Bᵀ g (see gradient.rs).
+                let gv = acc.grad_v * 1.0;
+                let gv = V::Matrix::from_fn(|r, c| (0..V::DIM).map(|m| gv.get(r, m) * b.get(m, c)).sum());
+                p.v[k] += gv.mul_vec(dr);
+                if cont {
+                    p.rho[k] += b.transpose().mul_vec(acc.grad_rho).dot(dr);
+                }
+            }
         }
         self.particles.clear_ghosts();
         self.rates_valid = false;
         Ok(())
+    }
+}
+
+/// Per-particle sums of the shifting pass.
+#[derive(Clone, Copy, Debug)]
+struct ShiftAcc<V: Vector> {
+    grad_c: V,
+    l: V::Matrix,
+    grad_v: V::Matrix,
+    grad_rho: V,
+}
+
+impl<V: Vector> ShiftAcc<V> {
+    fn zero() -> Self {
+        Self { grad_c: V::zero(), l: V::Matrix::zero(), grad_v: V::Matrix::zero(), grad_rho: V::zero() }
     }
 }
 

@@ -60,7 +60,7 @@ impl SigmaForm for Sigma {
     fn pressure_weights(&self, ri: f64, rj: f64) -> (f64, f64) {
         let ratio = (ri / rj).powf(1.0 - self.0); // (ρ_i/ρ_j)^{1−σ}
         let base = 1.0 / (ri * rj);
-        (base / ratio, base * ratio)
+        (base * ratio, base / ratio)
     }
 }
 

@@ -1,0 +1,3 @@
+//! Exact solutions the studies compare against.
+
+pub mod riemann;

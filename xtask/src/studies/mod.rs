@@ -1,0 +1,23 @@
+//! The registered verification studies.
+
+mod gradients;
+mod interpolation;
+mod kernel_moments;
+mod lattice_field;
+mod sod;
+mod taylor_green;
+
+use crate::verify::Study;
+
+/// Every study, in report order.
+pub fn all() -> Vec<Study> {
+    vec![
+        kernel_moments::STUDY,
+        interpolation::STUDY,
+        gradients::PLAIN,
+        gradients::DIFFERENCE,
+        gradients::RENORMALISED,
+        sod::STUDY,
+        taylor_green::STUDY,
+    ]
+}

@@ -1,0 +1,134 @@
+//! `core/sod`: the Sod shock tube against the exact Riemann solution.
+
+use crate::exact::riemann::{Riemann, State};
+use crate::verify::{Check, Ctx, Outcome, Series, Study};
+use sph_core::eos::IdealGas;
+use sph_core::kernel::{CubicSpline, Kernel};
+use sph_core::terms::{MonaghanViscosity, Pressure, SigmaTwo};
+use sph_core::{GhostSource, Integrator, ParticleInit, Particles, SmoothingLength, Solver, SolverConfig, TimeStepControl};
+use std::time::Instant;
+
+pub const STUDY: Study = Study {
+    id: "core/sod",
+    description: "Sod shock tube (1D ideal gas γ = 1.4, Monaghan viscosity α = 1, β = 2, summation density, adaptive h, energy equation) at t = 0.2 against the exact Riemann solution: volume-weighted L1 density error over [−0.5, 0.5], expected order about 1.",
+    full_only: false,
+    run,
+};
+
+const GAMMA: f64 = 1.4;
+const T_END: f64 = 0.2;
+
+/// Result of one Sod run.
+pub struct SodRun {
+    /// Volume-weighted L1 density error over |x| ≤ 0.5.
+    pub l1: f64,
+    /// Wall seconds.
+    pub wall_s: f64,
+    /// Steps.
+    pub steps: u64,
+    /// Fluid particles (the fixed end buffers excluded).
+    pub particles: usize,
+}
+
+/// Fixed particles at both ends of the tube: they hold the undisturbed left and right
+/// states (neither wave reaches them by t = 0.2), so the fluid near the ends keeps a full
+/// kernel and its smoothing length stays bounded.
+#[derive(Clone, Debug)]
+struct FixedBuffer(Vec<ParticleInit<f64>>);
+
+impl GhostSource<f64> for FixedBuffer {
+    fn generate(&mut self, _time: f64, particles: &mut Particles<f64>) -> sph_core::Result<()> {
+        for (k, p) in self.0.iter().enumerate() {
+            particles.push_ghost(k as u64, p);
+        }
+        Ok(())
+    }
+}
+
+/// Runs Sod's problem with `n` particles in [−0.5, 0.5] (equal masses: 8n/9 left, n/9
+/// right). The fluid extends to ±0.75 with the same spacings, then fixed buffer particles.
+pub fn run_sod<K: Kernel>(n: usize, eta: f64, integrator: Integrator) -> Result<SodRun, String> {
+    let nl = 8 * n / 9;
+    let nr = n - nl;
+    let (dxl, dxr) = (0.5 / nl as f64, 0.5 / nr as f64);
+    let m = 1.0 * dxl;
+    let eos = IdealGas::new(GAMMA).map_err(|e| e.to_string())?;
+    let left = |x: f64| ParticleInit { x, v: 0.0, m, rho: 1.0, h: eta * dxl, u: eos.energy(1.0, 1.0) };
+    let right = |x: f64| ParticleInit { x, v: 0.0, m, rho: 0.125, h: eta * dxr, u: eos.energy(0.125, 0.1) };
+    let (fl, fr) = ((0.75 / dxl).round() as usize, (0.75 / dxr).round() as usize);
+    let (bl, br) = (
+        (2.0 * K::SUPPORT * eta).ceil() as usize + 1,
+        (2.0 * K::SUPPORT * eta).ceil() as usize + 1,
+    );
+    let mut init = Vec::with_capacity(fl + fr);
+    init.extend((0..fl).map(|k| left(-0.5 * dxl - k as f64 * dxl)));
+    init.extend((0..fr).map(|k| right(0.5 * dxr + k as f64 * dxr)));
+    let mut buffer = Vec::with_capacity(bl + br);
+    buffer.extend((fl..fl + bl).map(|k| left(-0.5 * dxl - k as f64 * dxl)));
+    buffer.extend((fr..fr + br).map(|k| right(0.5 * dxr + k as f64 * dxr)));
+    let particles = Particles::from_init(&init).map_err(|e| e.to_string())?;
+    let config = SolverConfig::<f64> {
+        smoothing: SmoothingLength::Adaptive { eta },
+        integrator,
+        timestep: TimeStepControl { cfl: 0.5, ..Default::default() },
+        ..Default::default()
+    };
+    let terms = (Pressure::<SigmaTwo, true>(SigmaTwo), MonaghanViscosity::<true>::new(1.0, 2.0).map_err(|e| e.to_string())?);
+    let mut solver =
+        Solver::<f64, K, _, _, FixedBuffer>::new(particles, config, eos, terms, FixedBuffer(buffer)).map_err(|e| e.to_string())?;
+    let t0 = Instant::now();
+    solver.run_until(T_END, |_| {}).map_err(|e| e.to_string())?;
+    // Density at the final positions (summation density of the final state).
+    solver.evaluate().map_err(|e| e.to_string())?;
+    let wall_s = t0.elapsed().as_secs_f64();
+    let exact = Riemann::solve(State { rho: 1.0, u: 0.0, p: 1.0 }, State { rho: 0.125, u: 0.0, p: 0.1 }, GAMMA)
+        .ok_or("vacuum in the Sod problem")?;
+    let p = solver.particles();
+    if let Ok(path) = std::env::var("SOD_DUMP") {
+        let mut t = String::from("x,rho,rho_exact,u,h\n");
+        for k in 0..p.n_fluid() {
+            t += &format!("{},{},{},{},{}\n", p.x[k], p.rho[k], exact.sample(p.x[k] / T_END).rho, p.u[k], p.h[k]);
+        }
+        let _ = std::fs::write(format!("{path}_{n}.csv"), t);
+    }
+    let mut l1 = 0.0;
+    for k in 0..p.n_fluid() {
+        let x = p.x[k];
+        if x.abs() <= 0.5 {
+            let rho_e = exact.sample(x / T_END).rho;
+            l1 += p.m[k] / p.rho[k] * (p.rho[k] - rho_e).abs();
+        }
+    }
+    Ok(SodRun { l1, wall_s, steps: solver.step_count(), particles: p.n_fluid() })
+}
+
+fn run(ctx: &Ctx) -> Result<Outcome, String> {
+    let ns: Vec<usize> = if ctx.full { vec![200, 400, 800, 1600, 3200, 6400] } else { vec![200, 400, 800, 1600] };
+    let mut errs = Vec::new();
+    let mut notes = Vec::new();
+    let mut last_wall = 0.0;
+    for &n in &ns {
+        let r = run_sod::<CubicSpline>(n, 2.0, Integrator::Leapfrog)?;
+        notes.push(format!(
+            "N = {n}: L1 = {:.4e}, {} steps, {} fluid particles plus fixed end buffers, {:.3} s",
+            r.l1, r.steps, r.particles, r.wall_s
+        ));
+        errs.push(r.l1);
+        last_wall = r.wall_s;
+        if n == 1600 {
+            notes.push(format!("For scale: PySPH's best schemes reach ≈1.1e-3 at ≈1500 particles in ≈5 s; here N = 1600 gives {:.3e} in {:.3} s.", r.l1, r.wall_s));
+        }
+    }
+    let res: Vec<f64> = ns.iter().map(|&n| n as f64).collect();
+    let finest_1600 = ns.iter().position(|&n| n == 1600).map(|k| errs[k]).unwrap_or(f64::NAN);
+    Ok(Outcome {
+        series: vec![Series::ordered("cubic spline, η = 2, leapfrog", res, errs, 1.0, 0.7)],
+        checks: vec![
+            Check::at_most("L1 density error at N = 1600", finest_1600, 2.5e-3),
+            Check::at_most("wall seconds of the finest quick run", last_wall, 5.0),
+        ],
+        notes,
+        resolution_label: "particles in [−0.5, 0.5]".into(),
+        error_label: "L1 density error".into(),
+    })
+}

@@ -1,0 +1,117 @@
+//! `core/taylor-green`: the 2D Taylor–Green vortex at Re = 100.
+
+use crate::verify::{Check, Ctx, Outcome, Series, Study};
+use glam::DVec2;
+use sph_core::eos::LinearEos;
+use sph_core::kernel::{Kernel, QuinticSpline};
+use sph_core::shifting::ParticleShifting;
+use sph_core::terms::{Continuity, MolteniColagrossiDiffusion, MorrisViscosity, Pressure, SigmaOne};
+use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, Vector, lattice};
+use std::f64::consts::PI;
+use std::time::Instant;
+
+pub const STUDY: Study = Study {
+    id: "core/taylor-green",
+    description: "2D Taylor–Green vortex, Re = 100, periodic unit box, weakly compressible (c0 = 10U) with Morris viscosity, δ-SPH density diffusion and particle shifting: error of the velocity decay rate against −8π²/Re, decreasing with resolution; ≤ 1% at nx = 50.",
+    full_only: false,
+    run,
+};
+
+const RE: f64 = 100.0;
+const U: f64 = 1.0;
+const C0: f64 = 10.0;
+const H_OVER_DX: f64 = 1.0;
+const T_END: f64 = 1.0;
+
+/// One run's outcome.
+pub struct TgvRun {
+    /// Relative error of the fitted decay rate.
+    pub rate_error: f64,
+    /// Wall seconds.
+    pub wall_s: f64,
+    /// Steps.
+    pub steps: u64,
+}
+
+/// Runs the vortex on an `nx × nx` lattice and fits the decay rate of the velocity
+/// amplitude `√(2 E_k / M)` over t ∈ [0.1, T_END].
+pub fn run_tgv<K: Kernel>(nx: usize) -> Result<TgvRun, String> {
+    let dx = 1.0 / nx as f64;
+    let envf = |k: &str, d: f64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
+    let h_over_dx = envf("TGV_H", H_OVER_DX);
+    let p0 = envf("TGV_P0", 0.0);
+    let delta = envf("TGV_DELTA", 0.1);
+    let shift_a = envf("TGV_A", 2.0);
+    let nu = U * 1.0 / RE;
+    let k = 2.0 * PI;
+    let eos = LinearEos::new(1.0, C0, p0).map_err(|e| e.to_string())?;
+    let pts = lattice::regular(DVec2::ZERO, DVec2::ONE, dx).map_err(|e| e.to_string())?;
+    let init: Vec<ParticleInit<DVec2>> = pts
+        .iter()
+        .map(|p| {
+            let (x, y) = (p.x, p.y);
+            let v = DVec2::new(-U * (k * x).cos() * (k * y).sin(), U * (k * x).sin() * (k * y).cos());
+            let pr = -0.25 * U * U * ((2.0 * k * x).cos() + (2.0 * k * y).cos());
+            let rho = eos.density(pr);
+            ParticleInit { x: *p, v, m: rho * dx * dx, rho, h: h_over_dx * dx, u: 0.0 }
+        })
+        .collect();
+    let particles = Particles::from_init(&init).map_err(|e| e.to_string())?;
+    let config = SolverConfig::<DVec2> {
+        domain: Domain::periodic_box(DVec2::ZERO, DVec2::ONE).map_err(|e| e.to_string())?,
+        integrator: Integrator::Leapfrog,
+        shifting: Some(ParticleShifting::new(shift_a, 1.0 / h_over_dx).map_err(|e| e.to_string())?),
+        ..Default::default()
+    };
+    let terms = (
+        Continuity(SigmaOne),
+        Pressure::<SigmaOne, false>(SigmaOne),
+        MorrisViscosity::new(nu).map_err(|e| e.to_string())?,
+        MolteniColagrossiDiffusion::new(delta, C0).map_err(|e| e.to_string())?,
+    );
+    let mut solver = Solver::<DVec2, K, _, _, NoGhosts>::new(particles, config, eos, terms, NoGhosts).map_err(|e| e.to_string())?;
+    let mass = solver.particles().fluid_mass();
+    let amp = |s: &Solver<DVec2, K, LinearEos, _, NoGhosts>| (2.0 * s.particles().fluid_kinetic_energy() / mass).sqrt();
+    let a0 = amp(&solver);
+    let mut samples = vec![(0.0, a0.ln())];
+    let t0 = Instant::now();
+    solver
+        .run_until(T_END, |s| {
+            samples.push((s.time(), amp(s).ln()));
+        })
+        .map_err(|e| e.to_string())?;
+    let wall_s = t0.elapsed().as_secs_f64();
+    let fit: Vec<(f64, f64)> = samples.into_iter().filter(|(t, _)| *t >= 0.1).collect();
+    let n = fit.len() as f64;
+    let mt = fit.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = fit.iter().map(|p| p.1).sum::<f64>() / n;
+    let slope = fit.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum::<f64>() / fit.iter().map(|p| (p.0 - mt).powi(2)).sum::<f64>();
+    let exact = -8.0 * PI * PI / RE;
+    let _ = Vector::norm(DVec2::ZERO);
+    eprintln!("nx {nx} slope {slope} exact {exact} signed {}", (slope - exact) / exact.abs());
+    Ok(TgvRun { rate_error: (slope - exact).abs() / exact.abs(), wall_s, steps: solver.step_count() })
+}
+
+fn run(ctx: &Ctx) -> Result<Outcome, String> {
+    let ns: Vec<usize> = if ctx.full { vec![25, 50, 100, 200] } else { vec![25, 50] };
+    let mut errs = Vec::new();
+    let mut notes = Vec::new();
+    for &n in &ns {
+        let r = run_tgv::<QuinticSpline>(n)?;
+        notes.push(format!("nx = {n}: decay-rate error {:.3}%, {} steps, {:.2} s", 100.0 * r.rate_error, r.steps, r.wall_s));
+        errs.push(r.rate_error);
+    }
+    let at50 = ns.iter().position(|&n| n == 50).map(|k| errs[k]).unwrap_or(f64::NAN);
+    let res: Vec<f64> = ns.iter().map(|&n| n as f64).collect();
+    let decreasing = errs.windows(2).all(|w| w[1] < w[0]);
+    Ok(Outcome {
+        series: vec![Series::ordered("quintic spline, h = dx, δ = 0.1, shifting A = 2", res, errs, 1.0, 0.3)],
+        checks: vec![
+            Check::at_most("decay-rate error at nx = 50", at50, 0.01),
+            Check::at_least("errors decrease with resolution (1 = yes)", if decreasing { 1.0 } else { 0.0 }, 1.0),
+        ],
+        notes,
+        resolution_label: "nx".into(),
+        error_label: "relative decay-rate error".into(),
+    })
+}
