@@ -56,7 +56,9 @@ pub fn run(cases: u32, only: Option<&str>, seed: Option<u64>) -> Result<bool, St
             ok = false;
             println!("  FAIL {name:60} {secs:7.1} s");
             println!("{text}\n{}", String::from_utf8_lossy(&out.stderr));
-            println!("  replay: cargo xtask proptest --only {name} --cases {cases} (the minimal input is saved in proptest-regressions/)");
+            println!(
+                "  replay: cargo xtask proptest --only {name} --cases {cases} (the minimal input is saved in proptest-regressions/)"
+            );
         }
     }
     Ok(ok)

@@ -62,9 +62,7 @@ pub enum SphError {
         extent: Vec<f64>,
     },
     /// A run produced a non-finite or runaway value.
-    #[error(
-        "run diverged at step {step}, t = {time}: particle {id} has {field} = {value} ({reason})"
-    )]
+    #[error("run diverged at step {step}, t = {time}: particle {id} has {field} = {value} ({reason})")]
     Diverged {
         /// Step index (0-based) at which the value appeared.
         step: u64,

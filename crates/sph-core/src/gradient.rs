@@ -40,11 +40,17 @@ impl GradientKind {
 /// `shepard = true` divided by `Σ_j V_j W_ij` (exact for constants).
 pub fn interpolate<V: Vector, K: Kernel>(nb: &Neighbourhood<'_, V>, f: &[f64], shepard: bool, out: &mut [f64]) {
     let mut tmp = vec![(0.0, 0.0); out.len()];
-    gather(nb, K::SUPPORT, &mut tmp, |_| (0.0, 0.0), |_, n, acc: &mut (f64, f64)| {
-        let w = K::value::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j];
-        acc.0 += w * f[n.j];
-        acc.1 += w;
-    });
+    gather(
+        nb,
+        K::SUPPORT,
+        &mut tmp,
+        |_| (0.0, 0.0),
+        |_, n, acc: &mut (f64, f64)| {
+            let w = K::value::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j];
+            acc.0 += w * f[n.j];
+            acc.1 += w;
+        },
+    );
     for (o, (s, w)) in out.iter_mut().zip(tmp) {
         *o = if shepard { s / w } else { s };
     }
@@ -54,10 +60,16 @@ pub fn interpolate<V: Vector, K: Kernel>(nb: &Neighbourhood<'_, V>, f: &[f64], s
 /// `0..out.len()`. Where the sum is singular (an isolated particle) `B_i = I`, falling back
 /// to the difference form rather than producing infinities.
 pub fn renormalisation<V: Vector, K: Kernel>(nb: &Neighbourhood<'_, V>, out: &mut [V::Matrix]) {
-    gather(nb, K::SUPPORT, out, |_| V::Matrix::zero(), |_, n, acc: &mut V::Matrix| {
-        let g = n.x_ij * (K::gradient_factor::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j]);
-        *acc += (-n.x_ij).outer(g);
-    });
+    gather(
+        nb,
+        K::SUPPORT,
+        out,
+        |_| V::Matrix::zero(),
+        |_, n, acc: &mut V::Matrix| {
+            let g = n.x_ij * (K::gradient_factor::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j]);
+            *acc += (-n.x_ij).outer(g);
+        },
+    );
     for b in out.iter_mut() {
         *b = b.try_inverse().unwrap_or_else(V::Matrix::identity);
     }
@@ -73,11 +85,17 @@ pub fn gradient<V: Vector, K: Kernel>(
     out: &mut [V],
 ) {
     let diff = kind != GradientKind::Plain;
-    gather(nb, K::SUPPORT, out, |_| V::zero(), |i, n, acc: &mut V| {
-        let g = n.x_ij * (K::gradient_factor::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j]);
-        let df = if diff { f[n.j] - f[i] } else { f[n.j] };
-        *acc += g * df;
-    });
+    gather(
+        nb,
+        K::SUPPORT,
+        out,
+        |_| V::zero(),
+        |i, n, acc: &mut V| {
+            let g = n.x_ij * (K::gradient_factor::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j]);
+            let df = if diff { f[n.j] - f[i] } else { f[n.j] };
+            *acc += g * df;
+        },
+    );
     if kind == GradientKind::Renormalised {
         for (o, b) in out.iter_mut().zip(renorm) {
             *o = b.transpose().mul_vec(*o);
@@ -103,11 +121,17 @@ pub fn divergence<V: Vector, K: Kernel>(
         return;
     }
     let diff = kind == GradientKind::Difference;
-    gather(nb, K::SUPPORT, out, |_| 0.0, |i, n, acc: &mut f64| {
-        let g = n.x_ij * (K::gradient_factor::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j]);
-        let dv = if diff { v[n.j] - v[i] } else { v[n.j] };
-        *acc += dv.dot(g);
-    });
+    gather(
+        nb,
+        K::SUPPORT,
+        out,
+        |_| 0.0,
+        |i, n, acc: &mut f64| {
+            let g = n.x_ij * (K::gradient_factor::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j]);
+            let dv = if diff { v[n.j] - v[i] } else { v[n.j] };
+            *acc += dv.dot(g);
+        },
+    );
 }
 
 /// Velocity gradient `G_i = ∂v_r/∂x_c` (seed eq. 93) at targets `0..out.len()`, as
@@ -122,14 +146,20 @@ pub fn velocity_gradient<V: Vector, K: Kernel>(
 ) {
     let diff = kind != GradientKind::Plain;
     let ren = kind == GradientKind::Renormalised;
-    gather(nb, K::SUPPORT, out, |_| V::Matrix::zero(), |i, n, acc: &mut V::Matrix| {
-        let mut g = n.x_ij * (K::gradient_factor::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j]);
-        if ren {
-            g = renorm[i].transpose().mul_vec(g);
-        }
-        let dv = if diff { v[n.j] - v[i] } else { v[n.j] };
-        *acc += dv.outer(g);
-    });
+    gather(
+        nb,
+        K::SUPPORT,
+        out,
+        |_| V::Matrix::zero(),
+        |i, n, acc: &mut V::Matrix| {
+            let mut g = n.x_ij * (K::gradient_factor::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j]);
+            if ren {
+                g = renorm[i].transpose().mul_vec(g);
+            }
+            let dv = if diff { v[n.j] - v[i] } else { v[n.j] };
+            *acc += dv.outer(g);
+        },
+    );
 }
 
 /// Strain-rate tensor `d = ½ (G + Gᵀ)` (seed eqs. 31 and 95).

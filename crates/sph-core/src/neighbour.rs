@@ -278,8 +278,7 @@ impl<V: Vector> CellGrid<V> {
                         let Some((ccx, sx)) = self.neighbour_cell(0, cx, ox) else { continue };
                         let mut sh = shift;
                         sh.set(0, sx);
-                        let (s, e) =
-                            (self.cell_start[row + ccx] as usize, self.cell_start[row + ccx + 1] as usize);
+                        let (s, e) = (self.cell_start[row + ccx] as usize, self.cell_start[row + ccx + 1] as usize);
                         self.scan(s, e, xi, sh, r2max, &mut f);
                     }
                 }

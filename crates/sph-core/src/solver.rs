@@ -4,8 +4,8 @@
 //! `E`, the tuple of pair terms `T` and the ghost source `G`; choosing them is the one
 //! dispatch per scene. Docs pages `time-integration.md` and `conservation.md`.
 
-use crate::error::{Result, SphError};
 use crate::eos::EquationOfState;
+use crate::error::{Result, SphError};
 use crate::gather::{Neighbourhood, gather};
 use crate::gradient::{GradientKind, gradient, renormalisation, strain_rate, velocity_gradient};
 use crate::kernel::Kernel;
@@ -323,9 +323,15 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
             {
                 let p = &self.particles;
                 let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
-                gather(&nb, K::SUPPORT, &mut rho, |_| 0.0, |_, n, acc: &mut f64| {
-                    *acc += p.m[n.j] * K::value::<V>(n.r2.sqrt(), n.h);
-                });
+                gather(
+                    &nb,
+                    K::SUPPORT,
+                    &mut rho,
+                    |_| 0.0,
+                    |_, n, acc: &mut f64| {
+                        *acc += p.m[n.j] * K::value::<V>(n.r2.sqrt(), n.h);
+                    },
+                );
             }
             self.particles.rho[..nf].copy_from_slice(&rho);
             self.scratch.rho_tmp = rho;
@@ -336,13 +342,12 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
         {
             let eos = self.eos;
             let p = &mut self.particles;
-            p.p.par_iter_mut()
-                .zip(p.c.par_iter_mut())
-                .zip(p.rho.par_iter().zip(p.u.par_iter()))
-                .for_each(|((pr, c), (rho, u))| {
+            p.p.par_iter_mut().zip(p.c.par_iter_mut()).zip(p.rho.par_iter().zip(p.u.par_iter())).for_each(
+                |((pr, c), (rho, u))| {
                     *pr = eos.pressure(*rho, *u);
                     *c = eos.sound_speed(*rho, *u);
-                });
+                },
+            );
         }
 
         let n_all = self.particles.len();
@@ -353,7 +358,13 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
             renormalisation::<V, K>(&nb, &mut self.scratch.renorm);
             if T::NEEDS_DENSITY_GRADIENT {
                 self.scratch.grad_rho.resize(n_all, V::zero());
-                gradient::<V, K>(&nb, &p.rho, GradientKind::Renormalised, &self.scratch.renorm, &mut self.scratch.grad_rho);
+                gradient::<V, K>(
+                    &nb,
+                    &p.rho,
+                    GradientKind::Renormalised,
+                    &self.scratch.renorm,
+                    &mut self.scratch.grad_rho,
+                );
             }
             if T::NEEDS_STRESS {
                 self.scratch.stress.resize(n_all, V::Matrix::zero());
@@ -400,20 +411,26 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
         let terms = self.terms;
         let g = self.config.body_force;
         self.rates.resize(nf, Rate::default());
-        gather(&nb, K::SUPPORT, &mut self.rates, |_| Rate::default(), |i, n, acc: &mut Rate<V>| {
-            let r = n.r2.sqrt();
-            let pair = Pair {
-                i,
-                j: n.j,
-                x_ij: n.x_ij,
-                r2: n.r2,
-                h: n.h,
-                grad: n.x_ij * K::gradient_factor::<V>(r, n.h),
-                v_ij: fields.v[i] - fields.v[n.j],
-                f: &fields,
-            };
-            terms.pair(&pair, acc);
-        });
+        gather(
+            &nb,
+            K::SUPPORT,
+            &mut self.rates,
+            |_| Rate::default(),
+            |i, n, acc: &mut Rate<V>| {
+                let r = n.r2.sqrt();
+                let pair = Pair {
+                    i,
+                    j: n.j,
+                    x_ij: n.x_ij,
+                    r2: n.r2,
+                    h: n.h,
+                    grad: n.x_ij * K::gradient_factor::<V>(r, n.h),
+                    v_ij: fields.v[i] - fields.v[n.j],
+                    f: &fields,
+                };
+                terms.pair(&pair, acc);
+            },
+        );
         if let Some(g) = g {
             self.rates.par_iter_mut().for_each(|r| r.dv += g);
         }
@@ -679,31 +696,39 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
         let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
         let sc = &mut self.scratch;
         sc.shift_acc.resize(nf, ShiftAcc::zero());
-        let w_dx = |h: f64| K::value::<V>(s.dx_over_h * h, h);
+        // W_ij/W(Δx) with the same h is a ratio of shapes: no second kernel evaluation.
+        let inv_f_dx = 1.0 / K::shape(s.dx_over_h, V::DIM);
         let need_l = s.free_surface.is_some() || s.correct_fields;
         let correct = s.correct_fields;
         let cont = T::INTEGRATES_DENSITY;
-        gather(&nb, K::SUPPORT, &mut sc.shift_acc, |_| ShiftAcc::zero(), |i, n, acc: &mut ShiftAcc<V>| {
-            let r = n.r2.sqrt();
-            let w = K::value::<V>(r, n.h) / w_dx(n.h);
-            let vj = p.m[n.j] / p.rho[n.j];
-            let g = n.x_ij * (K::gradient_factor::<V>(r, n.h) * vj);
-            acc.grad_c += g * (1.0 + s.r * w.powi(s.n));
-            if need_l {
-                acc.l += (-n.x_ij).outer(g);
-            }
-            if correct {
-                acc.grad_v += (p.v[n.j] - p.v[i]).outer(g);
-                if cont {
-                    acc.grad_rho += g * (p.rho[n.j] - p.rho[i]);
+        gather(
+            &nb,
+            K::SUPPORT,
+            &mut sc.shift_acc,
+            |_| ShiftAcc::zero(),
+            |i, n, acc: &mut ShiftAcc<V>| {
+                let r = n.r2.sqrt();
+                let w = K::shape(r / n.h, V::DIM) * inv_f_dx;
+                let vj = p.m[n.j] / p.rho[n.j];
+                let g = n.x_ij * (K::gradient_factor::<V>(r, n.h) * vj);
+                acc.grad_c += g * (1.0 + s.r * w.powi(s.n));
+                if need_l {
+                    acc.l += (-n.x_ij).outer(g);
                 }
-            }
-        });
+                if correct {
+                    acc.grad_v += (p.v[n.j] - p.v[i]).outer(g);
+                    if cont {
+                        acc.grad_rho += g * (p.rho[n.j] - p.rho[i]);
+                    }
+                }
+            },
+        );
         let p = &mut self.particles;
         for k in 0..nf {
             let acc = sc.shift_acc[k];
             let h = p.h[k];
-            let b = if need_l { acc.l.try_inverse().unwrap_or_else(V::Matrix::identity) } else { V::Matrix::identity() };
+            let b =
+                if need_l { acc.l.try_inverse().unwrap_or_else(V::Matrix::identity) } else { V::Matrix::identity() };
             let mut dr = acc.grad_c * (-s.a * h * u_max * dt);
             if let Some((splash, surface)) = s.free_surface {
                 let lambda = acc.l.min_sym_eigenvalue();

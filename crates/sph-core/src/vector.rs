@@ -341,11 +341,7 @@ mod tests {
         assert!((m.min_sym_eigenvalue() - 2.0).abs() < 1e-14);
         let m2 = DMat2::from_cols(DVec2::new(2.0, 1.0), DVec2::new(1.0, 2.0));
         assert!((m2.min_sym_eigenvalue() - 1.0).abs() < 1e-14);
-        let m3 = DMat3::from_cols(
-            DVec3::new(2.0, 1.0, 0.0),
-            DVec3::new(1.0, 2.0, 0.0),
-            DVec3::new(0.0, 0.0, 4.0),
-        );
+        let m3 = DMat3::from_cols(DVec3::new(2.0, 1.0, 0.0), DVec3::new(1.0, 2.0, 0.0), DVec3::new(0.0, 0.0, 4.0));
         assert!((m3.min_sym_eigenvalue() - 1.0).abs() < 1e-12);
     }
 

@@ -67,11 +67,7 @@ impl Riemann {
             let c = (g * k.p / k.rho).sqrt();
             if ps > k.p {
                 let s = k.u - c * ((g + 1.0) / (2.0 * g) * ps / k.p + (g - 1.0) / (2.0 * g)).sqrt();
-                if xi <= s {
-                    k
-                } else {
-                    State { rho: k.rho * (ps / k.p + gm) / (gm * ps / k.p + 1.0), u: us, p: ps }
-                }
+                if xi <= s { k } else { State { rho: k.rho * (ps / k.p + gm) / (gm * ps / k.p + 1.0), u: us, p: ps } }
             } else {
                 let c_star = c * (ps / k.p).powf((g - 1.0) / (2.0 * g));
                 let (head, tail) = (k.u - c, us - c_star);
@@ -93,11 +89,7 @@ impl Riemann {
             let c = (g * k.p / k.rho).sqrt();
             if ps > k.p {
                 let s = k.u + c * ((g + 1.0) / (2.0 * g) * ps / k.p + (g - 1.0) / (2.0 * g)).sqrt();
-                if xi >= s {
-                    k
-                } else {
-                    State { rho: k.rho * (ps / k.p + gm) / (gm * ps / k.p + 1.0), u: us, p: ps }
-                }
+                if xi >= s { k } else { State { rho: k.rho * (ps / k.p + gm) / (gm * ps / k.p + 1.0), u: us, p: ps } }
             } else {
                 let c_star = c * (ps / k.p).powf((g - 1.0) / (2.0 * g));
                 let (head, tail) = (k.u + c, us + c_star);
@@ -118,6 +110,7 @@ impl Riemann {
     }
 
     /// Right-moving shock speed (when the right wave is a shock).
+    #[cfg(test)]
     pub fn right_shock_speed(&self) -> f64 {
         let (g, k) = (self.gamma, self.right);
         let c = (g * k.p / k.rho).sqrt();

@@ -90,7 +90,11 @@ fn run(ctx: &Ctx, kind: GradientKind) -> Result<Outcome, String> {
         checks.push(Check::at_most("2D linear fields exact (relative error)", linear_exactness::<DVec2>(32)?, 1e-12));
         checks.push(Check::at_most("3D linear fields exact (relative error)", linear_exactness::<DVec3>(20)?, 1e-12));
     } else {
-        series.push(Series::informational("2D lattice perturbed by 20% dx (no convergence expected)", res(&n2), perturbed));
+        series.push(Series::informational(
+            "2D lattice perturbed by 20% dx (no convergence expected)",
+            res(&n2),
+            perturbed,
+        ));
     }
     Ok(Outcome {
         series,

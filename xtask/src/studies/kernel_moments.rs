@@ -115,7 +115,9 @@ fn run(_ctx: &Ctx) -> Result<Outcome, String> {
     Ok(Outcome {
         series: vec![],
         checks,
-        notes: vec!["Radial composite Gauss–Legendre (60 pieces × 8 nodes, aligned with the spline knots); h = 0.37.".into()],
+        notes: vec![
+            "Radial composite Gauss–Legendre (60 pieces × 8 nodes, aligned with the spline knots); h = 0.37.".into(),
+        ],
         resolution_label: String::new(),
         error_label: String::new(),
     })

@@ -5,7 +5,9 @@ use crate::verify::{Check, Ctx, Outcome, Series, Study};
 use sph_core::eos::IdealGas;
 use sph_core::kernel::{CubicSpline, Kernel};
 use sph_core::terms::{MonaghanViscosity, Pressure, SigmaTwo};
-use sph_core::{GhostSource, Integrator, ParticleInit, Particles, SmoothingLength, Solver, SolverConfig, TimeStepControl};
+use sph_core::{
+    GhostSource, Integrator, ParticleInit, Particles, SmoothingLength, Solver, SolverConfig, TimeStepControl,
+};
 use std::time::Instant;
 
 pub const STUDY: Study = Study {
@@ -56,10 +58,7 @@ pub fn run_sod<K: Kernel>(n: usize, eta: f64, integrator: Integrator) -> Result<
     let left = |x: f64| ParticleInit { x, v: 0.0, m, rho: 1.0, h: eta * dxl, u: eos.energy(1.0, 1.0) };
     let right = |x: f64| ParticleInit { x, v: 0.0, m, rho: 0.125, h: eta * dxr, u: eos.energy(0.125, 0.1) };
     let (fl, fr) = ((0.75 / dxl).round() as usize, (0.75 / dxr).round() as usize);
-    let (bl, br) = (
-        (2.0 * K::SUPPORT * eta).ceil() as usize + 1,
-        (2.0 * K::SUPPORT * eta).ceil() as usize + 1,
-    );
+    let (bl, br) = ((2.0 * K::SUPPORT * eta).ceil() as usize + 1, (2.0 * K::SUPPORT * eta).ceil() as usize + 1);
     let mut init = Vec::with_capacity(fl + fr);
     init.extend((0..fl).map(|k| left(-0.5 * dxl - k as f64 * dxl)));
     init.extend((0..fr).map(|k| right(0.5 * dxr + k as f64 * dxr)));
@@ -73,9 +72,10 @@ pub fn run_sod<K: Kernel>(n: usize, eta: f64, integrator: Integrator) -> Result<
         timestep: TimeStepControl { cfl: 0.5, ..Default::default() },
         ..Default::default()
     };
-    let terms = (Pressure::<SigmaTwo, true>(SigmaTwo), MonaghanViscosity::<true>::new(1.0, 2.0).map_err(|e| e.to_string())?);
-    let mut solver =
-        Solver::<f64, K, _, _, FixedBuffer>::new(particles, config, eos, terms, FixedBuffer(buffer)).map_err(|e| e.to_string())?;
+    let terms =
+        (Pressure::<SigmaTwo, true>(SigmaTwo), MonaghanViscosity::<true>::new(1.0, 2.0).map_err(|e| e.to_string())?);
+    let mut solver = Solver::<f64, K, _, _, FixedBuffer>::new(particles, config, eos, terms, FixedBuffer(buffer))
+        .map_err(|e| e.to_string())?;
     let t0 = Instant::now();
     solver.run_until(T_END, |_| {}).map_err(|e| e.to_string())?;
     // Density at the final positions (summation density of the final state).

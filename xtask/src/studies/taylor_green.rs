@@ -5,8 +5,8 @@ use glam::DVec2;
 use sph_core::eos::LinearEos;
 use sph_core::kernel::{Kernel, QuinticSpline};
 use sph_core::shifting::ParticleShifting;
-use sph_core::terms::{Continuity, MolteniColagrossiDiffusion, MorrisViscosity, Pressure, SigmaOne};
-use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, Vector, lattice};
+use sph_core::terms::{AntuonoDiffusion, Continuity, MolteniColagrossiDiffusion, MorrisViscosity, PairTerm, Pressure, SigmaOne};
+use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, lattice};
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -20,7 +20,7 @@ pub const STUDY: Study = Study {
 const RE: f64 = 100.0;
 const U: f64 = 1.0;
 const C0: f64 = 10.0;
-const H_OVER_DX: f64 = 1.0;
+const H_OVER_DX: f64 = 1.2;
 const T_END: f64 = 1.0;
 
 /// One run's outcome.
@@ -41,7 +41,7 @@ pub fn run_tgv<K: Kernel>(nx: usize) -> Result<TgvRun, String> {
     let h_over_dx = envf("TGV_H", H_OVER_DX);
     let p0 = envf("TGV_P0", 0.0);
     let delta = envf("TGV_DELTA", 0.1);
-    let shift_a = envf("TGV_A", 2.0);
+    let shift_a = envf("TGV_A", 4.0);
     let nu = U * 1.0 / RE;
     let k = 2.0 * PI;
     let eos = LinearEos::new(1.0, C0, p0).map_err(|e| e.to_string())?;
@@ -63,42 +63,64 @@ pub fn run_tgv<K: Kernel>(nx: usize) -> Result<TgvRun, String> {
         shifting: Some(ParticleShifting::new(shift_a, 1.0 / h_over_dx).map_err(|e| e.to_string())?),
         ..Default::default()
     };
-    let terms = (
-        Continuity(SigmaOne),
-        Pressure::<SigmaOne, false>(SigmaOne),
-        MorrisViscosity::new(nu).map_err(|e| e.to_string())?,
-        MolteniColagrossiDiffusion::new(delta, C0).map_err(|e| e.to_string())?,
-    );
+    let visc = MorrisViscosity::new(nu).map_err(|e| e.to_string())?;
+    let (slope, wall_s, steps) = if std::env::var("TGV_ANTUONO").is_ok() {
+        let terms = (
+            Continuity(SigmaOne),
+            Pressure::<SigmaOne, false>(SigmaOne),
+            visc,
+            AntuonoDiffusion::new(delta, C0).map_err(|e| e.to_string())?,
+        );
+        simulate::<K, _>(particles, config, eos, terms)?
+    } else {
+        let terms = (
+            Continuity(SigmaOne),
+            Pressure::<SigmaOne, false>(SigmaOne),
+            visc,
+            MolteniColagrossiDiffusion::new(delta, C0).map_err(|e| e.to_string())?,
+        );
+        simulate::<K, _>(particles, config, eos, terms)?
+    };
+    let exact = -8.0 * PI * PI / RE;
+    eprintln!("nx {nx} slope {slope} exact {exact} signed {}", (slope - exact) / exact.abs());
+    Ok(TgvRun { rate_error: (slope - exact).abs() / exact.abs(), wall_s, steps })
+}
+
+/// Runs to `T_END` and fits the decay rate of the velocity amplitude `√(2 E_k / M)` over
+/// t ∈ [0.1, T_END]; returns (rate, wall seconds, steps).
+fn simulate<K: Kernel, T: PairTerm<DVec2>>(
+    particles: Particles<DVec2>,
+    config: SolverConfig<DVec2>,
+    eos: LinearEos,
+    terms: T,
+) -> Result<(f64, f64, u64), String> {
     let mut solver = Solver::<DVec2, K, _, _, NoGhosts>::new(particles, config, eos, terms, NoGhosts).map_err(|e| e.to_string())?;
     let mass = solver.particles().fluid_mass();
-    let amp = |s: &Solver<DVec2, K, LinearEos, _, NoGhosts>| (2.0 * s.particles().fluid_kinetic_energy() / mass).sqrt();
-    let a0 = amp(&solver);
-    let mut samples = vec![(0.0, a0.ln())];
+    let amp = |s: &Solver<DVec2, K, LinearEos, T, NoGhosts>| (2.0 * s.particles().fluid_kinetic_energy() / mass).sqrt();
+    let mut samples = vec![(0.0, amp(&solver).ln())];
     let t0 = Instant::now();
-    solver
-        .run_until(T_END, |s| {
-            samples.push((s.time(), amp(s).ln()));
-        })
-        .map_err(|e| e.to_string())?;
+    solver.run_until(T_END, |s| samples.push((s.time(), amp(s).ln()))).map_err(|e| e.to_string())?;
     let wall_s = t0.elapsed().as_secs_f64();
     let fit: Vec<(f64, f64)> = samples.into_iter().filter(|(t, _)| *t >= 0.1).collect();
     let n = fit.len() as f64;
     let mt = fit.iter().map(|p| p.0).sum::<f64>() / n;
     let my = fit.iter().map(|p| p.1).sum::<f64>() / n;
     let slope = fit.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum::<f64>() / fit.iter().map(|p| (p.0 - mt).powi(2)).sum::<f64>();
-    let exact = -8.0 * PI * PI / RE;
-    let _ = Vector::norm(DVec2::ZERO);
-    eprintln!("nx {nx} slope {slope} exact {exact} signed {}", (slope - exact) / exact.abs());
-    Ok(TgvRun { rate_error: (slope - exact).abs() / exact.abs(), wall_s, steps: solver.step_count() })
+    Ok((slope, wall_s, solver.step_count()))
 }
 
 fn run(ctx: &Ctx) -> Result<Outcome, String> {
-    let ns: Vec<usize> = if ctx.full { vec![25, 50, 100, 200] } else { vec![25, 50] };
+    let ns: Vec<usize> = if ctx.full { vec![25, 50, 100, 200] } else { vec![25, 50, 100] };
     let mut errs = Vec::new();
     let mut notes = Vec::new();
     for &n in &ns {
         let r = run_tgv::<QuinticSpline>(n)?;
-        notes.push(format!("nx = {n}: decay-rate error {:.3}%, {} steps, {:.2} s", 100.0 * r.rate_error, r.steps, r.wall_s));
+        notes.push(format!(
+            "nx = {n}: decay-rate error {:.3}%, {} steps, {:.2} s",
+            100.0 * r.rate_error,
+            r.steps,
+            r.wall_s
+        ));
         errs.push(r.rate_error);
     }
     let at50 = ns.iter().position(|&n| n == 50).map(|k| errs[k]).unwrap_or(f64::NAN);

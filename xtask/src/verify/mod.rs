@@ -21,8 +21,6 @@ pub struct Series {
     pub expected_order: Option<f64>,
     /// Smallest observed order that passes.
     pub min_order: Option<f64>,
-    /// Largest error allowed at the finest resolution, if asserted.
-    pub max_error: Option<f64>,
     /// Pass/fail of this series.
     pub pass: bool,
 }
@@ -46,22 +44,19 @@ impl Series {
             observed_order,
             expected_order: None,
             min_order: None,
-            max_error: None,
             pass: true,
         }
-    }
-    /// Adds a bound on every error of the series.
-    pub fn with_max_error(mut self, max: f64) -> Self {
-        self.max_error = Some(max);
-        self.pass = self.pass && self.errors.iter().all(|e| e.is_finite() && *e <= max);
-        self
     }
 }
 
 /// Least-squares slope of `log e` against `log n`, negated.
 pub fn fit_order(n: &[f64], e: &[f64]) -> Option<f64> {
-    let pts: Vec<(f64, f64)> =
-        n.iter().zip(e).filter(|(a, b)| **a > 0.0 && **b > 0.0 && b.is_finite()).map(|(a, b)| (a.ln(), b.ln())).collect();
+    let pts: Vec<(f64, f64)> = n
+        .iter()
+        .zip(e)
+        .filter(|(a, b)| **a > 0.0 && **b > 0.0 && b.is_finite())
+        .map(|(a, b)| (a.ln(), b.ln()))
+        .collect();
     if pts.len() < 2 {
         return None;
     }

@@ -30,10 +30,7 @@ pub fn study_plot(dir: &Path, r: &StudyResult) -> Result<(), Box<dyn std::error:
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(70)
-        .build_cartesian_2d(
-            (nmin / 1.3..nmax * 1.3).log_scale(),
-            (emin / 3.0..emax * 3.0).log_scale(),
-        )?;
+        .build_cartesian_2d((nmin / 1.3..nmax * 1.3).log_scale(), (emin / 3.0..emax * 3.0).log_scale())?;
     chart.configure_mesh().x_desc(&r.resolution_label).y_desc(&r.error_label).draw()?;
     for (k, s) in r.series.iter().enumerate() {
         let color = Palette99::pick(k).to_rgba();

@@ -47,9 +47,7 @@ pub trait Kernel: Copy + Default + Send + Sync + core::fmt::Debug + 'static {
     #[inline(always)]
     fn dw_dr<V: Vector>(r: f64, h: f64) -> f64 {
         let inv_h = 1.0 / h;
-        Self::normalisation(V::DIM)
-            * inv_h.powi(V::DIM as i32 + 1)
-            * Self::shape_derivative(r * inv_h, V::DIM)
+        Self::normalisation(V::DIM) * inv_h.powi(V::DIM as i32 + 1) * Self::shape_derivative(r * inv_h, V::DIM)
     }
 
     /// `F(r) = (1/r) ∂W/∂r`, so that `∇_i W_ij = F · x_ij`. Finite at `r → 0` for every
@@ -146,13 +144,8 @@ mod tests {
 
     /// Radial quadrature of `∫ W dV` by composite Gauss–Legendre on unit sub-intervals of q.
     fn integral<K: Kernel>(dim: usize) -> f64 {
-        const X: [f64; 5] = [
-            -0.906_179_845_938_664,
-            -0.538_469_310_105_683,
-            0.0,
-            0.538_469_310_105_683,
-            0.906_179_845_938_664,
-        ];
+        const X: [f64; 5] =
+            [-0.906_179_845_938_664, -0.538_469_310_105_683, 0.0, 0.538_469_310_105_683, 0.906_179_845_938_664];
         const W: [f64; 5] = [
             0.236_926_885_056_189,
             0.478_628_670_499_366,
@@ -220,8 +213,7 @@ mod tests {
         // Seed eq. 16 with alpha = 10/(7 pi) and h^2: the 2D form.
         let h: f64 = 0.5;
         let q: f64 = 0.6;
-        let seed = 10.0 / (7.0 * core::f64::consts::PI) / (h * h)
-            * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+        let seed = 10.0 / (7.0 * core::f64::consts::PI) / (h * h) * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
         assert!((CubicSpline::value::<DVec2>(q * h, h) - seed).abs() < 1e-14);
     }
 }

@@ -15,7 +15,7 @@ fn check(delta: f64, c0: f64) -> Result<()> {
     Ok(())
 }
 
-/// Molteni & Colagrossi (2009): `ψ_ij = 2 (ρ_j − ρ_i) x_ji/(r² + 0.01h²)`. Not consistent
+/// Molteni & Colagrossi (2009): `ψ_ij = 2 (ρ_j − ρ_i) x_ji/r²` (with `r²` floored at `0.01h²`, as in the Morris term). Not consistent
 /// with a hydrostatic density gradient (it diffuses it away near free surfaces).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MolteniColagrossiDiffusion {
@@ -35,7 +35,7 @@ impl<V: Vector> PairTerm<V> for MolteniColagrossiDiffusion {
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
         let vj = f.m[p.j] / f.rho[p.j];
-        let lap = -p.x_ij.dot(p.grad) / (p.r2 + 0.01 * p.h * p.h);
+        let lap = -p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
         acc.drho += self.delta_c0 * p.h * 2.0 * (f.rho[p.j] - f.rho[p.i]) * lap * vj;
     }
 }
@@ -62,7 +62,7 @@ impl<V: Vector> PairTerm<V> for AntuonoDiffusion {
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
         let vj = f.m[p.j] / f.rho[p.j];
-        let lap = -p.x_ij.dot(p.grad) / (p.r2 + 0.01 * p.h * p.h);
+        let lap = -p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
         let corr = (f.grad_rho[p.i] + f.grad_rho[p.j]).dot(p.grad);
         acc.drho += self.delta_c0 * p.h * (2.0 * (f.rho[p.j] - f.rho[p.i]) * lap - corr) * vj;
     }
@@ -97,7 +97,7 @@ impl<V: Vector> PairTerm<V> for FourtakasDiffusion<V> {
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
         let vj = f.m[p.j] / f.rho[p.j];
-        let lap = -p.x_ij.dot(p.grad) / (p.r2 + 0.01 * p.h * p.h);
+        let lap = -p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
         // x_ji = −x_ij.
         let arg = 1.0 - self.g_scaled.dot(p.x_ij);
         let rho_h = self.rho0 * (arg.max(1e-12).powf(1.0 / self.gamma) - 1.0);

@@ -4,10 +4,16 @@ use super::{Pair, PairTerm, Rate};
 use crate::error::{Result, non_negative};
 use crate::vector::Vector;
 
-/// `dv_i/dt += Σ_j m_j (μ_i + μ_j)/(ρ_i ρ_j) · x_ij·∇_i W_ij/(r_ij² + 0.01 h²) · v_ij` with
+/// `dv_i/dt += Σ_j m_j (μ_i + μ_j)/(ρ_i ρ_j) · x_ij·∇_i W_ij/max(r_ij², 0.01 h²) · v_ij` with
 /// `μ = ρ ν` (uniform kinematic viscosity ν). It approximates `(1/ρ)∇·(μ∇v)`, the
 /// incompressible limit of `∇·σ_visc/ρ` with σ_visc from eq. 30; the pair force is along
 /// `v_ij` and antisymmetric, so momentum is conserved (docs `viscosity.md`).
+///
+/// Morris et al. regularise with `r² + 0.01h²`; at a fixed h/Δx that biases the viscous
+/// force low by about `0.01 (h/Δx)²` (1.4% at h = 1.2Δx) at every resolution, which the
+/// Taylor–Green study exposed as a decay-rate error that did not converge. The floor
+/// `max(r², 0.01h²)` guards the same singularity without the bias (regression test
+/// `morris_viscosity_has_no_regulariser_bias`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MorrisViscosity {
     nu: f64,
@@ -30,10 +36,48 @@ impl<V: Vector> PairTerm<V> for MorrisViscosity {
         let f = p.f;
         let (ri, rj) = (f.rho[p.i], f.rho[p.j]);
         let mu_sum = self.nu * (ri + rj);
-        let s = f.m[p.j] * mu_sum / (ri * rj) * p.x_ij.dot(p.grad) / (p.r2 + 0.01 * p.h * p.h);
+        let s = f.m[p.j] * mu_sum / (ri * rj) * p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
         acc.dv += p.v_ij * s;
     }
     fn kinematic_viscosity(&self) -> f64 {
         self.nu
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::kernel::{Kernel, QuinticSpline};
+    use glam::DVec2;
+
+    /// Regression: with `r² + 0.01h²` the lattice Laplacian of a shear wave came out ~1%
+    /// low at every resolution. The operator's lattice sum for `v = sin(k y)` must approach
+    /// `−k² sin(k y)` as the lattice is refined at fixed h/Δx.
+    #[test]
+    fn morris_viscosity_has_no_regulariser_bias() {
+        let k = 2.0 * core::f64::consts::PI;
+        let mut errs = vec![];
+        for n in [50usize, 100, 200] {
+            let dx = 1.0 / n as f64;
+            let h = 1.2 * dx;
+            let yi = 0.25; // sin(k y) = 1: the Laplacian is −k²
+            let mut lap = 0.0;
+            let m = (QuinticSpline::SUPPORT * h / dx).ceil() as i64 + 1;
+            for a in -m..=m {
+                for b in -m..=m {
+                    let x_ij = -DVec2::new(a as f64 * dx, b as f64 * dx);
+                    let r2 = x_ij.length_squared();
+                    if r2 == 0.0 || r2 > (QuinticSpline::SUPPORT * h).powi(2) {
+                        continue;
+                    }
+                    let g = QuinticSpline::gradient(x_ij, h);
+                    let vj = (k * (yi + b as f64 * dx)).sin();
+                    // Σ V_j 2 x_ij·∇W/r² (v_i − v_j) with μ_i + μ_j = 2ρν, ν = 1.
+                    lap += dx * dx * 2.0 * x_ij.dot(g) / r2.max(0.01 * h * h) * (1.0 - vj);
+                }
+            }
+            errs.push((lap + k * k).abs() / (k * k));
+        }
+        assert!(errs[2] < 2e-3, "{errs:?}");
+        assert!(errs[2] < errs[0], "{errs:?}");
     }
 }
