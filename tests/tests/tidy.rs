@@ -143,10 +143,8 @@ fn registered_study_ids() -> BTreeSet<String> {
     for f in files_with_ext(&root.join("xtask/src/studies"), ".rs") {
         let text = std::fs::read_to_string(&f).unwrap_or_default();
         for line in text.lines() {
-            if let Some(rest) = line.trim().strip_prefix("id: \"") {
-                if let Some(id) = rest.split('"').next() {
-                    ids.insert(id.to_string());
-                }
+            if let Some(id) = line.trim().strip_prefix("id: \"").and_then(|rest| rest.split('"').next()) {
+                ids.insert(id.to_string());
             }
         }
     }

@@ -2,7 +2,7 @@
 //! (continuity, σ = 2 pressure, Monaghan viscosity) on 2D lattices of 10^4, 10^5, 10^6
 //! particles (Wendland C2, h = 1.3 dx). Particles per second = N / time per iteration.
 
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_main};
 use sph_core::eos::Tait;
 use sph_core::glam::DVec2;
 use sph_core::kernel::{Kernel, WendlandC2};
@@ -57,5 +57,9 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(rhs, benches);
-criterion_main!(rhs);
+// The macro generates an undocumented function.
+#[allow(missing_docs)]
+mod group {
+    criterion::criterion_group!(rhs, super::benches);
+}
+criterion_main!(group::rhs);

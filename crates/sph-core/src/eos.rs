@@ -56,7 +56,7 @@ impl Tait {
     /// (tension beyond the cavitation limit `P0 − ρ0c0²/γ`).
     pub fn density(&self, p: f64) -> Result<f64> {
         let arg = 1.0 + (p - self.p0) / self.b;
-        if !(arg > 0.0) || !p.is_finite() {
+        if arg.is_nan() || arg <= 0.0 || !p.is_finite() {
             return Err(SphError::InvalidParameter {
                 name: "p",
                 value: p,

@@ -73,7 +73,9 @@ pub enum SmoothingLength {
     },
 }
 
-/// Time-step control: `Δt = min(C_cfl h/(c + |v|) (1+1.2α)⁻¹, C_f √(h/|a|), C_ν h²/ν)`.
+/// Time-step control: `Δt = min(C_cfl h/((1 + 1.2α) c + |v|), C_f √(h/|a|), C_ν h²/ν)`, the
+/// minimum over fluid particles. The acoustic criterion is Monaghan's with its `β max μ_ij`
+/// part left out (it would need a per-pair maximum); the CFL coefficient absorbs it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TimeStepControl {
     /// Acoustic CFL coefficient.
@@ -106,18 +108,13 @@ pub enum StressModel {
 }
 
 /// Numerical health limits checked after every step.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct HealthLimits {
-    /// Allowed band of `ρ/ρ_ref` (e.g. `(0.5, 2.0)` for a weakly compressible liquid).
+    /// `(ρ_ref, lo, hi)`: the allowed band `lo ≤ ρ/ρ_ref ≤ hi` (e.g. `(1000, 0.5, 2.0)` for
+    /// a weakly compressible liquid).
     pub density_band: Option<(f64, f64, f64)>,
     /// Largest allowed speed.
     pub max_speed: Option<f64>,
-}
-
-impl Default for HealthLimits {
-    fn default() -> Self {
-        Self { density_band: None, max_speed: None }
-    }
 }
 
 /// Everything about a run that is not a type.
@@ -473,7 +470,7 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
     /// Advances one step of size `dt` (or of the stable step when `dt` is `None`).
     /// Returns the step taken.
     pub fn step(&mut self, dt: Option<f64>) -> Result<f64> {
-        if self.config.resort_interval > 0 && self.step % self.config.resort_interval as u64 == 0 {
+        if self.config.resort_interval > 0 && self.step.is_multiple_of(self.config.resort_interval as u64) {
             self.resort()?;
         }
         if !self.rates_valid {

@@ -5,7 +5,9 @@ use glam::DVec2;
 use sph_core::eos::LinearEos;
 use sph_core::kernel::{Kernel, QuinticSpline};
 use sph_core::shifting::ParticleShifting;
-use sph_core::terms::{AntuonoDiffusion, Continuity, MolteniColagrossiDiffusion, MorrisViscosity, PairTerm, Pressure, SigmaOne};
+use sph_core::terms::{
+    AntuonoDiffusion, Continuity, MolteniColagrossiDiffusion, MorrisViscosity, PairTerm, Pressure, SigmaOne,
+};
 use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, lattice};
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -42,9 +44,10 @@ pub fn run_tgv<K: Kernel>(nx: usize) -> Result<TgvRun, String> {
     let p0 = envf("TGV_P0", 0.0);
     let delta = envf("TGV_DELTA", 0.1);
     let shift_a = envf("TGV_A", 4.0);
+    let c0 = envf("TGV_C0", C0);
     let nu = U * 1.0 / RE;
     let k = 2.0 * PI;
-    let eos = LinearEos::new(1.0, C0, p0).map_err(|e| e.to_string())?;
+    let eos = LinearEos::new(1.0, c0, p0).map_err(|e| e.to_string())?;
     let pts = lattice::regular(DVec2::ZERO, DVec2::ONE, dx).map_err(|e| e.to_string())?;
     let init: Vec<ParticleInit<DVec2>> = pts
         .iter()
@@ -69,7 +72,7 @@ pub fn run_tgv<K: Kernel>(nx: usize) -> Result<TgvRun, String> {
             Continuity(SigmaOne),
             Pressure::<SigmaOne, false>(SigmaOne),
             visc,
-            AntuonoDiffusion::new(delta, C0).map_err(|e| e.to_string())?,
+            AntuonoDiffusion::new(delta, c0).map_err(|e| e.to_string())?,
         );
         simulate::<K, _>(particles, config, eos, terms)?
     } else {
@@ -77,7 +80,7 @@ pub fn run_tgv<K: Kernel>(nx: usize) -> Result<TgvRun, String> {
             Continuity(SigmaOne),
             Pressure::<SigmaOne, false>(SigmaOne),
             visc,
-            MolteniColagrossiDiffusion::new(delta, C0).map_err(|e| e.to_string())?,
+            MolteniColagrossiDiffusion::new(delta, c0).map_err(|e| e.to_string())?,
         );
         simulate::<K, _>(particles, config, eos, terms)?
     };
@@ -94,9 +97,23 @@ fn simulate<K: Kernel, T: PairTerm<DVec2>>(
     eos: LinearEos,
     terms: T,
 ) -> Result<(f64, f64, u64), String> {
-    let mut solver = Solver::<DVec2, K, _, _, NoGhosts>::new(particles, config, eos, terms, NoGhosts).map_err(|e| e.to_string())?;
-    let mass = solver.particles().fluid_mass();
-    let amp = |s: &Solver<DVec2, K, LinearEos, T, NoGhosts>| (2.0 * s.particles().fluid_kinetic_energy() / mass).sqrt();
+    let mut solver =
+        Solver::<DVec2, K, _, _, NoGhosts>::new(particles, config, eos, terms, NoGhosts).map_err(|e| e.to_string())?;
+    // Amplitude of the Taylor–Green mode: the least-squares projection of the particle
+    // velocities on φ(x) = (−cos kx sin ky, sin kx cos ky). Unlike √(2E_k/M) it ignores the
+    // energy of particle noise and acoustic modes.
+    let amp = |s: &Solver<DVec2, K, LinearEos, T, NoGhosts>| {
+        let p = s.particles();
+        let k = 2.0 * PI;
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..p.n_fluid() {
+            let x = p.x[i];
+            let phi = DVec2::new(-(k * x.x).cos() * (k * x.y).sin(), (k * x.x).sin() * (k * x.y).cos());
+            num += p.m[i] * p.v[i].dot(phi);
+            den += p.m[i] * phi.dot(phi);
+        }
+        num / den
+    };
     let mut samples = vec![(0.0, amp(&solver).ln())];
     let t0 = Instant::now();
     solver.run_until(T_END, |s| samples.push((s.time(), amp(s).ln()))).map_err(|e| e.to_string())?;
@@ -105,7 +122,8 @@ fn simulate<K: Kernel, T: PairTerm<DVec2>>(
     let n = fit.len() as f64;
     let mt = fit.iter().map(|p| p.0).sum::<f64>() / n;
     let my = fit.iter().map(|p| p.1).sum::<f64>() / n;
-    let slope = fit.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum::<f64>() / fit.iter().map(|p| (p.0 - mt).powi(2)).sum::<f64>();
+    let slope =
+        fit.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum::<f64>() / fit.iter().map(|p| (p.0 - mt).powi(2)).sum::<f64>();
     Ok((slope, wall_s, solver.step_count()))
 }
 

@@ -227,10 +227,8 @@ pub fn run(only: Option<&str>, full: bool, list: bool, out: Option<PathBuf>) -> 
         // Write after every study so a later failure never loses earlier results.
         results.push(r);
         write_reports(&out, full, &results)?;
-        if let Some(last) = results.last() {
-            if !last.series.is_empty() {
-                plot::study_plot(&out, last).map_err(|e| format!("plot {}: {e}", last.id))?;
-            }
+        if let Some(last) = results.last().filter(|r| !r.series.is_empty()) {
+            plot::study_plot(&out, last).map_err(|e| format!("plot {}: {e}", last.id))?;
         }
     }
     let ok = results.iter().all(|r| r.pass);
