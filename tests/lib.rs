@@ -29,3 +29,9 @@ pub fn files_with_ext(dir: &Path, ext: &str) -> Vec<PathBuf> {
     out.sort();
     out
 }
+
+/// The docs' usage page: its Rust examples are compiled and run as doc tests, so the page
+/// cannot drift from the API.
+#[doc = include_str!("../docs/src/usage.md")]
+#[cfg(doctest)]
+pub struct UsagePageDoctests;

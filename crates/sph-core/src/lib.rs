@@ -40,3 +40,8 @@ pub use solver::{
     TimeStepControl,
 };
 pub use vector::{Matrix, Vector};
+
+/// The README's example, compiled and run as a doc test.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
