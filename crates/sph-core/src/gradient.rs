@@ -11,7 +11,7 @@
 //!   distribution (the seed's scalar "1/∫…" is this matrix inverse; errata §3.4.4).
 
 use crate::gather::{Neighbourhood, gather};
-use crate::kernel::Kernel;
+use crate::kernel::PairKernel;
 use crate::vector::{Matrix, Vector};
 
 /// Which gradient estimator to use.
@@ -38,15 +38,15 @@ impl GradientKind {
 
 /// SPH interpolant `⟨f⟩_i = Σ_j V_j f_j W_ij` (seed eq. 23) for targets `0..out.len()`; with
 /// `shepard = true` divided by `Σ_j V_j W_ij` (exact for constants).
-pub fn interpolate<V: Vector, K: Kernel>(nb: &Neighbourhood<'_, V>, f: &[f64], shepard: bool, out: &mut [f64]) {
+pub fn interpolate<V: Vector, K: PairKernel<V>>(nb: &Neighbourhood<'_, V>, f: &[f64], shepard: bool, out: &mut [f64]) {
     let mut tmp = vec![(0.0, 0.0); out.len()];
     gather(
         nb,
-        K::SUPPORT,
+        K::CUTOFF,
         &mut tmp,
         |_| (0.0, 0.0),
-        |_, n, acc: &mut (f64, f64)| {
-            let w = K::value::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j];
+        |i, n, acc: &mut (f64, f64)| {
+            let w = K::pair_value(nb.x[i], n.x_ij, n.r2, n.h) * nb.m[n.j] / nb.rho[n.j];
             acc.0 += w * f[n.j];
             acc.1 += w;
         },
@@ -59,14 +59,14 @@ pub fn interpolate<V: Vector, K: Kernel>(nb: &Neighbourhood<'_, V>, f: &[f64], s
 /// Renormalisation matrices `B_i = [Σ_j V_j (x_j − x_i) ⊗ ∇_i W_ij]⁻¹` for targets
 /// `0..out.len()`. Where the sum is singular (an isolated particle) `B_i = I`, falling back
 /// to the difference form rather than producing infinities.
-pub fn renormalisation<V: Vector, K: Kernel>(nb: &Neighbourhood<'_, V>, out: &mut [V::Matrix]) {
+pub fn renormalisation<V: Vector, K: PairKernel<V>>(nb: &Neighbourhood<'_, V>, out: &mut [V::Matrix]) {
     gather(
         nb,
-        K::SUPPORT,
+        K::CUTOFF,
         out,
         |_| V::Matrix::zero(),
-        |_, n, acc: &mut V::Matrix| {
-            let g = n.x_ij * (K::gradient_factor::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j]);
+        |i, n, acc: &mut V::Matrix| {
+            let g = K::pair_gradient(nb.x[i], n.x_ij, n.r2, n.h) * (nb.m[n.j] / nb.rho[n.j]);
             *acc += (-n.x_ij).outer(g);
         },
     );
@@ -77,7 +77,7 @@ pub fn renormalisation<V: Vector, K: Kernel>(nb: &Neighbourhood<'_, V>, out: &mu
 
 /// Gradient of the scalar field `f` at targets `0..out.len()`. `renorm` must hold the
 /// matrices of [`renormalisation`] when `kind` is [`GradientKind::Renormalised`].
-pub fn gradient<V: Vector, K: Kernel>(
+pub fn gradient<V: Vector, K: PairKernel<V>>(
     nb: &Neighbourhood<'_, V>,
     f: &[f64],
     kind: GradientKind,
@@ -87,11 +87,11 @@ pub fn gradient<V: Vector, K: Kernel>(
     let diff = kind != GradientKind::Plain;
     gather(
         nb,
-        K::SUPPORT,
+        K::CUTOFF,
         out,
         |_| V::zero(),
         |i, n, acc: &mut V| {
-            let g = n.x_ij * (K::gradient_factor::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j]);
+            let g = K::pair_gradient(nb.x[i], n.x_ij, n.r2, n.h) * (nb.m[n.j] / nb.rho[n.j]);
             let df = if diff { f[n.j] - f[i] } else { f[n.j] };
             *acc += g * df;
         },
@@ -105,7 +105,7 @@ pub fn gradient<V: Vector, K: Kernel>(
 
 /// Divergence of the vector field `v`: plain `Σ V_j v_j·∇_i W_ij`, difference (seed eq. 129)
 /// `Σ V_j (v_j − v_i)·∇_i W_ij`, or renormalised (the trace of [`velocity_gradient`]).
-pub fn divergence<V: Vector, K: Kernel>(
+pub fn divergence<V: Vector, K: PairKernel<V>>(
     nb: &Neighbourhood<'_, V>,
     v: &[V],
     kind: GradientKind,
@@ -123,11 +123,11 @@ pub fn divergence<V: Vector, K: Kernel>(
     let diff = kind == GradientKind::Difference;
     gather(
         nb,
-        K::SUPPORT,
+        K::CUTOFF,
         out,
         |_| 0.0,
         |i, n, acc: &mut f64| {
-            let g = n.x_ij * (K::gradient_factor::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j]);
+            let g = K::pair_gradient(nb.x[i], n.x_ij, n.r2, n.h) * (nb.m[n.j] / nb.rho[n.j]);
             let dv = if diff { v[n.j] - v[i] } else { v[n.j] };
             *acc += dv.dot(g);
         },
@@ -137,7 +137,7 @@ pub fn divergence<V: Vector, K: Kernel>(
 /// Velocity gradient `G_i = ∂v_r/∂x_c` (seed eq. 93) at targets `0..out.len()`, as
 /// `Σ_j V_j (v_j − v_i) ⊗ ∇_i W_ij` (difference) or with the renormalised kernel gradient
 /// (exact for linear velocity fields). `Plain` uses `v_j` in place of `v_j − v_i`.
-pub fn velocity_gradient<V: Vector, K: Kernel>(
+pub fn velocity_gradient<V: Vector, K: PairKernel<V>>(
     nb: &Neighbourhood<'_, V>,
     v: &[V],
     kind: GradientKind,
@@ -148,11 +148,11 @@ pub fn velocity_gradient<V: Vector, K: Kernel>(
     let ren = kind == GradientKind::Renormalised;
     gather(
         nb,
-        K::SUPPORT,
+        K::CUTOFF,
         out,
         |_| V::Matrix::zero(),
         |i, n, acc: &mut V::Matrix| {
-            let mut g = n.x_ij * (K::gradient_factor::<V>(n.r2.sqrt(), n.h) * nb.m[n.j] / nb.rho[n.j]);
+            let mut g = K::pair_gradient(nb.x[i], n.x_ij, n.r2, n.h) * (nb.m[n.j] / nb.rho[n.j]);
             if ren {
                 g = renorm[i].transpose().mul_vec(g);
             }

@@ -8,7 +8,7 @@ use crate::eos::EquationOfState;
 use crate::error::{Result, SphError};
 use crate::gather::{Neighbourhood, gather};
 use crate::gradient::{GradientKind, gradient, renormalisation, strain_rate, velocity_gradient};
-use crate::kernel::Kernel;
+use crate::kernel::PairKernel;
 use crate::neighbour::{CellGrid, Domain};
 use crate::particles::{ParticleKind, Particles, PermuteScratch};
 use crate::shifting::ParticleShifting;
@@ -195,7 +195,7 @@ impl<V: Vector> Default for Scratch<V> {
 }
 
 /// The SPH solver.
-pub struct Solver<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V> = NoGhosts> {
+pub struct Solver<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V> = NoGhosts> {
     particles: Particles<V>,
     config: SolverConfig<V>,
     eos: E,
@@ -210,7 +210,7 @@ pub struct Solver<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: G
     _kernel: core::marker::PhantomData<K>,
 }
 
-impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>> Solver<V, K, E, T, G> {
+impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>> Solver<V, K, E, T, G> {
     /// Builds a solver. Validates the configuration and the particles (positions inside
     /// the periodic box are wrapped).
     pub fn new(mut particles: Particles<V>, config: SolverConfig<V>, eos: E, terms: T, ghosts: G) -> Result<Self> {
@@ -312,7 +312,7 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
         }
         self.ghosts.generate(self.time, &mut self.particles)?;
         let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
-        self.grid.build(&self.particles.x, K::SUPPORT * h_max, &self.config.domain)?;
+        self.grid.build(&self.particles.x, K::CUTOFF * h_max, &self.config.domain)?;
 
         if !T::INTEGRATES_DENSITY {
             let mut rho = core::mem::take(&mut self.scratch.rho_tmp);
@@ -322,11 +322,11 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
                 let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
                 gather(
                     &nb,
-                    K::SUPPORT,
+                    K::CUTOFF,
                     &mut rho,
                     |_| 0.0,
-                    |_, n, acc: &mut f64| {
-                        *acc += p.m[n.j] * K::value::<V>(n.r2.sqrt(), n.h);
+                    |i, n, acc: &mut f64| {
+                        *acc += p.m[n.j] * K::pair_value(p.x[i], n.x_ij, n.r2, n.h);
                     },
                 );
             }
@@ -410,18 +410,17 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
         self.rates.resize(nf, Rate::default());
         gather(
             &nb,
-            K::SUPPORT,
+            K::CUTOFF,
             &mut self.rates,
             |_| Rate::default(),
             |i, n, acc: &mut Rate<V>| {
-                let r = n.r2.sqrt();
                 let pair = Pair {
                     i,
                     j: n.j,
                     x_ij: n.x_ij,
                     r2: n.r2,
                     h: n.h,
-                    grad: n.x_ij * K::gradient_factor::<V>(r, n.h),
+                    grad: K::pair_gradient(fields.x[i], n.x_ij, n.r2, n.h),
                     v_ij: fields.v[i] - fields.v[n.j],
                     f: &fields,
                 };
@@ -604,7 +603,7 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
         let nf = self.particles.n_fluid();
         self.particles.clear_ghosts();
         let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
-        self.grid.build(&self.particles.x, K::SUPPORT * h_max, &self.config.domain)?;
+        self.grid.build(&self.particles.x, K::CUTOFF * h_max, &self.config.domain)?;
         let s = &mut self.scratch;
         s.perm.clear();
         s.perm.extend_from_slice(self.grid.cell_order());
@@ -687,27 +686,26 @@ impl<V: Vector, K: Kernel, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V>
             self.particles.clear_ghosts();
             self.ghosts.generate(self.time, &mut self.particles)?;
             let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
-            self.grid.build(&self.particles.x, K::SUPPORT * h_max, &self.config.domain)?;
+            self.grid.build(&self.particles.x, K::CUTOFF * h_max, &self.config.domain)?;
         }
         let p = &self.particles;
         let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
         let sc = &mut self.scratch;
         sc.shift_acc.resize(nf, ShiftAcc::zero());
-        // W_ij/W(Δx) with the same h is a ratio of shapes: no second kernel evaluation.
-        let inv_f_dx = 1.0 / K::shape(s.dx_over_h, V::DIM);
+
         let need_l = s.free_surface.is_some() || s.correct_fields;
         let correct = s.correct_fields;
         let cont = T::INTEGRATES_DENSITY;
         gather(
             &nb,
-            K::SUPPORT,
+            K::CUTOFF,
             &mut sc.shift_acc,
             |_| ShiftAcc::zero(),
             |i, n, acc: &mut ShiftAcc<V>| {
-                let r = n.r2.sqrt();
-                let w = K::shape(r / n.h, V::DIM) * inv_f_dx;
+                let xi = p.x[i];
+                let w = K::pair_value(xi, n.x_ij, n.r2, n.h) / K::reference_value(xi, s.dx_over_h * n.h, n.h);
                 let vj = p.m[n.j] / p.rho[n.j];
-                let g = n.x_ij * (K::gradient_factor::<V>(r, n.h) * vj);
+                let g = K::pair_gradient(xi, n.x_ij, n.r2, n.h) * vj;
                 acc.grad_c += g * (1.0 + s.r * w.powi(s.n));
                 if need_l {
                     acc.l += (-n.x_ij).outer(g);

@@ -71,6 +71,40 @@ pub trait Kernel: Copy + Default + Send + Sync + core::fmt::Debug + 'static {
     }
 }
 
+/// A kernel as the pair loops see it: a weight and a gradient for the pair `(i, j)`.
+///
+/// Every radial [`Kernel`] is a `PairKernel` through the blanket impl below (`W(|x_ij|, h)`
+/// and `F(r) x_ij`). Geometries whose kernel is not a function of `|x_ij|` alone — the
+/// axisymmetric ring kernel, which depends on both radii — implement it directly, and then
+/// reuse the solver, the cell list and the integrators unchanged.
+pub trait PairKernel<V: Vector>: Copy + Default + Send + Sync + core::fmt::Debug + 'static {
+    /// Cut-off radius in units of h: pairs with `|x_ij| > CUTOFF · h` do not interact.
+    const CUTOFF: f64;
+    /// Weight `W_ij` of neighbour `j` seen from `i` at `x_i`, with `x_ij = x_i − x_j`.
+    fn pair_value(xi: V, x_ij: V, r2: f64, h: f64) -> f64;
+    /// Gradient `∇_i W_ij` with respect to the position of `i`.
+    fn pair_gradient(xi: V, x_ij: V, r2: f64, h: f64) -> V;
+    /// Weight at separation `r` in the bulk around `x_i` (the `W(Δx)` of the shifting
+    /// anti-clustering term).
+    fn reference_value(xi: V, r: f64, h: f64) -> f64;
+}
+
+impl<V: Vector, K: Kernel> PairKernel<V> for K {
+    const CUTOFF: f64 = K::SUPPORT;
+    #[inline(always)]
+    fn pair_value(_xi: V, _x_ij: V, r2: f64, h: f64) -> f64 {
+        K::value::<V>(r2.sqrt(), h)
+    }
+    #[inline(always)]
+    fn pair_gradient(_xi: V, x_ij: V, r2: f64, h: f64) -> V {
+        x_ij * K::gradient_factor::<V>(r2.sqrt(), h)
+    }
+    #[inline(always)]
+    fn reference_value(_xi: V, r: f64, h: f64) -> f64 {
+        K::value::<V>(r, h)
+    }
+}
+
 /// The kernels shipped with the crate, for runtime selection in runners and reports.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum KernelKind {
