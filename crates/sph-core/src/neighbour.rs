@@ -11,16 +11,47 @@ use crate::error::{Result, SphError};
 use crate::vector::Vector;
 use rayon::prelude::*;
 
-/// The simulation box: per-axis periodicity.
+/// The simulation box: per-axis periodicity and reflecting planes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Domain {
     /// `Some((lo, hi))` makes the axis periodic on `[lo, hi)`.
     pub periodic: [Option<(f64, f64)>; 3],
+    /// `Some(c)` puts a reflecting plane at `x_a = c`: a particle that crosses below it is
+    /// mirrored back (`x_a → 2c − x_a`) and its velocity component reversed. This is the
+    /// axis `r = 0` of axisymmetric runs; it is not a wall (no ghosts, no forces).
+    pub mirror_below: [Option<f64>; 3],
 }
 
 impl Domain {
-    /// No periodic axis.
-    pub const OPEN: Domain = Domain { periodic: [None; 3] };
+    /// No periodic axis, no reflecting plane.
+    pub const OPEN: Domain = Domain { periodic: [None; 3], mirror_below: [None; 3] };
+
+    /// Adds a reflecting plane at `x_axis = at` (see [`Domain::mirror_below`]).
+    pub fn with_mirror_below(mut self, axis: usize, at: f64) -> Result<Self> {
+        if !at.is_finite() {
+            return Err(SphError::InvalidParameter { name: "mirror plane", value: at, reason: "must be finite" });
+        }
+        self.mirror_below[axis] = Some(at);
+        Ok(self)
+    }
+
+    /// Mirrors `x` back across every reflecting plane it crossed, reversing the matching
+    /// components of each velocity in `vs`.
+    #[inline]
+    pub fn reflect<V: Vector>(&self, x: &mut V, vs: &mut [&mut V]) {
+        for a in 0..V::DIM {
+            if let Some(c) = self.mirror_below[a] {
+                let xa = x.get(a);
+                if xa < c {
+                    x.set(a, 2.0 * c - xa);
+                    for v in vs.iter_mut() {
+                        let va = v.get(a);
+                        v.set(a, -va);
+                    }
+                }
+            }
+        }
+    }
 
     /// Every axis of `V` periodic on `[lo, hi)`.
     pub fn periodic_box<V: Vector>(lo: V, hi: V) -> Result<Self> {
@@ -340,6 +371,17 @@ mod tests {
         assert_eq!(found.len(), 2);
         assert_eq!(found[1].0, 1);
         assert!((found[1].1.x - 0.02).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_particle_below_the_mirror_plane_is_reflected_with_its_velocity() {
+        let d = Domain::OPEN.with_mirror_below(0, 0.0).unwrap();
+        let (mut x, mut v) = (DVec2::new(-0.1, 0.3), DVec2::new(-2.0, 1.0));
+        d.reflect(&mut x, &mut [&mut v]);
+        assert_eq!((x, v), (DVec2::new(0.1, 0.3), DVec2::new(2.0, 1.0)));
+        let (mut y, mut w) = (DVec2::new(0.2, 0.3), DVec2::new(-2.0, 1.0));
+        d.reflect(&mut y, &mut [&mut w]);
+        assert_eq!((y, w), (DVec2::new(0.2, 0.3), DVec2::new(-2.0, 1.0)));
     }
 
     #[test]

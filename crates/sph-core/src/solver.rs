@@ -519,10 +519,13 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         // Kick, drift, and predict the end-of-step velocity/density for the evaluation.
         for k in 0..nf {
             let r = self.rates[k];
-            let vh = p.v[k] + r.dv * half;
+            let mut vh = p.v[k] + r.dv * half;
+            let mut x = dom.wrap(p.x[k] + vh * dt);
+            let mut v = vh + r.dv * half;
+            dom.reflect(&mut x, &mut [&mut vh, &mut v]);
             s.v0[k] = vh;
-            p.x[k] = dom.wrap(p.x[k] + vh * dt);
-            p.v[k] = vh + r.dv * half;
+            p.x[k] = x;
+            p.v[k] = v;
             if cont {
                 s.rho0[k] = p.rho[k] + r.drho * half;
                 p.rho[k] = s.rho0[k] + r.drho * half;
@@ -569,8 +572,11 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
             s.u0.extend_from_slice(&p.u[..nf]);
             for k in 0..nf {
                 let r = self.rates[k];
-                p.x[k] = dom.wrap(p.x[k] + p.v[k] * half);
-                p.v[k] += r.dv * half;
+                let mut x = dom.wrap(p.x[k] + p.v[k] * half);
+                let mut v = p.v[k] + r.dv * half;
+                dom.reflect(&mut x, &mut [&mut v]);
+                p.x[k] = x;
+                p.v[k] = v;
                 if cont {
                     p.rho[k] += r.drho * half;
                 }
@@ -585,8 +591,11 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         for k in 0..nf {
             let r = self.rates[k];
             // Midpoint rule: the drift uses the midpoint velocity.
-            p.x[k] = dom.wrap(s.x0[k] + p.v[k] * dt);
-            p.v[k] = s.v0[k] + r.dv * dt;
+            let mut x = dom.wrap(s.x0[k] + p.v[k] * dt);
+            let mut v = s.v0[k] + r.dv * dt;
+            dom.reflect(&mut x, &mut [&mut v]);
+            p.x[k] = x;
+            p.v[k] = v;
             if cont {
                 p.rho[k] = s.rho0[k] + r.drho * dt;
             }
@@ -744,7 +753,9 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
             if len > cap {
                 dr = dr * (cap / len);
             }
-            p.x[k] = self.config.domain.wrap(p.x[k] + dr);
+            let mut x = self.config.domain.wrap(p.x[k] + dr);
+            self.config.domain.reflect(&mut x, &mut [&mut p.v[k]]);
+            p.x[k] = x;
             if correct {
                 // Renormalised gradients: G B and Bᵀ g (see gradient.rs).
                 let gv = acc.grad_v * 1.0;

@@ -1,0 +1,1 @@
+//! Petschek–Libersky axisymmetric SPH (in progress; see ARCHITECTURE.md).

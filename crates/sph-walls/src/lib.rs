@@ -1,0 +1,1 @@
+//! Ghost-particle walls for sph-core (in progress; see ARCHITECTURE.md).
