@@ -317,6 +317,41 @@ impl<V: Vector> CellGrid<V> {
         }
     }
 
+    /// Calls `f(j)` for every indexed particle in the cells that overlap the box
+    /// `[lo, hi]` (clamped to the grid); the caller does the exact test. Costs the cells and
+    /// particles near the box, not the whole set: used to find the particles near a wall.
+    pub fn for_each_in_box(&self, lo: V, hi: V, mut f: impl FnMut(usize)) {
+        if self.entries.is_empty() {
+            return;
+        }
+        let mut c0 = [0usize; 3];
+        let mut c1 = [0usize; 3];
+        for a in 0..V::DIM {
+            let (l, h) = (lo.get(a), hi.get(a));
+            if self.periodic[a] && h - l >= self.lengths[a] {
+                c0[a] = 0;
+                c1[a] = self.dims[a] - 1;
+            } else {
+                c0[a] = self.axis_cell(a, l);
+                c1[a] = self.axis_cell(a, h);
+                if c1[a] < c0[a] {
+                    // A box that wraps a periodic axis: scan the whole axis (rare, cheap).
+                    c0[a] = 0;
+                    c1[a] = self.dims[a] - 1;
+                }
+            }
+        }
+        for cz in c0[2]..=c1[2] {
+            for cy in c0[1]..=c1[1] {
+                let row = (cz * self.dims[1] + cy) * self.dims[0];
+                let (s, e) = (self.cell_start[row + c0[0]] as usize, self.cell_start[row + c1[0] + 1] as usize);
+                for &j in &self.entries[s..e] {
+                    f(j as usize);
+                }
+            }
+        }
+    }
+
     #[inline(always)]
     fn scan(&self, s: usize, e: usize, xi: V, shift: V, r2max: f64, f: &mut impl FnMut(usize, V, f64)) {
         let xs = &self.sorted_x[s..e];

@@ -1,0 +1,65 @@
+//! Errors of the walls crate: every bad wall or motion names the wall and the value.
+
+/// Errors returned by sph-walls.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum WallError {
+    /// A wall's geometry is degenerate or inconsistent.
+    #[error("wall `{wall}`: {what} = {value} ({reason})")]
+    BadGeometry {
+        /// The wall's name.
+        wall: String,
+        /// Which quantity.
+        what: &'static str,
+        /// Its value (a length, a norm, a component).
+        value: f64,
+        /// What is required.
+        reason: &'static str,
+    },
+    /// A prescribed motion returned a non-finite value.
+    #[error("body `{body}` at t = {time}: {what} = {value} is not finite")]
+    NonFiniteMotion {
+        /// The body's name.
+        body: String,
+        /// Simulated time.
+        time: f64,
+        /// Which quantity (velocity, acceleration, angular velocity …).
+        what: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// A walls parameter is invalid.
+    #[error("invalid parameter `{name}` = {value}: {reason}")]
+    InvalidParameter {
+        /// Parameter name.
+        name: &'static str,
+        /// Value.
+        value: f64,
+        /// Valid range.
+        reason: &'static str,
+    },
+}
+
+impl From<WallError> for sph_core::SphError {
+    fn from(e: WallError) -> Self {
+        // The core error type names a parameter; keep the wall's message in `reason` by
+        // mapping to the closest variant without losing the value.
+        match e {
+            WallError::BadGeometry { value, .. } => sph_core::SphError::InvalidParameter {
+                name: "wall geometry",
+                value,
+                reason: "degenerate or inconsistent wall (see sph-walls)",
+            },
+            WallError::NonFiniteMotion { value, time, .. } => sph_core::SphError::Diverged {
+                step: 0,
+                time,
+                id: u64::MAX,
+                field: "wall motion",
+                value,
+                reason: "a prescribed wall motion is not finite",
+            },
+            WallError::InvalidParameter { name, value, reason } => {
+                sph_core::SphError::InvalidParameter { name, value, reason }
+            }
+        }
+    }
+}

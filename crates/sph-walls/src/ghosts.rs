@@ -1,0 +1,395 @@
+//! Ghost-particle generation: the [`Walls`] ghost source. Docs page `walls.md`.
+//!
+//! Each evaluation, every fluid particle `i` within a kernel support of a wall gets a ghost
+//! at its mirror image `x_G = 2 x_p − x_i` (seed eq. 58; `p` the foot point), with
+//! - velocity: no-slip `v_G = 2 v_w(x_p) − v_i`, or free-slip
+//!   `v_G = v_w(x_G) + M (v_i − v_w(x_i))`, `M = I − 2 n nᵀ`. Both are independent of the
+//!   origin and of the frame; the seed's eq. 62, read with absolute velocities, adds the
+//!   wall rotation twice (errata eq. 62);
+//! - density from the normal pressure gradient
+//!   `∂p/∂n = ρ [(g − a_w)·n + 2 (v − v_w)·(Ω×n) − κ w²]` (no-slip walls: `ρ (g − a_w)·n`)
+//!   integrated through the Tait law along the mirror segment (seed eqs. 69–72, completed:
+//!   the seed keeps half the Coriolis term and no curvature term; γ = 1 is the exponential
+//!   limit of eq. 70);
+//! - the mass, smoothing length and internal energy of `i` (volume `m/ρ_G`).
+//!
+//! Corners compose the mirrors: a particle near two walls also gets the image through both
+//! (a point image at a 90° corner), near three walls in 3D the vertex image too. An image is
+//! kept only if it lies behind every wall it was mirrored through, and a wall mirrors only
+//! particles whose foot point lies on it, so no ghost lands in the fluid at convex corners.
+
+use crate::error::WallError;
+use crate::geometry::{Projection, WallGeometry};
+use crate::motion::{Motion, MotionState};
+use sph_core::{CellGrid, Domain, GhostSource, Matrix, ParticleInit, Particles, Vector};
+
+/// Tangential boundary condition of a body.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Slip {
+    /// The fluid sticks to the wall.
+    NoSlip,
+    /// The wall exerts no shear.
+    FreeSlip,
+}
+
+/// How a ghost's density is set.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GhostDensity {
+    /// `ρ_G = ρ_i` (seed eq. 104; right without body forces).
+    Mirror,
+    /// Integrate the normal pressure gradient through the Tait law with these constants
+    /// (seed eqs. 70–72, corrected and completed).
+    Tait {
+        /// Reference density ρ0.
+        rho0: f64,
+        /// Reference sound speed c0.
+        c0: f64,
+        /// Tait exponent γ (1 allowed).
+        gamma: f64,
+    },
+}
+
+impl GhostDensity {
+    /// `ρ_G` from the source density and `S = ∫ (∂p/∂n)/ρ dn` along the mirror path
+    /// (`S = K Δ` for one mirror, additive over the mirrors of a corner image).
+    #[inline]
+    pub fn extrapolate(&self, rho_i: f64, s: f64) -> f64 {
+        match *self {
+            GhostDensity::Mirror => rho_i,
+            GhostDensity::Tait { rho0, c0, gamma } => {
+                if (gamma - 1.0).abs() < 1e-12 {
+                    rho_i * (s / (c0 * c0)).exp()
+                } else {
+                    let g1 = gamma - 1.0;
+                    let base = rho_i.powf(g1) + g1 * rho0.powf(g1) * s / (c0 * c0);
+                    // Deep tension below the cavitation limit: keep a tiny positive density
+                    // rather than NaN; the health check reports the fluid state that caused it.
+                    base.max(1e-300).powf(1.0 / g1)
+                }
+            }
+        }
+    }
+}
+
+/// A rigid group of walls with one motion and one slip condition (a tank, a paddle).
+pub struct WallBody<V: Vector> {
+    name: String,
+    walls: Vec<Box<dyn WallGeometry<V>>>,
+    motion: Motion<V>,
+    slip: Slip,
+}
+
+impl<V: Vector> core::fmt::Debug for WallBody<V> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("WallBody").field("name", &self.name).field("walls", &self.walls.len()).field("slip", &self.slip).finish()
+    }
+}
+
+impl<V: Vector> WallBody<V> {
+    /// A body of walls, given in the body frame (which coincides with the world frame at
+    /// t = 0 when the motion's reference point is where the body's reference point is).
+    pub fn new(name: impl Into<String>, motion: Motion<V>, slip: Slip) -> Self {
+        Self { name: name.into(), walls: Vec::new(), motion, slip }
+    }
+    /// Adds a wall.
+    pub fn with_wall(mut self, wall: impl WallGeometry<V> + 'static) -> Self {
+        self.walls.push(Box::new(wall));
+        self
+    }
+    /// The body's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// The body's motion.
+    pub fn motion(&self) -> &Motion<V> {
+        &self.motion
+    }
+}
+
+/// A near-wall contact of one fluid particle: body, wall and the world-frame projection.
+#[derive(Clone, Copy, Debug)]
+struct Contact<V: Vector> {
+    particle: u32,
+    body: u16,
+    wall: u16,
+    proj: Projection<V>,
+}
+
+/// Per-ghost record kept for [`GhostSource::refresh`].
+#[derive(Clone, Copy, Debug)]
+struct GhostRecord {
+    source: u32,
+    s: f64,
+}
+
+/// Counters of the last generation, for reports and tests.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GhostStats {
+    /// Ghosts made.
+    pub ghosts: usize,
+    /// Of which corner (composed) images.
+    pub corner_images: usize,
+    /// Fluid particles found on the wrong side of a wall (penetrations).
+    pub penetrations: usize,
+}
+
+/// The ghost-particle boundary: a [`GhostSource`] for the sph-core solver.
+pub struct Walls<V: Vector> {
+    bodies: Vec<WallBody<V>>,
+    gravity: V,
+    density: GhostDensity,
+    support: f64,
+    grid: CellGrid<V>,
+    states: Vec<MotionState<V>>,
+    contacts: Vec<Contact<V>>,
+    found: Vec<usize>,
+    records: Vec<GhostRecord>,
+    stats: GhostStats,
+}
+
+impl<V: Vector> core::fmt::Debug for Walls<V> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Walls").field("bodies", &self.bodies).field("density", &self.density).field("stats", &self.stats).finish()
+    }
+}
+
+impl<V: Vector> Walls<V> {
+    /// Walls for a kernel whose cut-off is `support · h` (use `K::CUTOFF`), under gravity
+    /// `gravity`, with ghost densities set by `density`.
+    pub fn new(support: f64, gravity: V, density: GhostDensity) -> Result<Self, WallError> {
+        if !(support.is_finite() && support > 0.0) {
+            return Err(WallError::InvalidParameter { name: "support", value: support, reason: "must be > 0" });
+        }
+        for a in 0..V::DIM {
+            if !gravity.get(a).is_finite() {
+                return Err(WallError::InvalidParameter { name: "gravity", value: gravity.get(a), reason: "must be finite" });
+            }
+        }
+        if let GhostDensity::Tait { rho0, c0, gamma } = density {
+            for (name, v) in [("rho0", rho0), ("c0", c0), ("gamma", gamma)] {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(WallError::InvalidParameter { name, value: v, reason: "must be finite and > 0" });
+                }
+            }
+        }
+        Ok(Self {
+            bodies: Vec::new(),
+            gravity,
+            density,
+            support,
+            grid: CellGrid::new(),
+            states: Vec::new(),
+            contacts: Vec::new(),
+            found: Vec::new(),
+            records: Vec::new(),
+            stats: GhostStats::default(),
+        })
+    }
+    /// Adds a body.
+    pub fn with_body(mut self, body: WallBody<V>) -> Self {
+        self.bodies.push(body);
+        self
+    }
+    /// The bodies.
+    pub fn bodies(&self) -> &[WallBody<V>] {
+        &self.bodies
+    }
+    /// Counters of the last generation.
+    pub fn stats(&self) -> GhostStats {
+        self.stats
+    }
+
+    /// World-frame projection of `x` on wall `w` of body `b` in state `st`.
+    fn project(&self, b: usize, w: usize, st: &MotionState<V>, x: V, bounded: bool) -> Option<Projection<V>> {
+        let body = &self.bodies[b];
+        let reference = body.motion.reference();
+        let local = reference + st.rotation.transpose().mul_vec(x - st.centre);
+        let wall = &body.walls[w];
+        let p = if bounded { wall.project(local)? } else { wall.project_unbounded(local) };
+        Some(Projection {
+            point: st.centre + st.rotation.mul_vec(p.point - reference),
+            normal: st.rotation.mul_vec(p.normal),
+            distance: p.distance,
+            curvature: p.curvature,
+        })
+    }
+
+    /// Mirrors the state `(x, v)` of a particle (or of an earlier image) through one wall;
+    /// returns the image position, velocity and the increment of `S`.
+    fn mirror(&self, slip: Slip, st: &MotionState<V>, proj: &Projection<V>, x: V, v: V, v_src: V) -> (V, V, f64) {
+        let n = proj.normal;
+        let xg = proj.point * 2.0 - x;
+        let vw_p = st.velocity_at(proj.point);
+        let vg = match slip {
+            Slip::NoSlip => vw_p * 2.0 - v,
+            Slip::FreeSlip => {
+                let rel = v - st.velocity_at(x);
+                st.velocity_at(xg) + rel - n * (2.0 * rel.dot(n))
+            }
+        };
+        // Normal pressure gradient over ρ at the foot point.
+        let mut k = (self.gravity - st.acceleration_at(proj.point)).dot(n);
+        if slip == Slip::FreeSlip {
+            let rel = v_src - vw_p;
+            k += 2.0 * rel.dot(st.spin.mul_vec(n));
+            let tangential = rel - n * rel.dot(n);
+            k -= proj.curvature * tangential.norm2();
+        }
+        let delta = (xg - x).dot(n); // = −2 d
+        (xg, vg, k * delta)
+    }
+}
+
+impl<V: Vector> GhostSource<V> for Walls<V> {
+    fn generate(&mut self, time: f64, particles: &mut Particles<V>) -> sph_core::Result<()> {
+        let nf = particles.n_fluid();
+        self.states.clear();
+        for b in &self.bodies {
+            let st = b.motion.at(time);
+            if let Some((what, value)) = st.first_non_finite() {
+                return Err(WallError::NonFiniteMotion { body: b.name.clone(), time, what, value }.into());
+            }
+            self.states.push(st);
+        }
+        self.contacts.clear();
+        self.records.clear();
+        self.stats = GhostStats::default();
+        let h_max = particles.h[..nf].iter().fold(0.0f64, |a, &b| a.max(b));
+        let reach = self.support * h_max;
+        self.grid.build(&particles.x[..nf], reach, &Domain::OPEN)?;
+        // Contacts: for each wall, only the fluid particles in the cells around it.
+        let mut found = core::mem::take(&mut self.found);
+        for (bi, body) in self.bodies.iter().enumerate() {
+            let st = self.states[bi];
+            for (wi, wall) in body.walls.iter().enumerate() {
+                let (lo, hi) = world_bounds(wall.bounds(), body.motion.reference(), &st);
+                self.grid.for_each_in_box(lo - V::splat(reach), hi + V::splat(reach), |j| found.push(j));
+                for &j in &found {
+                    let x = particles.x[j];
+                    let Some(proj) = self.project(bi, wi, &st, x, true) else { continue };
+                    let reach_j = self.support * particles.h[j];
+                    if proj.distance <= 0.0 {
+                        self.stats.penetrations += 1;
+                    } else if proj.distance < reach_j {
+                        self.contacts.push(Contact { particle: j as u32, body: bi as u16, wall: wi as u16, proj });
+                    }
+                }
+                found.clear();
+            }
+        }
+        self.found = found;
+        self.contacts.sort_by_key(|c| (c.particle, c.body, c.wall));
+
+        // Taken out (and put back) so the mirrors can borrow `self`; no allocation when warm.
+        let contacts = core::mem::take(&mut self.contacts);
+        let mut k = 0;
+        while k < contacts.len() {
+            let i = contacts[k].particle as usize;
+            let mut end = k;
+            while end < contacts.len() && contacts[end].particle as usize == i {
+                end += 1;
+            }
+            let (xi, vi) = (particles.x[i], particles.v[i]);
+            let base = ParticleInit { x: xi, v: vi, m: particles.m[i], rho: particles.rho[i], h: particles.h[i], u: particles.u[i] };
+            // Single images.
+            for c in &contacts[k..end] {
+                let b = c.body as usize;
+                let st = self.states[b];
+                let (xg, vg, s) = self.mirror(self.bodies[b].slip, &st, &c.proj, xi, vi, vi);
+                self.push(particles, i, &base, xg, vg, s, false);
+            }
+            // Corner images: compose the mirrors of two (and in 3D three) non-parallel walls.
+            let group = &contacts[k..end];
+            for a in 0..group.len() {
+                for b in a + 1..group.len() {
+                    if group[a].proj.normal.dot(group[b].proj.normal).abs() > 1.0 - 1e-9 {
+                        continue;
+                    }
+                    self.corner(particles, i, &base, &[group[a], group[b]]);
+                    if V::DIM == 3 {
+                        for c in b + 1..group.len() {
+                            let (na, nb, nc) = (group[a].proj.normal, group[b].proj.normal, group[c].proj.normal);
+                            if na.dot(nc).abs() > 1.0 - 1e-9 || nb.dot(nc).abs() > 1.0 - 1e-9 {
+                                continue;
+                            }
+                            self.corner(particles, i, &base, &[group[a], group[b], group[c]]);
+                        }
+                    }
+                }
+            }
+            k = end;
+        }
+        self.contacts = contacts;
+        Ok(())
+    }
+
+    fn refresh(&mut self, _time: f64, particles: &mut Particles<V>) -> sph_core::Result<()> {
+        let nf = particles.n_fluid();
+        for (g, r) in self.records.iter().enumerate() {
+            particles.rho[nf + g] = self.density.extrapolate(particles.rho[r.source as usize], r.s);
+        }
+        Ok(())
+    }
+}
+
+impl<V: Vector> Walls<V> {
+    #[allow(clippy::too_many_arguments)]
+    fn push(&mut self, particles: &mut Particles<V>, i: usize, base: &ParticleInit<V>, x: V, v: V, s: f64, corner: bool) {
+        let rho = self.density.extrapolate(base.rho, s);
+        particles.push_ghost(particles.id[i], &ParticleInit { x, v, rho, ..*base });
+        self.records.push(GhostRecord { source: i as u32, s });
+        self.stats.ghosts += 1;
+        if corner {
+            self.stats.corner_images += 1;
+        }
+    }
+
+    /// The image of particle `i` through the walls of `chain`, in order; kept only if it
+    /// lies behind every one of them.
+    fn corner(&mut self, particles: &mut Particles<V>, i: usize, base: &ParticleInit<V>, chain: &[Contact<V>]) {
+        let (mut x, mut v, mut s) = (base.x, base.v, 0.0);
+        for (n, c) in chain.iter().enumerate() {
+            let b = c.body as usize;
+            let st = self.states[b];
+            let proj = if n == 0 {
+                c.proj
+            } else {
+                match self.project(b, c.wall as usize, &st, x, false) {
+                    Some(p) => p,
+                    None => return,
+                }
+            };
+            if proj.distance <= 0.0 {
+                return;
+            }
+            let (xg, vg, ds) = self.mirror(self.bodies[b].slip, &st, &proj, x, v, base.v);
+            x = xg;
+            v = vg;
+            s += ds;
+        }
+        for c in chain {
+            let b = c.body as usize;
+            let st = self.states[b];
+            match self.project(b, c.wall as usize, &st, x, false) {
+                Some(p) if p.distance < 0.0 => {}
+                _ => return,
+            }
+        }
+        self.push(particles, i, base, x, v, s, true);
+    }
+}
+
+/// World-frame bounding box of a body-frame box under the motion state.
+fn world_bounds<V: Vector>(b: (V, V), reference: V, st: &MotionState<V>) -> (V, V) {
+    let mut lo = V::splat(f64::INFINITY);
+    let mut hi = V::splat(f64::NEG_INFINITY);
+    for corner in 0..(1usize << V::DIM) {
+        let c = V::from_fn(|a| if corner >> a & 1 == 1 { b.1.get(a) } else { b.0.get(a) });
+        let w = st.centre + st.rotation.mul_vec(c - reference);
+        for a in 0..V::DIM {
+            lo.set(a, lo.get(a).min(w.get(a)));
+            hi.set(a, hi.get(a).max(w.get(a)));
+        }
+    }
+    (lo, hi)
+}
