@@ -6,6 +6,8 @@ mod kernel_moments;
 mod lattice_field;
 mod sod;
 mod taylor_green;
+mod walls_hydrostatic;
+mod walls_tank;
 
 use crate::verify::Study;
 
@@ -19,5 +21,6 @@ pub fn all() -> Vec<Study> {
         gradients::RENORMALISED,
         sod::STUDY,
         taylor_green::STUDY,
+        walls_hydrostatic::STUDY,
     ]
 }
