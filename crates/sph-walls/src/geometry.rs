@@ -231,8 +231,12 @@ impl WallGeometry<DVec3> for Rectangle {
         (s >= -tu && s <= self.lu + tu && t >= -tv && t <= self.lv + tv).then(|| self.project_unbounded(x))
     }
     fn bounds(&self) -> (DVec3, DVec3) {
-        let corners =
-            [self.origin, self.origin + self.eu * self.lu, self.origin + self.ev * self.lv, self.origin + self.eu * self.lu + self.ev * self.lv];
+        let corners = [
+            self.origin,
+            self.origin + self.eu * self.lu,
+            self.origin + self.ev * self.lv,
+            self.origin + self.eu * self.lu + self.ev * self.lv,
+        ];
         let lo = corners.iter().fold(DVec3::splat(f64::INFINITY), |a, c| a.min(*c));
         let hi = corners.iter().fold(DVec3::splat(f64::NEG_INFINITY), |a, c| a.max(*c));
         (lo, hi)

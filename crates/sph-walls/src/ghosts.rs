@@ -81,7 +81,11 @@ pub struct WallBody<V: Vector> {
 
 impl<V: Vector> core::fmt::Debug for WallBody<V> {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.debug_struct("WallBody").field("name", &self.name).field("walls", &self.walls.len()).field("slip", &self.slip).finish()
+        f.debug_struct("WallBody")
+            .field("name", &self.name)
+            .field("walls", &self.walls.len())
+            .field("slip", &self.slip)
+            .finish()
     }
 }
 
@@ -149,7 +153,11 @@ pub struct Walls<V: Vector> {
 
 impl<V: Vector> core::fmt::Debug for Walls<V> {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.debug_struct("Walls").field("bodies", &self.bodies).field("density", &self.density).field("stats", &self.stats).finish()
+        f.debug_struct("Walls")
+            .field("bodies", &self.bodies)
+            .field("density", &self.density)
+            .field("stats", &self.stats)
+            .finish()
     }
 }
 
@@ -162,7 +170,11 @@ impl<V: Vector> Walls<V> {
         }
         for a in 0..V::DIM {
             if !gravity.get(a).is_finite() {
-                return Err(WallError::InvalidParameter { name: "gravity", value: gravity.get(a), reason: "must be finite" });
+                return Err(WallError::InvalidParameter {
+                    name: "gravity",
+                    value: gravity.get(a),
+                    reason: "must be finite",
+                });
             }
         }
         if let GhostDensity::Tait { rho0, c0, gamma } = density {
@@ -290,7 +302,14 @@ impl<V: Vector> GhostSource<V> for Walls<V> {
                 end += 1;
             }
             let (xi, vi) = (particles.x[i], particles.v[i]);
-            let base = ParticleInit { x: xi, v: vi, m: particles.m[i], rho: particles.rho[i], h: particles.h[i], u: particles.u[i] };
+            let base = ParticleInit {
+                x: xi,
+                v: vi,
+                m: particles.m[i],
+                rho: particles.rho[i],
+                h: particles.h[i],
+                u: particles.u[i],
+            };
             // Single images.
             for c in &contacts[k..end] {
                 let b = c.body as usize;
@@ -334,7 +353,16 @@ impl<V: Vector> GhostSource<V> for Walls<V> {
 
 impl<V: Vector> Walls<V> {
     #[allow(clippy::too_many_arguments)]
-    fn push(&mut self, particles: &mut Particles<V>, i: usize, base: &ParticleInit<V>, x: V, v: V, s: f64, corner: bool) {
+    fn push(
+        &mut self,
+        particles: &mut Particles<V>,
+        i: usize,
+        base: &ParticleInit<V>,
+        x: V,
+        v: V,
+        s: f64,
+        corner: bool,
+    ) {
         let rho = self.density.extrapolate(base.rho, s);
         particles.push_ghost(particles.id[i], &ParticleInit { x, v, rho, ..*base });
         self.records.push(GhostRecord { source: i as u32, s });

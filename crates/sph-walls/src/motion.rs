@@ -59,7 +59,8 @@ impl<V: Vector> MotionState<V> {
                 }
             }
         }
-        let mats = [("rotation", self.rotation), ("angular velocity", self.spin), ("angular acceleration", self.spin_rate)];
+        let mats =
+            [("rotation", self.rotation), ("angular velocity", self.spin), ("angular acceleration", self.spin_rate)];
         for (what, m) in mats {
             for r in 0..V::DIM {
                 for c in 0..V::DIM {
@@ -99,6 +100,12 @@ impl<V: Vector> Motion<V> {
     /// Translation at constant velocity `v` from t = 0.
     pub fn constant_velocity(v: V) -> Self {
         Self::custom(V::zero(), move |t| MotionState { centre: v * t, velocity: v, ..MotionState::at_rest(V::zero()) })
+    }
+    /// A surface sliding along itself at velocity `v` without moving: a conveyor belt, or a
+    /// wall that is long (or periodic) in the direction of `v`. The geometry stays put while
+    /// the wall velocity field is `v` everywhere.
+    pub fn sliding(v: V) -> Self {
+        Self::custom(V::zero(), move |_| MotionState { velocity: v, ..MotionState::at_rest(V::zero()) })
     }
     /// Translation from rest at constant acceleration `a`.
     pub fn constant_acceleration(a: V) -> Self {

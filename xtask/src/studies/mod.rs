@@ -6,6 +6,7 @@ mod kernel_moments;
 mod lattice_field;
 mod sod;
 mod taylor_green;
+mod walls_channel;
 mod walls_hydrostatic;
 mod walls_tank;
 
@@ -22,5 +23,7 @@ pub fn all() -> Vec<Study> {
         sod::STUDY,
         taylor_green::STUDY,
         walls_hydrostatic::STUDY,
+        walls_channel::COUETTE,
+        walls_channel::POISEUILLE,
     ]
 }

@@ -48,7 +48,8 @@ fn run_tank<V: Vector>(extent: V, dx: f64, walls: Walls<V>, eos: Tait, t_end: f6
         MonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?,
         FourtakasDiffusion::new(0.1, eos.c0(), eos.rho0(), eos.gamma(), g).map_err(|e| e.to_string())?,
     );
-    let mut solver = Solver::<V, QuinticSpline, _, _, _>::new(particles, config, eos, terms, walls).map_err(|e| e.to_string())?;
+    let mut solver =
+        Solver::<V, QuinticSpline, _, _, _>::new(particles, config, eos, terms, walls).map_err(|e| e.to_string())?;
     let t0 = Instant::now();
     let mut penetrations = 0;
     solver.run_until(t_end, |s| penetrations += s.ghosts().stats().penetrations).map_err(|e| e.to_string())?;
@@ -73,12 +74,20 @@ fn run_tank<V: Vector>(extent: V, dx: f64, walls: Walls<V>, eos: Tait, t_end: f6
         for k in 0..p.n_fluid() {
             let depth = H - p.x[k].get(up);
             let exact = eos.pressure(hydrostatic_density(&eos, G, depth), 0.0);
-            t += &format!("{},{},{},{},{},{}\n", p.x[k].get(0), p.x[k].get(up), p.p[k], exact, p.rho[k], p.v[k].get(up));
+            t +=
+                &format!("{},{},{},{},{},{}\n", p.x[k].get(0), p.x[k].get(up), p.p[k], exact, p.rho[k], p.v[k].get(up));
         }
         let _ = std::fs::write(format!("{path}_{}d_{n}.csv", V::DIM), t);
     }
     let nf = p.n_fluid() as f64;
-    Ok(TankRun { err_exact: e1 / nf / scale, err_linear: e2 / nf / scale, penetrations, steps: solver.step_count(), wall_s, n })
+    Ok(TankRun {
+        err_exact: e1 / nf / scale,
+        err_linear: e2 / nf / scale,
+        penetrations,
+        steps: solver.step_count(),
+        wall_s,
+        n,
+    })
 }
 
 fn run(ctx: &Ctx) -> Result<Outcome, String> {
@@ -91,7 +100,11 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     let mut penetrations = 0;
     for &nl in &layers {
         let dx = H / nl as f64;
-        let w = walls::<DVec2, QuinticSpline>(&eos, DVec2::new(0.0, -G), tank_2d(2.0, 1.0, Motion::fixed(), Slip::NoSlip)?)?;
+        let w = walls::<DVec2, QuinticSpline>(
+            &eos,
+            DVec2::new(0.0, -G),
+            tank_2d(2.0, 1.0, Motion::fixed(), Slip::NoSlip)?,
+        )?;
         let r = run_tank(DVec2::new(2.0, H), dx, w, eos, t_end)?;
         notes.push(format!(
             "2D, H/dx = {nl}: {} particles, {} steps, {:.2} s; L1 error {:.3e} (against ρ0 g (H − y): {:.3e}); penetrations {}",
