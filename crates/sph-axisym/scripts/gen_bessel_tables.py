@@ -81,12 +81,12 @@ def fit(f, n, check):
 
 def rust_array(name, doc, vals):
     body = ",\n".join(f"    {v!r}" for v in vals)
-    return f"/// {doc}\npub(crate) const {name}: [f64; {len(vals)}] = [\n{body},\n];\n"
+    return f"/// {doc}\n#[rustfmt::skip]\npub(crate) const {name}: [f64; {len(vals)}] = [\n{body},\n];\n"
 
 
 def rust_table(name, doc, rows):
     body = ",\n".join("    [" + ", ".join(repr(v) for v in r) + "]" for r in rows)
-    return f"/// {doc}\npub(crate) const {name}: [[f64; {len(rows[0])}]; {len(rows)}] = [\n{body},\n];\n"
+    return f"/// {doc}\n#[rustfmt::skip]\npub(crate) const {name}: [[f64; {len(rows[0])}]; {len(rows)}] = [\n{body},\n];\n"
 
 
 def main():

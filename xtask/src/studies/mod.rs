@@ -8,6 +8,7 @@ mod sod;
 mod taylor_green;
 mod walls_channel;
 mod walls_hydrostatic;
+mod walls_seed_demo;
 mod walls_tank;
 
 use crate::verify::Study;
@@ -22,6 +23,7 @@ pub fn all() -> Vec<Study> {
         gradients::RENORMALISED,
         sod::STUDY,
         taylor_green::STUDY,
+        walls_seed_demo::STUDY,
         walls_hydrostatic::STUDY,
         walls_channel::COUETTE,
         walls_channel::POISEUILLE,

@@ -106,8 +106,10 @@ pub struct Check {
     pub name: String,
     /// Measured value.
     pub value: f64,
-    /// Bound: `value ≤ bound` passes.
+    /// Bound: `value ≤ bound` passes (`value ≥ bound` when `at_least`).
     pub bound: f64,
+    /// The check is `value ≥ bound`.
+    pub at_least: bool,
     /// Outcome.
     pub pass: bool,
 }
@@ -115,7 +117,11 @@ pub struct Check {
 impl Check {
     /// `value ≤ bound`.
     pub fn at_most(name: impl Into<String>, value: f64, bound: f64) -> Self {
-        Self { name: name.into(), value, bound, pass: value.is_finite() && value <= bound }
+        Self { name: name.into(), value, bound, at_least: false, pass: value.is_finite() && value <= bound }
+    }
+    /// `value ≥ bound`.
+    pub fn at_least(name: impl Into<String>, value: f64, bound: f64) -> Self {
+        Self { name: name.into(), value, bound, at_least: true, pass: value.is_finite() && value >= bound }
     }
 }
 
@@ -304,9 +310,10 @@ fn markdown(results: &[StudyResult], full: bool) -> String {
             for c in &r.checks {
                 let _ = writeln!(
                     s,
-                    "| {} | {:.4e} | ≤ {:.3e} | {} |",
+                    "| {} | {:.4e} | {} {:.3e} | {} |",
                     c.name,
                     c.value,
+                    if c.at_least { "≥" } else { "≤" },
                     c.bound,
                     if c.pass { "pass" } else { "**FAIL**" }
                 );

@@ -1,0 +1,149 @@
+//! The Petschek–Libersky ring kernel: the azimuthal average of the 3D Gaussian.
+//!
+//! A particle is a ring of radius `r` at height `z` carrying the whole ring's mass. Averaging
+//! the 3D Gaussian `W3(x) = e^{−|x|²/h²}/(π^{3/2} h³)` over the ring of `j`, with
+//! `|x_i − x_j|² = d² + 2 r_i r_j (1 − cos θ)`, gives (seed §3.1, corrected — errata "§3.1";
+//! docs page `axisymmetric.md`, §1)
+//!
+//! `Wc = e^{−d²/h²} · e^{−β} I0(β) / (π^{3/2} h³)`, `d² = (r_i − r_j)² + (z_i − z_j)²`,
+//! `β = 2 r_i r_j/h²`,
+//!
+//! so that `ρ_i = Σ_j m_j Wc` is the 3D summation density. Its derivatives (seed eqs. 154 and
+//! 155) are `∂Wc/∂r_i = −(2/h²)(r_i − r_j I1/I0) Wc` and `∂Wc/∂z_i = −(2/h²)(z_i − z_j) Wc`;
+//! only the z-derivative is antisymmetric in i ↔ j. Here `r_i − r_j I1/I0` is formed as
+//! `(r_i − r_j) + r_j (1 − I1/I0)` so it keeps its relative accuracy far from the axis.
+//!
+//! Truncation: pairs interact when the *meridional* distance `d ≤ κh`, [`KAPPA`] = 4. The
+//! kernel mass beyond the cut is 5.2e-7 on the axis (the 3D ball) and 1.1e-7 far from it (the
+//! planar limit), and the jump at the cut is `e^{−16} = 1.1e-7` of the peak: both below the
+//! discretisation error of every study, so the truncation never shows in a convergence or
+//! conservation figure. κ = 3 would be 1.8× cheaper but leaves a 1.2e-4–4.4e-4 mass defect.
+
+use crate::bessel::RingBessel;
+use glam::DVec2;
+use sph_core::kernel::PairKernel;
+
+/// Cut-off of the meridional distance in units of h.
+pub const KAPPA: f64 = 4.0;
+/// `π^{−3/2}`, the normalisation of the 3D Gaussian `e^{−|x|²/h²}`.
+pub const NORM_3D: f64 = 0.179_587_122_125_166_57;
+
+/// The ring kernel as the core solver's pair kernel (`x = r`, `y = z`). With it the core
+/// summation density `ρ_i = Σ m_j Wc` is the ring density; the pair gradient is
+/// `(∂Wc/∂r_i, ∂Wc/∂z_i)` (seed eqs. 154–155). Docs page `axisymmetric.md`, §1.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RingKernel;
+
+/// One evaluated pair `(i, j)` of rings: the kernel, its gradients and the angular moments
+/// (seed eqs. 143–145, 154–155; docs page `axisymmetric.md`, §1 and §3). Every pair term of
+/// this crate is written in these quantities.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RingPair {
+    /// `Wc`.
+    pub w: f64,
+    /// `(∂Wc/∂r_i, ∂Wc/∂z_i)`.
+    pub grad_i: DVec2,
+    /// `∂Wc/∂r_j = −(2/h²)(r_j − r_i I1/I0) Wc` (and `∂Wc/∂z_j = −∂Wc/∂z_i`).
+    pub dw_drj: f64,
+    /// `I1/I0 = ⟨cos θ⟩`.
+    pub r1: f64,
+    /// `1 − I1/I0`.
+    pub s1: f64,
+    /// `I2/I0`.
+    pub q2: f64,
+    /// `⟨sin²θ⟩ = (1 − I2/I0)/2`.
+    pub sin2: f64,
+    /// `−(2/h²) Wc`, the common factor of every first-derivative term.
+    pub k: f64,
+}
+
+impl RingPair {
+    /// Evaluates the pair at radii `ri, rj ≥ 0`, axial separation `dz = z_i − z_j`, smoothing
+    /// length `h > 0`. One `exp`, one piecewise polynomial evaluation.
+    #[inline(always)]
+    pub fn new(ri: f64, rj: f64, dz: f64, h: f64) -> Self {
+        let inv_h = 1.0 / h;
+        let inv_h2 = inv_h * inv_h;
+        let dr = ri - rj;
+        let beta = 2.0 * ri * rj * inv_h2;
+        let b = RingBessel::at(beta);
+        let q = (dr * dr + dz * dz) * inv_h2;
+        let w = NORM_3D * inv_h2 * inv_h * b.i0e.mult * (-(q + b.i0e.shift)).exp();
+        let k = -2.0 * inv_h2 * w;
+        Self {
+            w,
+            grad_i: DVec2::new(k * (dr + rj * b.s1), k * dz),
+            dw_drj: k * (ri * b.s1 - dr),
+            r1: b.r1,
+            s1: b.s1,
+            q2: b.q2,
+            sin2: b.sin2,
+            k,
+        }
+    }
+}
+
+/// `Wc(r_i, r_j, d², h)` alone (the density pass): one `exp` and the scaled `I0`.
+#[inline(always)]
+pub fn ring_value(ri: f64, rj: f64, d2: f64, h: f64) -> f64 {
+    let inv_h = 1.0 / h;
+    let inv_h2 = inv_h * inv_h;
+    let s = crate::bessel::ScaledI0::at(2.0 * ri * rj * inv_h2);
+    NORM_3D * inv_h2 * inv_h * s.mult * (-(d2 * inv_h2 + s.shift)).exp()
+}
+
+/// `(∂Wc/∂r_i, ∂Wc/∂z_i)` alone (seed eqs. 154–155).
+#[inline(always)]
+pub fn ring_gradient(ri: f64, rj: f64, dz: f64, h: f64) -> DVec2 {
+    let inv_h = 1.0 / h;
+    let inv_h2 = inv_h * inv_h;
+    let dr = ri - rj;
+    let b = RingBessel::at(2.0 * ri * rj * inv_h2);
+    let q = (dr * dr + dz * dz) * inv_h2;
+    let k = -2.0 * NORM_3D * inv_h2 * inv_h2 * inv_h * b.i0e.mult * (-(q + b.i0e.shift)).exp();
+    DVec2::new(k * (dr + rj * b.s1), k * dz)
+}
+
+impl PairKernel<DVec2> for RingKernel {
+    const CUTOFF: f64 = KAPPA;
+    #[inline(always)]
+    fn pair_value(xi: DVec2, x_ij: DVec2, r2: f64, h: f64) -> f64 {
+        ring_value(xi.x, xi.x - x_ij.x, r2, h)
+    }
+    #[inline(always)]
+    fn pair_gradient(xi: DVec2, x_ij: DVec2, _r2: f64, h: f64) -> DVec2 {
+        ring_gradient(xi.x, xi.x - x_ij.x, x_ij.y, h)
+    }
+    /// A neighbour at the same radius, displaced axially by `r`.
+    #[inline(always)]
+    fn reference_value(xi: DVec2, r: f64, h: f64) -> f64 {
+        ring_value(xi.x, xi.x, r * r, h)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn value_gradient_and_pair_agree() {
+        for (ri, rj, dz, h) in [(0.0, 0.3, 0.1, 0.2), (1.0, 1.1, -0.2, 0.15), (50.0, 50.2, 0.3, 0.1)] {
+            let p = RingPair::new(ri, rj, dz, h);
+            let d2 = (ri - rj) * (ri - rj) + dz * dz;
+            assert!((ring_value(ri, rj, d2, h) / p.w - 1.0).abs() < 1e-15);
+            let g = ring_gradient(ri, rj, dz, h);
+            assert!((g - p.grad_i).length() <= 1e-15 * p.grad_i.length());
+        }
+    }
+
+    #[test]
+    fn on_axis_the_kernel_is_the_3d_gaussian() {
+        let (rj, dz, h) = (0.37, -0.21, 0.3);
+        let p = RingPair::new(0.0, rj, dz, h);
+        let d2 = rj * rj + dz * dz;
+        let w3 = NORM_3D / (h * h * h) * (-d2 / (h * h)).exp();
+        assert!((p.w / w3 - 1.0).abs() < 1e-15);
+        assert_eq!(p.grad_i.x, 0.0);
+        assert_eq!((p.r1, p.q2, p.s1, p.sin2), (0.0, 0.0, 1.0, 0.5));
+    }
+}
