@@ -6,6 +6,7 @@ mod kernel_moments;
 mod lattice_field;
 mod sod;
 mod taylor_green;
+mod walls_accelerating;
 mod walls_channel;
 mod walls_hydrostatic;
 mod walls_seed_demo;
@@ -25,6 +26,7 @@ pub fn all() -> Vec<Study> {
         taylor_green::STUDY,
         walls_seed_demo::STUDY,
         walls_hydrostatic::STUDY,
+        walls_accelerating::STUDY,
         walls_channel::COUETTE,
         walls_channel::POISEUILLE,
     ]

@@ -1,0 +1,104 @@
+//! Strain rates `ε̇_rr, ε̇_θθ, ε̇_zz, ε̇_rz`, the density rate and the hoop vorticity `Ω^θ`
+//! (seed §3.5.2–3.5.3, eqs. 176–191, corrected).
+//!
+//! They are the ring averages of the 3D difference-form velocity gradient
+//! `(∇v)_i = Σ_j V_j (v_j − v_i) ⊗ ∇_i W3` (seed eq. 129) in the basis of i, `V_j = m_j/ρ_j` the
+//! ring volume (docs page `axisymmetric.md`, §5). With `k₂ = (2/h²) Wc V_j`, `Δr = r_i − r_j`,
+//! `Δz = z_i − z_j`, `R1 = I1/I0`, `S1 = 1 − R1`, `⟨sin²⟩ = (1 − I2/I0)/2`:
+//!
+//! ```text
+//! ε̇_rr += k₂ [ U^r_i (Δr + r_j S1) − U^r_j (Δr − r_i S1 + r_j ⟨sin²⟩) ]      (seed eq. 183 × 2/h²)
+//! ε̇_θθ += k₂ U^r_j r_j ⟨sin²⟩                                                (seed eq. 182)
+//! ε̇_zz += k₂ (U^z_i − U^z_j) Δz                                              (seed eq. 184)
+//! ε̇_rz += ½ k₂ [ (U^r_i − U^r_j R1) Δz + (U^z_i − U^z_j)(Δr + r_j S1) ]       (seed eq. 185)
+//! Ω^θ  += ½ k₂ [ (U^r_i − U^r_j R1) Δz − (U^z_i − U^z_j)(Δr + r_j S1) ]       (seed eq. 191)
+//! ```
+//!
+//! `Δr − r_i S1 + r_j⟨sin²⟩ = r_i R1 − r_j (1 + I2/I0)/2`. `ε̇_θθ = U^r/r` has a removable 0/0
+//! at the axis; the ring form above has none (the seed's `(1/r_i) β = 2 r_j/h²` cancelled), so
+//! a particle on the axis gets `ε̇_θθ = ε̇_rr`, finite. The velocity divergence is the trace,
+//! and `dρ_i/dt = −ρ_i (ε̇_rr + ε̇_θθ + ε̇_zz)`.
+
+use crate::kernel::{KAPPA, RingPair};
+use glam::DVec2;
+use sph_core::gather::{Neighbourhood, gather};
+
+/// The strain-rate components and hoop vorticity of one ring. Docs page `axisymmetric.md`,
+/// §5; seed eqs. 182–185 and 191.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StrainRate {
+    /// `ε̇_rr = ∂U^r/∂r`.
+    pub rr: f64,
+    /// `ε̇_θθ = U^r/r`.
+    pub tt: f64,
+    /// `ε̇_zz = ∂U^z/∂z`.
+    pub zz: f64,
+    /// `ε̇_rz = ½ (∂U^r/∂z + ∂U^z/∂r)`.
+    pub rz: f64,
+    /// `Ω^θ = ½ (∂U^r/∂z − ∂U^z/∂r)` (seed eq. 186).
+    pub omega: f64,
+}
+
+impl StrainRate {
+    /// `∇·U = ε̇_rr + ε̇_θθ + ε̇_zz`.
+    pub fn divergence(&self) -> f64 {
+        self.rr + self.tt + self.zz
+    }
+    /// `dρ/dt = −ρ ∇·U`.
+    pub fn density_rate(&self, rho: f64) -> f64 {
+        -rho * self.divergence()
+    }
+}
+
+impl core::ops::AddAssign for StrainRate {
+    fn add_assign(&mut self, o: Self) {
+        self.rr += o.rr;
+        self.tt += o.tt;
+        self.zz += o.zz;
+        self.rz += o.rz;
+        self.omega += o.omega;
+    }
+}
+
+/// The pair contribution of ring `j` to the strain rates of ring `i` (module docs). `p` is
+/// `RingPair::new(ri, rj, dz, h)`, `vi`, `vj` the velocities `(U^r, U^z)`, `vol_j = m_j/ρ_j`.
+#[inline(always)]
+pub fn strain_pair(p: &RingPair, ri: f64, rj: f64, dz: f64, vi: DVec2, vj: DVec2, vol_j: f64) -> StrainRate {
+    let dr = ri - rj;
+    let k2 = -p.k * vol_j;
+    let gr = dr + rj * p.s1; // r_i − r_j R1
+    let a = (vi.x - vj.x) + vj.x * p.s1; // U^r_i − U^r_j R1
+    let b = (vi.y - vj.y) * gr;
+    StrainRate {
+        rr: k2 * (vi.x * gr - vj.x * (dr - ri * p.s1 + rj * p.sin2)),
+        tt: k2 * vj.x * rj * p.sin2,
+        zz: k2 * (vi.y - vj.y) * dz,
+        rz: 0.5 * k2 * (a * dz + b),
+        omega: 0.5 * k2 * (a * dz - b),
+    }
+}
+
+/// Strain rates and hoop vorticity of the targets `0..out.len()` (module docs), velocities
+/// `v = (U^r, U^z)` of every indexed particle; the cell list must have radius `≥ κ h_max`.
+pub fn strain_rates(nb: &Neighbourhood<'_, DVec2>, v: &[DVec2], out: &mut [StrainRate]) {
+    gather(
+        nb,
+        KAPPA,
+        out,
+        |_| StrainRate::default(),
+        |i, n, acc: &mut StrainRate| {
+            let (ri, rj) = (nb.x[i].x, nb.x[n.j].x);
+            let p = RingPair::new(ri, rj, n.x_ij.y, n.h);
+            *acc += strain_pair(&p, ri, rj, n.x_ij.y, v[i], v[n.j], nb.m[n.j] / nb.rho[n.j]);
+        },
+    );
+}
+
+/// The 3D continuity sum `dρ_i/dt = Σ_j m_j ⟨(v_i − v_j)·∇_i W3⟩` of one pair: the exact
+/// time derivative of the summation density `Σ m_j Wc`,
+/// `m_j (U^r_i ∂Wc/∂r_i + U^r_j ∂Wc/∂r_j + (U^z_i − U^z_j) ∂Wc/∂z_i)`. Docs page
+/// `axisymmetric.md`, §5.
+#[inline(always)]
+pub fn continuity_pair(p: &RingPair, vi: DVec2, vj: DVec2, mj: f64) -> f64 {
+    mj * (vi.x * p.grad_i.x + vj.x * p.dw_drj + (vi.y - vj.y) * p.grad_i.y)
+}

@@ -1,0 +1,106 @@
+//! Axisymmetric pair terms for the core solver (`Solver<DVec2, RingKernel, …>`).
+//!
+//! With `σ = −P I` the ring-averaged stress divergence of [`crate::stress`] collapses to
+//! `a_i = −Σ_j m_j (P_i/ρ_i² + P_j/ρ_j²) ∇_i Wc`, the core's σ = 2 pressure term with the
+//! ring-kernel gradient (the hoop term `P/r` is inside `∂Wc/∂r_i`). What does *not* carry
+//! over from the Cartesian terms is everything built on `v_ij·∇_i W`: the ring average of
+//! the 3D `(v_i − v_j)·∇_i W3` is `U^r_i ∂Wc/∂r_i + U^r_j ∂Wc/∂r_j + (U^z_i − U^z_j) ∂Wc/∂z_i`,
+//! not `v_ij·∇_i Wc` (the hoop compression `U^r/r` lives in the `U^r_j ∂Wc/∂r_j` part). So
+//! the continuity equation, the compression work and the viscous heating are re-derived here
+//! (docs page `axisymmetric.md`, §6); with them total energy is conserved pairwise and the
+//! continuity equation is the exact time derivative of `Σ m_j Wc`.
+
+use crate::kernel::RingPair;
+use crate::strain::continuity_pair;
+use glam::DVec2;
+use sph_core::Result;
+use sph_core::error::non_negative;
+use sph_core::terms::{Pair, PairTerm, Rate};
+
+#[inline(always)]
+fn ring_pair(p: &Pair<'_, DVec2>) -> (RingPair, DVec2, DVec2) {
+    let f = p.f;
+    let (ri, rj) = (f.x[p.i].x, f.x[p.j].x);
+    (RingPair::new(ri, rj, p.x_ij.y, p.h), f.v[p.i], f.v[p.j])
+}
+
+/// The 3D continuity equation averaged over rings (σ = 2 form, seed eq. 47 in 3D):
+/// `dρ_i/dt = Σ_j m_j (U^r_i ∂Wc/∂r_i + U^r_j ∂Wc/∂r_j + (U^z_i − U^z_j) ∂Wc/∂z_i)`, the exact
+/// time derivative of `ρ_i = Σ m_j Wc` at fixed h. Its presence switches the solver to
+/// integrated density. Docs page `axisymmetric.md`, §5–6.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RingContinuity;
+
+impl PairTerm<DVec2> for RingContinuity {
+    const INTEGRATES_DENSITY: bool = true;
+    #[inline(always)]
+    fn pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
+        let (rp, vi, vj) = ring_pair(p);
+        acc.drho += continuity_pair(&rp, vi, vj, p.f.m[p.j]);
+    }
+}
+
+/// The pressure gradient `dU_i/dt = −Σ_j m_j (P_i/ρ_i² + P_j/ρ_j²) ∇_i Wc` (the stress
+/// divergence of [`crate::stress`] with `σ = −P I`, seed §3.5.1). With `ENERGY = true` it adds
+/// the compression work `du_i/dt = (P_i/ρ_i²) Σ_j m_j ⟨(v_i − v_j)·∇_i W3⟩`, which makes total
+/// energy `Σ m (½|U|² + u)` conserved pairwise. Docs page `axisymmetric.md`, §6.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RingPressure<const ENERGY: bool>;
+
+impl<const ENERGY: bool> PairTerm<DVec2> for RingPressure<ENERGY> {
+    #[inline(always)]
+    fn pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
+        let f = p.f;
+        let (ri, rj) = (f.rho[p.i], f.rho[p.j]);
+        let ai = f.p[p.i] / (ri * ri);
+        let aj = f.p[p.j] / (rj * rj);
+        let mj = f.m[p.j];
+        acc.dv -= p.grad * (mj * (ai + aj));
+        if ENERGY {
+            let (rp, vi, vj) = ring_pair(p);
+            acc.du += ai * continuity_pair(&rp, vi, vj, mj);
+        }
+    }
+}
+
+/// Monaghan's artificial viscosity (seed eqs. 53–54, as `sph_core::terms::MonaghanViscosity`)
+/// in the meridional plane: `μ_ij = h v_ij·x_ij/(|x_ij|² + 0.01h²)` for approaching pairs,
+/// `Π_ij = (−α c̄ μ + β μ²)/ρ̄`, `dU_i/dt −= Σ m_j Π_ij ∇_i Wc`. With `ENERGY = true` the
+/// matching heating is `du_i/dt += ½ Σ m_j Π_ij ⟨(v_i − v_j)·∇_i W3⟩` (ring-averaged, so total
+/// energy is conserved). Docs page `axisymmetric.md`, §6.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RingMonaghanViscosity<const ENERGY: bool> {
+    alpha: f64,
+    beta: f64,
+}
+
+impl<const ENERGY: bool> RingMonaghanViscosity<ENERGY> {
+    /// Validated constructor (`α, β ≥ 0`).
+    pub fn new(alpha: f64, beta: f64) -> Result<Self> {
+        Ok(Self { alpha: non_negative("alpha", alpha)?, beta: non_negative("beta", beta)? })
+    }
+}
+
+impl<const ENERGY: bool> PairTerm<DVec2> for RingMonaghanViscosity<ENERGY> {
+    #[inline(always)]
+    fn pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
+        let vr = p.v_ij.dot(p.x_ij);
+        if vr >= 0.0 {
+            return;
+        }
+        let f = p.f;
+        let mu = p.h * vr / (p.r2 + 0.01 * p.h * p.h);
+        let c_bar = 0.5 * (f.c[p.i] + f.c[p.j]);
+        let rho_bar = 0.5 * (f.rho[p.i] + f.rho[p.j]);
+        let pi_ij = (-self.alpha * c_bar * mu + self.beta * mu * mu) / rho_bar;
+        let mj = f.m[p.j];
+        acc.dv -= p.grad * (mj * pi_ij);
+        if ENERGY {
+            let (rp, vi, vj) = ring_pair(p);
+            acc.du += 0.5 * pi_ij * continuity_pair(&rp, vi, vj, mj);
+        }
+    }
+    fn artificial_viscosity(&self) -> (f64, f64) {
+        (self.alpha, self.beta)
+    }
+}
