@@ -4,11 +4,13 @@ e^{-b} I0(b) and 1 - I1(b)/I0(b) used by sph-axisym (docs page docs/src/axisymme
 
 Regions (b = beta):
   A  0 <= b < 1 : Taylor series in y = b^2/4 (exact rational coefficients, no fit);
-  B  1 <= b < 32: five octaves [2^k, 2^(k+1)), each split into 8 equal pieces; on each piece
-                  Chebyshev interpolants of degree 10 of i0e(b) and s1(b) = 1 - I1/I0 in the
+  B  1 <= b < 64: six octaves [2^k, 2^(k+1)), each split into 16 equal pieces; on each piece
+                  Chebyshev interpolants of degree 8 of i0e(b) and s1(b) = 1 - I1/I0 in the
                   local variable u in [-1, 1], converted to monomials in u;
-  C  b >= 32    : in x = 1/b, u = 64 x - 1 in [-1, 1]: degree-9 interpolants of
-                  G(x) = sqrt(2 pi b) i0e(b) and S(x) = b (1 - I1/I0).
+  C  b >= 64    : x = 1/b in (0, 1/64] split into 32 equal pieces; on each, degree-3
+                  interpolants of G(x) = sqrt(2 pi b) i0e(b) and S(x) = b (1 - I1/I0) in the
+                  local variable u in [-1, 1].
+Also the 256 values 2^(j/256) of the inline exponential (Tang's table method).
 Every interpolant is checked here against mpmath on a fine grid (max relative error printed);
 the Rust tests check the rounded f64 tables against tests/data/bessel_reference.csv.
 
@@ -18,10 +20,12 @@ import mpmath as mp
 
 mp.mp.dps = 90
 OUT = "src/bessel/tables.rs"
-NB = 11          # coefficients per piece in region B (degree 10)
-NC = 10          # coefficients in region C (degree 9)
-PIECES = 8       # pieces per octave in region B
-OCTAVES = 5      # [1,2), [2,4), [4,8), [8,16), [16,32)
+NB = 9           # coefficients per piece in region B (degree 8)
+NC = 4           # coefficients per piece in region C (degree 3)
+PC = 32          # pieces in region C
+PIECES = 16      # pieces per octave in region B
+OCTAVES = 6      # [1,2), [2,4), ..., [32,64)
+BC = 64          # start of region C
 NA = 11          # Taylor terms in region A
 
 
@@ -127,26 +131,34 @@ def main():
     print(f"region B: worst relative error of the rounded tables {float(worst):.3e}")
     out.append(rust_table("PIECE_I0E", f"Region B, i0e: {OCTAVES * PIECES} pieces x {NB} monomial coefficients in u.", i0e_b))
     out.append(rust_table("PIECE_S1", f"Region B, 1 - I1/I0: {OCTAVES * PIECES} pieces x {NB} monomial coefficients in u.", s1_b))
-    # Region C: x = 1/b in (0, 1/32], u = 64 x - 1.
-    def G(u):
-        x = (u + 1) / 64
+    # Region C: x = 1/b in (0, 1/BC], PC pieces of width 1/(BC PC).
+    def G(x):
         if x == 0:
             return mp.mpf(1)
         b = 1 / x
         return i0e(b) * mp.sqrt(2 * mp.pi * b)
 
-    def S(u):
-        x = (u + 1) / 64
+    def S(x):
         if x == 0:
             return mp.mpf(1) / 2
         b = 1 / x
         return s1(b) * b
 
-    cg, eg = fit(G, NC, check)
-    cs, es = fit(S, NC, check)
-    print(f"region C: relative errors {float(eg):.3e} (G), {float(es):.3e} (S)")
-    out.append(rust_array("ASYM_G", "Region C: sqrt(2 pi b) e^{-b} I0(b) as a polynomial in u = 64/b - 1.", cg))
-    out.append(rust_array("ASYM_S", "Region C: b (1 - I1(b)/I0(b)) as a polynomial in u = 64/b - 1.", cs))
+    worst = 0
+    g_c, s_c = [], []
+    w = mp.mpf(1) / (BC * PC)
+    for p in range(PC):
+        a = p * w
+        c1, e1 = fit(lambda u, a=a: G(a + w * (u + 1) / 2), NC, check)
+        c2, e2 = fit(lambda u, a=a: S(a + w * (u + 1) / 2), NC, check)
+        worst = max(worst, e1, e2)
+        g_c.append(c1)
+        s_c.append(c2)
+    print(f"region C: worst relative error of the rounded tables {float(worst):.3e}")
+    out.append(rust_table("ASYM_G", f"Region C: sqrt(2 pi b) e^(-b) I0(b), {PC} pieces in x = 1/b.", g_c))
+    out.append(rust_table("ASYM_S", f"Region C: b (1 - I1(b)/I0(b)), {PC} pieces in x = 1/b.", s_c))
+    exp2 = [float(mp.mpf(2) ** (mp.mpf(j) / 256)) for j in range(256)]
+    out.append(rust_array("EXP2_256", "2^(j/256), j = 0..255, correctly rounded (the inline exponential).", exp2))
     with open(OUT, "w") as f:
         f.write("\n".join(out))
     print(f"wrote {OUT}")

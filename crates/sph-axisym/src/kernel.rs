@@ -19,7 +19,9 @@
 //! discretisation error of every study, so the truncation never shows in a convergence or
 //! conservation figure. κ = 3 would be 1.8× cheaper but leaves a 1.2e-4–4.4e-4 mass defect.
 
-use crate::bessel::RingBessel;
+use crate::bessel::{ASYMPTOTIC_START, RingBessel, ScaledI0};
+use crate::error::{AxisymError, Result, positive, radius};
+use crate::fastexp::exp;
 use glam::DVec2;
 use sph_core::kernel::PairKernel;
 
@@ -57,18 +59,45 @@ pub struct RingPair {
     pub k: f64,
 }
 
+/// `1/h` and the Bessel quantities at `β = 2 r_i r_j/h²`. Far from the axis (`β ≥ 64`, the
+/// common case) the asymptotic form needs `1/√β = h/√(2 r_i r_j)`; it is computed beside
+/// `1/h`, not from it, so the exponential and the Bessel polynomials start in parallel.
+#[inline(always)]
+fn prepare(ri: f64, rj: f64, h: f64) -> (f64, RingBessel) {
+    let p2 = 2.0 * ri * rj;
+    let inv_h = 1.0 / h;
+    if p2 >= ASYMPTOTIC_START * h * h {
+        let s = h / p2.sqrt();
+        (inv_h, RingBessel::asymptotic(s, (h * h) / p2))
+    } else {
+        (inv_h, RingBessel::below_asymptotic(p2 * inv_h * inv_h))
+    }
+}
+
+/// As [`prepare`], the scaled `I0` only.
+#[inline(always)]
+fn prepare_value(ri: f64, rj: f64, h: f64) -> (f64, ScaledI0) {
+    let p2 = 2.0 * ri * rj;
+    let inv_h = 1.0 / h;
+    if p2 >= ASYMPTOTIC_START * h * h {
+        let s = h / p2.sqrt();
+        (inv_h, ScaledI0::asymptotic(s, s * s))
+    } else {
+        (inv_h, ScaledI0::at(p2 * inv_h * inv_h))
+    }
+}
+
 impl RingPair {
     /// Evaluates the pair at radii `ri, rj ≥ 0`, axial separation `dz = z_i − z_j`, smoothing
-    /// length `h > 0`. One `exp`, one piecewise polynomial evaluation.
+    /// length `h > 0`: one `exp`, one piecewise polynomial evaluation, and far from the axis
+    /// one `sqrt` and one division.
     #[inline(always)]
     pub fn new(ri: f64, rj: f64, dz: f64, h: f64) -> Self {
-        let inv_h = 1.0 / h;
+        let (inv_h, b) = prepare(ri, rj, h);
         let inv_h2 = inv_h * inv_h;
         let dr = ri - rj;
-        let beta = 2.0 * ri * rj * inv_h2;
-        let b = RingBessel::at(beta);
         let q = (dr * dr + dz * dz) * inv_h2;
-        let w = NORM_3D * inv_h2 * inv_h * b.i0e.mult * (-(q + b.i0e.shift)).exp();
+        let w = NORM_3D * inv_h2 * inv_h * b.i0e.mult * exp(-(q + b.i0e.shift));
         let k = -2.0 * inv_h2 * w;
         Self {
             w,
@@ -81,26 +110,36 @@ impl RingPair {
             k,
         }
     }
+
+    /// [`RingPair::new`] with its input checked: radii finite and `≥ 0`, `h` finite and `> 0`,
+    /// `dz` finite. The error names the field and the value.
+    pub fn checked(ri: f64, rj: f64, dz: f64, h: f64) -> Result<Self> {
+        radius(0, ri)?;
+        radius(1, rj)?;
+        positive("h", h)?;
+        if !dz.is_finite() {
+            return Err(AxisymError::InvalidParameter { field: "dz", value: dz, reason: "must be finite" });
+        }
+        Ok(Self::new(ri, rj, dz, h))
+    }
 }
 
 /// `Wc(r_i, r_j, d², h)` alone (the density pass): one `exp` and the scaled `I0`.
 #[inline(always)]
 pub fn ring_value(ri: f64, rj: f64, d2: f64, h: f64) -> f64 {
-    let inv_h = 1.0 / h;
+    let (inv_h, s) = prepare_value(ri, rj, h);
     let inv_h2 = inv_h * inv_h;
-    let s = crate::bessel::ScaledI0::at(2.0 * ri * rj * inv_h2);
-    NORM_3D * inv_h2 * inv_h * s.mult * (-(d2 * inv_h2 + s.shift)).exp()
+    NORM_3D * inv_h2 * inv_h * s.mult * exp(-(d2 * inv_h2 + s.shift))
 }
 
 /// `(∂Wc/∂r_i, ∂Wc/∂z_i)` alone (seed eqs. 154–155).
 #[inline(always)]
 pub fn ring_gradient(ri: f64, rj: f64, dz: f64, h: f64) -> DVec2 {
-    let inv_h = 1.0 / h;
+    let (inv_h, b) = prepare(ri, rj, h);
     let inv_h2 = inv_h * inv_h;
     let dr = ri - rj;
-    let b = RingBessel::at(2.0 * ri * rj * inv_h2);
     let q = (dr * dr + dz * dz) * inv_h2;
-    let k = -2.0 * NORM_3D * inv_h2 * inv_h2 * inv_h * b.i0e.mult * (-(q + b.i0e.shift)).exp();
+    let k = -2.0 * NORM_3D * inv_h2 * inv_h2 * inv_h * b.i0e.mult * exp(-(q + b.i0e.shift));
     DVec2::new(k * (dr + rj * b.s1), k * dz)
 }
 

@@ -1,1 +1,52 @@
-//! Petschek–Libersky axisymmetric SPH (in progress; see ARCHITECTURE.md).
+//! # sph-axisym
+//!
+//! Petschek–Libersky cylindrical (r–z) SPH on top of [`sph_core`]: particles are rings in the
+//! meridional half-plane (`x = r`, `y = z` of sph-core's 2D types), each carrying its whole
+//! ring's mass. The ring kernel is the azimuthal average of the 3D Gaussian,
+//! `Wc = e^{−d²/h²} e^{−β} I0(β)/(π^{3/2} h³)`, `β = 2 r_i r_j/h²` (seed §3.1, corrected), so
+//! `ρ_i = Σ m_j Wc` is the 3D density and every pair term is the ring average of a 3D SPH sum.
+//!
+//! * [`bessel`] — overflow-free `e^{−β}I0(β)` and the ratios `I1/I0`, `I2/I0`, `I3/I0` to
+//!   ~1e-16 for `β ∈ [0, 1e12]`;
+//! * [`kernel`] — [`RingKernel`] (a [`sph_core::kernel::PairKernel`], so the core solver's
+//!   summation density, cell list and integrators work unchanged) and [`RingPair`];
+//! * [`stress`] — `a_r`, `a_z` from `(σ_rr, σ_θθ, σ_zz, σ_rz)` (seed §3.5.1, corrected);
+//! * [`strain`] — `ε̇_rr, ε̇_θθ, ε̇_zz, ε̇_rz`, the density rate and `Ω^θ` (seed §3.5.2–3.5.3);
+//! * [`terms`] — pair terms for the core solver: continuity, pressure with compression work,
+//!   Monaghan viscosity with heating, all ring-averaged;
+//! * [`fastexp`] — the inline exponential of the hot loop;
+//! * [`quadrature`] — brute-force azimuthal quadrature of 3D SPH sums (the reference);
+//! * [`setup`] — validated ring particles, ring lattices, the axis domain.
+//!
+//! The derivation is on the docs page `axisymmetric.md`; seed corrections are in `errata.md`.
+//!
+//! ```
+//! use sph_axisym::{RingPair, bessel};
+//! // On the axis the ring kernel is the 3D Gaussian; far from it the ratios stay finite.
+//! let p = RingPair::new(0.0, 0.5, 0.0, 0.4);
+//! assert_eq!(p.grad_i.x, 0.0);
+//! let far = bessel::ratios(1e12);
+//! assert!(far.i0e > 0.0 && far.s1 > 0.0 && far.r1 < 1.0);
+//! ```
+
+pub mod bessel;
+pub mod error;
+pub mod fastexp;
+pub mod kernel;
+pub mod quadrature;
+pub mod setup;
+pub mod strain;
+pub mod stress;
+pub mod terms;
+
+pub use error::{AxisymError, Result};
+pub use kernel::{KAPPA, RingKernel, RingPair};
+pub use setup::{RingLattice, axis_domain, axis_domain_periodic_z, ring_particles};
+pub use strain::{StrainRate, strain_rates};
+pub use stress::{AxiStress, stress_acceleration};
+pub use terms::{RingContinuity, RingMonaghanViscosity, RingPressure};
+
+/// The README's example, compiled and run as a doc test.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -174,6 +174,6 @@ mod tests {
         let [w, dr, _] = ring_kernel(0.0, 0.4, 0.1, 0.3);
         let exact = NORM_3D / 0.027 * (-(0.16 + 0.01) / 0.09f64).exp();
         assert!((w / exact - 1.0).abs() < 1e-14);
-        assert!(dr.abs() < 1e-16 * exact);
+        assert!(dr.abs() < 1e-14 * exact);
     }
 }

@@ -77,6 +77,12 @@ pub enum SphError {
         /// Which check fired.
         reason: &'static str,
     },
+    /// A ghost source (a walls crate) failed; its message names the wall or body.
+    #[error("boundary: {message}")]
+    GhostSource {
+        /// The ghost source's own error message.
+        message: String,
+    },
     /// A time step could not be chosen (no finite criterion, or below the floor).
     #[error("time step {dt} at t = {time} is not usable ({reason})")]
     BadTimeStep {

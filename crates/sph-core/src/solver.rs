@@ -444,11 +444,17 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         let nf = p.n_fluid();
         let (alpha, _beta) = self.terms.artificial_viscosity();
         let av = 1.0 + 1.2 * alpha;
-        let nu = self.terms.kinematic_viscosity();
+        let nu_terms = self.terms.kinematic_viscosity();
+        // A Newtonian stress model carries its own viscosity (μ/ρ per particle).
+        let mu_stress = match self.config.stress {
+            StressModel::Newtonian { mu } if T::NEEDS_STRESS => mu,
+            _ => 0.0,
+        };
         let dt = (0..nf)
             .into_par_iter()
             .map(|k| {
                 let h = p.h[k];
+                let nu = nu_terms.max(mu_stress / p.rho[k]);
                 let mut dt = ts.cfl * h / (av * p.c[k] + p.v[k].norm());
                 let a = self.rates[k].dv.norm();
                 if a > 0.0 {

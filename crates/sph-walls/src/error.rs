@@ -41,25 +41,6 @@ pub enum WallError {
 
 impl From<WallError> for sph_core::SphError {
     fn from(e: WallError) -> Self {
-        // The core error type names a parameter; keep the wall's message in `reason` by
-        // mapping to the closest variant without losing the value.
-        match e {
-            WallError::BadGeometry { value, .. } => sph_core::SphError::InvalidParameter {
-                name: "wall geometry",
-                value,
-                reason: "degenerate or inconsistent wall (see sph-walls)",
-            },
-            WallError::NonFiniteMotion { value, time, .. } => sph_core::SphError::Diverged {
-                step: 0,
-                time,
-                id: u64::MAX,
-                field: "wall motion",
-                value,
-                reason: "a prescribed wall motion is not finite",
-            },
-            WallError::InvalidParameter { name, value, reason } => {
-                sph_core::SphError::InvalidParameter { name, value, reason }
-            }
-        }
+        sph_core::SphError::GhostSource { message: e.to_string() }
     }
 }

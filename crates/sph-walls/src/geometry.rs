@@ -17,6 +17,9 @@ pub struct Projection<V> {
     /// Curvature at `p`: `+1/R` where the wall is concave toward the fluid (fluid inside a
     /// circle), `−1/R` where convex, 0 for flat walls.
     pub curvature: f64,
+    /// Unit tangent of the curved direction (the azimuth of a circle or cylinder); zero for
+    /// flat walls.
+    pub curved_tangent: V,
 }
 
 /// A wall surface in its body frame.
@@ -79,7 +82,13 @@ impl WallGeometry<f64> for PointWall {
         (self.at, self.at)
     }
     fn project_unbounded(&self, x: f64) -> Projection<f64> {
-        Projection { point: self.at, normal: self.normal, distance: (x - self.at) * self.normal, curvature: 0.0 }
+        Projection {
+            point: self.at,
+            normal: self.normal,
+            distance: (x - self.at) * self.normal,
+            curvature: 0.0,
+            curved_tangent: 0.0,
+        }
     }
 }
 
@@ -101,7 +110,7 @@ impl Segment {
         check_finite(&name, "endpoint b", b)?;
         check_finite(&name, "normal", normal)?;
         let length = (b - a).length();
-        if !(length > 0.0) {
+        if length.is_nan() || length <= 0.0 {
             return Err(WallError::BadGeometry { wall: name, what: "length", value: length, reason: "must be > 0" });
         }
         check_unit(&name, "|normal|", normal.length())?;
@@ -134,7 +143,13 @@ impl WallGeometry<DVec2> for Segment {
     fn project_unbounded(&self, x: DVec2) -> Projection<DVec2> {
         let s = (x - self.a).dot(self.t);
         let p = self.a + self.t * s;
-        Projection { point: p, normal: self.normal, distance: (x - p).dot(self.normal), curvature: 0.0 }
+        Projection {
+            point: p,
+            normal: self.normal,
+            distance: (x - p).dot(self.normal),
+            curvature: 0.0,
+            curved_tangent: DVec2::ZERO,
+        }
     }
 }
 
@@ -178,7 +193,7 @@ impl WallGeometry<DVec2> for Circle {
         let p = self.centre + radial * self.radius;
         let (normal, curvature) =
             if self.fluid_inside { (-radial, 1.0 / self.radius) } else { (radial, -1.0 / self.radius) };
-        Projection { point: p, normal, distance: (x - p).dot(normal), curvature }
+        Projection { point: p, normal, distance: (x - p).dot(normal), curvature, curved_tangent: radial.perp() }
     }
 }
 
@@ -205,7 +220,7 @@ impl Rectangle {
         check_finite(&name, "normal", normal)?;
         let (lu, lv) = (u.length(), v.length());
         for (what, l) in [("|u|", lu), ("|v|", lv)] {
-            if !(l > 0.0) {
+            if l.is_nan() || l <= 0.0 {
                 return Err(WallError::BadGeometry { wall: name, what, value: l, reason: "must be > 0" });
             }
         }
@@ -243,7 +258,13 @@ impl WallGeometry<DVec3> for Rectangle {
     }
     fn project_unbounded(&self, x: DVec3) -> Projection<DVec3> {
         let d = (x - self.origin).dot(self.normal);
-        Projection { point: x - self.normal * d, normal: self.normal, distance: d, curvature: 0.0 }
+        Projection {
+            point: x - self.normal * d,
+            normal: self.normal,
+            distance: d,
+            curvature: 0.0,
+            curved_tangent: DVec3::ZERO,
+        }
     }
 }
 
@@ -304,7 +325,8 @@ impl WallGeometry<DVec3> for Cylinder {
         let p = self.base + self.axis * s + radial * self.radius;
         let (normal, curvature) =
             if self.fluid_inside { (-radial, 1.0 / self.radius) } else { (radial, -1.0 / self.radius) };
-        Projection { point: p, normal, distance: (x - p).dot(normal), curvature }
+        let azimuth = self.axis.cross(radial);
+        Projection { point: p, normal, distance: (x - p).dot(normal), curvature, curved_tangent: azimuth }
     }
 }
 

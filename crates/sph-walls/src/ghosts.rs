@@ -11,7 +11,8 @@
 //!   integrated through the Tait law along the mirror segment (seed eqs. 69–72, completed:
 //!   the seed keeps half the Coriolis term and no curvature term; γ = 1 is the exponential
 //!   limit of eq. 70);
-//! - the mass, smoothing length and internal energy of `i` (volume `m/ρ_G`).
+//! - the mass, smoothing length and internal energy of `i` (volume `m/ρ_G`); on curved walls
+//!   the mass is scaled by the mirror map's Jacobian (see [`Walls`] internals, `mirror`).
 //!
 //! Corners compose the mirrors: a particle near two walls also gets the image through both
 //! (a point image at a 90° corner), near three walls in 3D the vertex image too. An image is
@@ -60,11 +61,12 @@ impl GhostDensity {
                 if (gamma - 1.0).abs() < 1e-12 {
                     rho_i * (s / (c0 * c0)).exp()
                 } else {
+                    // ρ_G = ρ_i [1 + (γ−1)(ρ0/ρ_i)^{γ−1} S/c0²]^{1/(γ−1)}, in log form so γ → 1
+                    // keeps its digits. Deep tension below the cavitation limit keeps a tiny
+                    // positive density instead of NaN; the health check reports the fluid state.
                     let g1 = gamma - 1.0;
-                    let base = rho_i.powf(g1) + g1 * rho0.powf(g1) * s / (c0 * c0);
-                    // Deep tension below the cavitation limit: keep a tiny positive density
-                    // rather than NaN; the health check reports the fluid state that caused it.
-                    base.max(1e-300).powf(1.0 / g1)
+                    let arg = g1 * (rho0 / rho_i).powf(g1) * s / (c0 * c0);
+                    rho_i * ((arg.max(-1.0 + 1e-15)).ln_1p() / g1).exp()
                 }
             }
         }
@@ -223,32 +225,60 @@ impl<V: Vector> Walls<V> {
             normal: st.rotation.mul_vec(p.normal),
             distance: p.distance,
             curvature: p.curvature,
+            curved_tangent: st.rotation.mul_vec(p.curved_tangent),
         })
     }
 
     /// Mirrors the state `(x, v)` of a particle (or of an earlier image) through one wall;
-    /// returns the image position, velocity and the increment of `S`.
-    fn mirror(&self, slip: Slip, st: &MotionState<V>, proj: &Projection<V>, x: V, v: V, v_src: V) -> (V, V, f64) {
+    /// returns the image position, velocity, the increment of `S` and the mass factor.
+    ///
+    /// On a curved wall the mirror map stretches the azimuthal direction by
+    /// `J = (1 + κd)/(1 − κd)` (the ratio of the radii of image and source), so the ghost
+    /// carries `J` times the mass (the ghost layer keeps the fluid's number density) and the
+    /// free-slip mirror scales the relative azimuthal velocity by `J`: zero shear on a curved
+    /// wall is `∂(u_θ/r)/∂r = 0`, not `∂u_θ/∂r = 0`. On flat walls `J = 1` and this is the
+    /// flat free-slip mirror `v_G = v_w(x_G) + M (v_i − v_w(x_i))`.
+    fn mirror(
+        &self,
+        slip: Slip,
+        st: &MotionState<V>,
+        proj: &Projection<V>,
+        x: V,
+        v: V,
+        src: (V, V),
+    ) -> (V, V, f64, f64) {
         let n = proj.normal;
         let xg = proj.point * 2.0 - x;
         let vw_p = st.velocity_at(proj.point);
+        let kd = proj.curvature * proj.distance;
+        let jac = (1.0 + kd) / (1.0 - kd).max(1e-3);
         let vg = match slip {
             Slip::NoSlip => vw_p * 2.0 - v,
             Slip::FreeSlip => {
                 let rel = v - st.velocity_at(x);
-                st.velocity_at(xg) + rel - n * (2.0 * rel.dot(n))
+                let t = proj.curved_tangent;
+                let mirrored = rel - n * (2.0 * rel.dot(n));
+                st.velocity_at(xg) + mirrored + t * ((jac - 1.0) * rel.dot(t))
             }
         };
-        // Normal pressure gradient over ρ at the foot point.
-        let mut k = (self.gravity - st.acceleration_at(proj.point)).dot(n);
-        if slip == Slip::FreeSlip {
-            let rel = v_src - vw_p;
-            k += 2.0 * rel.dot(st.spin.mul_vec(n));
-            let tangential = rel - n * rel.dot(n);
-            k -= proj.curvature * tangential.norm2();
-        }
+        // Normal pressure gradient over ρ at the foot point, with the fluid's slip `v − v_w`
+        // at the wall: zero on a no-slip wall (so the condition is (g − a_w)·n), and on a
+        // free-slip wall the particle's relative velocity carried to the wall with the same
+        // relative angular velocity (× 1/(1 − κd)), which is exact for fluid at rest in a
+        // spinning drum and for fluid turning with it.
+        let rel = match slip {
+            Slip::NoSlip => V::zero(),
+            Slip::FreeSlip => {
+                let r = src.1 - st.velocity_at(src.0);
+                let t = proj.curved_tangent;
+                r + t * ((1.0 / (1.0 - kd).max(1e-3) - 1.0) * r.dot(t))
+            }
+        };
+        let tangential = rel - n * rel.dot(n);
+        let k = (self.gravity - st.acceleration_at(proj.point)).dot(n) + 2.0 * rel.dot(st.spin.mul_vec(n))
+            - proj.curvature * tangential.norm2();
         let delta = (xg - x).dot(n); // = −2 d
-        (xg, vg, k * delta)
+        (xg, vg, k * delta, jac)
     }
 }
 
@@ -279,9 +309,13 @@ impl<V: Vector> GhostSource<V> for Walls<V> {
                 for &j in &found {
                     let x = particles.x[j];
                     let Some(proj) = self.project(bi, wi, &st, x, true) else { continue };
-                    let reach_j = self.support * particles.h[j];
+                    // A neighbour with a larger h may need this ghost: reach with (h_j + h_max)/2.
+                    let reach_j = self.support * 0.5 * (particles.h[j] + h_max);
                     if proj.distance <= 0.0 {
                         self.stats.penetrations += 1;
+                    } else if proj.curvature * proj.distance <= -0.5 {
+                        // Fluid outside a convex wall farther than R/2: the mirror would pass
+                        // the centre of curvature. Curved obstacles need R ≥ 2 kernel supports.
                     } else if proj.distance < reach_j {
                         self.contacts.push(Contact { particle: j as u32, body: bi as u16, wall: wi as u16, proj });
                     }
@@ -314,8 +348,8 @@ impl<V: Vector> GhostSource<V> for Walls<V> {
             for c in &contacts[k..end] {
                 let b = c.body as usize;
                 let st = self.states[b];
-                let (xg, vg, s) = self.mirror(self.bodies[b].slip, &st, &c.proj, xi, vi, vi);
-                self.push(particles, i, &base, xg, vg, s, false);
+                let (xg, vg, s, jac) = self.mirror(self.bodies[b].slip, &st, &c.proj, xi, vi, (xi, vi));
+                self.push(particles, i, &base, xg, vg, s, jac, false);
             }
             // Corner images: compose the mirrors of two (and in 3D three) non-parallel walls.
             let group = &contacts[k..end];
@@ -361,10 +395,11 @@ impl<V: Vector> Walls<V> {
         x: V,
         v: V,
         s: f64,
+        mass_factor: f64,
         corner: bool,
     ) {
         let rho = self.density.extrapolate(base.rho, s);
-        particles.push_ghost(particles.id[i], &ParticleInit { x, v, rho, ..*base });
+        particles.push_ghost(particles.id[i], &ParticleInit { x, v, rho, m: base.m * mass_factor, ..*base });
         self.records.push(GhostRecord { source: i as u32, s });
         self.stats.ghosts += 1;
         if corner {
@@ -375,7 +410,7 @@ impl<V: Vector> Walls<V> {
     /// The image of particle `i` through the walls of `chain`, in order; kept only if it
     /// lies behind every one of them.
     fn corner(&mut self, particles: &mut Particles<V>, i: usize, base: &ParticleInit<V>, chain: &[Contact<V>]) {
-        let (mut x, mut v, mut s) = (base.x, base.v, 0.0);
+        let (mut x, mut v, mut s, mut mass) = (base.x, base.v, 0.0, 1.0);
         for (n, c) in chain.iter().enumerate() {
             let b = c.body as usize;
             let st = self.states[b];
@@ -390,10 +425,11 @@ impl<V: Vector> Walls<V> {
             if proj.distance <= 0.0 {
                 return;
             }
-            let (xg, vg, ds) = self.mirror(self.bodies[b].slip, &st, &proj, x, v, base.v);
+            let (xg, vg, ds, jac) = self.mirror(self.bodies[b].slip, &st, &proj, x, v, (base.x, base.v));
             x = xg;
             v = vg;
             s += ds;
+            mass *= jac;
         }
         for c in chain {
             let b = c.body as usize;
@@ -403,7 +439,7 @@ impl<V: Vector> Walls<V> {
                 _ => return,
             }
         }
-        self.push(particles, i, base, x, v, s, true);
+        self.push(particles, i, base, x, v, s, mass, true);
     }
 }
 
@@ -420,4 +456,26 @@ fn world_bounds<V: Vector>(b: (V, V), reference: V, st: &MotionState<V>) -> (V, 
         }
     }
     (lo, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Circle;
+    use glam::DVec2;
+
+    #[test]
+    fn ghost_of_a_particle_in_a_spinning_drum_continues_solid_rotation() {
+        let drum = Circle::new("drum", DVec2::ZERO, 1.0, true).unwrap();
+        let mut walls = Walls::new(3.0, DVec2::ZERO, GhostDensity::Mirror)
+            .unwrap()
+            .with_body(WallBody::new("drum", Motion::spin(DVec2::ZERO, 2.0), Slip::NoSlip).with_wall(drum));
+        let init =
+            [ParticleInit { x: DVec2::new(0.9, 0.0), v: DVec2::new(0.0, 1.8), m: 1.0, rho: 1.0, h: 0.1, u: 0.0 }];
+        let mut p = Particles::from_init(&init).unwrap();
+        walls.generate(0.37, &mut p).unwrap();
+        assert_eq!(p.len(), 2);
+        assert!((p.x[1] - DVec2::new(1.1, 0.0)).length() < 1e-12, "{:?}", p.x[1]);
+        assert!((p.v[1] - DVec2::new(0.0, 2.2)).length() < 1e-12, "{:?}", p.v[1]);
+    }
 }

@@ -18,7 +18,9 @@
 //! - a drum spinning at Ω with the fluid in solid-body rotation (no-slip) under gravity:
 //!   enthalpy `Ω²r²/2 + g·x`, exact because the integrand is linear along the mirror path;
 //! - a frictionless (free-slip) spinning drum with the fluid at rest: the Coriolis,
-//!   centripetal and curvature terms cancel and the ghost density is the hydrostatic one.
+//!   centripetal and curvature terms cancel and the ghost density is the hydrostatic one;
+//! - on no-slip walls (a moving, turning box with a drum in it) the ghost density does not
+//!   depend on the fluid velocity: the condition reduces to `ρ (g − a_w)·n` there.
 //!
 //! The linear pressure `ρ0 g (H − y)` is the incompressible limit of the profile: the
 //! ghost pressure matches it to `O(g H/c0²)`, which is checked too.
@@ -117,12 +119,12 @@ proptest! {
         let place_rigid = Rigid2 { c, th0: tilt, ..Rigid2::REST };
         let slip = if free { Slip::FreeSlip } else { Slip::NoSlip };
         // World free-surface level: the tank's body point (w/2, depth).
-        let surface = place_rigid.to_world(0.0, DVec2::new(0.5 * w, depth)).y;
+        let surface = place_rigid.world_point(0.0, DVec2::new(0.5 * w, depth)).y;
         let profile = |x: DVec2| tait_profile(rho0, c0, gamma, g * (surface - x.y));
         let states: Vec<_> = parts
             .iter()
             .map(|&(kx, ky, d1, d2, u, h)| {
-                let x = place_rigid.to_world(0.0, place((kx, ky), d1, d2, u, h, w, depth));
+                let x = place_rigid.world_point(0.0, place((kx, ky), d1, d2, u, h, w, depth));
                 (x, DVec2::ZERO, profile(x), h)
             })
             .collect();
@@ -155,7 +157,7 @@ proptest! {
         let c0 = cfac * (g * l).sqrt();
         let place_rigid = Rigid3 { c, k: axis, th0: tilt, ..Rigid3::REST };
         let slip = if free { Slip::FreeSlip } else { Slip::NoSlip };
-        let surface = place_rigid.to_world(0.0, DVec3::new(0.5, 0.5, 0.9)).z;
+        let surface = place_rigid.world_point(0.0, DVec3::new(0.5, 0.5, 0.9)).z;
         let profile = |x: DVec3| tait_profile(rho0, c0, gamma, g * (surface - x.z));
         let states: Vec<_> = parts
             .iter()
@@ -170,7 +172,7 @@ proptest! {
                     1 => l - f[a] * reach,
                     _ => f[a] * l,
                 }));
-                let x = place_rigid.to_world(0.0, b);
+                let x = place_rigid.world_point(0.0, b);
                 (x, DVec3::ZERO, profile(x), h)
             })
             .collect();
@@ -232,39 +234,109 @@ proptest! {
         }
     }
 
-    /// A no-slip drum spinning at Ω, the fluid in solid-body rotation, under gravity; and
-    /// the same drum frictionless (free-slip) with the fluid at rest.
+    /// A no-slip drum spinning at Ω, the fluid in solid-body rotation with it, under gravity:
+    /// the fluid does not slip, so `∂p/∂n = ρ (g − a_w)·n` and the ghost density is exact.
     #[test]
-    fn prop_spinning_drum_2d(
+    fn prop_no_slip_drum_in_solid_body_rotation(
         gamma in gamma(), omega in -3.0f64..3.0, g in 0.0f64..5.0, radius in 0.5f64..2.0, cfac in 5.0f64..20.0,
-        centre in vec2(2.0), t in 0.0..2.0, free in any::<bool>(),
-        parts in prop::collection::vec((0.0..2.0 * PI, 0.01..0.99, 0.02..0.1), 1..12),
+        centre in vec2(2.0), t in 0.0..2.0, parts in drum_particles(),
     ) {
-        let rho0 = 1000.0;
-        let c0 = cfac * (g * radius + omega * omega * radius * radius).sqrt().max(1.0);
-        let gravity = DVec2::new(0.0, -g);
-        let slip = if free { Slip::FreeSlip } else { Slip::NoSlip };
-        // Free-slip: the fluid stays at rest, so only gravity sets the pressure.
-        let spin = if free { 0.0 } else { omega };
-        let profile = |x: DVec2| {
-            let r = x - centre;
-            tait_profile(rho0, c0, gamma, 0.5 * spin * spin * r.length_squared() + gravity.dot(r))
-        };
-        let states: Vec<_> = parts
-            .iter()
-            .map(|&(phi, df, h)| {
-                let x: DVec2 = centre + DVec2::from_angle(phi) * (radius - df * SUPPORT * h);
-                (x, (x - centre).perp() * spin, profile(x), h)
-            })
-            .collect();
-        let mut p = fluid(&states);
-        let drum = WallBody::new("drum", Motion::spin(centre, omega), slip)
-            .with_wall(Circle::new("rim", centre, radius, true).unwrap());
-        let mut walls = Walls::new(SUPPORT, gravity, GhostDensity::Tait { rho0, c0, gamma }).unwrap().with_body(drum);
-        walls.generate(t, &mut p).unwrap();
-        prop_assert_eq!(walls.stats().ghosts, parts.len());
-        check_ghost_densities(&p, profile);
+        drum_case(Slip::NoSlip, gamma, omega, g, radius, cfac, centre, t, &parts);
     }
+
+    /// A frictionless (free-slip) drum spinning at Ω with the fluid at rest, under gravity:
+    /// the Coriolis, wall-acceleration and curvature terms cancel, and the ghost density is
+    /// the hydrostatic one.
+    #[test]
+    fn prop_free_slip_drum_with_fluid_at_rest(
+        gamma in gamma(), omega in -3.0f64..3.0, g in 0.0f64..5.0, radius in 0.5f64..2.0, cfac in 5.0f64..20.0,
+        centre in vec2(2.0), t in 0.0..2.0, parts in drum_particles(),
+    ) {
+        drum_case(Slip::FreeSlip, gamma, omega, g, radius, cfac, centre, t, &parts);
+    }
+
+    /// On a no-slip wall the fluid does not slip, so the ghost density does not depend on
+    /// the fluid particle's velocity (`∂p/∂n = ρ (g − a_w)·n`), however the wall moves.
+    #[test]
+    fn prop_no_slip_ghost_density_ignores_the_fluid_velocity(
+        motion in rigid2(), t in 0.0..2.0, g in vec2(10.0), c0 in 20.0..60.0, gamma in gamma(),
+        parts in prop::collection::vec((0.02..0.98, 0.02..0.98, vec2(3.0), 0.02..0.1), 1..10),
+    ) {
+        // A unit box and a drum inside it, both moving with `motion`.
+        let body = || {
+            let corners = [DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y];
+            let mut b = WallBody::new("box", motion.motion(), Slip::NoSlip);
+            for k in 0..4 {
+                let (p0, p1) = (corners[k], corners[(k + 1) % 4]);
+                b = b.with_wall(Segment::new(format!("side {k}"), p0, p1, (p1 - p0).normalize().perp()).unwrap());
+            }
+            b.with_wall(Circle::new("drum", DVec2::splat(0.5), 0.5, true).unwrap())
+        };
+        let density = GhostDensity::Tait { rho0: 1000.0, c0, gamma };
+        let run = |with_velocity: bool| {
+            let states: Vec<_> = parts
+                .iter()
+                .map(|&(u, s, v, h)| {
+                    let x = motion.world_point(t, DVec2::new(u, s));
+                    let v = if with_velocity { v } else { motion.wall_velocity(t, x) };
+                    (x, v, 1000.0, h)
+                })
+                .collect();
+            let mut p = fluid(&states);
+            Walls::new(SUPPORT, g, density).unwrap().with_body(body()).generate(t, &mut p).unwrap();
+            p
+        };
+        let (moving, with_wall) = (run(true), run(false));
+        prop_assert_eq!(moving.len(), with_wall.len());
+        for k in moving.n_fluid()..moving.len() {
+            prop_assert_eq!(moving.x[k], with_wall.x[k]);
+            let rel = moving.rho[k] / with_wall.rho[k] - 1.0;
+            prop_assert!(rel.abs() < 1e-14, "ghost {} at {:?}: rho {} with the fluid's own velocity, {} with the wall's",
+                k, moving.x[k], moving.rho[k], with_wall.rho[k]);
+        }
+    }
+}
+
+fn drum_particles() -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
+    prop::collection::vec((0.0..2.0 * PI, 0.01..0.99, 0.02..0.1), 1..12)
+}
+
+/// A drum of radius `radius` about `centre` spinning at `omega` under gravity `g`; with
+/// no-slip walls the fluid turns with it, with free-slip walls it stays at rest. Every
+/// ghost density must be the exact profile: enthalpy `Ω²r²/2 + g·x` (Ω = 0 at rest).
+fn drum_case(
+    slip: Slip,
+    gamma: f64,
+    omega: f64,
+    g: f64,
+    radius: f64,
+    cfac: f64,
+    centre: DVec2,
+    t: f64,
+    parts: &[(f64, f64, f64)],
+) {
+    let rho0 = 1000.0;
+    let c0 = cfac * (g * radius + omega * omega * radius * radius).sqrt().max(1.0);
+    let gravity = DVec2::new(0.0, -g);
+    let spin = if slip == Slip::FreeSlip { 0.0 } else { omega };
+    let profile = |x: DVec2| {
+        let r = x - centre;
+        tait_profile(rho0, c0, gamma, 0.5 * spin * spin * r.length_squared() + gravity.dot(r))
+    };
+    let states: Vec<_> = parts
+        .iter()
+        .map(|&(phi, df, h)| {
+            let x: DVec2 = centre + DVec2::from_angle(phi) * (radius - df * SUPPORT * h);
+            (x, (x - centre).perp() * spin, profile(x), h)
+        })
+        .collect();
+    let mut p = fluid(&states);
+    let drum = WallBody::new("drum", Motion::spin(centre, omega), slip)
+        .with_wall(Circle::new("rim", centre, radius, true).unwrap());
+    let mut walls = Walls::new(SUPPORT, gravity, GhostDensity::Tait { rho0, c0, gamma }).unwrap().with_body(drum);
+    walls.generate(t, &mut p).unwrap();
+    assert_eq!(walls.stats().ghosts, parts.len());
+    check_ghost_densities(&p, profile);
 }
 
 /// The test's own profile is the hydrostatic solution of sph-core's Tait law: the pressure

@@ -8,15 +8,21 @@
 //! wall (kinematics computed here, independently of the crate) and check, for every ghost
 //! that [`GhostSource::generate`] appends after `n_fluid()`:
 //! - exactly one ghost per particle (a single wall), carrying its source's id (ghost bit
-//!   set), mass, smoothing length and energy;
+//!   set), smoothing length and energy, and its mass (flat walls) or `J` times its mass on
+//!   a curved wall, `J = r_G/r_i` the ratio of the image's and the source's distances from
+//!   the centre or axis (the Jacobian of the mirror map);
 //! - position: the mirror image `x_G = 2 x_p − x_i`;
 //! - no-slip: `(v_i + v_G)/2 = v_w(x_p)`;
 //! - free-slip: relative to the wall velocity field at each point,
 //!   `v_G − v_w(x_G) = M (v_i − v_w(x_i))`, `M = I − 2 n nᵀ`: the tangential relative
-//!   velocity is kept and the normal one reversed;
+//!   velocity is kept and the normal one reversed. On a curved wall the azimuthal relative
+//!   velocity is scaled by `J` instead (zero shear there is `∂(u_θ/r)/∂r = 0`), the axial
+//!   one kept; so a frictionless drum spinning about its centre leaves fluid at rest with
+//!   ghosts at rest, and a fixed one leaves a rigid rotation with rigidly rotating ghosts;
 //! - a ghost of a ghost is the particle: mirroring the ghosts through the same wall seen
-//!   from the other side (normal flipped, same motion) gives back `x_i` and `v_i`, and for
-//!   no-slip walls the density too (`S` changes sign).
+//!   from the other side (normal flipped, same motion) gives back `x_i` and `v_i`, and,
+//!   where the wall does not turn (no Coriolis term) and the slip is unchanged by the
+//!   mirror (flat walls, or no-slip), the density too (`S` changes sign).
 //!
 //! Also: [`GhostSource::refresh`] gives the densities a fresh generation would, and a warm
 //! [`Walls`] reproduces a cold one bit for bit.
@@ -41,11 +47,28 @@ fn walls<V: Vector>(gravity: V, c0: f64, body: WallBody<V>) -> Walls<V> {
     Walls::new(SUPPORT, gravity, GhostDensity::Tait { rho0: 1000.0, c0, gamma: 7.0 }).unwrap().with_body(body)
 }
 
+/// What a particle's single image must be: the world foot point and normal, and for a
+/// curved wall the Jacobian `J = r_G/r_i` and the unit azimuthal direction (`J = 1`, no
+/// direction, on a flat wall).
+#[derive(Clone, Copy, Debug)]
+struct Expect<V> {
+    foot: V,
+    normal: V,
+    jac: f64,
+    azimuth: V,
+}
+
+impl<V: Vector> Expect<V> {
+    fn flat(foot: V, normal: V) -> Self {
+        Self { foot, normal, jac: 1.0, azimuth: V::zero() }
+    }
+}
+
 /// Checks the single images of every particle against the expected world foot point and
 /// normal; returns the ghost states `(x, v, rho, h)` in source order.
 fn check_single_images<V: Vector>(
     p: &Particles<V>,
-    expect: &[(V, V)],
+    expect: &[Expect<V>],
     slip: Slip,
     vw: impl Fn(V) -> V,
 ) -> Vec<(V, V, f64, f64)> {
@@ -53,21 +76,28 @@ fn check_single_images<V: Vector>(
     assert_eq!(nf, expect.len());
     let by_src = ghosts_by_source(p);
     let mut out = Vec::new();
-    for (i, &(foot, n)) in expect.iter().enumerate() {
+    for (i, e) in expect.iter().enumerate() {
         assert_eq!(by_src[i].len(), 1, "particle {i} has {} ghosts, expected 1", by_src[i].len());
         let g = by_src[i][0];
+        let n = e.normal;
         assert_eq!(p.id[g], p.id[i] | GHOST_BIT);
-        assert_eq!((p.m[g], p.h[g], p.u[g]), (p.m[i], p.h[i], p.u[i]), "ghost {g} must copy m, h, u");
+        assert_eq!((p.h[g], p.u[g]), (p.h[i], p.u[i]), "ghost {g} must copy h and u");
+        let mass_ratio = p.m[g] / p.m[i];
+        assert!((mass_ratio - e.jac).abs() <= 1e-12 * e.jac, "ghost {g}: mass ratio {mass_ratio}, expected {}", e.jac);
         let (xi, vi, xg, vg) = (p.x[i], p.v[i], p.x[g], p.v[g]);
-        assert_close("mirror position 2 x_p − x_i", xg, foot * 2.0 - xi, TOL_X);
+        assert_close("mirror position 2 x_p − x_i", xg, e.foot * 2.0 - xi, TOL_X);
         match slip {
-            Slip::NoSlip => assert_close("no-slip (v_i + v_G)/2", (vi + vg) * 0.5, vw(foot), TOL_V),
+            Slip::NoSlip => assert_close("no-slip (v_i + v_G)/2", (vi + vg) * 0.5, vw(e.foot), TOL_V),
             Slip::FreeSlip => {
                 let (ri, rg) = (vi - vw(xi), vg - vw(xg));
-                assert_close("free-slip relative velocity", rg, reflect(ri, n), TOL_V);
+                let az = e.azimuth;
+                let expect_rg = reflect(ri, n) + az * ((e.jac - 1.0) * ri.dot(az));
+                assert_close("free-slip relative velocity", rg, expect_rg, TOL_V);
                 assert!((rg.dot(n) + ri.dot(n)).abs() <= TOL_V, "normal relative velocity reversed");
-                let (ti, tg) = (ri - n * ri.dot(n), rg - n * rg.dot(n));
+                // The tangential part other than the azimuth is kept.
+                let (ti, tg) = (ri - n * ri.dot(n) - az * ri.dot(az), rg - n * rg.dot(n) - az * rg.dot(az));
                 assert_close("tangential relative velocity kept", tg, ti, TOL_V);
+                assert!((rg.dot(az) - e.jac * ri.dot(az)).abs() <= TOL_V, "azimuthal relative velocity × J");
             }
         }
         assert!(p.rho[g].is_finite() && p.rho[g] > 0.0, "ghost density {}", p.rho[g]);
@@ -76,15 +106,16 @@ fn check_single_images<V: Vector>(
     out
 }
 
-/// The ghosts of the ghosts (through the flipped walls) are the original particles.
-fn check_round_trip<V: Vector>(orig: &Particles<V>, gog: &Particles<V>, slip: Slip) {
+/// The ghosts of the ghosts (through the flipped walls) are the original particles; with
+/// `density`, their densities too (to round-off).
+fn check_round_trip<V: Vector>(orig: &Particles<V>, gog: &Particles<V>, density: bool) {
     let by_src = ghosts_by_source(gog);
     for i in 0..orig.n_fluid() {
         assert_eq!(by_src[i].len(), 1, "ghost {i} has {} ghosts, expected 1", by_src[i].len());
         let g = by_src[i][0];
         assert_close("ghost of a ghost: position", gog.x[g], orig.x[i], TOL_X);
         assert_close("ghost of a ghost: velocity", gog.v[g], orig.v[i], TOL_V);
-        if slip == Slip::NoSlip {
+        if density {
             let rel = gog.rho[g] / orig.rho[i] - 1.0;
             assert!(rel.abs() < 1e-12, "ghost of a ghost: density {} vs {}", gog.rho[g], orig.rho[i]);
         }
@@ -125,8 +156,8 @@ proptest! {
         for &(s, df, v, h, rho) in &parts {
             let foot_b = a + dir * (s * len);
             let d = df * SUPPORT * h;
-            let x = motion.to_world(t, foot_b + nb * d);
-            expect.push((motion.to_world(t, foot_b), motion.rot(t) * nb));
+            let x = motion.world_point(t, foot_b + nb * d);
+            expect.push(Expect::flat(motion.world_point(t, foot_b), motion.rot(t) * nb));
             states.push((x, v, rho, h));
         }
         let mut p = fluid(&states);
@@ -140,7 +171,7 @@ proptest! {
         let mut q = fluid(&ghosts);
         let mut back = walls(g, c0, WallBody::new("flipped", motion.motion(), slip).with_wall(seg(-nb)));
         back.generate(t, &mut q).unwrap();
-        check_round_trip(&p, &q, slip);
+        check_round_trip(&p, &q, motion.omega(t) == 0.0);
     }
 
     /// Circles, fluid inside (a drum) or outside (a cylinder in cross-flow).
@@ -159,8 +190,10 @@ proptest! {
             let d = df * SUPPORT * h;
             let nb = if inside { -e } else { e };
             let foot_b = c + e * radius;
-            expect.push((motion.to_world(t, foot_b), motion.rot(t) * nb));
-            states.push((motion.to_world(t, foot_b + nb * d), v, rho, h));
+            let jac = if inside { (radius + d) / (radius - d) } else { (radius - d) / (radius + d) };
+            let (foot, normal, azimuth) = (motion.world_point(t, foot_b), motion.rot(t) * nb, motion.rot(t) * e.perp());
+            expect.push(Expect { foot, normal, jac, azimuth });
+            states.push((motion.world_point(t, foot_b + nb * d), v, rho, h));
         }
         let mut p = fluid(&states);
         let circle = |inside| Circle::new("circle", c, radius, inside).unwrap();
@@ -173,7 +206,7 @@ proptest! {
         let mut q = fluid(&ghosts);
         let mut back = walls(g, c0, WallBody::new("flipped", motion.motion(), slip).with_wall(circle(!inside)));
         back.generate(t, &mut q).unwrap();
-        check_round_trip(&p, &q, slip);
+        check_round_trip(&p, &q, motion.omega(t) == 0.0 && slip == Slip::NoSlip);
     }
 
     /// Rectangles of random orientation in 3D.
@@ -193,8 +226,8 @@ proptest! {
         for &(s, r, df, v, h, rho) in &parts {
             let foot_b = o + e1 * (s * lu) + e2 * (r * lv);
             let d = df * SUPPORT * h;
-            expect.push((motion.to_world(t, foot_b), motion.rot(t) * nb));
-            states.push((motion.to_world(t, foot_b + nb * d), v, rho, h));
+            expect.push(Expect::flat(motion.world_point(t, foot_b), motion.rot(t) * nb));
+            states.push((motion.world_point(t, foot_b + nb * d), v, rho, h));
         }
         let mut p = fluid(&states);
         let mut w = walls(g, c0, WallBody::new("body", motion.motion(), slip).with_wall(rect(nb)));
@@ -206,7 +239,7 @@ proptest! {
         let mut q = fluid(&ghosts);
         let mut back = walls(g, c0, WallBody::new("flipped", motion.motion(), slip).with_wall(rect(-nb)));
         back.generate(t, &mut q).unwrap();
-        check_round_trip(&p, &q, slip);
+        check_round_trip(&p, &q, motion.omega(t) == DVec3::ZERO);
     }
 
     /// Cylinders of random axis in 3D, fluid inside or outside.
@@ -228,8 +261,11 @@ proptest! {
             let nb = if inside { -e } else { e };
             let foot_b = base + axis * (s * length) + e * radius;
             let d = df * SUPPORT * h;
-            expect.push((motion.to_world(t, foot_b), motion.rot(t) * nb));
-            states.push((motion.to_world(t, foot_b + nb * d), v, rho, h));
+            let jac = if inside { (radius + d) / (radius - d) } else { (radius - d) / (radius + d) };
+            let r = motion.rot(t);
+            let (foot, normal, azimuth) = (motion.world_point(t, foot_b), r * nb, r * axis.cross(e));
+            expect.push(Expect { foot, normal, jac, azimuth });
+            states.push((motion.world_point(t, foot_b + nb * d), v, rho, h));
         }
         let mut p = fluid(&states);
         let mut w = walls(g, c0, WallBody::new("body", motion.motion(), slip).with_wall(cyl(inside)));
@@ -241,7 +277,7 @@ proptest! {
         let mut q = fluid(&ghosts);
         let mut back = walls(g, c0, WallBody::new("flipped", motion.motion(), slip).with_wall(cyl(!inside)));
         back.generate(t, &mut q).unwrap();
-        check_round_trip(&p, &q, slip);
+        check_round_trip(&p, &q, motion.omega(t) == DVec3::ZERO && slip == Slip::NoSlip);
     }
 
     /// `refresh` after a change of the fluid densities gives exactly the ghost densities a
@@ -264,7 +300,7 @@ proptest! {
         };
         let states: Vec<_> = parts
             .iter()
-            .map(|&(s, df, v, h, rho)| (motion.to_world(t, DVec2::new(s, df * SUPPORT * h)), v, rho, h))
+            .map(|&(s, df, v, h, rho)| (motion.world_point(t, DVec2::new(s, df * SUPPORT * h)), v, rho, h))
             .collect();
         let mut w = walls(g, c0, body());
         let mut p = fluid(&states);
@@ -282,6 +318,40 @@ proptest! {
         let mut warm = fluid(&changed);
         w.generate(t, &mut warm).unwrap();
         prop_assert_eq!(&warm, &cold);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(64)))]
+
+    /// Free-slip circles exert no shear on rigid rotations about their centre: fluid at
+    /// rest next to a circle spinning about its centre (inside a drum or outside a rotating
+    /// cylinder) has ghosts at rest, and fluid in rigid rotation next to a fixed circle has
+    /// ghosts in the same rigid rotation.
+    #[test]
+    fn prop_free_slip_circle_is_shear_free_for_rigid_rotation(
+        centre in vec2(2.0), radius in 0.5..2.0, inside in any::<bool>(), omega in -3.0..3.0, t in 0.0..2.0,
+        spinning_wall in any::<bool>(),
+        parts in prop::collection::vec((0.0..2.0 * PI, 0.01..0.99, 0.02..0.1), 1..8),
+    ) {
+        let (wall_spin, fluid_spin) = if spinning_wall { (omega, 0.0) } else { (0.0, omega) };
+        let states: Vec<_> = parts
+            .iter()
+            .map(|&(phi, df, h)| {
+                let d = df * SUPPORT * h;
+                let x: DVec2 = centre + DVec2::from_angle(phi) * if inside { radius - d } else { radius + d };
+                (x, (x - centre).perp() * fluid_spin, 1000.0, h)
+            })
+            .collect();
+        let mut p = fluid(&states);
+        let body = WallBody::new("drum", Motion::spin(centre, wall_spin), Slip::FreeSlip)
+            .with_wall(Circle::new("rim", centre, radius, inside).unwrap());
+        walls(DVec2::ZERO, 30.0, body).generate(t, &mut p).unwrap();
+        prop_assert_eq!(p.len(), 2 * parts.len());
+        for g in p.n_fluid()..p.len() {
+            let expect = (p.x[g] - centre).perp() * fluid_spin;
+            prop_assert!((p.v[g] - expect).length() < TOL_V, "ghost at {:?}: v = {:?}, expected {:?}", p.x[g], p.v[g], expect);
+        }
     }
 }
 

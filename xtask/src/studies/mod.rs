@@ -1,5 +1,9 @@
 //! The registered verification studies.
 
+mod axisym_interpolation;
+mod axisym_lattice;
+mod axisym_ring_kernel;
+mod axisym_strain_rates;
 mod gradients;
 mod interpolation;
 mod kernel_moments;
@@ -10,6 +14,7 @@ mod walls_accelerating;
 mod walls_channel;
 mod walls_hydrostatic;
 mod walls_seed_demo;
+mod walls_spin_up;
 mod walls_tank;
 
 use crate::verify::Study;
@@ -24,10 +29,14 @@ pub fn all() -> Vec<Study> {
         gradients::RENORMALISED,
         sod::STUDY,
         taylor_green::STUDY,
+        axisym_ring_kernel::STUDY,
+        axisym_interpolation::STUDY,
+        axisym_strain_rates::STUDY,
         walls_seed_demo::STUDY,
         walls_hydrostatic::STUDY,
         walls_accelerating::STUDY,
         walls_channel::COUETTE,
         walls_channel::POISEUILLE,
+        walls_spin_up::STUDY,
     ]
 }

@@ -84,13 +84,6 @@ pub fn run_sod<K: Kernel>(n: usize, eta: f64, integrator: Integrator) -> Result<
     let exact = Riemann::solve(State { rho: 1.0, u: 0.0, p: 1.0 }, State { rho: 0.125, u: 0.0, p: 0.1 }, GAMMA)
         .ok_or("vacuum in the Sod problem")?;
     let p = solver.particles();
-    if let Ok(path) = std::env::var("SOD_DUMP") {
-        let mut t = String::from("x,rho,rho_exact,u,h\n");
-        for k in 0..p.n_fluid() {
-            t += &format!("{},{},{},{},{}\n", p.x[k], p.rho[k], exact.sample(p.x[k] / T_END).rho, p.u[k], p.h[k]);
-        }
-        let _ = std::fs::write(format!("{path}_{n}.csv"), t);
-    }
     let mut l1 = 0.0;
     for k in 0..p.n_fluid() {
         let x = p.x[k];

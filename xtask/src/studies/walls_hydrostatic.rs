@@ -69,16 +69,6 @@ fn run_tank<V: Vector>(extent: V, dx: f64, walls: Walls<V>, eos: Tait, t_end: f6
         e1 += (p.p[k] - exact).abs();
         e2 += (p.p[k] - eos.rho0() * G * depth).abs();
     }
-    if let Ok(path) = std::env::var("TANK_DUMP") {
-        let mut t = String::from("x,y,p,exact,rho,vy\n");
-        for k in 0..p.n_fluid() {
-            let depth = H - p.x[k].get(up);
-            let exact = eos.pressure(hydrostatic_density(&eos, G, depth), 0.0);
-            t +=
-                &format!("{},{},{},{},{},{}\n", p.x[k].get(0), p.x[k].get(up), p.p[k], exact, p.rho[k], p.v[k].get(up));
-        }
-        let _ = std::fs::write(format!("{path}_{}d_{n}.csv", V::DIM), t);
-    }
     let nf = p.n_fluid() as f64;
     Ok(TankRun {
         err_exact: e1 / nf / scale,

@@ -94,11 +94,11 @@ impl Rigid2 {
         DMat2::from_angle(self.angle(t))
     }
     /// Body-frame point → world.
-    pub fn to_world(&self, t: f64, b: DVec2) -> DVec2 {
+    pub fn world_point(&self, t: f64, b: DVec2) -> DVec2 {
         self.centre(t) + self.rot(t) * (b - self.c)
     }
     /// World point → body frame.
-    pub fn to_body(&self, t: f64, x: DVec2) -> DVec2 {
+    pub fn body_point(&self, t: f64, x: DVec2) -> DVec2 {
         self.c + self.rot(t).transpose() * (x - self.centre(t))
     }
     /// Wall velocity field `V + ω ẑ × (x − X)`.
@@ -158,10 +158,10 @@ impl Rigid3 {
     pub fn rot(&self, t: f64) -> DMat3 {
         DMat3::from_axis_angle(self.k, self.angle(t))
     }
-    pub fn to_world(&self, t: f64, b: DVec3) -> DVec3 {
+    pub fn world_point(&self, t: f64, b: DVec3) -> DVec3 {
         self.centre(t) + self.rot(t) * (b - self.c)
     }
-    pub fn to_body(&self, t: f64, x: DVec3) -> DVec3 {
+    pub fn body_point(&self, t: f64, x: DVec3) -> DVec3 {
         self.c + self.rot(t).transpose() * (x - self.centre(t))
     }
     pub fn wall_velocity(&self, t: f64, x: DVec3) -> DVec3 {
@@ -201,18 +201,36 @@ pub fn unit3() -> impl Strategy<Value = DVec3> {
     })
 }
 
-/// Random 2D rigid motions; one case in five is the body at rest.
+/// Random 2D rigid motions: one case in five at rest, one translating (placed and turned
+/// at random, not turning), three translating and turning.
 pub fn rigid2() -> impl Strategy<Value = Rigid2> {
+    let translating = (vec2(3.0), vec2(3.0), vec2(3.0), -PI..PI).prop_map(|(c, v0, a0, th0)| Rigid2 {
+        c,
+        v0,
+        a0,
+        th0,
+        om0: 0.0,
+        al: 0.0,
+    });
     let moving = (vec2(3.0), vec2(3.0), vec2(3.0), -PI..PI, -3.0..3.0, -3.0..3.0)
         .prop_map(|(c, v0, a0, th0, om0, al)| Rigid2 { c, v0, a0, th0, om0, al });
-    prop_oneof![1 => Just(Rigid2::REST), 4 => moving]
+    prop_oneof![1 => Just(Rigid2::REST), 1 => translating, 3 => moving]
 }
 
-/// Random 3D rigid motions; one case in five is the body at rest.
+/// Random 3D rigid motions, in the proportions of [`rigid2`].
 pub fn rigid3() -> impl Strategy<Value = Rigid3> {
+    let translating = (vec3(3.0), vec3(3.0), vec3(3.0), unit3(), -PI..PI).prop_map(|(c, v0, a0, k, th0)| Rigid3 {
+        c,
+        v0,
+        a0,
+        k,
+        th0,
+        om0: 0.0,
+        al: 0.0,
+    });
     let moving = (vec3(3.0), vec3(3.0), vec3(3.0), unit3(), -PI..PI, -3.0..3.0, -3.0..3.0)
         .prop_map(|(c, v0, a0, k, th0, om0, al)| Rigid3 { c, v0, a0, k, th0, om0, al });
-    prop_oneof![1 => Just(Rigid3::REST), 4 => moving]
+    prop_oneof![1 => Just(Rigid3::REST), 1 => translating, 3 => moving]
 }
 
 /// An orthonormal, right-handed frame `(e1, e2, e3)` from an axis and an angle.

@@ -1,0 +1,47 @@
+//! The crate's error type: bad input names the field and the offending value.
+
+use sph_core::SphError;
+
+/// Errors returned by sph-axisym.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AxisymError {
+    /// A ring radius is negative (or not finite) at set-up: rings live in the half-plane
+    /// `r ≥ 0`; the axis reflection only applies to particles that cross it during a run.
+    #[error("ring {index}: radius `r` = {value} is invalid (rings need a finite r ≥ 0)")]
+    NegativeRadius {
+        /// Index of the ring in the input.
+        index: usize,
+        /// Offending radius.
+        value: f64,
+    },
+    /// A parameter is outside its valid range (`h ≤ 0`, a spacing ≤ 0 …).
+    #[error("invalid `{field}` = {value}: {reason}")]
+    InvalidParameter {
+        /// Field or parameter name.
+        field: &'static str,
+        /// Offending value.
+        value: f64,
+        /// The valid range.
+        reason: &'static str,
+    },
+    /// An error from sph-core (particle validation, domain, solver).
+    #[error(transparent)]
+    Core(#[from] SphError),
+}
+
+/// Result alias.
+pub type Result<T, E = AxisymError> = core::result::Result<T, E>;
+
+/// `value > 0` and finite, else [`AxisymError::InvalidParameter`] naming `field`.
+pub fn positive(field: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(AxisymError::InvalidParameter { field, value, reason: "must be finite and > 0" })
+    }
+}
+
+/// `value ≥ 0` and finite (a radius), else [`AxisymError::NegativeRadius`].
+pub fn radius(index: usize, value: f64) -> Result<f64> {
+    if value.is_finite() && value >= 0.0 { Ok(value) } else { Err(AxisymError::NegativeRadius { index, value }) }
+}

@@ -1,0 +1,120 @@
+//! Conservation for random ring configurations: z-momentum exactly (Σ m a_z at round-off)
+//! for any stress field, total energy with the ring pressure and viscosity terms, and the
+//! continuity equation as the time derivative of the summation density.
+
+use glam::DVec2;
+use proptest::prelude::*;
+use sph_axisym::strain::continuity_pair;
+use sph_axisym::stress::{AxiStress, stress_acceleration};
+use sph_axisym::{
+    RingContinuity, RingKernel, RingMonaghanViscosity, RingPair, RingPressure, axis_domain, ring_particles,
+};
+use sph_core::eos::IdealGas;
+use sph_core::gather::Neighbourhood;
+use sph_core::lattice::SplitMix64;
+use sph_core::{CellGrid, NoGhosts, ParticleInit, Solver, SolverConfig};
+
+fn random_rings(n: usize, seed: u64) -> Vec<ParticleInit<DVec2>> {
+    let mut rng = SplitMix64(seed);
+    (0..n)
+        .map(|_| {
+            let x = DVec2::new(rng.next_f64() * 0.6, rng.next_f64() * 0.6);
+            ParticleInit {
+                x,
+                v: DVec2::new(rng.symmetric(), rng.symmetric()),
+                m: (0.5 + rng.next_f64()) * x.x.max(0.01) * 0.05,
+                rho: 0.8 + 0.4 * rng.next_f64(),
+                h: 0.08 + 0.04 * rng.next_f64(),
+                u: 1.0 + rng.next_f64(),
+            }
+        })
+        .collect()
+}
+
+fn z_momentum_residual(init: &[ParticleInit<DVec2>], seed: u64) -> (f64, f64) {
+    let mut rng = SplitMix64(seed ^ 0x5eed);
+    let x: Vec<DVec2> = init.iter().map(|p| p.x).collect();
+    let m: Vec<f64> = init.iter().map(|p| p.m).collect();
+    let rho: Vec<f64> = init.iter().map(|p| p.rho).collect();
+    let h: Vec<f64> = init.iter().map(|p| p.h).collect();
+    let stress: Vec<AxiStress> = (0..init.len())
+        .map(|_| AxiStress { rr: rng.symmetric(), tt: rng.symmetric(), zz: rng.symmetric(), rz: rng.symmetric() })
+        .collect();
+    let mut grid = CellGrid::new();
+    let hmax = h.iter().fold(0.0f64, |a, b| a.max(*b));
+    grid.build(&x, sph_axisym::KAPPA * hmax, &axis_domain()).unwrap();
+    let nb = Neighbourhood { grid: &grid, x: &x, m: &m, rho: &rho, h: &h };
+    let mut a = vec![DVec2::ZERO; x.len()];
+    stress_acceleration(&nb, &stress, &mut a);
+    let total: f64 = a.iter().zip(&m).map(|(a, m)| m * a.y).sum();
+    let size: f64 = a.iter().zip(&m).map(|(a, m)| (m * a.y).abs()).sum();
+    (total, size)
+}
+
+#[test]
+fn z_momentum_is_conserved_for_a_random_stress_field() {
+    let init = random_rings(200, 3);
+    let (total, size) = z_momentum_residual(&init, 3);
+    assert!(total.abs() < 1e-14 * size, "Σ m a_z = {total:e} of {size:e}");
+}
+
+#[test]
+fn solver_terms_conserve_z_momentum_and_energy() {
+    let init = random_rings(150, 11);
+    let particles = ring_particles(&init).unwrap();
+    let config = SolverConfig { domain: axis_domain(), ..Default::default() };
+    let eos = IdealGas::new(5.0 / 3.0).unwrap();
+    let terms = (RingContinuity, RingPressure::<true>, RingMonaghanViscosity::<true>::new(1.0, 2.0).unwrap());
+    let mut solver = Solver::<DVec2, RingKernel, _, _, NoGhosts>::new(particles, config, eos, terms, NoGhosts).unwrap();
+    solver.evaluate().unwrap();
+    let p = solver.particles();
+    let r = solver.rates();
+    let (mut pz, mut pz_size, mut e, mut e_size) = (0.0, 0.0, 0.0, 0.0);
+    for k in 0..p.n_fluid() {
+        pz += p.m[k] * r[k].dv.y;
+        pz_size += (p.m[k] * r[k].dv.y).abs();
+        let de = p.m[k] * (p.v[k].dot(r[k].dv) + r[k].du);
+        e += de;
+        e_size += p.m[k] * (p.v[k].dot(r[k].dv).abs() + r[k].du.abs());
+    }
+    assert!(pz.abs() < 1e-14 * pz_size, "Σ m a_z = {pz:e} of {pz_size:e}");
+    assert!(e.abs() < 1e-14 * e_size, "dE/dt = {e:e} of {e_size:e}");
+}
+
+#[test]
+fn continuity_is_the_time_derivative_of_summation_density() {
+    let init = random_rings(40, 5);
+    let density = |t: f64, i: usize| -> f64 {
+        let xi = init[i].x + init[i].v * t;
+        init.iter()
+            .map(|q| {
+                let xj = q.x + q.v * t;
+                let h = 0.5 * (init[i].h + q.h);
+                q.m * RingPair::new(xi.x, xj.x, xi.y - xj.y, h).w
+            })
+            .sum()
+    };
+    for i in 0..init.len() {
+        let dt = 1e-6;
+        let fd = (density(dt, i) - density(-dt, i)) / (2.0 * dt);
+        let rate: f64 = init
+            .iter()
+            .map(|q| {
+                let h = 0.5 * (init[i].h + q.h);
+                let p = RingPair::new(init[i].x.x, q.x.x, init[i].x.y - q.x.y, h);
+                continuity_pair(&p, init[i].v, q.v, q.m)
+            })
+            .sum();
+        assert!((fd - rate).abs() < 1e-6 * (1.0 + rate.abs()), "ring {i}: {fd} vs {rate}");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+    #[test]
+    fn prop_z_momentum_conserved_for_random_rings(n in 2usize..120, seed in 0u64..1_000_000) {
+        let init = random_rings(n, seed);
+        let (total, size) = z_momentum_residual(&init, seed);
+        prop_assert!(total.abs() <= 1e-14 * size.max(1e-300), "Σ m a_z = {:e} of {:e}", total, size);
+    }
+}
