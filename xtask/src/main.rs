@@ -2,10 +2,12 @@
 //!
 //! - `verify`: convergence studies with asserted orders (quick by default, `--full` for
 //!   the long ones), writing `target/verify/report.{json,md}` and one SVG plot per study;
+//! - `run`: built-in scenes (dam breaks, a wave-maker flap) with CSV output;
 //! - `proptest`: every property test of the workspace with a large case count.
 
 mod exact;
 mod proptest_runner;
+mod scenes;
 mod studies;
 mod verify;
 
@@ -36,6 +38,23 @@ enum Cmd {
         #[arg(long)]
         out: Option<std::path::PathBuf>,
     },
+    /// Run a built-in scene (`--list` lists them).
+    Run {
+        /// Scene name.
+        scene: Option<String>,
+        /// List the scenes.
+        #[arg(long)]
+        list: bool,
+        /// Particles across the scene's reference length.
+        #[arg(long)]
+        resolution: Option<usize>,
+        /// Output directory (default target/scenes/SCENE).
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+        /// Simulated end time.
+        #[arg(long)]
+        t_end: Option<f64>,
+    },
     /// Run every property test of the workspace with a large case count (release mode).
     Proptest {
         /// Cases per property test.
@@ -54,6 +73,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.cmd {
         Cmd::Verify { only, full, list, out } => verify::run(only.as_deref(), full, list, out),
+        Cmd::Run { scene, list, resolution, out, t_end } => scenes::run(scene.as_deref(), list, resolution, out, t_end),
         Cmd::Proptest { cases, only, seed } => proptest_runner::run(cases, only.as_deref(), seed),
     };
     match result {

@@ -42,7 +42,7 @@ pub mod terms;
 pub use error::{AxisymError, Result};
 pub use kernel::{KAPPA, RingKernel, RingPair};
 pub use setup::{RingLattice, axis_domain, axis_domain_periodic_z, ring_particles};
-pub use strain::{StrainRate, strain_rates};
+pub use strain::{RingGradient, StrainRate, strain_rates, strain_rates_renormalised};
 pub use stress::{AxiStress, stress_acceleration};
 pub use terms::{RingContinuity, RingMonaghanViscosity, RingPressure};
 

@@ -60,22 +60,62 @@ impl core::ops::AddAssign for StrainRate {
     }
 }
 
-/// The pair contribution of ring `j` to the strain rates of ring `i` (module docs). `p` is
+/// The ring-averaged difference-form velocity gradient `Σ_j V_j ⟨(v_j − v_i) ⊗ ∇_i W3⟩` in the
+/// basis of i: its meridional block and its hoop entry (the other entries vanish by symmetry).
+/// Docs page `axisymmetric.md`, §5; seed eqs. 182–185.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RingGradient {
+    /// `∂U^r/∂r`.
+    pub rr: f64,
+    /// `∂U^r/∂z`.
+    pub rz: f64,
+    /// `∂U^z/∂r`.
+    pub zr: f64,
+    /// `∂U^z/∂z`.
+    pub zz: f64,
+    /// `U^r/r` (the hoop entry `∂v_θ/∂x_θ`).
+    pub tt: f64,
+}
+
+impl core::ops::AddAssign for RingGradient {
+    fn add_assign(&mut self, o: Self) {
+        self.rr += o.rr;
+        self.rz += o.rz;
+        self.zr += o.zr;
+        self.zz += o.zz;
+        self.tt += o.tt;
+    }
+}
+
+impl From<RingGradient> for StrainRate {
+    fn from(g: RingGradient) -> Self {
+        StrainRate { rr: g.rr, tt: g.tt, zz: g.zz, rz: 0.5 * (g.rz + g.zr), omega: 0.5 * (g.rz - g.zr) }
+    }
+}
+
+/// The pair contribution of ring `j` to the velocity gradient of ring `i` (module docs). `p` is
 /// `RingPair::new(ri, rj, dz, h)`, `vi`, `vj` the velocities `(U^r, U^z)`, `vol_j = m_j/ρ_j`.
 #[inline(always)]
-pub fn strain_pair(p: &RingPair, ri: f64, rj: f64, dz: f64, vi: DVec2, vj: DVec2, vol_j: f64) -> StrainRate {
+pub fn gradient_pair(p: &RingPair, ri: f64, rj: f64, dz: f64, vi: DVec2, vj: DVec2, vol_j: f64) -> RingGradient {
     let dr = ri - rj;
     let k2 = -p.k * vol_j;
     let gr = dr + rj * p.s1; // r_i − r_j R1
     let a = (vi.x - vj.x) + vj.x * p.s1; // U^r_i − U^r_j R1
-    let b = (vi.y - vj.y) * gr;
-    StrainRate {
+    let dvz = vi.y - vj.y;
+    RingGradient {
         rr: k2 * (vi.x * gr - vj.x * (dr - ri * p.s1 + rj * p.sin2)),
+        rz: k2 * a * dz,
+        zr: k2 * dvz * gr,
+        zz: k2 * dvz * dz,
         tt: k2 * vj.x * rj * p.sin2,
-        zz: k2 * (vi.y - vj.y) * dz,
-        rz: 0.5 * k2 * (a * dz + b),
-        omega: 0.5 * k2 * (a * dz - b),
     }
+}
+
+/// The pair contribution of ring `j` to the strain rates of ring `i` (module docs; seed eqs.
+/// 182–185 and 191, corrected).
+#[inline(always)]
+pub fn strain_pair(p: &RingPair, ri: f64, rj: f64, dz: f64, vi: DVec2, vj: DVec2, vol_j: f64) -> StrainRate {
+    gradient_pair(p, ri, rj, dz, vi, vj, vol_j).into()
 }
 
 /// Strain rates and hoop vorticity of the targets `0..out.len()` (module docs), velocities
@@ -92,6 +132,48 @@ pub fn strain_rates(nb: &Neighbourhood<'_, DVec2>, v: &[DVec2], out: &mut [Strai
             *acc += strain_pair(&p, ri, rj, n.x_ij.y, v[i], v[n.j], nb.m[n.j] / nb.rho[n.j]);
         },
     );
+}
+
+/// Renormalised strain rates: the ring gradient `G` corrected by the ring-averaged
+/// renormalisation matrix `L = Σ_j V_j ⟨(x_j − x_i) ⊗ ∇_i W3⟩` (the same sum with the position
+/// as the velocity), `∇U ≈ G L⁻¹` on the meridional block and `U^r/r ≈ G_θθ/L_θθ`. Exact for
+/// every field linear in 3D (`U^r = a r`, `U^z = b z + c`) on any ring configuration, which
+/// removes the ring-quadrature error of the plain sums near the axis (docs page
+/// `axisymmetric.md`, §5). A singular `L` (an isolated ring) falls back to the plain sums.
+pub fn strain_rates_renormalised(nb: &Neighbourhood<'_, DVec2>, v: &[DVec2], out: &mut [StrainRate]) {
+    let mut acc = vec![(RingGradient::default(), RingGradient::default()); out.len()];
+    gather(
+        nb,
+        KAPPA,
+        &mut acc,
+        |_| (RingGradient::default(), RingGradient::default()),
+        |i, n, a: &mut (RingGradient, RingGradient)| {
+            let (ri, rj, dz) = (nb.x[i].x, nb.x[n.j].x, n.x_ij.y);
+            let p = RingPair::new(ri, rj, dz, n.h);
+            let vol = nb.m[n.j] / nb.rho[n.j];
+            a.0 += gradient_pair(&p, ri, rj, dz, v[i], v[n.j], vol);
+            // The position as the velocity: U^r = r, and U^z_i − U^z_j = z_i − z_j.
+            a.1 += gradient_pair(&p, ri, rj, dz, DVec2::new(ri, dz), DVec2::new(rj, 0.0), vol);
+        },
+    );
+    for (o, (g, l)) in out.iter_mut().zip(acc) {
+        let det = l.rr * l.zz - l.rz * l.zr;
+        let scale = (l.rr.abs() + l.zz.abs()).powi(2);
+        *o = if det.abs() > 1e-12 * scale && l.tt != 0.0 {
+            let inv = 1.0 / det;
+            let (arr, arz, azr, azz) = (l.zz * inv, -l.rz * inv, -l.zr * inv, l.rr * inv);
+            RingGradient {
+                rr: g.rr * arr + g.rz * azr,
+                rz: g.rr * arz + g.rz * azz,
+                zr: g.zr * arr + g.zz * azr,
+                zz: g.zr * arz + g.zz * azz,
+                tt: g.tt / l.tt,
+            }
+            .into()
+        } else {
+            g.into()
+        };
+    }
 }
 
 /// The 3D continuity sum `dρ_i/dt = Σ_j m_j ⟨(v_i − v_j)·∇_i W3⟩` of one pair: the exact

@@ -137,7 +137,7 @@ fn skew2(omega: f64) -> DMat2 {
 
 impl Motion<DVec2> {
     /// Rotation about the fixed point `centre`; `angle(t) = (θ, θ̇, θ̈)`.
-    pub fn rotation(centre: DVec2, angle: impl Fn(f64) -> (f64, f64, f64) + Send + Sync + 'static) -> Self {
+    pub fn rotation_about(centre: DVec2, angle: impl Fn(f64) -> (f64, f64, f64) + Send + Sync + 'static) -> Self {
         Self::custom(centre, move |t| {
             let (th, om, al) = angle(t);
             MotionState {
@@ -152,7 +152,7 @@ impl Motion<DVec2> {
     }
     /// Steady spin at angular velocity `omega` about `centre`, started impulsively at t = 0.
     pub fn spin(centre: DVec2, omega: f64) -> Self {
-        Self::rotation(centre, move |t| (omega * t, omega, 0.0))
+        Self::rotation_about(centre, move |t| (omega * t, omega, 0.0))
     }
 }
 
@@ -163,7 +163,7 @@ fn skew3(w: DVec3) -> DMat3 {
 impl Motion<DVec3> {
     /// Rotation about the fixed axis through `centre` along the unit vector `axis`;
     /// `angle(t) = (θ, θ̇, θ̈)`.
-    pub fn rotation(
+    pub fn rotation_about_axis(
         centre: DVec3,
         axis: DVec3,
         angle: impl Fn(f64) -> (f64, f64, f64) + Send + Sync + 'static,
@@ -195,7 +195,7 @@ mod tests {
         // v = Ω×r = 2 ẑ × (0, 0.5) = (−1, 0); a = Ω×(Ω×r) = −Ω² r = (0, −2).
         assert!((s.velocity_at(x) - DVec2::new(-1.0, 0.0)).length() < 1e-15);
         assert!((s.acceleration_at(x) - DVec2::new(0.0, -2.0)).length() < 1e-15);
-        let m3 = Motion::<DVec3>::rotation(DVec3::ZERO, DVec3::Z, |t| (3.0 * t, 3.0, 0.0));
+        let m3 = Motion::<DVec3>::rotation_about_axis(DVec3::ZERO, DVec3::Z, |t| (3.0 * t, 3.0, 0.0));
         let v = m3.at(0.0).velocity_at(DVec3::X);
         assert!((v - DVec3::new(0.0, 3.0, 0.0)).length() < 1e-15);
     }

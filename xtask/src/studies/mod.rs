@@ -15,7 +15,7 @@ mod walls_channel;
 mod walls_hydrostatic;
 mod walls_seed_demo;
 mod walls_spin_up;
-mod walls_tank;
+pub mod walls_tank;
 
 use crate::verify::Study;
 
