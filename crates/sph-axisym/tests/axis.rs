@@ -117,3 +117,35 @@ fn summation_density_through_the_core_solver_is_the_ring_density() {
         }
     }
 }
+
+#[test]
+fn renormalised_strain_rates_are_exact_for_3d_linear_fields_on_and_off_the_axis() {
+    // A jittered ring cloud with rings on the axis; U^r = a r, U^z = b z + c is linear in 3D.
+    let (a, b, c) = (0.7, -0.4, 2.0);
+    let mut rng = sph_core::lattice::SplitMix64(9);
+    let mut x = Vec::new();
+    for l in 0..20 {
+        for k in 0..12 {
+            let r = if k == 0 { 0.0 } else { (k as f64 + 0.3 * rng.symmetric()) * 0.05 };
+            x.push(DVec2::new(r, (l as f64 + 0.3 * rng.symmetric()) * 0.05));
+        }
+    }
+    let m: Vec<f64> = x.iter().map(|p| 2.0 * core::f64::consts::PI * p.x.max(0.006) * 0.0025).collect();
+    let rho = vec![1.0; x.len()];
+    let h = vec![0.065; x.len()];
+    let v: Vec<DVec2> = x.iter().map(|p| DVec2::new(a * p.x, b * p.y + c)).collect();
+    let mut grid = CellGrid::new();
+    grid.build(&x, sph_axisym::KAPPA * 0.065, &axis_domain()).unwrap();
+    let nb = Neighbourhood { grid: &grid, x: &x, m: &m, rho: &rho, h: &h };
+    let mut out = vec![Default::default(); x.len()];
+    sph_axisym::strain_rates_renormalised(&nb, &v, &mut out);
+    let mut plain = vec![Default::default(); x.len()];
+    strain_rates(&nb, &v, &mut plain);
+    let mut plain_worst = 0.0f64;
+    for (k, s) in out.iter().enumerate() {
+        let e = [s.rr - a, s.tt - a, s.zz - b, s.rz, s.omega];
+        assert!(e.iter().all(|d| d.abs() < 1e-12), "ring {k} at {:?}: {s:?}", x[k]);
+        plain_worst = plain_worst.max((plain[k].tt - a).abs());
+    }
+    assert!(plain_worst > 1e-3, "the plain sums should show the ring-quadrature error");
+}

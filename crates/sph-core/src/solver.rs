@@ -403,6 +403,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
             h: &p.h,
             grad_rho: &self.scratch.grad_rho,
             stress: &self.scratch.stress,
+            kind: &p.kind,
         };
         let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
         let terms = self.terms;

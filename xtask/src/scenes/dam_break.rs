@@ -54,7 +54,12 @@ fn front_and_height<V: Vector>(p: &Particles<V>, dx: f64) -> (f64, f64) {
     (front, height)
 }
 
-fn run_scene<V: Vector>(opts: &SceneOptions, extent: V, walls_body: sph_walls::WallBody<V>, default_res: usize) -> Result<(), String> {
+fn run_scene<V: Vector>(
+    opts: &SceneOptions,
+    extent: V,
+    walls_body: sph_walls::WallBody<V>,
+    default_res: usize,
+) -> Result<(), String> {
     let n = opts.resolution.unwrap_or(default_res);
     let dx = A / n as f64;
     let c0 = 10.0 * (G * 2.0 * A).sqrt();
@@ -78,7 +83,8 @@ fn run_scene<V: Vector>(opts: &SceneOptions, extent: V, walls_body: sph_walls::W
     );
     let particles = Particles::from_init(&init).map_err(|e| e.to_string())?;
     println!("{} fluid particles, dx = {dx}, Wendland C2, h = 1.3 dx, c0 = {c0:.3}", particles.n_fluid());
-    let mut solver = Solver::<V, WendlandC2, _, _, _>::new(particles, config, eos, terms, walls).map_err(|e| e.to_string())?;
+    let mut solver =
+        Solver::<V, WendlandC2, _, _, _>::new(particles, config, eos, terms, walls).map_err(|e| e.to_string())?;
     let t_end = opts.t_end.unwrap_or(4.0);
     drive(&mut solver, t_end, 0.1, &opts.out, "x_front,column_height,kinetic_energy", |s| {
         let (f, h) = front_and_height(s.particles(), dx);

@@ -44,7 +44,13 @@ pub fn all() -> Vec<Scene> {
 }
 
 /// `cargo xtask run`: lists the scenes or runs one.
-pub fn run(name: Option<&str>, list: bool, resolution: Option<usize>, out: Option<PathBuf>, t_end: Option<f64>) -> Result<bool, String> {
+pub fn run(
+    name: Option<&str>,
+    list: bool,
+    resolution: Option<usize>,
+    out: Option<PathBuf>,
+    t_end: Option<f64>,
+) -> Result<bool, String> {
     let scenes = all();
     if list || name.is_none() {
         for s in &scenes {
@@ -65,7 +71,8 @@ pub fn run(name: Option<&str>, list: bool, resolution: Option<usize>, out: Optio
 pub fn write_snapshot<V: Vector>(path: &Path, p: &Particles<V>) -> Result<(), String> {
     let axes = ["x", "y", "z"];
     let mut s = String::new();
-    let head: Vec<String> = (0..V::DIM).map(|a| axes[a].to_string()).chain((0..V::DIM).map(|a| format!("v{}", axes[a]))).collect();
+    let head: Vec<String> =
+        (0..V::DIM).map(|a| axes[a].to_string()).chain((0..V::DIM).map(|a| format!("v{}", axes[a]))).collect();
     s.push_str(&head.join(","));
     s.push_str(",rho,p,m,id\n");
     for k in 0..p.n_fluid() {
@@ -134,6 +141,10 @@ where
             return Err(format!("{e} (the last good state is in {})", out.join("last_good.csv").display()));
         }
     }
-    bar.finish_with_message(format!("{t_end} done in {:.1} s, {} steps", t0.elapsed().as_secs_f64(), solver.step_count()));
+    bar.finish_with_message(format!(
+        "{t_end} done in {:.1} s, {} steps",
+        t0.elapsed().as_secs_f64(),
+        solver.step_count()
+    ));
     Ok(())
 }

@@ -47,6 +47,8 @@ pub struct Fields<'a, V: Vector> {
     pub grad_rho: &'a [V],
     /// Stress tensors (empty unless a term asks for them).
     pub stress: &'a [V::Matrix],
+    /// Particle kinds (fluid or ghost), for terms that treat boundary pairs differently.
+    pub kind: &'a [crate::particles::ParticleKind],
 }
 
 /// One interacting pair, as seen from particle `i`.

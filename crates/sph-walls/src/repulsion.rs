@@ -1,0 +1,86 @@
+//! The optional safety force against wall penetration (the seed's "extra force to avoid a
+//! penetration", §2.3), after the Lennard-Jones-like boundary force of Monaghan (1994).
+//! Off unless a scene adds [`WallRepulsion`] to its terms. Docs page `walls.md`.
+
+use crate::error::WallError;
+use sph_core::terms::{Pair, PairTerm, Rate};
+use sph_core::{ParticleKind, Vector};
+
+/// A short-range repulsion from ghost particles: for a ghost `j` closer than `r0`,
+/// `dv_i/dt += D [(r0/r)^12 − (r0/r)^4] x_ij/r²`. A fluid particle's own image sits at twice
+/// its distance to the wall, so the force grows as the particle nears the wall and is zero
+/// beyond `r0/2` from it. With ghosts the wall needs no such force in a well-resolved run;
+/// it is a guard for steps too large to keep the particles inside.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallRepulsion {
+    r0: f64,
+    strength: f64,
+}
+
+impl WallRepulsion {
+    /// `r0` (typically the particle spacing) and `strength` `D` (typically `g H` or `c0²/100`,
+    /// an acceleration times a length).
+    pub fn new(r0: f64, strength: f64) -> Result<Self, WallError> {
+        for (name, v) in [("r0", r0), ("strength", strength)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(WallError::InvalidParameter { name, value: v, reason: "must be finite and > 0" });
+            }
+        }
+        Ok(Self { r0, strength })
+    }
+}
+
+impl<V: Vector> PairTerm<V> for WallRepulsion {
+    #[inline(always)]
+    fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
+        if p.f.kind[p.j] == ParticleKind::Ghost && p.r2 < self.r0 * self.r0 && p.r2 > 0.0 {
+            let q2 = self.r0 * self.r0 / p.r2;
+            let q4 = q2 * q2;
+            let q12 = q4 * q4 * q4;
+            acc.dv += p.x_ij * (self.strength * (q12 - q4) / p.r2);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{GhostDensity, Motion, PointWall, Slip, WallBody, Walls};
+    use sph_core::eos::LinearEos;
+    use sph_core::kernel::CubicSpline;
+    use sph_core::{ParticleInit, Particles, Solver, SolverConfig};
+
+    /// A particle moving fast at a wall with a time step far too large for the pressure to
+    /// stop it: with the safety force it is pushed back before it crosses.
+    #[test]
+    fn repulsion_pushes_a_particle_off_the_wall() {
+        let run = |with: bool| -> f64 {
+            let init = [ParticleInit { x: -0.02, v: 1.0, m: 0.1, rho: 1.0, h: 0.1, u: 0.0 }];
+            let walls = Walls::new(2.0, 0.0, GhostDensity::Mirror).unwrap().with_body(
+                WallBody::new("wall", Motion::fixed(), Slip::NoSlip).with_wall(PointWall::new("w", 0.0, -1.0).unwrap()),
+            );
+            let eos = LinearEos::new(1.0, 1.0, 0.0).unwrap();
+            let p = Particles::from_init(&init).unwrap();
+            let cfg = SolverConfig::default();
+            if with {
+                let mut s = Solver::<f64, CubicSpline, _, _, _>::new(
+                    p,
+                    cfg,
+                    eos,
+                    (WallRepulsion::new(0.1, 10.0).unwrap(),),
+                    walls,
+                )
+                .unwrap();
+                s.evaluate().unwrap();
+                s.rates()[0].dv
+            } else {
+                let mut s = Solver::<f64, CubicSpline, _, _, _>::new(p, cfg, eos, (), walls).unwrap();
+                s.evaluate().unwrap();
+                s.rates()[0].dv
+            }
+        };
+        assert!(run(true) < -1.0, "the force must point away from the wall (−x)");
+        assert_eq!(run(false), 0.0);
+        assert!(WallRepulsion::new(0.0, 1.0).is_err());
+    }
+}
