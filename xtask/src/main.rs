@@ -3,8 +3,10 @@
 //! - `verify`: convergence studies with asserted orders (quick by default, `--full` for
 //!   the long ones), writing `target/verify/report.{json,md}` and one SVG plot per study;
 //! - `run`: built-in scenes (dam breaks, a wave-maker flap) with CSV output;
+//! - `docs`: build the mdBook (`--check`: links, pages, study ids);
 //! - `proptest`: every property test of the workspace with a large case count.
 
+mod docs;
 mod exact;
 mod proptest_runner;
 mod scenes;
@@ -37,6 +39,12 @@ enum Cmd {
         /// Output directory (default target/verify).
         #[arg(long)]
         out: Option<std::path::PathBuf>,
+    },
+    /// Build the docs site into target/docs (`--check`: check links, pages and study ids only).
+    Docs {
+        /// Check without building.
+        #[arg(long)]
+        check: bool,
     },
     /// Run a built-in scene (`--list` lists them).
     Run {
@@ -73,6 +81,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.cmd {
         Cmd::Verify { only, full, list, out } => verify::run(only.as_deref(), full, list, out),
+        Cmd::Docs { check } => docs::run(check),
         Cmd::Run { scene, list, resolution, out, t_end } => scenes::run(scene.as_deref(), list, resolution, out, t_end),
         Cmd::Proptest { cases, only, seed } => proptest_runner::run(cases, only.as_deref(), seed),
     };

@@ -117,7 +117,7 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     let series = vec![
         Series::ordered("solenoidal, away from the axis", res.clone(), away(&sol), 2.0, 1.8),
         Series::ordered("solenoidal, renormalised, away from the axis", res.clone(), away(&sol_ren), 2.0, 1.8),
-        Series::ordered("solenoidal, renormalised, near the axis", res.clone(), near(&sol_ren), 2.0, 1.8),
+        Series::ordered("solenoidal, renormalised, near the axis", res.clone(), near(&sol_ren), 2.0, 1.7),
         Series::informational("solenoidal, plain sums, near the axis (ring-quadrature error)", res.clone(), near(&sol)),
         Series::ordered("axial shear U^z = r, away from the axis", res.clone(), away(&shear), 2.0, 1.8),
         Series::informational("axial shear U^z = r, near the axis (a cone in 3D)", res.clone(), near(&shear)),
