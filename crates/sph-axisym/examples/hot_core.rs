@@ -3,7 +3,7 @@
 //! compression work, ring Monaghan viscosity with its heating, leapfrog.
 //!
 //! Prints the total energy (conserved to the time-integration error), the axial momentum
-//! (zero to round-off) and the radius of the expanding front.
+//! (zero to round-off) and the radius of the density peak of the cylindrical blast wave.
 //!
 //! `cargo run --release -p sph-axisym --example hot_core`
 
@@ -16,14 +16,14 @@ use sph_core::{NoGhosts, Solver, SolverConfig, TimeStepControl};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (dx, gamma) = (1.0 / 48.0, 5.0 / 3.0);
-    let lattice = RingLattice { r_max: 0.5, z_min: 0.0, z_max: 0.25, dx, eta: 1.2, rho0: 1.0, u0: 1.0 };
+    let lattice = RingLattice { r_max: 0.5, z_min: 0.0, z_max: 0.375, dx, eta: 1.2, rho0: 1.0, u0: 1.0 };
     let mut init = lattice.build()?;
     for p in &mut init {
         p.u = 1.0 + 20.0 * (-(p.x.x * p.x.x) / 0.005).exp(); // the hot core, r ≲ 0.07
     }
     let particles = ring_particles(&init)?;
     let config = SolverConfig {
-        domain: axis_domain_periodic_z(0.0, 0.25)?,
+        domain: axis_domain_periodic_z(0.0, 0.375)?,
         timestep: TimeStepControl { cfl: 0.3, ..Default::default() },
         ..Default::default()
     };
@@ -39,8 +39,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for k in 1..=4 {
         solver.run_until(0.02 * k as f64, |_| {})?;
         let p = solver.particles();
-        // The front: the largest radius where the gas moves outward faster than 0.05.
-        let front = (0..p.n_fluid()).filter(|&i| p.v[i].x > 0.05).map(|i| p.x[i].x).fold(0.0, f64::max);
+        // The blast front: the density peak inside r < 0.4 (the column's free edge at r ≈ 0.5
+        // expands too, into vacuum).
+        let peak = (0..p.n_fluid()).filter(|&i| p.x[i].x < 0.4).max_by(|&a, &b| p.rho[a].total_cmp(&p.rho[b]));
+        let front = peak.map_or(0.0, |i| p.x[i].x);
         println!(
             "t = {:.3}: {} steps, energy drift {:+.2e}, axial momentum {:+.1e}, front at r ≈ {front:.3}",
             solver.time(),

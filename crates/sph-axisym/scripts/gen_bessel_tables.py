@@ -100,7 +100,7 @@ def main():
         "//! coefficients of the fast evaluation of e^{-b} I0(b) and 1 - I1(b)/I0(b). Do not edit;",
         "//! rerun the script. Derivation and error bounds: docs page `axisymmetric.md`, §2.",
         "",
-        "#![allow(clippy::excessive_precision, clippy::unreadable_literal)]",
+        "#![allow(clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]",
         "",
     ]
     # Region A: Taylor coefficients in y = b^2/4 of I0, 2 I1/b, 8 I2/b^2, 48 I3/b^3.

@@ -19,7 +19,8 @@ const SHIFT: f64 = 6_755_399_441_055_744.0;
 /// `e^x`, about 1 ulp (see the module docs).
 #[inline(always)]
 pub fn exp(x: f64) -> f64 {
-    if !(x.abs() < 708.0) {
+    // Outside |x| < 708 (and for NaN) libm handles overflow, subnormals and NaN.
+    if x.is_nan() || x.abs() >= 708.0 {
         return x.exp();
     }
     let t = x * INV_L + SHIFT;

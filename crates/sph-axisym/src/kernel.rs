@@ -25,9 +25,10 @@ use crate::fastexp::exp;
 use glam::DVec2;
 use sph_core::kernel::PairKernel;
 
-/// Cut-off of the meridional distance in units of h.
+/// Cut-off of the meridional distance in units of h (docs page `axisymmetric.md`, §1).
 pub const KAPPA: f64 = 4.0;
-/// `π^{−3/2}`, the normalisation of the 3D Gaussian `e^{−|x|²/h²}`.
+/// `π^{−3/2}`, the normalisation of the 3D Gaussian `e^{−|x|²/h²}` (not the seed's
+/// `α = 1/(h√π)`, errata "§3.1"; docs page `axisymmetric.md`, §1).
 pub const NORM_3D: f64 = 0.179_587_122_125_166_57;
 
 /// The ring kernel as the core solver's pair kernel (`x = r`, `y = z`). With it the core
@@ -124,7 +125,8 @@ impl RingPair {
     }
 }
 
-/// `Wc(r_i, r_j, d², h)` alone (the density pass): one `exp` and the scaled `I0`.
+/// `Wc(r_i, r_j, d², h)` alone (the density pass; seed §3.1 corrected, docs page
+/// `axisymmetric.md`, §1): one `exp` and the scaled `I0`.
 #[inline(always)]
 pub fn ring_value(ri: f64, rj: f64, d2: f64, h: f64) -> f64 {
     let (inv_h, s) = prepare_value(ri, rj, h);
@@ -132,7 +134,7 @@ pub fn ring_value(ri: f64, rj: f64, d2: f64, h: f64) -> f64 {
     NORM_3D * inv_h2 * inv_h * s.mult * exp(-(d2 * inv_h2 + s.shift))
 }
 
-/// `(∂Wc/∂r_i, ∂Wc/∂z_i)` alone (seed eqs. 154–155).
+/// `(∂Wc/∂r_i, ∂Wc/∂z_i)` alone (seed eqs. 154–155; docs page `axisymmetric.md`, §3).
 #[inline(always)]
 pub fn ring_gradient(ri: f64, rj: f64, dz: f64, h: f64) -> DVec2 {
     let (inv_h, b) = prepare(ri, rj, h);

@@ -95,13 +95,14 @@ pub fn ring_average<const N: usize>(
 }
 
 /// The 3D Gaussian's ring average and its derivatives with respect to `r_i` and `z_i`:
-/// `[Wc, ∂Wc/∂r_i, ∂Wc/∂z_i]` by quadrature (the reference of seed eqs. 154–155).
+/// `[Wc, ∂Wc/∂r_i, ∂Wc/∂z_i]` by quadrature (the reference of seed §3.1 and eqs. 154–155).
 pub fn ring_kernel(ri: f64, rj: f64, dz: f64, h: f64) -> [f64; 3] {
     let c = -2.0 / (h * h);
     ring_average(ri, rj, dz, h, |p| [p.w3, c * p.x_ij.x * p.w3, c * p.x_ij.z * p.w3])
 }
 
-/// A symmetric 3×3 Cartesian stress at angle θ from the cylindrical components of a ring:
+/// A symmetric 3×3 Cartesian stress at angle θ from the cylindrical components of a ring
+/// (seed eqs. 138–139):
 /// `σ(θ) = R(θ) diag-block(σ_rr, σ_θθ, σ_zz; σ_rz) R(θ)ᵀ`.
 pub fn rotated_stress(s: [f64; 4], cos: f64, sin: f64) -> [[f64; 3]; 3] {
     let [rr, tt, zz, rz] = s;

@@ -1,5 +1,5 @@
 //! Set-up helpers: validated ring particles, ring lattices, the axis domain and the ring
-//! smoothing length (docs page `axisymmetric.md`, §8).
+//! smoothing length (docs page `axisymmetric.md`, §6).
 //!
 //! A ring of radius `r` with meridional area `A` carries the mass `m = ρ 2π r A`. The core's
 //! `SmoothingLength::Adaptive` sets `h = η (m/ρ)^{1/2}` in 2D, which for rings is
@@ -10,7 +10,8 @@ use crate::error::{AxisymError, Result, positive, radius};
 use glam::DVec2;
 use sph_core::{Domain, ParticleInit, Particles};
 
-/// Checks ring particles before a run: every radius finite and `≥ 0`, every `h > 0`, then
+/// Checks ring particles before a run (docs page `axisymmetric.md`, §6): every radius
+/// finite and `≥ 0`, every `h > 0`, then
 /// the core's checks (finite fields, positive masses and densities).
 pub fn ring_particles(init: &[ParticleInit<DVec2>]) -> Result<Particles<DVec2>> {
     for (k, p) in init.iter().enumerate() {
@@ -23,7 +24,8 @@ pub fn ring_particles(init: &[ParticleInit<DVec2>]) -> Result<Particles<DVec2>> 
 }
 
 /// The meridional half-plane: open, with the axis `r = 0` a reflecting plane (a ring that
-/// crosses it is mirrored, `r → −r`, `U^r → −U^r`).
+/// crosses it is mirrored, `r → −r`, `U^r → −U^r`); `Domain::OPEN.with_mirror_below(0, 0.0)`.
+/// Docs page `axisymmetric.md`, §6.
 pub fn axis_domain() -> Domain {
     Domain { mirror_below: [Some(0.0), None, None], ..Domain::OPEN }
 }
@@ -40,7 +42,8 @@ pub fn ring_smoothing_length(m: f64, rho: f64, r: f64, eta: f64, r_floor: f64) -
     eta * (m / (2.0 * core::f64::consts::PI * r.max(r_floor) * rho)).sqrt()
 }
 
-/// A cell-centred ring lattice: rings at `r_k = (k + ½)Δ` for `r_k < r_max` and
+/// A cell-centred ring lattice (docs page `axisymmetric.md`, §5, for its ring-quadrature
+/// error near the axis): rings at `r_k = (k + ½)Δ` for `r_k < r_max` and
 /// `z_l = z_min + (l + ½)Δ` up to `z_max`, each with the mass `ρ0 2π r_k Δ²` of its annulus and
 /// `h = η Δ`.
 #[derive(Clone, Copy, Debug, PartialEq)]

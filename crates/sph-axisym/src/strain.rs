@@ -73,7 +73,7 @@ pub struct RingGradient {
     pub zr: f64,
     /// `∂U^z/∂z`.
     pub zz: f64,
-    /// `U^r/r` (the hoop entry `∂v_θ/∂x_θ`).
+    /// `U^r/r` (the hoop entry).
     pub tt: f64,
 }
 
@@ -93,7 +93,8 @@ impl From<RingGradient> for StrainRate {
     }
 }
 
-/// The pair contribution of ring `j` to the velocity gradient of ring `i` (module docs). `p` is
+/// The pair contribution of ring `j` to the velocity gradient of ring `i` (module docs; docs
+/// page `axisymmetric.md`, §5). `p` is
 /// `RingPair::new(ri, rj, dz, h)`, `vi`, `vj` the velocities `(U^r, U^z)`, `vol_j = m_j/ρ_j`.
 #[inline(always)]
 pub fn gradient_pair(p: &RingPair, ri: f64, rj: f64, dz: f64, vi: DVec2, vj: DVec2, vol_j: f64) -> RingGradient {
@@ -118,7 +119,8 @@ pub fn strain_pair(p: &RingPair, ri: f64, rj: f64, dz: f64, vi: DVec2, vj: DVec2
     gradient_pair(p, ri, rj, dz, vi, vj, vol_j).into()
 }
 
-/// Strain rates and hoop vorticity of the targets `0..out.len()` (module docs), velocities
+/// Strain rates and hoop vorticity (seed eqs. 182–185, 191 corrected; docs page
+/// `axisymmetric.md`, §5) of the targets `0..out.len()`, velocities
 /// `v = (U^r, U^z)` of every indexed particle; the cell list must have radius `≥ κ h_max`.
 pub fn strain_rates(nb: &Neighbourhood<'_, DVec2>, v: &[DVec2], out: &mut [StrainRate]) {
     gather(

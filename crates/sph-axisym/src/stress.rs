@@ -68,7 +68,8 @@ pub fn stress_pair(p: &RingPair, ri: f64, rj: f64, dz: f64, si: AxiStress, sj: A
     DVec2::new(ar_i + ar_j, az_i + az_j) * mj
 }
 
-/// `(a_r, a_z) = (∇·σ/ρ)` for the targets `0..out.len()` of a neighbourhood built with
+/// `(a_r, a_z) = (∇·σ/ρ)` (seed §3.5.1 corrected; docs page `axisymmetric.md`, §4, eq. 2)
+/// for the targets `0..out.len()` of a neighbourhood built with
 /// search radius `≥ κ h_max` (the cell list over `nb.x`, `x = r`, `y = z`). `stress` holds
 /// `σ` (not divided by ρ²) for every indexed particle.
 pub fn stress_acceleration(nb: &Neighbourhood<'_, DVec2>, stress: &[AxiStress], out: &mut [DVec2]) {

@@ -274,9 +274,11 @@ impl<V: Vector> Walls<V> {
                 r + t * ((1.0 / (1.0 - kd).max(1e-3) - 1.0) * r.dot(t))
             }
         };
-        let tangential = rel - n * rel.dot(n);
+        // Only the slip along the curved direction turns the normal (a cylinder's normal does
+        // not turn along its axis): the curvature term is κ (s·t)².
+        let azimuthal = rel.dot(proj.curved_tangent);
         let k = (self.gravity - st.acceleration_at(proj.point)).dot(n) + 2.0 * rel.dot(st.spin.mul_vec(n))
-            - proj.curvature * tangential.norm2();
+            - proj.curvature * azimuthal * azimuthal;
         let delta = (xg - x).dot(n); // = −2 d
         (xg, vg, k * delta, jac)
     }

@@ -8,8 +8,8 @@ use sph_core::{ParticleKind, Vector};
 
 /// A short-range repulsion from ghost particles: for a ghost `j` closer than `r0`,
 /// `dv_i/dt += D [(r0/r)^12 − (r0/r)^4] x_ij/r²`. A fluid particle's own image sits at twice
-/// its distance to the wall, so the force grows as the particle nears the wall and is zero
-/// beyond `r0/2` from it. With ghosts the wall needs no such force in a well-resolved run;
+/// its distance to the wall, so the force grows as the particle nears the wall; the images of
+/// neighbours act within `r0` of them. With ghosts the wall needs no such force in a well-resolved run;
 /// it is a guard for steps too large to keep the particles inside.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WallRepulsion {

@@ -2,6 +2,7 @@
 
 mod axisym_interpolation;
 mod axisym_lattice;
+mod axisym_noh;
 mod axisym_ring_kernel;
 mod axisym_strain_rates;
 mod gradients;
@@ -32,6 +33,7 @@ pub fn all() -> Vec<Study> {
         axisym_ring_kernel::STUDY,
         axisym_interpolation::STUDY,
         axisym_strain_rates::STUDY,
+        axisym_noh::STUDY,
         walls_seed_demo::STUDY,
         walls_hydrostatic::STUDY,
         walls_accelerating::STUDY,

@@ -2,7 +2,7 @@
 //! coefficients of the fast evaluation of e^{-b} I0(b) and 1 - I1(b)/I0(b). Do not edit;
 //! rerun the script. Derivation and error bounds: docs page `axisymmetric.md`, §2.
 
-#![allow(clippy::excessive_precision, clippy::unreadable_literal)]
+#![allow(clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
 
 /// I0(b) = sum_k y^k / (k!)^2, y = b^2/4.
 #[rustfmt::skip]
