@@ -480,4 +480,24 @@ mod tests {
         assert!((p.x[1] - DVec2::new(1.1, 0.0)).length() < 1e-12, "{:?}", p.x[1]);
         assert!((p.v[1] - DVec2::new(0.0, 2.2)).length() < 1e-12, "{:?}", p.v[1]);
     }
+
+    /// Fluid turning at ω inside a free-slip drum spinning at Ω ≠ ω: the ghost density must
+    /// continue the fluid's own rotation, ρ_G/ρ_i = exp(ω²(r_G² − r_i²)/(2c0²)) for γ = 1.
+    /// The seed's condition (half the Coriolis term, no curvature term) gives −ΩωR for the
+    /// normal gradient instead of −ω²R and fails this test; with ω = 0 or ω = Ω the two agree.
+    #[test]
+    fn free_slip_drum_with_fluid_turning_at_its_own_rate() {
+        let (big_omega, omega, c0, r_i) = (2.0, 0.5, 3.0, 0.95);
+        let drum = Circle::new("drum", DVec2::ZERO, 1.0, true).unwrap();
+        let mut walls = Walls::new(3.0, DVec2::ZERO, GhostDensity::Tait { rho0: 1.0, c0, gamma: 1.0 })
+            .unwrap()
+            .with_body(WallBody::new("drum", Motion::spin(DVec2::ZERO, big_omega), Slip::FreeSlip).with_wall(drum));
+        let x = DVec2::new(r_i, 0.0);
+        let init = [ParticleInit { x, v: DVec2::new(0.0, omega * r_i), m: 1.0, rho: 1.0, h: 0.1, u: 0.0 }];
+        let mut p = Particles::from_init(&init).unwrap();
+        walls.generate(0.1, &mut p).unwrap();
+        let r_g = p.x[1].length();
+        let exact = (omega * omega * (r_g * r_g - r_i * r_i) / (2.0 * c0 * c0)).exp();
+        assert!((p.rho[1] - exact).abs() < 1e-12, "{} vs {exact}", p.rho[1]);
+    }
 }
