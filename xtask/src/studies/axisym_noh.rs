@@ -203,11 +203,15 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
             1.0,
             0.6,
         ));
-        series.push(Series::informational(
-            format!("{} shock radius", geom.name()),
-            res,
-            runs.iter().map(|r| r.shock_error).collect(),
-        ));
+        // The shock radius is first order once the shock is ~20 rings from the axis; the quick
+        // resolutions (5–10 rings) are pre-asymptotic, so it is asserted with --full only.
+        let shock: Vec<f64> = runs.iter().map(|r| r.shock_error).collect();
+        let label = format!("{} shock radius", geom.name());
+        series.push(if ctx.full {
+            Series::ordered(label, res, shock, 1.0, 0.6)
+        } else {
+            Series::informational(label, res, shock)
+        });
         // Bounds at the finest resolution (quick: N = 50 / 30; full: N = 200 / 60).
         let (shock_bound, plateau_bound) = match (geom, ctx.full) {
             (Geometry::Cylindrical, false) => (0.15, 0.2),

@@ -37,9 +37,10 @@ fn couette_exact(y: f64, t: f64) -> f64 {
     for n in 1..400 {
         let nf = n as f64;
         let sign = if n % 2 == 0 { 1.0 } else { -1.0 };
-        let term = 2.0 * u / (nf * PI) * sign * (nf * PI * y / L).sin() * (-nf * nf * PI * PI * NU * t / (L * L)).exp();
-        s += term;
-        if term.abs() < 1e-16 && n > 5 {
+        // Stop on the decay factor, not on the term: sin(nπy/L) can vanish for one n.
+        let decay = (-nf * nf * PI * PI * NU * t / (L * L)).exp();
+        s += 2.0 * u / (nf * PI) * sign * (nf * PI * y / L).sin() * decay;
+        if decay < 1e-17 {
             break;
         }
     }
@@ -51,11 +52,9 @@ fn poiseuille_exact(y: f64, t: f64, f: f64) -> f64 {
     let mut s = f / (2.0 * NU) * y * (L - y);
     for n in 0..400 {
         let k = (2 * n + 1) as f64;
-        let term = 4.0 * f * L * L / (NU * PI.powi(3) * k.powi(3))
-            * (k * PI * y / L).sin()
-            * (-k * k * PI * PI * NU * t / (L * L)).exp();
-        s -= term;
-        if term.abs() < 1e-16 && n > 5 {
+        let decay = (-k * k * PI * PI * NU * t / (L * L)).exp();
+        s -= 4.0 * f * L * L / (NU * PI.powi(3) * k.powi(3)) * (k * PI * y / L).sin() * decay;
+        if decay < 1e-17 {
             break;
         }
     }
