@@ -9,8 +9,8 @@ use sph_core::{ParticleInit, Particles, Solver, SolverConfig, lattice};
 use sph_walls::{GhostDensity, Motion, Segment, Slip, WallBody, Walls};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let (depth, width, g, dx) = (0.5, 1.0, 1.0, 0.025);
-    let c0 = 10.0 * (g * depth as f64).sqrt();
+    let (depth, width, g, dx): (f64, f64, f64, f64) = (0.5, 1.0, 1.0, 0.025);
+    let c0: f64 = 10.0 * (g * depth).sqrt();
     let eos = Tait::new(1.0, c0, 7.0, 0.0)?;
     let init: Vec<ParticleInit<DVec2>> = lattice::regular(DVec2::ZERO, DVec2::new(width, depth), dx)?
         .into_iter()
