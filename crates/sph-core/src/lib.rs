@@ -36,7 +36,7 @@ pub use glam;
 pub use neighbour::{CellGrid, Domain};
 pub use particles::{ParticleInit, ParticleKind, Particles};
 pub use solver::{
-    GhostSource, HealthLimits, Integrator, NoGhosts, SmoothingLength, Solver, SolverConfig, StressModel,
+    Checkpoint, GhostSource, HealthLimits, Integrator, NoGhosts, SmoothingLength, Solver, SolverConfig, StressModel,
     TimeStepControl,
 };
 pub use vector::{Matrix, Vector};

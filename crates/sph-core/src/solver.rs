@@ -194,6 +194,19 @@ impl<V: Vector> Default for Scratch<V> {
     }
 }
 
+/// A restartable snapshot of a [`Solver`] (see [`Solver::checkpoint`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checkpoint<V: Vector> {
+    /// The fluid particles (no ghosts).
+    pub particles: Particles<V>,
+    /// The rates of the last evaluation, if they were valid.
+    pub rates: Option<Vec<Rate<V>>>,
+    /// Simulated time.
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+}
+
 /// The SPH solver.
 pub struct Solver<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V> = NoGhosts> {
     particles: Particles<V>,
@@ -294,6 +307,39 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         self.time = time;
         self.step = step;
         self.rates_valid = false;
+    }
+
+    /// Everything the next step depends on: the fluid particles, the cached rates (the
+    /// leapfrog's first kick uses the rates of the last evaluation, taken at the predicted
+    /// state, so recomputing them at restart would change the bits), the clock.
+    pub fn checkpoint(&self) -> Checkpoint<V> {
+        let mut particles = self.particles.clone();
+        particles.clear_ghosts();
+        Checkpoint {
+            particles,
+            rates: if self.rates_valid { Some(self.rates.clone()) } else { None },
+            time: self.time,
+            step: self.step,
+        }
+    }
+
+    /// Restores a [`Solver::checkpoint`]: continuing from it gives bitwise the same run as
+    /// never having stopped (test `restart_is_bitwise_identical`).
+    pub fn restore(&mut self, cp: &Checkpoint<V>) -> Result<()> {
+        if cp.particles.n_fluid() == 0 {
+            return Err(SphError::EmptyParticleSet);
+        }
+        self.particles = cp.particles.clone();
+        self.time = cp.time;
+        self.step = cp.step;
+        match &cp.rates {
+            Some(r) if r.len() == cp.particles.n_fluid() => {
+                self.rates.clone_from(r);
+                self.rates_valid = true;
+            }
+            _ => self.rates_valid = false,
+        }
+        Ok(())
     }
 
     /// Evaluates every rate at the current state: ghosts, cell list, density (summation
