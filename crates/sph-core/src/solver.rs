@@ -670,15 +670,16 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         s.perm.clear();
         s.perm.extend_from_slice(self.grid.cell_order());
         self.particles.permute_fluid(&s.perm, &mut s.permute);
+        // The cached rates travel with their particles, so the next step's first kick needs
+        // no extra evaluation; the cell list and the ghosts are rebuilt by that step's own
+        // evaluation (nothing reads them before it).
         if self.rates.len() == nf {
             s.rate_tmp.clear();
             s.rate_tmp.extend(s.perm.iter().map(|&k| self.rates[k as usize]));
             core::mem::swap(&mut self.rates, &mut s.rate_tmp);
+        } else {
+            self.rates_valid = false;
         }
-        // The cell list now indexes the old order; the next evaluation rebuilds it.
-        self.rates_valid = self.rates_valid && self.rates.len() == nf && self.particles.len() == nf;
-        // Ghosts were removed: the evaluation regenerates them, so force it.
-        self.rates_valid = false;
         Ok(())
     }
 
