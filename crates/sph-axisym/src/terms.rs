@@ -14,8 +14,7 @@ use crate::kernel::RingPair;
 use crate::strain::continuity_pair;
 use glam::DVec2;
 use sph_core::Result;
-use sph_core::error::non_negative;
-use sph_core::terms::{Pair, PairTerm, Rate};
+use sph_core::terms::{MonaghanViscosity, Pair, PairTerm, Rate};
 
 #[inline(always)]
 fn ring_pair(p: &Pair<'_, DVec2>) -> (RingPair, DVec2, DVec2) {
@@ -70,14 +69,14 @@ impl<const ENERGY: bool> PairTerm<DVec2> for RingPressure<ENERGY> {
 /// energy is conserved). Docs page `axisymmetric.md`, §6.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RingMonaghanViscosity<const ENERGY: bool> {
-    alpha: f64,
-    beta: f64,
+    // Π_ij is the Cartesian one; only the heating term differs in r–z.
+    cartesian: MonaghanViscosity<false>,
 }
 
 impl<const ENERGY: bool> RingMonaghanViscosity<ENERGY> {
     /// Validated constructor (`α, β ≥ 0`).
     pub fn new(alpha: f64, beta: f64) -> Result<Self> {
-        Ok(Self { alpha: non_negative("alpha", alpha)?, beta: non_negative("beta", beta)? })
+        Ok(Self { cartesian: MonaghanViscosity::new(alpha, beta)? })
     }
 }
 
@@ -88,12 +87,8 @@ impl<const ENERGY: bool> PairTerm<DVec2> for RingMonaghanViscosity<ENERGY> {
         if vr >= 0.0 {
             return;
         }
-        let f = p.f;
-        let mu = p.h * vr / (p.r2 + 0.01 * p.h * p.h);
-        let c_bar = 0.5 * (f.c[p.i] + f.c[p.j]);
-        let rho_bar = 0.5 * (f.rho[p.i] + f.rho[p.j]);
-        let pi_ij = (-self.alpha * c_bar * mu + self.beta * mu * mu) / rho_bar;
-        let mj = f.m[p.j];
+        let pi_ij = self.cartesian.pi_ij(p);
+        let mj = p.f.m[p.j];
         acc.dv -= p.grad * (mj * pi_ij);
         if ENERGY {
             let (rp, vi, vj) = ring_pair(p);
@@ -101,6 +96,6 @@ impl<const ENERGY: bool> PairTerm<DVec2> for RingMonaghanViscosity<ENERGY> {
         }
     }
     fn artificial_viscosity(&self) -> (f64, f64) {
-        (self.alpha, self.beta)
+        self.cartesian.coefficients()
     }
 }

@@ -10,9 +10,15 @@
 //!   `B_i = [Σ_j V_j (x_j − x_i) ⊗ ∇_i W_ij]⁻¹`, exact for linear fields on any particle
 //!   distribution (the seed's scalar "1/∫…" is this matrix inverse; errata §3.4.4).
 
-use crate::gather::{Neighbourhood, gather};
+use crate::gather::{Neighbour, Neighbourhood, gather};
 use crate::kernel::PairKernel;
 use crate::vector::{Matrix, Vector};
+
+/// `V_j ∇_i W_ij`, the volume-weighted kernel gradient every estimator below sums.
+#[inline(always)]
+fn volume_gradient<V: Vector, K: PairKernel<V>>(nb: &Neighbourhood<'_, V>, i: usize, n: &Neighbour<V>) -> V {
+    K::pair_gradient(nb.x[i], n.x_ij, n.r2, n.h) * (nb.m[n.j] / nb.rho[n.j])
+}
 
 /// Which gradient estimator to use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -66,7 +72,7 @@ pub fn renormalisation<V: Vector, K: PairKernel<V>>(nb: &Neighbourhood<'_, V>, o
         out,
         |_| V::Matrix::zero(),
         |i, n, acc: &mut V::Matrix| {
-            let g = K::pair_gradient(nb.x[i], n.x_ij, n.r2, n.h) * (nb.m[n.j] / nb.rho[n.j]);
+            let g = volume_gradient::<V, K>(nb, i, &n);
             *acc += (-n.x_ij).outer(g);
         },
     );
@@ -91,7 +97,7 @@ pub fn gradient<V: Vector, K: PairKernel<V>>(
         out,
         |_| V::zero(),
         |i, n, acc: &mut V| {
-            let g = K::pair_gradient(nb.x[i], n.x_ij, n.r2, n.h) * (nb.m[n.j] / nb.rho[n.j]);
+            let g = volume_gradient::<V, K>(nb, i, &n);
             let df = if diff { f[n.j] - f[i] } else { f[n.j] };
             *acc += g * df;
         },
@@ -127,7 +133,7 @@ pub fn divergence<V: Vector, K: PairKernel<V>>(
         out,
         |_| 0.0,
         |i, n, acc: &mut f64| {
-            let g = K::pair_gradient(nb.x[i], n.x_ij, n.r2, n.h) * (nb.m[n.j] / nb.rho[n.j]);
+            let g = volume_gradient::<V, K>(nb, i, &n);
             let dv = if diff { v[n.j] - v[i] } else { v[n.j] };
             *acc += dv.dot(g);
         },
@@ -152,7 +158,7 @@ pub fn velocity_gradient<V: Vector, K: PairKernel<V>>(
         out,
         |_| V::Matrix::zero(),
         |i, n, acc: &mut V::Matrix| {
-            let mut g = K::pair_gradient(nb.x[i], n.x_ij, n.r2, n.h) * (nb.m[n.j] / nb.rho[n.j]);
+            let mut g = volume_gradient::<V, K>(nb, i, &n);
             if ren {
                 g = renorm[i].transpose().mul_vec(g);
             }

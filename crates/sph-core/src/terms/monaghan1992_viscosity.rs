@@ -22,15 +22,29 @@ impl<const ENERGY: bool> MonaghanViscosity<ENERGY> {
     }
 }
 
+impl<const ENERGY: bool> MonaghanViscosity<ENERGY> {
+    /// `Π_ij` of seed eqs. 53–54 for one pair (0 for receding pairs, branch-free). Shared by
+    /// every geometry that uses this viscosity (the r–z terms of sph-axisym too).
+    #[inline(always)]
+    pub fn pi_ij<V: Vector>(&self, p: &Pair<'_, V>) -> f64 {
+        let f = p.f;
+        let vr = p.v_ij.dot(p.x_ij).min(0.0); // approaching pairs only
+        let mu = p.h * vr / (p.r2 + 0.01 * p.h * p.h);
+        let c_bar = 0.5 * (f.c[p.i] + f.c[p.j]);
+        let rho_bar = 0.5 * (f.rho[p.i] + f.rho[p.j]);
+        (-self.alpha * c_bar * mu + self.beta * mu * mu) / rho_bar
+    }
+    /// `(α, β)`.
+    pub fn coefficients(&self) -> (f64, f64) {
+        (self.alpha, self.beta)
+    }
+}
+
 impl<V: Vector, const ENERGY: bool> PairTerm<V> for MonaghanViscosity<ENERGY> {
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
-        let vr = p.v_ij.dot(p.x_ij).min(0.0); // approaching pairs only, branch-free
-        let mu = p.h * vr / (p.r2 + 0.01 * p.h * p.h);
-        let c_bar = 0.5 * (f.c[p.i] + f.c[p.j]);
-        let rho_bar = 0.5 * (f.rho[p.i] + f.rho[p.j]);
-        let pi_ij = (-self.alpha * c_bar * mu + self.beta * mu * mu) / rho_bar;
+        let pi_ij = self.pi_ij(p);
         let mj = f.m[p.j];
         acc.dv -= p.grad * (mj * pi_ij);
         if ENERGY {
