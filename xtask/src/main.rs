@@ -3,9 +3,11 @@
 //! - `verify`: convergence studies with asserted orders (quick by default, `--full` for
 //!   the long ones), writing `target/verify/report.{json,md}` and one SVG plot per study;
 //! - `run`: built-in scenes (dam breaks, a wave-maker flap) with CSV output;
+//! - `bench`: throughput, scaling, run time against error, cost of unused terms;
 //! - `docs`: build the mdBook (`--check`: links, pages, study ids);
 //! - `proptest`: every property test of the workspace with a large case count.
 
+mod bench;
 mod docs;
 mod exact;
 mod proptest_runner;
@@ -63,6 +65,19 @@ enum Cmd {
         #[arg(long)]
         t_end: Option<f64>,
     },
+    /// Benchmarks: throughput, scaling, run time against error, cost of unused terms, the
+    /// ring kernel's pair cost (`target/bench/report.{json,md}` and plots).
+    Bench {
+        /// A run of a few minutes (fewer sizes and repetitions).
+        #[arg(long)]
+        quick: bool,
+        /// Only sections whose name contains this pattern.
+        #[arg(long)]
+        only: Option<String>,
+        /// Output directory (default target/bench).
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+    },
     /// Run every property test of the workspace with a large case count (release mode).
     Proptest {
         /// Cases per property test.
@@ -83,6 +98,7 @@ fn main() -> ExitCode {
         Cmd::Verify { only, full, list, out } => verify::run(only.as_deref(), full, list, out),
         Cmd::Docs { check } => docs::run(check),
         Cmd::Run { scene, list, resolution, out, t_end } => scenes::run(scene.as_deref(), list, resolution, out, t_end),
+        Cmd::Bench { quick, only, out } => bench::run(quick, only.as_deref(), out),
         Cmd::Proptest { cases, only, seed } => proptest_runner::run(cases, only.as_deref(), seed),
     };
     match result {

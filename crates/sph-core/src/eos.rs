@@ -84,7 +84,7 @@ impl EquationOfState for Tait {
     #[inline(always)]
     fn sound_speed(&self, rho: f64, _u: f64) -> f64 {
         let ratio = rho * self.inv_rho0;
-        self.c0 * ratio.powf(0.5 * (self.gamma - 1.0))
+        if self.gamma == 7.0 { self.c0 * ratio * ratio * ratio } else { self.c0 * ratio.powf(0.5 * (self.gamma - 1.0)) }
     }
 }
 

@@ -36,8 +36,8 @@ pub use glam;
 pub use neighbour::{CellGrid, Domain};
 pub use particles::{ParticleInit, ParticleKind, Particles};
 pub use solver::{
-    Checkpoint, GhostSource, HealthLimits, Integrator, NoGhosts, SmoothingLength, Solver, SolverConfig, StressModel,
-    TimeStepControl,
+    Checkpoint, GhostSource, HealthLimits, Integrator, NoGhosts, PhaseTimes, SmoothingLength, Solver, SolverConfig,
+    StressModel, TimeStepControl,
 };
 pub use vector::{Matrix, Vector};
 

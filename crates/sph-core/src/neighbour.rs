@@ -277,6 +277,17 @@ impl<V: Vector> CellGrid<V> {
     #[inline(always)]
     pub fn for_each_neighbour(&self, xi: V, mut f: impl FnMut(usize, V, f64)) {
         let r2max = self.radius * self.radius;
+        self.for_each_range(xi, |s, e, shift| self.scan(s, e, xi, shift, r2max, &mut f));
+    }
+
+    /// Calls `f(start, end, shift)` for every run `start..end` of [`CellGrid::sorted_x`] /
+    /// [`CellGrid::cell_order`] entries in the 3^d cells around `xi`, in a fixed order;
+    /// `shift` is the periodic image offset to add to those positions. Along x the three
+    /// cells of a row are contiguous in memory and come as one run unless the row wraps a
+    /// periodic x axis. This is the candidate stream of [`crate::gather::gather`], which
+    /// filters it by distance in blocks without branches.
+    #[inline(always)]
+    pub fn for_each_range(&self, xi: V, mut f: impl FnMut(usize, usize, V)) {
         let mut c = [0usize; 3];
         for a in 0..V::DIM {
             c[a] = self.axis_cell(a, xi.get(a));
@@ -302,19 +313,22 @@ impl<V: Vector> CellGrid<V> {
                     // The three cells along x are contiguous: one range.
                     let a = cx.saturating_sub(1);
                     let b = (cx + 1).min(nx - 1);
-                    let (s, e) = (self.cell_start[row + a] as usize, self.cell_start[row + b + 1] as usize);
-                    self.scan(s, e, xi, shift, r2max, &mut f);
+                    f(self.cell_start[row + a] as usize, self.cell_start[row + b + 1] as usize, shift);
                 } else {
                     for ox in -1..=1isize {
                         let Some((ccx, sx)) = self.neighbour_cell(0, cx, ox) else { continue };
                         let mut sh = shift;
                         sh.set(0, sx);
-                        let (s, e) = (self.cell_start[row + ccx] as usize, self.cell_start[row + ccx + 1] as usize);
-                        self.scan(s, e, xi, sh, r2max, &mut f);
+                        f(self.cell_start[row + ccx] as usize, self.cell_start[row + ccx + 1] as usize, sh);
                     }
                 }
             }
         }
+    }
+
+    /// Positions in cell order (entry `k` is particle [`CellGrid::cell_order`]`[k]`).
+    pub fn sorted_x(&self) -> &[V] {
+        &self.sorted_x
     }
 
     /// Calls `f(j)` for every indexed particle in the cells that overlap the box

@@ -15,6 +15,16 @@ use crate::shifting::ParticleShifting;
 use crate::terms::{Fields, Pair, PairTerm, Rate};
 use crate::vector::{Matrix, Vector};
 use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+/// Time since `*clock`, and restarts it.
+#[inline]
+fn lap(clock: &mut Instant) -> Duration {
+    let now = Instant::now();
+    let d = now - *clock;
+    *clock = now;
+    d
+}
 
 /// Something that supplies ghost (boundary) particles each step. Implemented by the walls
 /// crate; core never knows what the ghosts stand for.
@@ -172,6 +182,7 @@ struct Scratch<V: Vector> {
     permute: PermuteScratch<V>,
     rate_tmp: Vec<Rate<V>>,
     rho_tmp: Vec<f64>,
+    inv_rho: Vec<f64>,
 }
 
 impl<V: Vector> Default for Scratch<V> {
@@ -190,6 +201,7 @@ impl<V: Vector> Default for Scratch<V> {
             permute: PermuteScratch::default(),
             rate_tmp: Vec::new(),
             rho_tmp: Vec::new(),
+            inv_rho: Vec::new(),
         }
     }
 }
@@ -207,6 +219,32 @@ pub struct Checkpoint<V: Vector> {
     pub step: u64,
 }
 
+/// Wall time spent in each phase of the solver since the last
+/// [`Solver::reset_phase_times`] (a handful of clock reads per evaluation; used by
+/// `cargo xtask bench` to split neighbour search from interactions).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PhaseTimes {
+    /// Ghost generation and refresh (walls).
+    pub ghosts: Duration,
+    /// Cell-list builds and re-sorts.
+    pub neighbours: Duration,
+    /// Summation density, equation of state, density gradients and stress.
+    pub density: Duration,
+    /// The pair pass of the terms (forces, continuity, diffusion).
+    pub pairs: Duration,
+    /// Everything else of a step: integration, time-step criteria, health checks, shifting.
+    pub other: Duration,
+    /// Right-hand-side evaluations.
+    pub evaluations: u64,
+}
+
+impl PhaseTimes {
+    /// Sum of every phase.
+    pub fn total(&self) -> Duration {
+        self.ghosts + self.neighbours + self.density + self.pairs + self.other
+    }
+}
+
 /// The SPH solver.
 pub struct Solver<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSource<V> = NoGhosts> {
     particles: Particles<V>,
@@ -220,6 +258,7 @@ pub struct Solver<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V
     time: f64,
     step: u64,
     scratch: Scratch<V>,
+    times: PhaseTimes,
     _kernel: core::marker::PhantomData<K>,
 }
 
@@ -261,6 +300,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
             time: 0.0,
             step: 0,
             scratch: Scratch::default(),
+            times: PhaseTimes::default(),
             _kernel: core::marker::PhantomData,
         })
     }
@@ -301,6 +341,14 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
     /// The ghost source.
     pub fn ghosts(&self) -> &G {
         &self.ghosts
+    }
+    /// Wall time per phase since construction or the last [`Solver::reset_phase_times`].
+    pub fn phase_times(&self) -> PhaseTimes {
+        self.times
+    }
+    /// Zeroes the phase timers.
+    pub fn reset_phase_times(&mut self) {
+        self.times = PhaseTimes::default();
     }
     /// Restores time and step counter (checkpoint restart).
     pub fn set_clock(&mut self, time: f64, step: u64) {
@@ -346,6 +394,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
     /// unless a term integrates it), EOS, optional density gradients and stress, then the
     /// pair pass. Public so tests and studies can inspect a single right-hand side.
     pub fn evaluate(&mut self) -> Result<()> {
+        let mut clock = Instant::now();
         let nf = self.particles.n_fluid();
         self.particles.clear_ghosts();
         if let SmoothingLength::Adaptive { eta } = self.config.smoothing {
@@ -356,9 +405,12 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
                 .zip(p.m[..nf].par_iter().zip(p.rho[..nf].par_iter()))
                 .for_each(|(h, (m, rho))| *h = eta * (m / rho).powf(inv_d));
         }
+        self.times.other += lap(&mut clock);
         self.ghosts.generate(self.time, &mut self.particles)?;
+        self.times.ghosts += lap(&mut clock);
         let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
         self.grid.build(&self.particles.x, K::CUTOFF * h_max, &self.config.domain)?;
+        self.times.neighbours += lap(&mut clock);
 
         if !T::INTEGRATES_DENSITY {
             let mut rho = core::mem::take(&mut self.scratch.rho_tmp);
@@ -378,19 +430,26 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
             }
             self.particles.rho[..nf].copy_from_slice(&rho);
             self.scratch.rho_tmp = rho;
+            self.times.density += lap(&mut clock);
             self.ghosts.refresh(self.time, &mut self.particles)?;
+            self.times.ghosts += lap(&mut clock);
         }
 
-        // Equation of state for fluid and ghosts.
+        // Equation of state for fluid and ghosts, and the inverse densities of the pair pass.
         {
             let eos = self.eos;
             let p = &mut self.particles;
-            p.p.par_iter_mut().zip(p.c.par_iter_mut()).zip(p.rho.par_iter().zip(p.u.par_iter())).for_each(
-                |((pr, c), (rho, u))| {
+            let inv = &mut self.scratch.inv_rho;
+            inv.resize(p.rho.len(), 0.0);
+            p.p.par_iter_mut()
+                .zip(p.c.par_iter_mut())
+                .zip(p.rho.par_iter().zip(p.u.par_iter()))
+                .zip(inv.par_iter_mut())
+                .for_each(|(((pr, c), (rho, u)), inv)| {
                     *pr = eos.pressure(*rho, *u);
                     *c = eos.sound_speed(*rho, *u);
-                },
-            );
+                    *inv = 1.0 / *rho;
+                });
         }
 
         let n_all = self.particles.len();
@@ -436,6 +495,8 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
             }
         }
 
+        self.times.density += lap(&mut clock);
+
         // The pair pass.
         let p = &self.particles;
         let fields = Fields {
@@ -447,6 +508,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
             c: &p.c,
             u: &p.u,
             h: &p.h,
+            inv_rho: &self.scratch.inv_rho,
             grad_rho: &self.scratch.grad_rho,
             stress: &self.scratch.stress,
             kind: &p.kind,
@@ -478,6 +540,8 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
             self.rates.par_iter_mut().for_each(|r| r.dv += g);
         }
         self.rates_valid = true;
+        self.times.pairs += lap(&mut clock);
+        self.times.evaluations += 1;
         Ok(())
     }
 
@@ -522,8 +586,11 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
     /// Advances one step of size `dt` (or of the stable step when `dt` is `None`).
     /// Returns the step taken.
     pub fn step(&mut self, dt: Option<f64>) -> Result<f64> {
+        let start = Instant::now();
+        let before = self.times.total();
         if self.config.resort_interval > 0 && self.step.is_multiple_of(self.config.resort_interval as u64) {
             self.resort()?;
+            self.times.neighbours += start.elapsed();
         }
         if !self.rates_valid {
             self.evaluate()?;
@@ -542,6 +609,10 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         if let Some(s) = self.config.shifting {
             self.shift(s, dt)?;
         }
+        // Whatever of this step the phases above did not claim: integration, criteria,
+        // health checks, shifting.
+        let claimed = self.times.total() - before;
+        self.times.other += start.elapsed().saturating_sub(claimed);
         Ok(dt)
     }
 

@@ -147,3 +147,29 @@ fn gradient_is_zero_at_the_origin_and_finite_near_it() {
     check::<WendlandC4>();
     check::<TruncatedGaussian>();
 }
+
+fn check_derivative_over_q<K: Kernel>() {
+    for dim in 1..=3 {
+        for k in 1..=400 {
+            let q = K::SUPPORT * 1.1 * k as f64 / 400.0;
+            let expect = K::shape_derivative(q, dim) / q;
+            let got = K::shape_derivative_over_q(q, dim);
+            assert!(
+                (got - expect).abs() <= 1e-14 * expect.abs().max(1e-300),
+                "{} d = {dim} q = {q}: {got} vs {expect}",
+                K::NAME
+            );
+        }
+        assert!(K::shape_derivative_over_q(0.0, dim).is_finite());
+    }
+}
+
+/// The division-free `f'(q)/q` overrides (Wendland, Gaussian) agree with `f'(q)/q`.
+#[test]
+fn shape_derivative_over_q_matches_the_quotient() {
+    check_derivative_over_q::<CubicSpline>();
+    check_derivative_over_q::<QuinticSpline>();
+    check_derivative_over_q::<WendlandC2>();
+    check_derivative_over_q::<WendlandC4>();
+    check_derivative_over_q::<TruncatedGaussian>();
+}

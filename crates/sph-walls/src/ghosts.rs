@@ -298,6 +298,11 @@ impl<V: Vector> GhostSource<V> for Walls<V> {
         self.contacts.clear();
         self.records.clear();
         self.stats = GhostStats::default();
+        if self.bodies.iter().all(|b| b.walls.is_empty()) {
+            // Nothing to mirror: skip the contact search (and its cell list), so walls that
+            // a scene leaves empty cost nothing (`cargo xtask bench`, unused terms).
+            return Ok(());
+        }
         let h_max = particles.h[..nf].iter().fold(0.0f64, |a, &b| a.max(b));
         let reach = self.support * h_max;
         self.grid.build(&particles.x[..nf], reach, &Domain::OPEN)?;
@@ -326,7 +331,9 @@ impl<V: Vector> GhostSource<V> for Walls<V> {
             }
         }
         self.found = found;
-        self.contacts.sort_by_key(|c| (c.particle, c.body, c.wall));
+        // Keys are unique (one contact per particle and wall), so the unstable sort gives the
+        // same order as a stable one, and unlike it allocates no merge buffer.
+        self.contacts.sort_unstable_by_key(|c| (c.particle, c.body, c.wall));
 
         // Taken out (and put back) so the mirrors can borrow `self`; no allocation when warm.
         let contacts = core::mem::take(&mut self.contacts);

@@ -57,8 +57,9 @@ struct Acc {
     g: DVec2,
 }
 
-/// Max errors per region: [value, Shepard value, gradient] × [bulk, near axis, edges].
-fn errors(n: usize) -> Result<[[f64; 3]; 3], String> {
+/// Max errors per region: [value, Shepard value, gradient] × [bulk, near axis, edges], on
+/// a ring lattice of `n` particles across the radius.
+pub fn errors(n: usize) -> Result<[[f64; 3]; 3], String> {
     let b = RingBox::new(RB, -1.0, 1.0, n, ETA, false)?;
     let fv: Vec<f64> = b.x.iter().map(|p| f(*p)).collect();
     let mut out = vec![Acc::default(); b.x.len()];

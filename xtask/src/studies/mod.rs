@@ -1,6 +1,6 @@
 //! The registered verification studies.
 
-mod axisym_interpolation;
+pub mod axisym_interpolation;
 mod axisym_lattice;
 mod axisym_noh;
 mod axisym_ring_kernel;
@@ -9,11 +9,11 @@ mod gradients;
 mod interpolation;
 mod kernel_moments;
 mod lattice_field;
-mod sod;
-mod taylor_green;
+pub mod sod;
+pub mod taylor_green;
 mod walls_accelerating;
 mod walls_channel;
-mod walls_hydrostatic;
+pub mod walls_hydrostatic;
 mod walls_seed_demo;
 mod walls_spin_up;
 pub mod walls_tank;

@@ -4,7 +4,7 @@ use crate::exact::riemann::{Riemann, State};
 use crate::verify::{Check, Ctx, Outcome, Series, Study};
 use sph_core::eos::IdealGas;
 use sph_core::kernel::{CubicSpline, Kernel};
-use sph_core::terms::{MonaghanViscosity, Pressure, SigmaTwo};
+use sph_core::terms::{MonaghanViscosity, Pressure, SigmaForm, SigmaTwo};
 use sph_core::{
     GhostSource, Integrator, ParticleInit, Particles, SmoothingLength, Solver, SolverConfig, TimeStepControl,
 };
@@ -50,6 +50,17 @@ impl GhostSource<f64> for FixedBuffer {
 /// Runs Sod's problem with `n` particles in [−0.5, 0.5] (equal masses: 8n/9 left, n/9
 /// right). The fluid extends to ±0.75 with the same spacings, then fixed buffer particles.
 pub fn run_sod<K: Kernel>(n: usize, eta: f64, integrator: Integrator) -> Result<SodRun, String> {
+    run_sod_with::<K, SigmaTwo>(n, eta, integrator, SigmaTwo)
+}
+
+/// [`run_sod`] with the momentum and energy equations in the σ-form `sigma` (the run time
+/// against error sweep of `cargo xtask bench`).
+pub fn run_sod_with<K: Kernel, S: SigmaForm>(
+    n: usize,
+    eta: f64,
+    integrator: Integrator,
+    sigma: S,
+) -> Result<SodRun, String> {
     let nl = 8 * n / 9;
     let nr = n - nl;
     let (dxl, dxr) = (0.5 / nl as f64, 0.5 / nr as f64);
@@ -72,8 +83,7 @@ pub fn run_sod<K: Kernel>(n: usize, eta: f64, integrator: Integrator) -> Result<
         timestep: TimeStepControl { cfl: 0.5, ..Default::default() },
         ..Default::default()
     };
-    let terms =
-        (Pressure::<SigmaTwo, true>(SigmaTwo), MonaghanViscosity::<true>::new(1.0, 2.0).map_err(|e| e.to_string())?);
+    let terms = (Pressure::<S, true>(sigma), MonaghanViscosity::<true>::new(1.0, 2.0).map_err(|e| e.to_string())?);
     let mut solver = Solver::<f64, K, _, _, FixedBuffer>::new(particles, config, eos, terms, FixedBuffer(buffer))
         .map_err(|e| e.to_string())?;
     let t0 = Instant::now();

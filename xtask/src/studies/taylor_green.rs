@@ -5,7 +5,9 @@ use glam::DVec2;
 use sph_core::eos::LinearEos;
 use sph_core::kernel::{Kernel, QuinticSpline};
 use sph_core::shifting::ParticleShifting;
-use sph_core::terms::{Continuity, MolteniColagrossiDiffusion, MorrisViscosity, PairTerm, Pressure, SigmaOne};
+use sph_core::terms::{
+    Continuity, MolteniColagrossiDiffusion, MorrisViscosity, PairTerm, Pressure, SigmaForm, SigmaOne,
+};
 use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, lattice};
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -40,6 +42,17 @@ pub struct TgvRun {
 /// Runs the vortex on an `nx × nx` lattice with sound speed `c0` and fits the decay rate of
 /// the Taylor–Green mode's amplitude over t ∈ [0.1, T_END].
 pub fn run_tgv<K: Kernel>(nx: usize, c0: f64) -> Result<TgvRun, String> {
+    run_tgv_with::<K, SigmaOne>(nx, c0, SigmaOne, Integrator::Leapfrog)
+}
+
+/// [`run_tgv`] with continuity and momentum in the σ-form `sigma` and the given integrator
+/// (the run time against error sweep of `cargo xtask bench`).
+pub fn run_tgv_with<K: Kernel, S: SigmaForm>(
+    nx: usize,
+    c0: f64,
+    sigma: S,
+    integrator: Integrator,
+) -> Result<TgvRun, String> {
     let dx = 1.0 / nx as f64;
     let (h_over_dx, p0, delta, shift_a) = (H_OVER_DX, 0.0, DELTA, SHIFT_A);
     let nu = U * 1.0 / RE;
@@ -59,14 +72,14 @@ pub fn run_tgv<K: Kernel>(nx: usize, c0: f64) -> Result<TgvRun, String> {
     let particles = Particles::from_init(&init).map_err(|e| e.to_string())?;
     let config = SolverConfig::<DVec2> {
         domain: Domain::periodic_box(DVec2::ZERO, DVec2::ONE).map_err(|e| e.to_string())?,
-        integrator: Integrator::Leapfrog,
+        integrator,
         shifting: Some(ParticleShifting::new(shift_a, 1.0 / h_over_dx).map_err(|e| e.to_string())?),
         ..Default::default()
     };
     let visc = MorrisViscosity::new(nu).map_err(|e| e.to_string())?;
     let terms = (
-        Continuity(SigmaOne),
-        Pressure::<SigmaOne, false>(SigmaOne),
+        Continuity(sigma),
+        Pressure::<S, false>(sigma),
         visc,
         MolteniColagrossiDiffusion::new(delta, c0).map_err(|e| e.to_string())?,
     );

@@ -4,9 +4,9 @@ use super::walls_tank::{hydrostatic_density, tank_2d, tank_3d, walls, water_colu
 use crate::verify::{Check, Ctx, Outcome, Series, Study};
 use glam::{DVec2, DVec3};
 use sph_core::eos::{EquationOfState, Tait};
-use sph_core::kernel::QuinticSpline;
-use sph_core::terms::{Continuity, FourtakasDiffusion, MonaghanViscosity, Pressure, SigmaTwo};
-use sph_core::{Particles, Solver, SolverConfig, Vector};
+use sph_core::kernel::{PairKernel, QuinticSpline};
+use sph_core::terms::{Continuity, FourtakasDiffusion, MonaghanViscosity, Pressure, SigmaForm, SigmaTwo};
+use sph_core::{Integrator, Particles, Solver, SolverConfig, Vector};
 use sph_walls::{Motion, Slip, Walls};
 use std::time::Instant;
 
@@ -22,34 +22,58 @@ const G: f64 = 1.0;
 const H_OVER_DX: f64 = 1.2;
 
 /// Outcome of one tank run.
-struct TankRun {
+pub struct TankRun {
     /// L1 pressure error / (ρ0 g H) against the exact compressible profile.
-    err_exact: f64,
+    pub err_exact: f64,
     /// Same against ρ0 g (H − y).
-    err_linear: f64,
+    pub err_linear: f64,
     /// Particles outside the tank or reported through a wall.
-    penetrations: usize,
-    steps: u64,
-    wall_s: f64,
-    n: usize,
+    pub penetrations: usize,
+    /// Steps.
+    pub steps: u64,
+    /// Wall seconds.
+    pub wall_s: f64,
+    /// Fluid particles.
+    pub n: usize,
 }
 
-fn run_tank<V: Vector>(extent: V, dx: f64, walls: Walls<V>, eos: Tait, t_end: f64) -> Result<TankRun, String> {
+/// The 2D study's tank with `layers` particles over the depth, kernel `K`, σ-form `sigma`
+/// and `integrator` (the run time against error sweep of `cargo xtask bench`).
+pub fn run_tank_2d<K: PairKernel<DVec2>, S: SigmaForm>(
+    layers: usize,
+    sigma: S,
+    integrator: Integrator,
+) -> Result<TankRun, String> {
+    let c0 = 10.0 * (G * H).sqrt();
+    let eos = Tait::new(1.0, c0, 7.0, 0.0).map_err(|e| e.to_string())?;
+    let w = walls::<DVec2, K>(&eos, DVec2::new(0.0, -G), tank_2d(2.0, 1.0, Motion::fixed(), Slip::NoSlip)?)?;
+    run_tank::<DVec2, K, S>(DVec2::new(2.0, H), H / layers as f64, w, eos, 5.0 * (H / G).sqrt(), sigma, integrator)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_tank<V: Vector, K: PairKernel<V>, S: SigmaForm>(
+    extent: V,
+    dx: f64,
+    walls: Walls<V>,
+    eos: Tait,
+    t_end: f64,
+    sigma: S,
+    integrator: Integrator,
+) -> Result<TankRun, String> {
     let up = V::DIM - 1;
     let mut g = V::zero();
     g.set(up, -G);
     let init = water_column(extent, dx, H_OVER_DX * dx, &eos, G)?;
     let n = init.len();
     let particles = Particles::from_init(&init).map_err(|e| e.to_string())?;
-    let config = SolverConfig::<V> { body_force: Some(g), ..Default::default() };
+    let config = SolverConfig::<V> { body_force: Some(g), integrator, ..Default::default() };
     let terms = (
-        Continuity(SigmaTwo),
-        Pressure::<SigmaTwo, false>(SigmaTwo),
+        Continuity(sigma),
+        Pressure::<S, false>(sigma),
         MonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?,
         FourtakasDiffusion::new(0.1, eos.c0(), eos.rho0(), eos.gamma(), g).map_err(|e| e.to_string())?,
     );
-    let mut solver =
-        Solver::<V, QuinticSpline, _, _, _>::new(particles, config, eos, terms, walls).map_err(|e| e.to_string())?;
+    let mut solver = Solver::<V, K, _, _, _>::new(particles, config, eos, terms, walls).map_err(|e| e.to_string())?;
     let t0 = Instant::now();
     let mut penetrations = 0;
     solver.run_until(t_end, |s| penetrations += s.ghosts().stats().penetrations).map_err(|e| e.to_string())?;
@@ -95,7 +119,7 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
             DVec2::new(0.0, -G),
             tank_2d(2.0, 1.0, Motion::fixed(), Slip::NoSlip)?,
         )?;
-        let r = run_tank(DVec2::new(2.0, H), dx, w, eos, t_end)?;
+        let r = run_tank::<_, QuinticSpline, _>(DVec2::new(2.0, H), dx, w, eos, t_end, SigmaTwo, Integrator::Leapfrog)?;
         notes.push(format!(
             "2D, H/dx = {nl}: {} particles, {} steps, {:.2} s; L1 error {:.3e} (against ρ0 g (H − y): {:.3e}); penetrations {}",
             r.n, r.steps, r.wall_s, r.err_exact, r.err_linear, r.penetrations
@@ -106,7 +130,8 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     let nl3 = if ctx.full { 18 } else { 9 };
     let dx3 = H / nl3 as f64;
     let w3 = walls::<DVec3, QuinticSpline>(&eos, DVec3::new(0.0, 0.0, -G), tank_3d(1.0, 0.5, 1.0, Slip::NoSlip)?)?;
-    let r3 = run_tank(DVec3::new(1.0, 0.5, H), dx3, w3, eos, t_end)?;
+    let r3 =
+        run_tank::<_, QuinticSpline, _>(DVec3::new(1.0, 0.5, H), dx3, w3, eos, t_end, SigmaTwo, Integrator::Leapfrog)?;
     notes.push(format!(
         "3D 1 × 0.5 tank, H/dx = {nl3}: {} particles, {} steps, {:.2} s; L1 error {:.3e}; penetrations {}",
         r3.n, r3.steps, r3.wall_s, r3.err_exact, r3.penetrations

@@ -26,6 +26,11 @@ impl Kernel for TruncatedGaussian {
     }
 
     #[inline(always)]
+    fn shape_derivative_over_q(q: f64, _dim: usize) -> f64 {
+        if q < 3.0 { -2.0 * (-q * q).exp() } else { 0.0 }
+    }
+
+    #[inline(always)]
     fn normalisation(dim: usize) -> f64 {
         match dim {
             1 => 0.564_202_047_051_383_3,

@@ -50,11 +50,21 @@ pub trait Kernel: Copy + Default + Send + Sync + core::fmt::Debug + 'static {
         Self::normalisation(V::DIM) * inv_h.powi(V::DIM as i32 + 1) * Self::shape_derivative(r * inv_h, V::DIM)
     }
 
-    /// `F(r) = (1/r) ∂W/∂r`, so that `∇_i W_ij = F · x_ij`. Finite at `r → 0` for every
-    /// kernel here since `f'(0) = 0`; returns 0 at `r = 0` exactly.
+    /// `F(r) = (1/r) ∂W/∂r = σ_d h^{−(d+2)} f'(q)/q`, so that `∇_i W_ij = F · x_ij`. Finite
+    /// at `r → 0` for every kernel here since `f'(0) = 0` (see
+    /// [`Kernel::shape_derivative_over_q`]); the gradient is exactly zero at `r = 0`.
     #[inline(always)]
     fn gradient_factor<V: Vector>(r: f64, h: f64) -> f64 {
-        if r > 0.0 { Self::dw_dr::<V>(r, h) / r } else { 0.0 }
+        let inv_h = 1.0 / h;
+        Self::normalisation(V::DIM) * inv_h.powi(V::DIM as i32 + 2) * Self::shape_derivative_over_q(r * inv_h, V::DIM)
+    }
+
+    /// `f'(q)/q`, finite at `q = 0` where the gradient `x_ij f'(q)/q` vanishes with `x_ij`.
+    /// Kernels whose `f'` carries a factor `q` (Wendland, Gaussian) override it to avoid a
+    /// division per pair.
+    #[inline(always)]
+    fn shape_derivative_over_q(q: f64, dim: usize) -> f64 {
+        if q > 0.0 { Self::shape_derivative(q, dim) / q } else { 0.0 }
     }
 
     /// Kernel gradient with respect to particle i: `∇_i W(|x_ij|, h)`, `x_ij = x_i − x_j`.

@@ -34,6 +34,12 @@ impl Kernel for WendlandC2 {
     }
 
     #[inline(always)]
+    fn shape_derivative_over_q(q: f64, dim: usize) -> f64 {
+        let t = (1.0 - 0.5 * q).max(0.0);
+        if dim == 1 { -3.0 * t * t } else { -5.0 * t * t * t }
+    }
+
+    #[inline(always)]
     fn normalisation(dim: usize) -> f64 {
         match dim {
             1 => 5.0 / 8.0,
@@ -69,6 +75,13 @@ impl Kernel for WendlandC4 {
             // d/dq[t⁶ (35q²/12 + 3q + 1)] = −(7/3) q (5q + 2) t⁵
             -(7.0 / 3.0) * q * (5.0 * q + 2.0) * t2 * t2 * t
         }
+    }
+
+    #[inline(always)]
+    fn shape_derivative_over_q(q: f64, dim: usize) -> f64 {
+        let t = (1.0 - 0.5 * q).max(0.0);
+        let t2 = t * t;
+        if dim == 1 { -3.5 * (2.0 * q + 1.0) * t2 * t2 } else { -(7.0 / 3.0) * (5.0 * q + 2.0) * t2 * t2 * t }
     }
 
     #[inline(always)]

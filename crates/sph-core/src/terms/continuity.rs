@@ -13,7 +13,7 @@ impl<V: Vector, S: SigmaForm> PairTerm<V> for Continuity<S> {
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
-        let w = self.0.continuity_weight(f.rho[p.i], f.rho[p.j]);
+        let w = self.0.continuity_weight_inv(f.rho[p.i], f.rho[p.j], f.inv_rho[p.j]);
         acc.drho += f.m[p.j] * w * p.v_ij.dot(p.grad);
     }
 }

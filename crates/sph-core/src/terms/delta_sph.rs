@@ -34,7 +34,7 @@ impl<V: Vector> PairTerm<V> for MolteniColagrossiDiffusion {
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
-        let vj = f.m[p.j] / f.rho[p.j];
+        let vj = f.m[p.j] * f.inv_rho[p.j];
         let lap = -p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
         acc.drho += self.delta_c0 * p.h * 2.0 * (f.rho[p.j] - f.rho[p.i]) * lap * vj;
     }
@@ -61,7 +61,7 @@ impl<V: Vector> PairTerm<V> for AntuonoDiffusion {
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
-        let vj = f.m[p.j] / f.rho[p.j];
+        let vj = f.m[p.j] * f.inv_rho[p.j];
         let lap = -p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
         let corr = (f.grad_rho[p.i] + f.grad_rho[p.j]).dot(p.grad);
         acc.drho += self.delta_c0 * p.h * (2.0 * (f.rho[p.j] - f.rho[p.i]) * lap - corr) * vj;
@@ -77,7 +77,9 @@ impl<V: Vector> PairTerm<V> for AntuonoDiffusion {
 pub struct FourtakasDiffusion<V> {
     delta_c0: f64,
     rho0: f64,
-    gamma: f64,
+    inv_gamma: f64,
+    /// Binomial-series coefficients of `(1 + u)^{1/γ} − 1` (see [`root_minus_one`]).
+    series: [f64; SERIES_TERMS],
     /// `γ g / c0²`.
     g_scaled: V,
 }
@@ -88,7 +90,39 @@ impl<V: Vector> FourtakasDiffusion<V> {
         check(delta, c0)?;
         positive("rho0", rho0)?;
         positive("gamma", gamma)?;
-        Ok(Self { delta_c0: delta * c0, rho0, gamma, g_scaled: g * (gamma / (c0 * c0)) })
+        let inv_gamma = 1.0 / gamma;
+        // c_k = C(1/γ, k) = Π_{m<k} (1/γ − m) / k!.
+        let mut series = [0.0; SERIES_TERMS];
+        let mut c = 1.0;
+        for (k, s) in series.iter_mut().enumerate() {
+            c *= (inv_gamma - k as f64) / (k + 1) as f64;
+            *s = c;
+        }
+        Ok(Self { delta_c0: delta * c0, rho0, inv_gamma, series, g_scaled: g * (gamma / (c0 * c0)) })
+    }
+}
+
+/// Terms of the binomial series used for small arguments.
+const SERIES_TERMS: usize = 10;
+/// Below this |u| the series is exact to round-off: the first term left out is
+/// `|C(1/γ, 11) u¹¹| ≤ 0.02¹⁰ |u| ≈ 1e-17 |u|`.
+const SERIES_LIMIT: f64 = 0.02;
+
+/// `(1 + u)^{1/γ} − 1` without `powf` in the common case: within a kernel support
+/// `|u| = γ |g·x_ji|/c0²` is of order `γ Ma² h/H ≪ 0.02`, where the binomial series
+/// `Σ_k C(1/γ, k) u^k` (Horner, ten terms) is exact to round-off and also free of the
+/// cancellation of `powf(1 + u) − 1`. Larger `u` (a coarse, slow-sound scene) takes
+/// `expm1(ln1p(u)/γ)`, also free of that cancellation.
+#[inline(always)]
+fn root_minus_one(u: f64, inv_gamma: f64, series: &[f64; SERIES_TERMS]) -> f64 {
+    if u.abs() < SERIES_LIMIT {
+        let mut acc = series[SERIES_TERMS - 1];
+        for &c in series[..SERIES_TERMS - 1].iter().rev() {
+            acc = acc * u + c;
+        }
+        acc * u
+    } else {
+        (u.max(-1.0 + 1e-12).ln_1p() * inv_gamma).exp_m1()
     }
 }
 
@@ -96,12 +130,35 @@ impl<V: Vector> PairTerm<V> for FourtakasDiffusion<V> {
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
-        let vj = f.m[p.j] / f.rho[p.j];
+        let vj = f.m[p.j] * f.inv_rho[p.j];
         let lap = -p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
         // x_ji = −x_ij.
-        let arg = 1.0 - self.g_scaled.dot(p.x_ij);
-        let rho_h = self.rho0 * (arg.max(1e-12).powf(1.0 / self.gamma) - 1.0);
+        let rho_h = self.rho0 * root_minus_one(-self.g_scaled.dot(p.x_ij), self.inv_gamma, &self.series);
         let dyn_diff = (f.rho[p.j] - f.rho[p.i]) - rho_h;
         acc.drho += self.delta_c0 * p.h * 2.0 * dyn_diff * lap * vj;
+    }
+}
+
+#[cfg(test)]
+mod series_tests {
+    use super::*;
+
+    /// The binomial series that replaced a per-pair `powf` gives the same reference density.
+    #[test]
+    fn fourtakas_reference_density_series_matches_powf() {
+        for gamma in [1.0, 1.4, 7.0] {
+            let d = FourtakasDiffusion::new(0.1, 10.0, 1.0, gamma, 0.0f64).unwrap();
+            for k in -200..=200 {
+                let u = k as f64 * 1e-4;
+                let exact = (u.ln_1p() / gamma).exp_m1();
+                let got = root_minus_one(u, d.inv_gamma, &d.series);
+                let tol = 1e-15 * u.abs();
+                assert!((got - exact).abs() <= tol, "γ = {gamma}, u = {u}: {got} vs {exact}");
+            }
+            // Above the limit the other branch takes over, continuously.
+            let (below, above) =
+                (root_minus_one(0.0199999, d.inv_gamma, &d.series), root_minus_one(0.02, d.inv_gamma, &d.series));
+            assert!((above - below).abs() < 1e-6 && above > below);
+        }
     }
 }

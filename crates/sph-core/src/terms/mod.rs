@@ -43,6 +43,9 @@ pub struct Fields<'a, V: Vector> {
     pub u: &'a [f64],
     /// Smoothing lengths.
     pub h: &'a [f64],
+    /// Inverse densities `1/ρ`, computed once per evaluation so pair terms multiply
+    /// instead of divide.
+    pub inv_rho: &'a [f64],
     /// Renormalised density gradients (empty unless a term asks for them).
     pub grad_rho: &'a [V],
     /// Stress tensors (empty unless a term asks for them).

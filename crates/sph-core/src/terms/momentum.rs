@@ -16,6 +16,17 @@ pub trait SigmaForm: Copy + Send + Sync + core::fmt::Debug + Default {
     fn continuity_weight(&self, rho_i: f64, rho_j: f64) -> f64;
     /// `(1/(ρ_i^σ ρ_j^{2−σ}), 1/(ρ_i^{2−σ} ρ_j^σ))`, the weights of `P_i` and `P_j` in eq. 46.
     fn pressure_weights(&self, rho_i: f64, rho_j: f64) -> (f64, f64);
+    /// [`SigmaForm::continuity_weight`] given also `1/ρ_j`: the hot loop's form, which
+    /// multiplies by the precomputed inverse instead of dividing.
+    #[inline(always)]
+    fn continuity_weight_inv(&self, rho_i: f64, rho_j: f64, _inv_j: f64) -> f64 {
+        self.continuity_weight(rho_i, rho_j)
+    }
+    /// [`SigmaForm::pressure_weights`] given also `1/ρ_i` and `1/ρ_j` (hot-loop form).
+    #[inline(always)]
+    fn pressure_weights_inv(&self, rho_i: f64, rho_j: f64, _inv_i: f64, _inv_j: f64) -> (f64, f64) {
+        self.pressure_weights(rho_i, rho_j)
+    }
 }
 
 /// σ = 2 (seed eqs. 47–48): `P_i/ρ_i² + P_j/ρ_j²`.
@@ -37,6 +48,10 @@ impl SigmaForm for SigmaTwo {
     fn pressure_weights(&self, ri: f64, rj: f64) -> (f64, f64) {
         (1.0 / (ri * ri), 1.0 / (rj * rj))
     }
+    #[inline(always)]
+    fn pressure_weights_inv(&self, _ri: f64, _rj: f64, inv_i: f64, inv_j: f64) -> (f64, f64) {
+        (inv_i * inv_i, inv_j * inv_j)
+    }
 }
 
 impl SigmaForm for SigmaOne {
@@ -47,6 +62,15 @@ impl SigmaForm for SigmaOne {
     #[inline(always)]
     fn pressure_weights(&self, ri: f64, rj: f64) -> (f64, f64) {
         let w = 1.0 / (ri * rj);
+        (w, w)
+    }
+    #[inline(always)]
+    fn continuity_weight_inv(&self, ri: f64, _rj: f64, inv_j: f64) -> f64 {
+        ri * inv_j
+    }
+    #[inline(always)]
+    fn pressure_weights_inv(&self, _ri: f64, _rj: f64, inv_i: f64, inv_j: f64) -> (f64, f64) {
+        let w = inv_i * inv_j;
         (w, w)
     }
 }
@@ -74,7 +98,7 @@ impl<V: Vector, S: SigmaForm, const ENERGY: bool> PairTerm<V> for Pressure<S, EN
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
-        let (wi, wj) = self.0.pressure_weights(f.rho[p.i], f.rho[p.j]);
+        let (wi, wj) = self.0.pressure_weights_inv(f.rho[p.i], f.rho[p.j], f.inv_rho[p.i], f.inv_rho[p.j]);
         let ai = f.p[p.i] * wi;
         let aj = f.p[p.j] * wj;
         let mj = f.m[p.j];

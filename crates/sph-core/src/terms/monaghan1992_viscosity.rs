@@ -29,10 +29,12 @@ impl<const ENERGY: bool> MonaghanViscosity<ENERGY> {
     pub fn pi_ij<V: Vector>(&self, p: &Pair<'_, V>) -> f64 {
         let f = p.f;
         let vr = p.v_ij.dot(p.x_ij).min(0.0); // approaching pairs only
-        let mu = p.h * vr / (p.r2 + 0.01 * p.h * p.h);
         let c_bar = 0.5 * (f.c[p.i] + f.c[p.j]);
         let rho_bar = 0.5 * (f.rho[p.i] + f.rho[p.j]);
-        (-self.alpha * c_bar * mu + self.beta * mu * mu) / rho_bar
+        // μ = h vr/D with D = r² + 0.01h²; (−α c̄ μ + β μ²)/ρ̄ written over one division.
+        let d = p.r2 + 0.01 * p.h * p.h;
+        let hv = p.h * vr;
+        hv * (self.beta * hv - self.alpha * c_bar * d) / (d * d * rho_bar)
     }
     /// `(α, β)`.
     pub fn coefficients(&self) -> (f64, f64) {

@@ -1,0 +1,276 @@
+//! `cargo xtask bench`: throughput, scaling, run time against error, the cost of unused
+//! terms and the ring kernel's pair cost, written to `target/bench/report.{json,md}` with
+//! SVG plots. Every figure is the median of several repetitions (min and max kept), and
+//! every comparison is a ratio measured in the same run. Docs page `benchmarks.md`.
+
+mod dam_break;
+mod measure;
+mod pareto;
+mod plot;
+mod ring;
+mod throughput;
+mod unused;
+
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// The peers' published-here figures (issue 5; measured on this kind of machine): particle-
+/// steps per second on 1 and 2 threads, at their case sizes and settings.
+const PEERS: [(&str, &str, f64, f64); 3] = [
+    (
+        "DualSPHysics 5.4, 2D dam break (21,001 particles, Wendland C2, h = 1.41 dx, AV + density diffusion)",
+        "2D",
+        1.8e6,
+        3.1e6,
+    ),
+    ("PySPH 1.0, 2D dam break (25,153 particles)", "2D", 1.6e6, 2.7e6),
+    ("DualSPHysics 5.4, 3D dam break (171,496 particles, cubic spline, h = 1.73 dx)", "3D", 0.25e6, 0.49e6),
+];
+
+/// Everything measured, as written to `report.json`.
+#[derive(Serialize, Default)]
+struct Report {
+    quick: bool,
+    threads_available: usize,
+    wall_s: f64,
+    throughput: Vec<throughput::ThroughputRow>,
+    unused_terms: Vec<unused::UnusedRow>,
+    pareto: Vec<pareto::Problem>,
+    ring_kernel: Option<ring::RingCost>,
+}
+
+impl Report {
+    fn is_empty(&self) -> bool {
+        self.throughput.is_empty()
+            && self.unused_terms.is_empty()
+            && self.pareto.is_empty()
+            && self.ring_kernel.is_none()
+    }
+}
+
+/// Runs the benchmark. Targets that are missed are reported (in the summary and the
+/// report), not turned into a failure: timings are not pass/fail on a shared machine.
+pub fn run(quick: bool, only: Option<&str>, out: Option<PathBuf>) -> Result<bool, String> {
+    let out = out.unwrap_or_else(|| crate::verify::workspace_root().join("target/bench"));
+    std::fs::create_dir_all(&out).map_err(|e| format!("creating {}: {e}", out.display()))?;
+    // `--only P` keeps the cases whose name (`section/case`) contains P.
+    let wanted = |name: &str| only.is_none_or(|o| name.contains(o));
+    let reps = if quick { 3 } else { 5 };
+    let mut report = Report { quick, threads_available: rayon::current_num_threads(), ..Default::default() };
+    let t0 = Instant::now();
+    if throughput::cases(quick).iter().any(|c| wanted(c.name)) {
+        eprintln!("throughput (dam break, full step):");
+        report.throughput = throughput::run(quick, reps, &wanted)?;
+    }
+    if wanted("unused-terms") {
+        eprintln!("cost of what a scene does not use (2D dam break, 1 thread):");
+        report.unused_terms = unused::run(quick, 2 * reps + 1)?;
+    }
+    if pareto::CASES.iter().any(|c| wanted(c)) {
+        eprintln!("run time against error (1 thread):");
+        report.pareto = pareto::run(quick, &wanted)?;
+    }
+    if wanted("ring-kernel") {
+        eprintln!("ring kernel pair cost (1 thread):");
+        report.ring_kernel = Some(ring::run(quick, reps.max(5))?);
+    }
+    if report.is_empty() {
+        return Err(format!(
+            "no benchmark case matches `{}` (cases: {}, unused-terms, {}, ring-kernel)",
+            only.unwrap_or_default(),
+            throughput::cases(false).iter().map(|c| c.name).collect::<Vec<_>>().join(", "),
+            pareto::CASES.join(", ")
+        ));
+    }
+    report.wall_s = t0.elapsed().as_secs_f64();
+    let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
+    std::fs::write(out.join("report.json"), json).map_err(|e| e.to_string())?;
+    let md = markdown(&report);
+    std::fs::write(out.join("report.md"), &md).map_err(|e| e.to_string())?;
+    plot::scaling(&out, &report.throughput).map_err(|e| format!("plot: {e}"))?;
+    for p in &report.pareto {
+        plot::pareto(&out, p).map_err(|e| format!("plot: {e}"))?;
+    }
+    println!("{md}");
+    eprintln!("bench done in {:.0} s; report in {}", report.wall_s, out.display());
+    Ok(true)
+}
+
+fn markdown(r: &Report) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# cargo xtask bench{}\n\n{} threads available; total {:.0} s. Medians of {} repetitions (min–max in brackets).\n",
+        if r.quick { " --quick" } else { "" },
+        r.threads_available,
+        r.wall_s,
+        if r.quick { 3 } else { 5 }
+    );
+    if !r.throughput.is_empty() {
+        let _ = writeln!(
+            s,
+            "## Throughput (dam break, full step: neighbours, ghosts, continuity, EOS, σ = 2 momentum, AV, δ-SPH, leapfrog)\n"
+        );
+        let _ = writeln!(
+            s,
+            "| case | kernel | h/dx | fluid N | ghosts | neighbours | threads | M particle-steps/s | ns/particle-step | M pairs/s (pair pass) | neighbours % | ghosts % | density+EOS % | pairs % | other % |"
+        );
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+        for t in &r.throughput {
+            let st = t.particle_steps_per_s;
+            let sp = t.split;
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {:.1} | {} | {:.2} ({:.2}–{:.2}) | {:.0} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} |",
+                t.case,
+                t.kernel,
+                t.h_over_dx,
+                t.particles,
+                t.ghosts,
+                t.neighbours,
+                t.threads,
+                st.median / 1e6,
+                st.min / 1e6,
+                st.max / 1e6,
+                t.ns_per_particle_step,
+                t.pairs_per_s / 1e6,
+                100.0 * sp.neighbours,
+                100.0 * sp.ghosts,
+                100.0 * sp.density,
+                100.0 * sp.pairs,
+                100.0 * sp.other
+            );
+        }
+        let _ = writeln!(s, "\n### Scaling\n");
+        for dim in ["2D", "3D"] {
+            for threads in [1, 2] {
+                let rows: Vec<_> = r.throughput.iter().filter(|t| t.dim == dim && t.threads == threads).collect();
+                if rows.len() >= 2 {
+                    let (lo, hi) = rows.iter().fold((f64::MAX, f64::MIN), |a, t| {
+                        (a.0.min(t.ns_per_particle_step), a.1.max(t.ns_per_particle_step))
+                    });
+                    let _ = writeln!(
+                        s,
+                        "- {dim}, {threads} thread(s): cost per particle-step varies by {:.0}% over N = {}–{} (target ≤ 25%).",
+                        100.0 * (hi / lo - 1.0),
+                        rows.iter().map(|t| t.particles).min().unwrap_or(0),
+                        rows.iter().map(|t| t.particles).max().unwrap_or(0)
+                    );
+                }
+            }
+            for t1 in r.throughput.iter().filter(|t| t.dim == dim && t.threads == 1) {
+                if let Some(t2) = r.throughput.iter().find(|t| t.case == t1.case && t.threads == 2) {
+                    let _ = writeln!(
+                        s,
+                        "- {}: speed-up 1 → 2 threads {:.2}× (target ≥ 1.8×).",
+                        t1.case,
+                        t2.particle_steps_per_s.median / t1.particle_steps_per_s.median
+                    );
+                }
+            }
+        }
+        let _ = writeln!(
+            s,
+            "\n### Against the peers (their figures from issue 5, ours from this run at the matching case size and settings)\n"
+        );
+        let _ =
+            writeln!(s, "| peer | peer 1 thread | ours 1 thread | ratio | peer 2 threads | ours 2 threads | ratio |");
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+        for (name, dim, p1, p2) in PEERS {
+            let case = if dim == "2D" { "throughput/2d-peer" } else { "throughput/3d-peer" };
+            let ours = |th: usize| {
+                r.throughput.iter().find(|t| t.case == case && t.threads == th).map(|t| t.particle_steps_per_s.median)
+            };
+            if let (Some(o1), Some(o2)) = (ours(1), ours(2)) {
+                let _ = writeln!(
+                    s,
+                    "| {name} | {:.2} M | {:.2} M | {:.2}× | {:.2} M | {:.2} M | {:.2}× |",
+                    p1 / 1e6,
+                    o1 / 1e6,
+                    o1 / p1,
+                    p2 / 1e6,
+                    o2 / 1e6,
+                    o2 / p2
+                );
+            }
+        }
+        let _ = writeln!(
+            s,
+            "\nTargets: ≥ 3× DualSPHysics per thread in 2D, ≥ 2× in 3D (aim 4× and 3×). Our particle counts are fluid particles only; the peers' include their boundary particles.\n"
+        );
+    }
+    if !r.unused_terms.is_empty() {
+        let _ = writeln!(s, "## Cost of what a scene does not use (2D dam break, 1 thread)\n");
+        let _ = writeln!(s, "| variant | ms/step | ratio | against | target |");
+        let _ = writeln!(s, "|---|---|---|---|---|");
+        for u in &r.unused_terms {
+            let target = if u.should_be_free {
+                if u.ratio <= 1.0 + unused::TOLERANCE {
+                    "≤ 1.05: met".to_string()
+                } else {
+                    "≤ 1.05: MISSED".to_string()
+                }
+            } else {
+                "(cost when on)".to_string()
+            };
+            let _ = writeln!(
+                s,
+                "| {} | {:.3} | {:.3} | {} | {} |",
+                u.variant,
+                1e3 * u.seconds_per_step.median,
+                u.ratio,
+                u.reference,
+                target
+            );
+        }
+        s.push('\n');
+    }
+    if !r.pareto.is_empty() {
+        let _ = writeln!(s, "## Run time against error (1 thread; plots `pareto_*.svg`)\n");
+        for p in &r.pareto {
+            let _ = writeln!(s, "### {} — {}\n", p.name, p.error_label);
+            let _ = writeln!(s, "Fastest configuration per error level:\n");
+            for k in &p.picks {
+                let _ = writeln!(
+                    s,
+                    "- error ≤ {:.2e}: **{}** at resolution {} ({:.3} s, error {:.2e})",
+                    k.error_at_most, k.config, k.resolution, k.wall_s, k.error
+                );
+            }
+            let _ = writeln!(s, "\n| configuration | resolution | wall s | error | Pareto |");
+            let _ = writeln!(s, "|---|---|---|---|---|");
+            let mut pts = p.points.clone();
+            pts.sort_by(|a, b| a.config.cmp(&b.config).then(a.resolution.cmp(&b.resolution)));
+            for q in &pts {
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {:.3} | {:.3e} | {} |",
+                    q.config,
+                    q.resolution,
+                    q.wall_s,
+                    q.error,
+                    if q.pareto { "★" } else { "" }
+                );
+            }
+            s.push('\n');
+        }
+    }
+    if let Some(rk) = &r.ring_kernel {
+        let _ = writeln!(s, "## Ring kernel pair cost (1 thread, {} particles)\n", rk.particles);
+        let _ = writeln!(
+            s,
+            "Cubic spline (2D) {:.2} ns/pair ({:.2}–{:.2}), ring kernel with I1/I0 {:.2} ns/pair ({:.2}–{:.2}): ratio **{:.2}** (target ≤ {}).\n",
+            rk.cubic_ns_per_pair.median,
+            rk.cubic_ns_per_pair.min,
+            rk.cubic_ns_per_pair.max,
+            rk.ring_ns_per_pair.median,
+            rk.ring_ns_per_pair.min,
+            rk.ring_ns_per_pair.max,
+            rk.ratio,
+            rk.target
+        );
+    }
+    s
+}

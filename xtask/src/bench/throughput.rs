@@ -1,0 +1,209 @@
+//! Throughput and scaling: particle-steps per second of the full dam-break step (neighbour
+//! search, ghosts, continuity, EOS, σ = 2 momentum, artificial viscosity, δ-SPH diffusion,
+//! leapfrog integration) at several sizes, 1 and 2 threads, with the phase split.
+
+use super::dam_break::{DamBreak, solver};
+use super::measure::{Rep, Stats, neighbours_per_particle, pool, time_steps};
+use serde::Serialize;
+use sph_core::eos::Tait;
+use sph_core::kernel::{CubicSpline, PairKernel, WendlandC2};
+use sph_core::terms::PairTerm;
+use sph_core::{GhostSource, Solver, Vector};
+
+/// One measured configuration.
+#[derive(Clone, Debug, Serialize)]
+pub struct ThroughputRow {
+    /// Case name.
+    pub case: String,
+    /// "2D" or "3D".
+    pub dim: String,
+    /// Kernel name.
+    pub kernel: String,
+    /// h/dx.
+    pub h_over_dx: f64,
+    /// Fluid particles.
+    pub particles: usize,
+    /// Ghost (wall) particles at the last step.
+    pub ghosts: usize,
+    /// Mean neighbours per fluid particle (itself and ghosts included).
+    pub neighbours: f64,
+    /// Threads.
+    pub threads: usize,
+    /// Steps per repetition.
+    pub steps: usize,
+    /// Fluid particle-steps per second.
+    pub particle_steps_per_s: Stats,
+    /// Wall seconds per particle-step (ns), median.
+    pub ns_per_particle_step: f64,
+    /// Pair interactions per second in the pair pass (fluid × neighbours / pair-pass time).
+    pub pairs_per_s: f64,
+    /// Fractions of the step (median repetition): neighbour search, ghosts, density/EOS,
+    /// pair pass, integration and the rest.
+    pub split: Split,
+}
+
+/// Fractions of a step's wall time.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Split {
+    /// Cell-list builds and re-sorts.
+    pub neighbours: f64,
+    /// Ghost generation.
+    pub ghosts: f64,
+    /// Summation density, EOS, gradients.
+    pub density: f64,
+    /// Pair pass.
+    pub pairs: f64,
+    /// Integration, time-step criteria, health checks.
+    pub other: f64,
+}
+
+impl Split {
+    fn of(r: &Rep) -> Split {
+        let t = r.wall_s.max(1e-12);
+        Split {
+            neighbours: r.neighbours_s / t,
+            ghosts: r.ghosts_s / t,
+            density: r.density_s / t,
+            pairs: r.pairs_s / t,
+            other: (r.wall_s - r.neighbours_s - r.ghosts_s - r.density_s - r.pairs_s).max(0.0) / t,
+        }
+    }
+}
+
+/// A size to measure.
+#[derive(Clone, Copy, Debug)]
+pub struct Case {
+    /// `--only` name, e.g. `throughput/2d-1e5`.
+    pub name: &'static str,
+    /// Dimension.
+    pub dim: usize,
+    /// About this many fluid particles.
+    pub target: f64,
+}
+
+/// The sizes measured: 10^4–10^6 for scaling, plus the peers' case sizes (DualSPHysics'
+/// 2D dam break has 21,001 particles, its 3D one 171,496; PySPH's 2D 25,153).
+pub fn cases(quick: bool) -> Vec<Case> {
+    let c = |name, dim, target| Case { name, dim, target };
+    let mut v = vec![
+        c("throughput/2d-1e4", 2, 1e4),
+        c("throughput/2d-peer", 2, 2.1e4),
+        c("throughput/2d-1e5", 2, 1e5),
+        c("throughput/3d-peer", 3, 1.7e5),
+    ];
+    if !quick {
+        v.push(c("throughput/2d-1e6", 2, 1e6));
+        v.push(c("throughput/3d-1e5", 3, 1e5));
+        v.push(c("throughput/3d-1e6", 3, 1e6));
+    }
+    v
+}
+
+/// Measures every case with 1 and 2 threads (repetitions interleaved between the pools so
+/// both see the same machine state).
+pub fn run(quick: bool, reps: usize, wanted: &(dyn Fn(&str) -> bool + Sync)) -> Result<Vec<ThroughputRow>, String> {
+    let mut rows = Vec::new();
+    for Case { name, dim, target } in cases(quick) {
+        if !wanted(name) {
+            continue;
+        }
+        if dim == 2 {
+            let d = DamBreak::for_particles(target, 2, 1.41);
+            let mut s = solver::<_, WendlandC2, _, _>(
+                &d,
+                DamBreak::EXTENT_2D,
+                true,
+                d.full_terms::<glam::DVec2>()?,
+                d.walls_2d::<WendlandC2>()?,
+            )?;
+            rows.extend(measure(&mut s, name, "2D", "Wendland C2", d.h_over_dx, reps)?);
+        } else {
+            let d = DamBreak::for_particles(target, 3, 1.73);
+            let mut s = solver::<_, CubicSpline, _, _>(
+                &d,
+                DamBreak::EXTENT_3D,
+                true,
+                d.full_terms::<glam::DVec3>()?,
+                d.walls_3d::<CubicSpline>()?,
+            )?;
+            rows.extend(measure(&mut s, name, "3D", "cubic spline", d.h_over_dx, reps)?);
+        }
+    }
+    Ok(rows)
+}
+
+/// Steps per repetition: about `work` particle-steps (a second or two), at least 3.
+pub fn steps_for(n: usize, dim: usize) -> usize {
+    let work = if dim == 2 { 4e6 } else { 6e5 };
+    ((work / n as f64).round() as usize).clamp(3, 400)
+}
+
+fn measure<V, K, T, G>(
+    s: &mut Solver<V, K, Tait, T, G>,
+    case: &str,
+    dim: &str,
+    kernel: &str,
+    h_over_dx: f64,
+    reps: usize,
+) -> Result<Vec<ThroughputRow>, String>
+where
+    V: Vector,
+    K: PairKernel<V>,
+    T: PairTerm<V>,
+    G: GhostSource<V>,
+{
+    let n = s.particles().n_fluid();
+    let steps = steps_for(n, V::DIM);
+    let pools = [pool(1)?, pool(2)?];
+    // Warm-up: first evaluation, buffers sized, caches and page tables touched.
+    pools[1].install(|| time_steps(s, 2))?;
+    let mut reps_by_pool: [Vec<Rep>; 2] = [Vec::new(), Vec::new()];
+    for _ in 0..reps {
+        for (k, p) in pools.iter().enumerate() {
+            let r = p.install(|| time_steps(s, steps))?;
+            reps_by_pool[k].push(r);
+        }
+    }
+    let nbrs = neighbours_per_particle(s);
+    let ghosts = s.particles().len() - n;
+    let mut rows = Vec::new();
+    for (k, r) in reps_by_pool.iter().enumerate() {
+        let rates: Vec<f64> = r.iter().map(|r| n as f64 * steps as f64 / r.wall_s).collect();
+        let st = Stats::of(&rates);
+        // The repetition closest to the median carries the split.
+        let med = r
+            .iter()
+            .min_by(|a, b| {
+                let (ra, rb) = (n as f64 * steps as f64 / a.wall_s, n as f64 * steps as f64 / b.wall_s);
+                (ra - st.median).abs().total_cmp(&(rb - st.median).abs())
+            })
+            .copied()
+            .unwrap_or_default();
+        let pairs = n as f64 * nbrs * med.evaluations as f64 / med.pairs_s.max(1e-12);
+        rows.push(ThroughputRow {
+            case: case.into(),
+            dim: dim.into(),
+            kernel: kernel.into(),
+            h_over_dx,
+            particles: n,
+            ghosts,
+            neighbours: nbrs,
+            threads: k + 1,
+            steps,
+            particle_steps_per_s: st,
+            ns_per_particle_step: 1e9 / st.median,
+            pairs_per_s: pairs,
+            split: Split::of(&med),
+        });
+        eprintln!(
+            "  {dim} {kernel} h/dx = {h_over_dx}: N = {n}, {} thread(s): {:.2} M particle-steps/s (min {:.2}, max {:.2}), {:.0} neighbours, pair pass {:.0}%",
+            k + 1,
+            st.median / 1e6,
+            st.min / 1e6,
+            st.max / 1e6,
+            nbrs,
+            100.0 * Split::of(&med).pairs
+        );
+    }
+    Ok(rows)
+}
