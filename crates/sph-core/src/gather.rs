@@ -97,11 +97,13 @@ where
     let grid = nb.grid;
     let (xs, js) = (grid.sorted_x(), grid.cell_order());
     let r2grid = grid.radius() * grid.radius();
-    let body = |(i, slot): (usize, &mut A)| {
+    // The block lives across targets (one per serial run or rayon job), so its 64 slots
+    // are not zeroed for every particle.
+    let body = |block: &mut Block<V>, (i, slot): (usize, &mut A)| {
         let mut acc = init(i);
         let xi = nb.x[i];
         let hi = nb.h[i];
-        let mut block = Block::<V>::new();
+        block.n = 0;
         let flush = |block: &mut Block<V>, acc: &mut A| {
             for k in 0..block.n {
                 let j = block.j[k] as usize;
@@ -120,16 +122,17 @@ where
                 block.fill(xi, &xs[s..s + take], &js[s..s + take], shift, r2grid);
                 s += take;
                 if block.n == BLOCK {
-                    flush(&mut block, &mut acc);
+                    flush(block, &mut acc);
                 }
             }
         });
-        flush(&mut block, &mut acc);
+        flush(block, &mut acc);
         *slot = acc;
     };
     if out.len() < PARALLEL_THRESHOLD {
-        out.iter_mut().enumerate().for_each(body);
+        let mut block = Block::new();
+        out.iter_mut().enumerate().for_each(|item| body(&mut block, item));
     } else {
-        out.par_iter_mut().enumerate().with_min_len(64).for_each(body);
+        out.par_iter_mut().enumerate().with_min_len(64).for_each_init(Block::new, body);
     }
 }

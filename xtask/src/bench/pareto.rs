@@ -163,7 +163,8 @@ fn tgv_sweep(quick: bool) -> Problem {
 
 /// Hydrostatic tank: kernel × σ × integrator × H/dx.
 fn tank_sweep(quick: bool) -> Problem {
-    let ns: &[usize] = if quick { &[9, 14, 18] } else { &[9, 14, 18, 27, 36] };
+    // H/dx must be a multiple of 9 so that the 2-wide tank holds a whole number of spacings.
+    let ns: &[usize] = if quick { &[9, 18, 27] } else { &[9, 18, 27, 36, 45] };
     let integrators: &[Integrator] = if quick { &[Integrator::Leapfrog] } else { &INTEGRATORS };
     let mut points = Vec::new();
     for &integ in integrators {
