@@ -4,7 +4,8 @@
 //! The check fails on a page listed in `SUMMARY.md` that does not exist, a page that exists
 //! but is not listed, a relative link to a missing page, and a backticked study id that
 //! `cargo xtask verify` does not have. The build installs the pinned tools with
-//! `cargo install --locked` when they are missing.
+//! `cargo install --locked` when they are missing, then the API docs (`cargo doc`) with the
+//! crates' KaTeX header so their maths renders too.
 
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -47,8 +48,20 @@ pub fn run(check_only: bool) -> Result<bool, String> {
         .arg(root.join("docs"))
         .status()
         .map_err(|e| format!("mdbook build: {e}"))?;
+    if !status.success() {
+        return Ok(false);
+    }
+    println!("docs built in {}", root.join("target/docs").display());
+    // The API docs, with the KaTeX header that docs.rs also uses (`[package.metadata.docs.rs]`).
+    let header = root.join("crates/sph-core/katex-header.html");
+    let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+        .args(["doc", "--no-deps", "-p", "sph-core", "-p", "sph-walls", "-p", "sph-axisym"])
+        .env("RUSTDOCFLAGS", format!("--html-in-header {}", header.display()))
+        .current_dir(&root)
+        .status()
+        .map_err(|e| format!("cargo doc: {e}"))?;
     if status.success() {
-        println!("docs built in {}", root.join("target/docs").display());
+        println!("API docs built in {}", root.join("target/doc/sph_core/index.html").display());
     }
     Ok(status.success())
 }

@@ -15,8 +15,10 @@ pub trait EquationOfState: Copy + Send + Sync + core::fmt::Debug + 'static {
     const NEEDS_ENERGY: bool;
 }
 
-/// Tait (Cole) equation, corrected seed eq. 35:
-/// `P = P0 + ρ0 c0²/γ [(ρ/ρ0)^γ − 1]`, `c² = dP/dρ = c0² (ρ/ρ0)^(γ−1)`.
+/// Tait (Cole) equation, corrected seed eq. 35 (docs page `eos.md`):
+///
+/// $$P = P_0 + \frac{\rho_0 c_0^2}{\gamma}\left[\left(\frac{\rho}{\rho_0}\right)^\gamma - 1\right],
+/// \qquad c^2 = \frac{dP}{d\rho} = c_0^2 \left(\frac{\rho}{\rho_0}\right)^{\gamma - 1}.$$
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tait {
     rho0: f64,

@@ -1,11 +1,19 @@
 //! Smoothing kernels as zero-sized types behind one trait.
 //!
-//! A kernel is `W(r, h) = σ_d / h^d · f(q)`, `q = r/h`, with `f` a dimensionless shape of
-//! compact support `q ≤ K::SUPPORT` and `σ_d` the normalisation that makes `∫W dV = 1` in `d`
-//! dimensions (seed eqs. 16–17; derivations on the docs page `kernels.md`).
-//! The gradient with respect to the first particle is
-//! `∇_i W_ij = σ_d / h^(d+1) · f'(q) · x_ij / r`, `x_ij = x_i − x_j` (seed eqs. 74–88, with
-//! the seed's sign and prefactor corrected: see the errata page).
+//! A kernel is
+//!
+//! $$W(r, h) = \frac{\sigma_d}{h^d} f(q), \qquad q = \frac{r}{h},$$
+//!
+//! with $f$ a dimensionless shape of compact support $q \le$ `K::SUPPORT` and $\sigma_d$ the
+//! normalisation that makes $\int W \, dV = 1$ in $d$ dimensions (seed eqs. 16–17;
+//! derivations on the docs page `kernels.md`). The gradient with respect to the first
+//! particle is
+//!
+//! $$\nabla_i W_{ij} = \frac{\sigma_d}{h^{d+1}} f'(q) \frac{\mathbf{x}_{ij}}{r}, \qquad
+//! \mathbf{x}_{ij} = \mathbf{x}_i - \mathbf{x}_j$$
+//!
+//! (seed eqs. 74–88, with the seed's sign and prefactor corrected: see the errata page).
+//! Maths renders with KaTeX on docs.rs and in `cargo xtask docs` (`katex-header.html`).
 
 mod cubic_spline;
 mod gaussian;

@@ -1,9 +1,14 @@
 //! The σ-family of symmetric pressure-gradient forms, seed eqs. 42, 46, 48, 50.
 //!
-//! `∇P/ρ = P/ρ^σ ∇(ρ^{σ−1}) + ρ^{σ−2} ∇(P/ρ^{σ−1})` (eq. 42, checked on the docs page
-//! `conservation.md`) discretised gives
-//! `dv_i/dt = −Σ_j m_j [P_i/(ρ_i^σ ρ_j^{2−σ}) + P_j/(ρ_i^{2−σ} ρ_j^σ)] ∇_i W_ij` (eq. 46; the
-//! seed's `ρ − i^σ` is a typo for `ρ_i^σ`). The bracket is symmetric under i ↔ j, so with
+//! $$\frac{\nabla P}{\rho} = \frac{P}{\rho^\sigma} \nabla\left(\rho^{\sigma-1}\right)
+//! + \rho^{\sigma-2} \nabla\left(\frac{P}{\rho^{\sigma-1}}\right)$$
+//!
+//! (eq. 42, checked on the docs page `conservation.md`) discretised gives
+//!
+//! $$\frac{d\mathbf{v}_i}{dt} = -\sum_j m_j \left[\frac{P_i}{\rho_i^\sigma \rho_j^{2-\sigma}}
+//! + \frac{P_j}{\rho_i^{2-\sigma} \rho_j^\sigma}\right] \nabla_i W_{ij}$$
+//!
+//! (eq. 46; the seed's `ρ − i^σ` is a typo for $\rho_i^\sigma$). The bracket is symmetric under i ↔ j, so with
 //! the antisymmetric gradient the pair forces cancel and linear momentum is conserved
 //! exactly. σ = 2 is eq. 48, σ = 1 eq. 50.
 
