@@ -24,6 +24,33 @@ pub enum AxisymError {
         /// The valid range.
         reason: &'static str,
     },
+    /// A wall lies on or behind the axis `r = 0` (its largest `r` is `r_max ≤ 0`). The axis
+    /// is not a wall: the ring kernel already integrates over the whole ring.
+    #[error("wall `{wall}` lies on or behind the axis (max r = {r_max}); the axis r = 0 needs no wall")]
+    WallOnAxis {
+        /// The wall's name.
+        wall: String,
+        /// Its largest radius.
+        r_max: f64,
+    },
+    /// A wall mirrored a ring to a negative radius (a wall that meets the axis obliquely).
+    #[error("ghost at radius r_G = {r_ghost} < 0 (source ring at r = {r_source}): a wall meets the axis obliquely")]
+    GhostBehindAxis {
+        /// Radius of the source ring.
+        r_source: f64,
+        /// Radius of its image.
+        r_ghost: f64,
+    },
+    /// A ring on the axis was mirrored off it (to `r_G > 0`): its ghost's ring mass
+    /// `m r_G/r` has no limit. The body is narrower than a kernel support.
+    #[error("a ring on the axis (r = 0) was mirrored to r_G = {r_ghost}: the body must be wider than a kernel support")]
+    GhostOfAxisRing {
+        /// Radius of the image.
+        r_ghost: f64,
+    },
+    /// An error from sph-walls (wall geometry, walls parameters).
+    #[error(transparent)]
+    Walls(#[from] sph_walls::WallError),
     /// An error from sph-core (particle validation, domain, solver).
     #[error(transparent)]
     Core(#[from] SphError),

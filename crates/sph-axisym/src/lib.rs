@@ -16,7 +16,9 @@
 //!   Monaghan viscosity with heating, all ring-averaged;
 //! * [`fastexp`] — the inline exponential of the hot loop;
 //! * [`quadrature`] — brute-force azimuthal quadrature of 3D SPH sums (the reference);
-//! * [`setup`] — validated ring particles, ring lattices, the axis domain.
+//! * [`setup`] — validated ring particles, ring lattices, the axis domain;
+//! * [`walls`] — [`RingWalls`], sph-walls' mirror ghosts in the meridional plane with ring
+//!   masses `m_G = m_i r_G/r_i`.
 //!
 //! The derivation is on the docs page `axisymmetric.md`; seed corrections are in `errata.md`.
 //!
@@ -38,13 +40,15 @@ pub mod setup;
 pub mod strain;
 pub mod stress;
 pub mod terms;
+pub mod walls;
 
 pub use error::{AxisymError, Result};
 pub use kernel::{KAPPA, RingKernel, RingPair};
 pub use setup::{RingLattice, axis_domain, axis_domain_periodic_z, ring_particles};
 pub use strain::{RingGradient, StrainRate, strain_rates, strain_rates_renormalised};
 pub use stress::{AxiStress, stress_acceleration};
-pub use terms::{RingContinuity, RingMonaghanViscosity, RingPressure};
+pub use terms::{RingContinuity, RingFourtakasDiffusion, RingMonaghanViscosity, RingPressure};
+pub use walls::{RingWalls, cylinder_tank, ghost_ring_mass};
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]

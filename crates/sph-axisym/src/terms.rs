@@ -99,3 +99,58 @@ impl<const ENERGY: bool> PairTerm<DVec2> for RingMonaghanViscosity<ENERGY> {
         self.cartesian.coefficients()
     }
 }
+
+/// Fourtakas et al. (2019) density diffusion on rings (docs page `axisymmetric.md`, §6; the
+/// Cartesian term is `sph_core::terms::FourtakasDiffusion`, docs page `density-diffusion.md`):
+/// `dρ_i/dt += δ h c0 Σ_j V_j ⟨ψ_ij·∇_i W3⟩`, `ψ_ij = 2[(ρ_j − ρ_i) − ρ^H_ji] x_ji/|x_ji|²`.
+/// For the Gaussian, `x_ji·∇_i W3 = (2/h²)|x_ji|² W3`, so `ψ_ij·∇_i W3 = (4/h²)[…] W3`: the
+/// distance cancels, the bracket depends on `z` only, and the ring average is exactly
+/// `(4/h²)[(ρ_j − ρ_i) − ρ^H_ji] Wc` (the Cartesian term's `0.01h²` regulariser of `|x|²` is
+/// not needed: the only pair at zero distance is a ring with itself, whose bracket is 0).
+/// `ρ^H_ji = ρ0 [(1 + γ g (z_j − z_i)/c0²)^{1/γ} − 1]` with gravity `(0, g)` along z, so a
+/// column at hydrostatic rest is left unchanged.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RingFourtakasDiffusion {
+    delta_c0: f64,
+    rho0: f64,
+    gamma: f64,
+    /// `γ g / c0²`.
+    g_scaled: f64,
+}
+
+impl RingFourtakasDiffusion {
+    /// `δ ≥ 0`, `c0 > 0`, the reference density ρ0 > 0, the Tait exponent γ > 0 and the
+    /// z component of gravity `g_z` (finite).
+    pub fn new(delta: f64, c0: f64, rho0: f64, gamma: f64, g_z: f64) -> crate::Result<Self> {
+        use crate::error::{AxisymError, positive};
+        if !(delta.is_finite() && delta >= 0.0) {
+            return Err(AxisymError::InvalidParameter {
+                field: "delta",
+                value: delta,
+                reason: "must be finite and ≥ 0",
+            });
+        }
+        positive("c0", c0)?;
+        positive("rho0", rho0)?;
+        positive("gamma", gamma)?;
+        if !g_z.is_finite() {
+            return Err(AxisymError::InvalidParameter { field: "g_z", value: g_z, reason: "must be finite" });
+        }
+        Ok(Self { delta_c0: delta * c0, rho0, gamma, g_scaled: g_z * gamma / (c0 * c0) })
+    }
+}
+
+impl PairTerm<DVec2> for RingFourtakasDiffusion {
+    #[inline(always)]
+    fn pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
+        let f = p.f;
+        let vj = f.m[p.j] / f.rho[p.j];
+        let (ri, rj) = (f.x[p.i].x, f.x[p.j].x);
+        let w = crate::kernel::ring_value(ri, rj, p.r2, p.h);
+        // g·x_ji = g_z (z_j − z_i) = −g_z x_ij.y.
+        let arg = 1.0 - self.g_scaled * p.x_ij.y;
+        let rho_h = self.rho0 * (arg.max(1e-12).powf(1.0 / self.gamma) - 1.0);
+        let dyn_diff = (f.rho[p.j] - f.rho[p.i]) - rho_h;
+        acc.drho += self.delta_c0 * p.h * 4.0 * dyn_diff * w / (p.h * p.h) * vj;
+    }
+}

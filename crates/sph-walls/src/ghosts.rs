@@ -110,6 +110,14 @@ impl<V: Vector> WallBody<V> {
     pub fn motion(&self) -> &Motion<V> {
         &self.motion
     }
+    /// The body's walls, in the order they were added.
+    pub fn walls(&self) -> &[Box<dyn WallGeometry<V>>] {
+        &self.walls
+    }
+    /// The body's slip condition.
+    pub fn slip(&self) -> Slip {
+        self.slip
+    }
 }
 
 /// A near-wall contact of one fluid particle: body, wall and the world-frame projection.
@@ -211,6 +219,17 @@ impl<V: Vector> Walls<V> {
     /// Counters of the last generation.
     pub fn stats(&self) -> GhostStats {
         self.stats
+    }
+    /// The gravity the ghost densities are extrapolated with.
+    pub fn gravity(&self) -> V {
+        self.gravity
+    }
+    /// The fluid index that each ghost of the last generation mirrors, in ghost order
+    /// (ghost `g` is particle `n_fluid + g`). Adapters that change a ghost's mass or state
+    /// after [`GhostSource::generate`] read their sources here (the r–z ring walls of
+    /// sph-axisym scale each ghost's mass by its ring radius).
+    pub fn ghost_sources(&self) -> impl ExactSizeIterator<Item = usize> + '_ {
+        self.records.iter().map(|r| r.source as usize)
     }
 
     /// World-frame projection of `x` on wall `w` of body `b` in state `st`.

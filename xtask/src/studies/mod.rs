@@ -1,5 +1,6 @@
 //! The registered verification studies.
 
+mod axisym_hydrostatic;
 mod axisym_interpolation;
 mod axisym_lattice;
 mod axisym_noh;
@@ -34,6 +35,7 @@ pub fn all() -> Vec<Study> {
         axisym_interpolation::STUDY,
         axisym_strain_rates::STUDY,
         axisym_noh::STUDY,
+        axisym_hydrostatic::STUDY,
         walls_seed_demo::STUDY,
         walls_hydrostatic::STUDY,
         walls_accelerating::STUDY,
