@@ -1,3 +1,4 @@
 //! Exact solutions the studies compare against.
 
+pub mod radial;
 pub mod riemann;

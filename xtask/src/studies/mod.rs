@@ -6,6 +6,7 @@ mod axisym_lattice;
 mod axisym_noh;
 mod axisym_ring_kernel;
 mod axisym_strain_rates;
+mod axisym_vs_3d;
 mod gradients;
 mod interpolation;
 mod kernel_moments;
@@ -36,6 +37,7 @@ pub fn all() -> Vec<Study> {
         axisym_strain_rates::STUDY,
         axisym_noh::STUDY,
         axisym_hydrostatic::STUDY,
+        axisym_vs_3d::STUDY,
         walls_seed_demo::STUDY,
         walls_hydrostatic::STUDY,
         walls_accelerating::STUDY,
