@@ -15,6 +15,9 @@
 //! 3D. Without it the ghost layer behind `r = R` carries too little mass and the summation
 //! density of the rings along the outer wall is short by about half the kernel's share of
 //! the wall side (test `walls::the_density_of_a_uniform_column_is_uniform_up_to_the_outer_wall`).
+//! On a curved meridional wall (a `Circle`: a sphere or a torus in 3D) sph-walls has already
+//! multiplied the mass by its in-plane Jacobian, and the two factors compose: for a sphere
+//! centred on the axis the product is `((R + d)/(R − d))²`, the 3D radial mirror's Jacobian.
 //! A ghost at the source's own radius (any floor or lid, `z = const`) keeps `m_i` exactly,
 //! even on the axis. The axis itself needs no ghosts (the ring kernel integrates the whole
 //! ring), and a wall on it is rejected.
@@ -105,7 +108,8 @@ impl GhostSource<DVec2> for RingWalls {
         let nf = particles.n_fluid();
         for (g, src) in self.walls.ghost_sources().enumerate() {
             let k = nf + g;
-            // sph-walls gave the ghost the source's mass (flat mirror, J = 1).
+            // sph-walls gave the ghost the source's mass times its in-plane Jacobian (1 on a
+            // segment); the ring factor r_G/r_i composes with it.
             particles.m[k] = ghost_ring_mass(particles.m[k], particles.x[src].x, particles.x[k].x)
                 .map_err(|e| SphError::GhostSource { message: e.to_string() })?;
         }

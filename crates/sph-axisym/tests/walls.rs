@@ -178,3 +178,22 @@ fn a_ring_on_the_axis_within_reach_of_the_side_wall_is_an_error_not_a_nan() {
     let msg = walls.generate(0.0, &mut p).unwrap_err().to_string();
     assert!(msg.contains("< 0") && msg.contains("obliquely"), "{msg}");
 }
+
+#[test]
+fn a_spherical_wall_gets_the_in_plane_and_the_ring_jacobians() {
+    // A sphere of radius 0.4 centred on the axis is a circle of the meridional plane; sph-walls
+    // gives its ghosts the in-plane Jacobian (R + d)/(R − d), RingWalls the ring factor
+    // r_G/r_i, and their product is the Jacobian ((R + d)/(R − d))² of the 3D radial mirror.
+    let sphere = sph_walls::Circle::new("sphere", DVec2::new(0.0, 0.5), 0.4, true).unwrap();
+    let walls = Walls::new(KAPPA, DVec2::ZERO, GhostDensity::Mirror)
+        .unwrap()
+        .with_body(WallBody::new("ball", Motion::fixed(), Slip::FreeSlip).with_wall(sphere));
+    let mut walls = RingWalls::new(walls).unwrap();
+    let (r, m) = (0.3, 2.0);
+    let mut p = ring_particles(&[ring(r, 0.5, m, 0.05)]).unwrap();
+    walls.generate(0.0, &mut p).unwrap();
+    assert_eq!(p.len(), 2);
+    assert!((p.x[1] - DVec2::new(0.5, 0.5)).length() < 1e-14);
+    let j = 0.5 / 0.3;
+    assert!((p.m[1] - m * j * j).abs() < 1e-13 * m, "{} vs {}", p.m[1], m * j * j);
+}
