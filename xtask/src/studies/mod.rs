@@ -1,10 +1,12 @@
 //! The registered verification studies.
 
+mod axisym_hydrostatic;
 pub mod axisym_interpolation;
 mod axisym_lattice;
 mod axisym_noh;
 mod axisym_ring_kernel;
 mod axisym_strain_rates;
+mod axisym_vs_3d;
 mod gradients;
 mod interpolation;
 mod kernel_moments;
@@ -34,6 +36,8 @@ pub fn all() -> Vec<Study> {
         axisym_interpolation::STUDY,
         axisym_strain_rates::STUDY,
         axisym_noh::STUDY,
+        axisym_hydrostatic::STUDY,
+        axisym_vs_3d::STUDY,
         walls_seed_demo::STUDY,
         walls_hydrostatic::STUDY,
         walls_accelerating::STUDY,
