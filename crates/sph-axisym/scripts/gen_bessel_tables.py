@@ -3,30 +3,38 @@
 e^{-b} I0(b) and 1 - I1(b)/I0(b) used by sph-axisym (docs page docs/src/axisymmetric.md, §2).
 
 Regions (b = beta):
-  A  0 <= b < 1 : Taylor series in y = b^2/4 (exact rational coefficients, no fit);
-  B  1 <= b < 64: six octaves [2^k, 2^(k+1)), each split into 16 equal pieces; on each piece
-                  Chebyshev interpolants of degree 8 of i0e(b) and s1(b) = 1 - I1/I0 in the
-                  local variable u in [-1, 1], converted to monomials in u;
-  C  b >= 64    : x = 1/b in (0, 1/64] split into 32 equal pieces; on each, degree-3
-                  interpolants of G(x) = sqrt(2 pi b) i0e(b) and S(x) = b (1 - I1/I0) in the
-                  local variable u in [-1, 1].
-Also the 256 values 2^(j/256) of the inline exponential (Tang's table method).
-Every interpolant is checked here against mpmath on a fine grid (max relative error printed);
-the Rust tests check the rounded f64 tables against tests/data/bessel_reference.csv.
+  near, 0 <= b < 32.25: the variable b1 = 1 + b in [1, 33) is cut by its binary exponent and its
+        top four mantissa bits: octaves [2^o, 2^(o+1)), o = 0..4, sixteen equal pieces each,
+        plus the first piece [32, 34) of the next octave (81 pieces). On each piece, Chebyshev
+        interpolants of degree NB - 1 of i0e(b) and s1(b) = 1 - I1/I0 in the local variable
+        u = b1/2^o - 1 - p/16 in [0, 1/16) (the low 48 mantissa bits of b1: exact), converted
+        to monomials in u. The two functions' coefficients are interleaved ([i0e_k, s1_k]) so
+        that both polynomials are evaluated as one two-lane vector.
+  far,  b >= 32.25: x = 1/b in (0, 1/32.25]; y = 4096 x is rounded to the nearest integer
+        k in 0..127 and v = y - k in [-1/2, 1/2] (piece 0: [0, 1/2]); degree-(NC - 1) interpolants of
+        G(x) = sqrt(2 pi b) i0e(b) and S(x) = b (1 - I1/I0) in v, interleaved ([G_k, S_k]).
+  series, b < 1 (the ratios I1/I0, I2/I0, I3/I0 only, not the kernel): Taylor series in
+        y = b^2/4 (exact rational coefficients, no fit).
+Also the 2048 values 2^(j/2048) of the inline exponential (Tang's table method).
+Every interpolant is checked here against mpmath on a fine grid (max relative error of the
+rounded tables, evaluated exactly, printed); the Rust tests check the f64 evaluation against
+tests/data/bessel_reference.csv.
 
 Requires mpmath (1.3 used). Run from the crate root:  python3 scripts/gen_bessel_tables.py
 """
 import mpmath as mp
 
-mp.mp.dps = 90
+mp.mp.dps = 60
 OUT = "src/bessel/tables.rs"
-NB = 9           # coefficients per piece in region B (degree 8)
-NC = 4           # coefficients per piece in region C (degree 3)
-PC = 32          # pieces in region C
-PIECES = 16      # pieces per octave in region B
-OCTAVES = 6      # [1,2), [2,4), ..., [32,64)
-BC = 64          # start of region C
-NA = 11          # Taylor terms in region A
+NB = 10          # coefficients per piece, near region (degree 9)
+NC = 4           # coefficients per piece, far region (degree 3)
+PIECES = 16      # pieces per octave of b1 = 1 + b
+OCTAVES = 5      # [1,2), [2,4), ..., [16,32), then the piece [32, 34)
+NEAR = OCTAVES * PIECES + 1
+FAR_START = 32.25  # b at which the far region starts
+FAR_SCALE = 4096  # y = FAR_SCALE / b <= 127.007: k = round(y) in 0..127, the low 7 bits
+NFAR = 128
+NA = 11          # Taylor terms of the series
 
 
 def i0e(b):
@@ -37,35 +45,27 @@ def s1(b):
     return 1 - mp.besseli(1, b) / mp.besseli(0, b)
 
 
-def cheb_coeffs(f, n):
-    """Chebyshev interpolation coefficients of f on [-1, 1] at n first-kind nodes."""
-    nodes = [mp.cos(mp.pi * (k + mp.mpf(1) / 2) / n) for k in range(n)]
+def cheb_fit(f, a, b, n):
+    """Monomial coefficients (in t, t in [a, b]) of the degree-(n-1) interpolant of f at the
+    n Chebyshev points of the first kind of [a, b]."""
+    nodes = [(a + b) / 2 + (b - a) / 2 * mp.cos(mp.pi * (k + mp.mpf(1) / 2) / n) for k in range(n)]
     fs = [f(t) for t in nodes]
-    c = []
-    for j in range(n):
-        s = mp.fsum(fs[k] * mp.cos(mp.pi * j * (k + mp.mpf(1) / 2) / n) for k in range(n))
-        c.append(2 * s / n)
-    c[0] /= 2
-    return c
-
-
-def cheb_to_monomial(c):
-    """Coefficients a_k of sum_j c_j T_j(u) = sum_k a_k u^k."""
-    n = len(c)
-    # T_j as monomial coefficient lists
-    t_prev, t_cur = [mp.mpf(1)], [mp.mpf(0), mp.mpf(1)]
-    polys = [t_prev, t_cur]
-    for _ in range(2, n):
-        nxt = [mp.mpf(0)] + [2 * a for a in t_cur]
-        for k, a in enumerate(t_prev):
-            nxt[k] -= a
-        polys.append(nxt)
-        t_prev, t_cur = t_cur, nxt
-    a = [mp.mpf(0)] * n
-    for j in range(n):
-        for k, v in enumerate(polys[j]):
-            a[k] += c[j] * v
-    return a
+    # Newton divided differences, then expand to monomials (60 digits: ample for n <= 10).
+    coef = list(fs)
+    for j in range(1, n):
+        for i in range(n - 1, j - 1, -1):
+            coef[i] = (coef[i] - coef[i - 1]) / (nodes[i] - nodes[i - j])
+    poly = [mp.mpf(0)] * n
+    for i in range(n - 1, -1, -1):
+        # poly = poly * (t - nodes[i]) + coef[i]
+        new = [mp.mpf(0)] * n
+        for k in range(n - 1):
+            new[k + 1] += poly[k]
+        for k in range(n):
+            new[k] -= poly[k] * nodes[i]
+        new[0] += coef[i]
+        poly = new
+    return poly
 
 
 def horner(a, u):
@@ -75,12 +75,12 @@ def horner(a, u):
     return s
 
 
-def fit(f, n, check):
-    a = cheb_to_monomial(cheb_coeffs(f, n))
-    # rounded to f64, evaluated exactly: the approximation error of the shipped table
-    af = [mp.mpf(float(v)) for v in a]
-    err = max(abs(horner(af, u) / f(u) - 1) for u in check)
-    return [float(v) for v in a], err
+def fit(f, a, b, n, m=48):
+    """f64 coefficients and the max relative error of the rounded table on [a, b]."""
+    c = [float(v) for v in cheb_fit(f, a, b, n)]
+    cm = [mp.mpf(v) for v in c]
+    err = max(abs(horner(cm, a + (b - a) * k / m) / f(a + (b - a) * k / m) - 1) for k in range(m + 1))
+    return c, err
 
 
 def rust_array(name, doc, vals):
@@ -88,22 +88,34 @@ def rust_array(name, doc, vals):
     return f"/// {doc}\n#[rustfmt::skip]\npub(crate) const {name}: [f64; {len(vals)}] = [\n{body},\n];\n"
 
 
-def rust_table(name, doc, rows):
-    body = ",\n".join("    [" + ", ".join(repr(v) for v in r) + "]" for r in rows)
-    return f"/// {doc}\n#[rustfmt::skip]\npub(crate) const {name}: [[f64; {len(rows[0])}]; {len(rows)}] = [\n{body},\n];\n"
+def rust_pairs(name, doc, rows):
+    n = len(rows[0][0])
+    body = ",\n".join(
+        "    [" + ", ".join(f"[{a!r}, {b!r}]" for a, b in zip(ra, rb)) + "]" for ra, rb in rows
+    )
+    return (
+        f"/// {doc}\n#[rustfmt::skip]\npub(crate) static {name}: PairTable<{n}, {len(rows)}> = PairTable([\n{body},\n]);\n"
+    )
 
 
 def main():
-    check = [mp.mpf(-1) + 2 * mp.mpf(i) / 64 for i in range(65)]
     out = [
-        "//! Generated by `scripts/gen_bessel_tables.py` (mpmath, 90 digits): polynomial",
+        "//! Generated by `scripts/gen_bessel_tables.py` (mpmath, 60 digits): polynomial",
         "//! coefficients of the fast evaluation of e^{-b} I0(b) and 1 - I1(b)/I0(b). Do not edit;",
         "//! rerun the script. Derivation and error bounds: docs page `axisymmetric.md`, §2.",
         "",
         "#![allow(clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]",
         "",
+        "use super::PairTable;",
+        "",
+        f"/// Pieces of the near region (b < {FAR_START}; the tables hold up to b = 33).",
+        f"pub(crate) const NEAR_PIECES: usize = {NEAR};",
+        f"/// Pieces of the far region (b >= {FAR_START}).",
+        f"pub(crate) const FAR_PIECES: usize = {NFAR};",
+        "/// y = FAR_SCALE / b in the far region (k = round(y) < 128, its low 7 bits).",
+        f"pub(crate) const FAR_SCALE: f64 = {float(FAR_SCALE)!r};",
+        "",
     ]
-    # Region A: Taylor coefficients in y = b^2/4 of I0, 2 I1/b, 8 I2/b^2, 48 I3/b^3.
     fac = mp.factorial
     for name, doc, shift, scale in [
         ("TAYLOR_I0", "I0(b) = sum_k y^k / (k!)^2, y = b^2/4.", 0, 1),
@@ -113,25 +125,32 @@ def main():
     ]:
         vals = [float(scale / (fac(k) * fac(k + shift))) for k in range(NA)]
         out.append(rust_array(name, doc, vals))
-    # Region B.
-    worst = 0
-    i0e_b, s1_b = [], []
-    for o in range(OCTAVES):
+    # Near region.
+    worst = [0, 0]
+    rows = []
+    for idx in range(NEAR):
+        o, p = divmod(idx, PIECES)
         lo = mp.mpf(2) ** o
-        w = lo / PIECES
-        for p in range(PIECES):
-            a = lo + p * w
-            g = lambda u, a=a, w=w: i0e(a + w * (u + 1) / 2)
-            h = lambda u, a=a, w=w: s1(a + w * (u + 1) / 2)
-            c1, e1 = fit(g, NB, check)
-            c2, e2 = fit(h, NB, check)
-            worst = max(worst, e1, e2)
-            i0e_b.append(c1)
-            s1_b.append(c2)
-    print(f"region B: worst relative error of the rounded tables {float(worst):.3e}")
-    out.append(rust_table("PIECE_I0E", f"Region B, i0e: {OCTAVES * PIECES} pieces x {NB} monomial coefficients in u.", i0e_b))
-    out.append(rust_table("PIECE_S1", f"Region B, 1 - I1/I0: {OCTAVES * PIECES} pieces x {NB} monomial coefficients in u.", s1_b))
-    # Region C: x = 1/b in (0, 1/BC], PC pieces of width 1/(BC PC).
+        # b1 = 2^o (1 + p/16 + u), u in [0, 1/16); b = b1 - 1.
+        beta = lambda u, lo=lo, p=p: lo * (1 + mp.mpf(p) / PIECES + u) - 1
+        c1, e1 = fit(lambda u: i0e(beta(u)), mp.mpf(0), mp.mpf(1) / PIECES, NB)
+        c2, e2 = fit(lambda u: s1(beta(u)), mp.mpf(0), mp.mpf(1) / PIECES, NB)
+        worst = [max(worst[0], e1), max(worst[1], e2)]
+        rows.append((c1, c2))
+    # At b = 0 exactly (piece 0, u = 0) both functions are 1: make the constant terms exact.
+    assert abs(rows[0][0][0] - 1) < 1e-16 and abs(rows[0][1][0] - 1) < 1e-16
+    rows[0][0][0] = 1.0
+    rows[0][1][0] = 1.0
+    print(f"near: worst relative error of the rounded tables: i0e {float(worst[0]):.3e}, s1 {float(worst[1]):.3e}")
+    out.append(
+        rust_pairs(
+            "NEAR",
+            f"Near region: {NEAR} pieces x {NB} monomial coefficients in u, [i0e, 1 - I1/I0] interleaved.",
+            rows,
+        )
+    )
+
+    # Far region.
     def G(x):
         if x == 0:
             return mp.mpf(1)
@@ -144,21 +163,26 @@ def main():
         b = 1 / x
         return s1(b) * b
 
-    worst = 0
-    g_c, s_c = [], []
-    w = mp.mpf(1) / (BC * PC)
-    for p in range(PC):
-        a = p * w
-        c1, e1 = fit(lambda u, a=a: G(a + w * (u + 1) / 2), NC, check)
-        c2, e2 = fit(lambda u, a=a: S(a + w * (u + 1) / 2), NC, check)
-        worst = max(worst, e1, e2)
-        g_c.append(c1)
-        s_c.append(c2)
-    print(f"region C: worst relative error of the rounded tables {float(worst):.3e}")
-    out.append(rust_table("ASYM_G", f"Region C: sqrt(2 pi b) e^(-b) I0(b), {PC} pieces in x = 1/b.", g_c))
-    out.append(rust_table("ASYM_S", f"Region C: b (1 - I1(b)/I0(b)), {PC} pieces in x = 1/b.", s_c))
-    exp2 = [float(mp.mpf(2) ** (mp.mpf(j) / 256)) for j in range(256)]
-    out.append(rust_array("EXP2_256", "2^(j/256), j = 0..255, correctly rounded (the inline exponential).", exp2))
+    worst = [0, 0]
+    rows = []
+    for k in range(NFAR):
+        a = mp.mpf(-1) / 2 if k > 0 else mp.mpf(0)
+        xv = lambda v, k=k: (k + v) / FAR_SCALE
+        c1, e1 = fit(lambda v: G(xv(v)), a, mp.mpf(1) / 2, NC)
+        c2, e2 = fit(lambda v: S(xv(v)), a, mp.mpf(1) / 2, NC)
+        worst = [max(worst[0], e1), max(worst[1], e2)]
+        rows.append((c1, c2))
+    print(f"far: worst relative error of the rounded tables: G {float(worst[0]):.3e}, S {float(worst[1]):.3e}")
+    out.append(
+        rust_pairs(
+            "FAR",
+            f"Far region: sqrt(2 pi b) e^(-b) I0(b) and b (1 - I1(b)/I0(b)), {NFAR} pieces x {NC} "
+            "monomial coefficients in v, interleaved.",
+            rows,
+        )
+    )
+    exp2 = [float(mp.mpf(2) ** (mp.mpf(j) / 2048)) for j in range(2048)]
+    out.append(rust_array("EXP2_2048", "2^(j/2048), j = 0..2047, correctly rounded (the inline exponential).", exp2))
     with open(OUT, "w") as f:
         f.write("\n".join(out))
     print(f"wrote {OUT}")

@@ -19,9 +19,9 @@
 //! discretisation error of every study, so the truncation never shows in a convergence or
 //! conservation figure. κ = 3 would be 1.8× cheaper but leaves a 1.2e-4–4.4e-4 mass defect.
 
-use crate::bessel::{ASYMPTOTIC_START, RingBessel, ScaledI0};
+use crate::bessel::{self, ASYMPTOTIC_START, FAR_Y, SERIES_END};
 use crate::error::{AxisymError, Result, positive, radius};
-use crate::fastexp::exp;
+use crate::fastexp::exp_neg;
 use glam::DVec2;
 use sph_core::kernel::PairKernel;
 
@@ -30,6 +30,8 @@ pub const KAPPA: f64 = 4.0;
 /// `π^{−3/2}`, the normalisation of the 3D Gaussian `e^{−|x|²/h²}` (not the seed's
 /// `α = 1/(h√π)`, errata "§3.1"; docs page `axisymmetric.md`, §1).
 pub const NORM_3D: f64 = 0.179_587_122_125_166_57;
+/// `π^{−3/2}/√(2π) = 1/(√2 π²)`: far from the axis `NORM_3D e^{−β}I0(β) = NORM_FAR G(1/β)/√β`.
+const NORM_FAR: f64 = 0.071_644_896_031_344_533;
 
 /// The ring kernel as the core solver's pair kernel (`x = r`, `y = z`). With it the core
 /// summation density `ρ_i = Σ m_j Wc` is the ring density; the pair gradient is
@@ -60,54 +62,107 @@ pub struct RingPair {
     pub k: f64,
 }
 
-/// `1/h` and the Bessel quantities at `β = 2 r_i r_j/h²`. Far from the axis (`β ≥ 64`, the
-/// common case) the asymptotic form needs `1/√β = h/√(2 r_i r_j)`; it is computed beside
-/// `1/h`, not from it, so the exponential and the Bessel polynomials start in parallel.
+/// The β-dependent part of one pair.
+#[derive(Clone, Copy)]
+struct Core {
+    /// `NORM_3D e^{−β}I0(β)/h³`.
+    pre: f64,
+    /// `1/h²`.
+    inv_h2: f64,
+    /// `1 − I1/I0`.
+    s1: f64,
+    /// `I1/I0`, `⟨sin²θ⟩`, `I2/I0` (zero unless `FULL`).
+    r1: f64,
+    sin2: f64,
+    q2: f64,
+}
+
+/// The Bessel part of the pair at `β = 2 r_i r_j/h²` (docs page `axisymmetric.md`, §2,
+/// "Cost"). No division in the polynomials; the two divisions `1/h` and `x = 1/β =
+/// h²/(2 r_i r_j)` are independent, so the exponential (which needs only `1/h²`) and the
+/// Bessel part start at once and run in parallel:
+///
+/// * near (`β < 32.25`): `β = 2 r_i r_j (1/h)²` and the near tables;
+/// * far (`β ≥ 32.25`, the common case): `4096x` picks the piece and `1 − I1/I0 = x S`; `√x`
+///   (the one square root) scales `G` to `e^{−β}I0 = G √x/√(2π)`, off the gradient's
+///   critical path.
+///
+/// `FULL` adds `I1/I0`, `⟨sin²θ⟩`, `I2/I0` (the series below β = 1, the recurrence above).
 #[inline(always)]
-fn prepare(ri: f64, rj: f64, h: f64) -> (f64, RingBessel) {
+fn core<const FULL: bool>(ri: f64, rj: f64, h: f64) -> Core {
     let p2 = 2.0 * ri * rj;
     let inv_h = 1.0 / h;
-    if p2 >= ASYMPTOTIC_START * h * h {
-        let s = h / p2.sqrt();
-        (inv_h, RingBessel::asymptotic(s, (h * h) / p2))
+    let inv_h2 = inv_h * inv_h;
+    // 1/β (∞ on the axis); the region test reads it, so the common path has no other.
+    let x = (h * h) / p2;
+    if x > 1.0 / ASYMPTOTIC_START {
+        let beta = p2 * inv_h2;
+        let [e, s1] = bessel::near(beta);
+        let (r1, sin2, q2) = if !FULL {
+            (0.0, 0.0, 0.0)
+        } else if beta < SERIES_END {
+            let (r1, q2) = bessel::series_ratios(beta);
+            (r1, 0.5 - 0.5 * q2, q2)
+        } else {
+            let r1 = 1.0 - s1;
+            let sin2 = r1 / beta;
+            (r1, sin2, 1.0 - 2.0 * sin2)
+        };
+        Core { pre: NORM_3D * inv_h2 * inv_h * e, inv_h2, s1, r1, sin2, q2 }
     } else {
-        (inv_h, RingBessel::below_asymptotic(p2 * inv_h * inv_h))
+        let [g, sv] = bessel::far(FAR_Y * x);
+        let s1 = x * sv;
+        let (r1, sin2, q2) = if FULL {
+            let r1 = 1.0 - s1;
+            let sin2 = r1 * x;
+            (r1, sin2, 1.0 - 2.0 * sin2)
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+        // NORM_3D e^{−β}I0/h³ = NORM_FAR G √x/h³.
+        Core { pre: ((NORM_FAR * inv_h) * inv_h2) * (x.sqrt() * g), inv_h2, s1, r1, sin2, q2 }
     }
 }
 
-/// As [`prepare`], the scaled `I0` only.
+/// `Wc` and `k = −(2/h²) Wc` from the core and `d²`: the one exponential.
 #[inline(always)]
-fn prepare_value(ri: f64, rj: f64, h: f64) -> (f64, ScaledI0) {
-    let p2 = 2.0 * ri * rj;
-    let inv_h = 1.0 / h;
-    if p2 >= ASYMPTOTIC_START * h * h {
-        let s = h / p2.sqrt();
-        (inv_h, ScaledI0::asymptotic(s, s * s))
-    } else {
-        (inv_h, ScaledI0::at(p2 * inv_h * inv_h))
-    }
+fn value_and_k(c: &Core, d2: f64) -> (f64, f64) {
+    let e = exp_neg(d2 * c.inv_h2);
+    // The factors are formed before the exponential arrives: one multiply after it each.
+    (c.pre * e, (-2.0 * c.inv_h2 * c.pre) * e)
 }
 
 impl RingPair {
     /// Evaluates the pair at radii `ri, rj ≥ 0`, axial separation `dz = z_i − z_j`, smoothing
-    /// length `h > 0`: one `exp`, one piecewise polynomial evaluation, and far from the axis
-    /// one `sqrt` and one division.
+    /// length `h > 0`: one `exp`, one piecewise polynomial evaluation (two lanes), two
+    /// divisions and one `sqrt` (near the axis, β < 32: one division, and below β = 1 the
+    /// series of `I1/I0` and `I2/I0` with a second one).
     #[inline(always)]
     pub fn new(ri: f64, rj: f64, dz: f64, h: f64) -> Self {
-        let (inv_h, b) = prepare(ri, rj, h);
-        let inv_h2 = inv_h * inv_h;
         let dr = ri - rj;
-        let q = (dr * dr + dz * dz) * inv_h2;
-        let w = NORM_3D * inv_h2 * inv_h * b.i0e.mult * exp(-(q + b.i0e.shift));
-        let k = -2.0 * inv_h2 * w;
+        Self::from_parts(ri, rj, dr, dz, dr * dr + dz * dz, h)
+    }
+
+    /// The pair as the solver's pair loop sees it: `x_i`, `x_ij = x_i − x_j`, `r2 = |x_ij|²`
+    /// and `h` (so `r_j = r_i − x_ij.x`): the same arithmetic as [`RingKernel`]'s
+    /// `pair_gradient`, which lets the compiler share the two when a pair term needs both.
+    #[inline(always)]
+    pub fn from_neighbour(xi: DVec2, x_ij: DVec2, r2: f64, h: f64) -> Self {
+        Self::from_parts(xi.x, xi.x - x_ij.x, x_ij.x, x_ij.y, r2, h)
+    }
+
+    #[inline(always)]
+    fn from_parts(ri: f64, rj: f64, dr: f64, dz: f64, d2: f64, h: f64) -> Self {
+        let c = core::<true>(ri, rj, h);
+        let (w, k) = value_and_k(&c, d2);
         Self {
             w,
-            grad_i: DVec2::new(k * (dr + rj * b.s1), k * dz),
-            dw_drj: k * (ri * b.s1 - dr),
-            r1: b.r1,
-            s1: b.s1,
-            q2: b.q2,
-            sin2: b.sin2,
+            grad_i: DVec2::new(k * (dr + rj * c.s1), k * dz),
+            dw_drj: k * (ri * c.s1 - dr),
+            r1: c.r1,
+            s1: c.s1,
+            q2: c.q2,
+            sin2: c.sin2,
             k,
         }
     }
@@ -126,23 +181,36 @@ impl RingPair {
 }
 
 /// `Wc(r_i, r_j, d², h)` alone (the density pass; seed §3.1 corrected, docs page
-/// `axisymmetric.md`, §1): one `exp` and the scaled `I0`.
+/// `axisymmetric.md`, §1): one `exp` and `e^{−β}I0`.
 #[inline(always)]
 pub fn ring_value(ri: f64, rj: f64, d2: f64, h: f64) -> f64 {
-    let (inv_h, s) = prepare_value(ri, rj, h);
-    let inv_h2 = inv_h * inv_h;
-    NORM_3D * inv_h2 * inv_h * s.mult * exp(-(d2 * inv_h2 + s.shift))
+    value_and_k(&core::<false>(ri, rj, h), d2).0
 }
 
 /// `(∂Wc/∂r_i, ∂Wc/∂z_i)` alone (seed eqs. 154–155; docs page `axisymmetric.md`, §3).
 #[inline(always)]
 pub fn ring_gradient(ri: f64, rj: f64, dz: f64, h: f64) -> DVec2 {
-    let (inv_h, b) = prepare(ri, rj, h);
-    let inv_h2 = inv_h * inv_h;
     let dr = ri - rj;
-    let q = (dr * dr + dz * dz) * inv_h2;
-    let k = -2.0 * NORM_3D * inv_h2 * inv_h2 * inv_h * b.i0e.mult * exp(-(q + b.i0e.shift));
-    DVec2::new(k * (dr + rj * b.s1), k * dz)
+    gradient(ri, rj, dr, dz, dr * dr + dz * dz, h)
+}
+
+#[inline(always)]
+fn gradient(ri: f64, rj: f64, dr: f64, dz: f64, d2: f64, h: f64) -> DVec2 {
+    let c = core::<false>(ri, rj, h);
+    let (_, k) = value_and_k(&c, d2);
+    DVec2::new(k * (dr + rj * c.s1), k * dz)
+}
+
+impl RingKernel {
+    /// `Wc` and `∇_i Wc` of one pair from one evaluation, with the arguments of
+    /// [`PairKernel::pair_value`] (docs page `axisymmetric.md`, §2, "Cost").
+    #[inline(always)]
+    pub fn value_gradient(xi: DVec2, x_ij: DVec2, r2: f64, h: f64) -> (f64, DVec2) {
+        let rj = xi.x - x_ij.x;
+        let c = core::<false>(xi.x, rj, h);
+        let (w, k) = value_and_k(&c, r2);
+        (w, DVec2::new(k * (x_ij.x + rj * c.s1), k * x_ij.y))
+    }
 }
 
 impl PairKernel<DVec2> for RingKernel {
@@ -152,8 +220,8 @@ impl PairKernel<DVec2> for RingKernel {
         ring_value(xi.x, xi.x - x_ij.x, r2, h)
     }
     #[inline(always)]
-    fn pair_gradient(xi: DVec2, x_ij: DVec2, _r2: f64, h: f64) -> DVec2 {
-        ring_gradient(xi.x, xi.x - x_ij.x, x_ij.y, h)
+    fn pair_gradient(xi: DVec2, x_ij: DVec2, r2: f64, h: f64) -> DVec2 {
+        gradient(xi.x, xi.x - x_ij.x, x_ij.x, x_ij.y, r2, h)
     }
     /// A neighbour at the same radius, displaced axially by `r`.
     #[inline(always)]

@@ -16,11 +16,12 @@ use glam::DVec2;
 use sph_core::Result;
 use sph_core::terms::{MonaghanViscosity, Pair, PairTerm, Rate};
 
+/// The ring pair from the neighbour as the solver found it (`r_j = r_i − x_ij.x`, `r2`): the
+/// same arithmetic as `RingKernel::pair_gradient`, so the compiler can share the two.
 #[inline(always)]
 fn ring_pair(p: &Pair<'_, DVec2>) -> (RingPair, DVec2, DVec2) {
     let f = p.f;
-    let (ri, rj) = (f.x[p.i].x, f.x[p.j].x);
-    (RingPair::new(ri, rj, p.x_ij.y, p.h), f.v[p.i], f.v[p.j])
+    (RingPair::from_neighbour(f.x[p.i], p.x_ij, p.r2, p.h), f.v[p.i], f.v[p.j])
 }
 
 /// The 3D continuity equation averaged over rings (σ = 2 form, seed eq. 47 in 3D):
