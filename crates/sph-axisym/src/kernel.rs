@@ -31,7 +31,7 @@ pub const KAPPA: f64 = 4.0;
 /// `α = 1/(h√π)`, errata "§3.1"; docs page `axisymmetric.md`, §1).
 pub const NORM_3D: f64 = 0.179_587_122_125_166_57;
 /// `π^{−3/2}/√(2π) = 1/(√2 π²)`: far from the axis `NORM_3D e^{−β}I0(β) = NORM_FAR G(1/β)/√β`.
-const NORM_FAR: f64 = 0.071_644_896_031_344_533;
+const NORM_FAR: f64 = 0.071_644_896_031_344_54;
 
 /// The ring kernel as the core solver's pair kernel (`x = r`, `y = z`). With it the core
 /// summation density `ρ_i = Σ m_j Wc` is the ring density; the pair gradient is

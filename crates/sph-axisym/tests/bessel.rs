@@ -5,12 +5,12 @@ mod common;
 
 use common::{reference_rows, rel};
 use proptest::prelude::*;
-use sph_axisym::bessel::{RingBessel, i0e, ratios, reference};
+use sph_axisym::bessel::{RingBessel, i0e, ratios, reference, seams};
 
 #[test]
 fn every_reference_row_to_1e_14() {
     let rows = reference_rows();
-    assert!(rows.len() > 700);
+    assert!(rows.len() > 1200);
     let mut worst = [0.0f64; 5];
     for [b, e0, r1, s1, q2, q3] in rows {
         let got = ratios(b);
@@ -28,6 +28,40 @@ fn every_reference_row_to_1e_14() {
         "worst relative errors (i0e, I1/I0, 1 − I1/I0, I2/I0, I3/I0): {:.2e} {:.2e} {:.2e} {:.2e} {:.2e}",
         worst[0], worst[1], worst[2], worst[3], worst[4]
     );
+}
+
+#[test]
+fn the_reference_table_holds_both_sides_of_every_seam() {
+    let rows = reference_rows();
+    let has = |b: f64| rows.iter().any(|r| r[0] == b);
+    let seams = seams();
+    assert!(seams.len() > 200, "{} seams", seams.len());
+    for s in seams {
+        let (lo, hi) = (s.next_down(), s.next_up());
+        assert!(has(s) && has(lo) && has(hi), "seam {s} and its neighbours are in the table");
+    }
+}
+
+#[test]
+fn every_seam_is_continuous_and_monotonic() {
+    for s in seams() {
+        // Either side of the seam (one ulp, and 1e-15 relative), the values agree to 1e-14 …
+        for b in [s.next_down(), s * (1.0 - 1e-15), s.next_up(), s * (1.0 + 1e-15)] {
+            let (a, c) = (ratios(b), ratios(s));
+            for (name, x, y) in
+                [("i0e", a.i0e, c.i0e), ("1 − R1", a.s1, c.s1), ("R1", a.r1, c.r1), ("I2/I0", a.q2, c.q2)]
+            {
+                assert!(rel(x, y) < 1e-14, "{name} jumps at β = {s}: {x} vs {y}");
+            }
+        }
+        // … and across it i0e and 1 − R1 decrease, R1 and I2/I0 increase (steps of 1e-9 β,
+        // which change the functions by far more than their rounding).
+        let [a, b, c] = [s * (1.0 - 1e-9), s, s * (1.0 + 1e-9)].map(ratios);
+        assert!(a.i0e > b.i0e && b.i0e > c.i0e, "i0e not decreasing across β = {s}");
+        assert!(a.s1 > b.s1 && b.s1 > c.s1, "1 − R1 not decreasing across β = {s}");
+        assert!(a.r1 < b.r1 && b.r1 < c.r1, "R1 not increasing across β = {s}");
+        assert!(a.q2 < b.q2 && b.q2 < c.q2, "I2/I0 not increasing across β = {s}");
+    }
 }
 
 #[test]

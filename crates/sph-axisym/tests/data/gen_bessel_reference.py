@@ -7,8 +7,10 @@ Columns: beta, i0e = e^{-beta} I0(beta), r1 = I1/I0, s1 = 1 - I1/I0, q2 = I2/I0,
 Every beta is an exactly representable double (printed with repr), and the functions are
 evaluated at that exact binary value, so the table tests the f64 code without argument
 rounding. The grid: 0, tiny values down to 1e-300, 600 log-spaced points in [1e-6, 1e12],
-the region boundaries of the fast evaluation (1, 32 and every piece boundary of region B)
-with their neighbours one ulp away, and the values 1, 10, 1000 of docs/REFERENCES.
+every seam of the fast evaluation (the piece boundaries of both table regions, the switch
+between them at 32.25, the series' end at 1 and the I3/I0 switch at 16; also the seams of the
+earlier layout) with its neighbours one ulp away, and the values 1, 10, 1000 of
+docs/REFERENCES.
 
 Run from the crate root:  python3 tests/data/gen_bessel_reference.py
 """
@@ -36,6 +38,12 @@ def main():
     for k in range(n + 1):
         betas.add(float(10 ** (-6 + 18 * k / n)))
     edges = [1.0, 32.0] + [2.0**o * (1 + p / 8) for o in range(5) for p in range(8)]
+    # The seams of the fast evaluation (src/bessel/mod.rs, `seams`): the near pieces
+    # 1 + b = 2^o (1 + p/16), the far region's start 32.25 and its pieces 4096/b = k + 1/2,
+    # the end of the series ratios (1) and the switch of I3/I0 (16).
+    edges += [1.0, 16.0, 32.25]
+    edges += [2.0**o * (1 + p / 16) - 1 for o in range(6) for p in range(16) if 0 < 2.0**o * (1 + p / 16) - 1 < 32.25]
+    edges += [4096 / (k + 0.5) for k in range(128) if 4096 / (k + 0.5) >= 32.25]
     for e in edges:
         betas.update({e, math.nextafter(e, 0.0), math.nextafter(e, math.inf)})
     betas.update({1e12, math.nextafter(1e12, 0.0)})
