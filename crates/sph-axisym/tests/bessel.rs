@@ -11,12 +11,14 @@ use sph_axisym::bessel::{RingBessel, i0e, ratios, reference, seams};
 fn every_reference_row_to_1e_14() {
     let rows = reference_rows();
     assert!(rows.len() > 1200);
-    let mut worst = [0.0f64; 5];
+    let mut worst = [(0.0f64, 0.0f64); 5];
     for [b, e0, r1, s1, q2, q3] in rows {
         let got = ratios(b);
         let errs = [rel(got.i0e, e0), rel(got.r1, r1), rel(got.s1, s1), rel(got.q2, q2), rel(got.q3, q3)];
         for (w, e) in worst.iter_mut().zip(errs) {
-            *w = w.max(e);
+            if e > w.0 {
+                *w = (e, b);
+            }
         }
         assert!(errs.iter().all(|e| *e < 1e-14), "β = {b:e}: errors {errs:?}");
         let fast = RingBessel::at(b);
@@ -24,10 +26,10 @@ fn every_reference_row_to_1e_14() {
         let sin2 = if b < 1.0 { 0.5 * (1.0 - q2) } else { r1 / b };
         assert!(rel(fast.sin2, sin2) < 1e-14, "β = {b:e}: sin² {} vs {sin2}", fast.sin2);
     }
-    println!(
-        "worst relative errors (i0e, I1/I0, 1 − I1/I0, I2/I0, I3/I0): {:.2e} {:.2e} {:.2e} {:.2e} {:.2e}",
-        worst[0], worst[1], worst[2], worst[3], worst[4]
-    );
+    let names = ["i0e", "I1/I0", "1 − I1/I0", "I2/I0", "I3/I0"];
+    for (name, (e, b)) in names.iter().zip(worst) {
+        println!("worst relative error of {name}: {e:.2e} at β = {b:e}");
+    }
 }
 
 #[test]
