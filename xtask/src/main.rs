@@ -4,12 +4,14 @@
 //!   the long ones), writing `target/verify/report.{json,md}` and one SVG plot per study;
 //! - `run`: built-in scenes (dam breaks, a wave-maker flap) with CSV output;
 //! - `docs`: build the mdBook (`--check`: links, pages, study ids);
-//! - `proptest`: every property test of the workspace with a large case count.
+//! - `proptest`: every property test of the workspace with a large case count;
+//! - `stress`: robustness cases with documented bounds, writing `target/stress/report.{json,md}`.
 
 mod docs;
 mod exact;
 mod proptest_runner;
 mod scenes;
+mod stress;
 mod studies;
 mod verify;
 
@@ -75,6 +77,19 @@ enum Cmd {
         #[arg(long)]
         seed: Option<u64>,
     },
+    /// Run the stress cases (time-step limits, long runs, disorder, extremes, axis,
+    /// divergence, determinism) and assert their documented bounds.
+    Stress {
+        /// The CI sizes (about two minutes on two cores).
+        #[arg(long)]
+        quick: bool,
+        /// Only cases whose id contains this pattern.
+        #[arg(long)]
+        only: Option<String>,
+        /// Output directory (default target/stress).
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -84,6 +99,7 @@ fn main() -> ExitCode {
         Cmd::Docs { check } => docs::run(check),
         Cmd::Run { scene, list, resolution, out, t_end } => scenes::run(scene.as_deref(), list, resolution, out, t_end),
         Cmd::Proptest { cases, only, seed } => proptest_runner::run(cases, only.as_deref(), seed),
+        Cmd::Stress { quick, only, out } => stress::run(quick, only.as_deref(), out),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

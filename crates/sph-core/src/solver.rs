@@ -627,6 +627,10 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
                 let r = self.rates[k];
                 let mut x = dom.wrap(p.x[k] + p.v[k] * half);
                 let mut v = p.v[k] + r.dv * half;
+                // A particle the predictor carries across a reflecting plane is evaluated at
+                // its mirror image; mirror its start state too, so the corrector drifts it
+                // from there with the (mirrored) midpoint velocity.
+                mirror_start(&dom, x, &mut s.x0[k], &mut s.v0[k]);
                 dom.reflect(&mut x, &mut [&mut v]);
                 p.x[k] = x;
                 p.v[k] = v;
@@ -823,6 +827,23 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         self.particles.clear_ghosts();
         self.rates_valid = false;
         Ok(())
+    }
+}
+
+/// Mirrors the start state `(x0, v0)` of a predictor–corrector step across every reflecting
+/// plane that the predicted position `x` (not yet reflected) lies below. Without it the
+/// corrector drifted a reflected particle from its unmirrored start with the mirrored
+/// midpoint velocity: it moved away from the plane as far as it had moved towards it, and
+/// kept its incoming velocity (test `predictor_corrector_mirrors_the_start_state_at_a_plane`).
+#[inline]
+fn mirror_start<V: Vector>(dom: &Domain, x: V, x0: &mut V, v0: &mut V) {
+    for a in 0..V::DIM {
+        if let Some(c) = dom.mirror_below[a]
+            && x.get(a) < c
+        {
+            x0.set(a, 2.0 * c - x0.get(a));
+            v0.set(a, -v0.get(a));
+        }
     }
 }
 

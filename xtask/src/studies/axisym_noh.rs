@@ -18,31 +18,31 @@ pub const STUDY: Study = Study {
 };
 
 const GAMMA: f64 = 5.0 / 3.0;
-const T_END: f64 = 0.6;
-const ETA: f64 = 1.2;
+pub(crate) const T_END: f64 = 0.6;
+pub(crate) const ETA: f64 = 1.2;
 const R_SHOCK: f64 = T_END / 3.0;
 
 #[derive(Clone, Copy, PartialEq)]
-enum Geometry {
+pub(crate) enum Geometry {
     Cylindrical,
     Spherical,
 }
 
 impl Geometry {
-    fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Geometry::Cylindrical => "cylindrical",
             Geometry::Spherical => "spherical",
         }
     }
     /// Radius that the flow converges on.
-    fn radius(self, x: DVec2) -> f64 {
+    pub(crate) fn radius(self, x: DVec2) -> f64 {
         match self {
             Geometry::Cylindrical => x.x,
             Geometry::Spherical => x.length(),
         }
     }
-    fn post_shock(self) -> f64 {
+    pub(crate) fn post_shock(self) -> f64 {
         match self {
             Geometry::Cylindrical => 16.0,
             Geometry::Spherical => 64.0,
@@ -67,7 +67,7 @@ struct NohRun {
     energy_drift: f64,
 }
 
-fn set_up(geom: Geometry, n: usize) -> Result<(Vec<ParticleInit<DVec2>>, Domain), String> {
+pub(crate) fn set_up(geom: Geometry, n: usize) -> Result<(Vec<ParticleInit<DVec2>>, Domain), String> {
     let dx = 1.0 / n as f64;
     let err = |e: sph_axisym::AxisymError| e.to_string();
     match geom {

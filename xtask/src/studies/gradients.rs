@@ -29,7 +29,9 @@ pub const RENORMALISED: Study = Study {
 const H_OVER_DX: f64 = 1.5;
 type K = QuinticSpline;
 
-fn error<V: Vector>(n: usize, kind: GradientKind, jitter: f64) -> Result<f64, String> {
+/// RMS error of the `kind` gradient of the lattice field, relative to 2π, on an `n`-per-side
+/// periodic lattice perturbed by `jitter · dx`.
+pub(crate) fn error<V: Vector>(n: usize, kind: GradientKind, jitter: f64) -> Result<f64, String> {
     let b = LatticeBox::<V>::new::<K>(n, H_OVER_DX, jitter, 17 + n as u64)?;
     let f: Vec<f64> = b.x.iter().map(|p| field(*p)).collect();
     let mut renorm = vec![V::Matrix::zero(); b.x.len()];

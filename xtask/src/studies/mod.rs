@@ -2,15 +2,15 @@
 
 mod axisym_interpolation;
 mod axisym_lattice;
-mod axisym_noh;
+pub(crate) mod axisym_noh;
 mod axisym_ring_kernel;
 mod axisym_strain_rates;
-mod gradients;
+pub(crate) mod gradients;
 mod interpolation;
 mod kernel_moments;
-mod lattice_field;
-mod sod;
-mod taylor_green;
+pub(crate) mod lattice_field;
+pub(crate) mod sod;
+pub(crate) mod taylor_green;
 mod walls_accelerating;
 mod walls_channel;
 mod walls_hydrostatic;

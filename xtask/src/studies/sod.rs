@@ -30,6 +30,8 @@ pub struct SodRun {
     pub steps: u64,
     /// Fluid particles (the fixed end buffers excluded).
     pub particles: usize,
+    /// Smallest and largest fluid density at the end.
+    pub rho_range: (f64, f64),
 }
 
 /// Fixed particles at both ends of the tube: they hold the undisturbed left and right
@@ -50,6 +52,11 @@ impl GhostSource<f64> for FixedBuffer {
 /// Runs Sod's problem with `n` particles in [−0.5, 0.5] (equal masses: 8n/9 left, n/9
 /// right). The fluid extends to ±0.75 with the same spacings, then fixed buffer particles.
 pub fn run_sod<K: Kernel>(n: usize, eta: f64, integrator: Integrator) -> Result<SodRun, String> {
+    run_sod_cfl::<K>(n, eta, integrator, 0.5)
+}
+
+/// [`run_sod`] with the acoustic CFL coefficient `cfl` (the study uses 0.5).
+pub fn run_sod_cfl<K: Kernel>(n: usize, eta: f64, integrator: Integrator, cfl: f64) -> Result<SodRun, String> {
     let nl = 8 * n / 9;
     let nr = n - nl;
     let (dxl, dxr) = (0.5 / nl as f64, 0.5 / nr as f64);
@@ -69,7 +76,7 @@ pub fn run_sod<K: Kernel>(n: usize, eta: f64, integrator: Integrator) -> Result<
     let config = SolverConfig::<f64> {
         smoothing: SmoothingLength::Adaptive { eta },
         integrator,
-        timestep: TimeStepControl { cfl: 0.5, ..Default::default() },
+        timestep: TimeStepControl { cfl, ..Default::default() },
         ..Default::default()
     };
     let terms =
@@ -92,7 +99,8 @@ pub fn run_sod<K: Kernel>(n: usize, eta: f64, integrator: Integrator) -> Result<
             l1 += p.m[k] / p.rho[k] * (p.rho[k] - rho_e).abs();
         }
     }
-    Ok(SodRun { l1, wall_s, steps: solver.step_count(), particles: p.n_fluid() })
+    let rho_range = p.rho[..p.n_fluid()].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, &r| (a.0.min(r), a.1.max(r)));
+    Ok(SodRun { l1, wall_s, steps: solver.step_count(), particles: p.n_fluid(), rho_range })
 }
 
 fn run(ctx: &Ctx) -> Result<Outcome, String> {

@@ -40,12 +40,21 @@ pub struct TgvRun {
 /// Runs the vortex on an `nx × nx` lattice with sound speed `c0` and fits the decay rate of
 /// the Taylor–Green mode's amplitude over t ∈ [0.1, T_END].
 pub fn run_tgv<K: Kernel>(nx: usize, c0: f64) -> Result<TgvRun, String> {
+    run_tgv_perturbed::<K>(nx, c0, 0.0, 0)
+}
+
+/// [`run_tgv`] from a lattice perturbed by `jitter · dx` (seed `seed`); the initial fields are
+/// set at the perturbed positions.
+pub fn run_tgv_perturbed<K: Kernel>(nx: usize, c0: f64, jitter: f64, seed: u64) -> Result<TgvRun, String> {
     let dx = 1.0 / nx as f64;
     let (h_over_dx, p0, delta, shift_a) = (H_OVER_DX, 0.0, DELTA, SHIFT_A);
     let nu = U * 1.0 / RE;
     let k = 2.0 * PI;
     let eos = LinearEos::new(1.0, c0, p0).map_err(|e| e.to_string())?;
-    let pts = lattice::regular(DVec2::ZERO, DVec2::ONE, dx).map_err(|e| e.to_string())?;
+    let mut pts = lattice::regular(DVec2::ZERO, DVec2::ONE, dx).map_err(|e| e.to_string())?;
+    if jitter > 0.0 {
+        lattice::perturb(&mut pts, dx, jitter, seed);
+    }
     let init: Vec<ParticleInit<DVec2>> = pts
         .iter()
         .map(|p| {

@@ -1,6 +1,6 @@
 //! The verification framework: studies, order fits, the report and the plots.
 
-mod plot;
+pub mod plot;
 
 use serde::Serialize;
 use std::path::PathBuf;
