@@ -64,9 +64,10 @@ pub enum SphError {
     /// A run produced a non-finite or runaway value.
     #[error("run diverged at step {step}, t = {time}: particle {id} has {field} = {value} ({reason})")]
     Diverged {
-        /// Step index (0-based) at which the value appeared.
+        /// Steps taken when the value appeared: the 1-based number of the step that produced
+        /// it, equal to `Solver::step_count()` of the bad state the solver is left in.
         step: u64,
-        /// Simulated time.
+        /// Simulated time of that state (`Solver::time()`).
         time: f64,
         /// Stable particle id.
         id: u64,

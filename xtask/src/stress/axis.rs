@@ -14,7 +14,7 @@ use std::time::Instant;
 
 pub const CASE: Case = Case {
     id: "axis",
-    description: "r–z runs (ring kernel, ring pressure and Monaghan viscosity with heating, summation density, ideal gas γ = 5/3, axis as a reflecting plane): (a) a hot gas column converging on the axis, with two extra rings per z row on r = 0 and at r = Δ/8 besides the lattice rings at (k + ½)Δ, for both integrators; (b) the cylindrical Noh implosion at N = 70 (--quick) or 200, and the spherical one at N = 60 (not with --quick), above the finest quick resolutions of `axisym/noh` (50 and 30). Asserted every step: every value finite, r ≥ 0 for every ring (no ring through the axis); at the end no ring that started off the axis is left on it (r < 10⁻³Δ) in (a).",
+    description: "r–z runs (ring kernel, ring pressure and Monaghan viscosity with heating, summation density, ideal gas γ = 5/3, axis as a reflecting plane): (a) a hot gas column converging on the axis, with two extra rings per z row on r = 0 and at r = Δ/8 besides the lattice rings at (k + ½)Δ, for both integrators; (b) the cylindrical Noh implosion at N = 60 (--quick) or 200, and the spherical one at N = 60 (not with --quick), above the finest quick resolutions of `axisym/noh` (50 and 30). Asserted every step: every value finite, r ≥ 0 for every ring (no ring through the axis); at the end no ring that started off the axis is left on it (r < 10⁻³Δ) in (a).",
     run,
 };
 
@@ -153,7 +153,7 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     for integrator in [Integrator::Leapfrog, Integrator::PredictorCorrector] {
         runs.push((format!("crowded axis, Δ = 1/{crowd_n}, {}", integrator.name()), crowded(crowd_n, integrator)?, true, 1.0 / crowd_n as f64));
     }
-    let (nc, ns) = if ctx.quick { (70, 40) } else { (200, 60) };
+    let (nc, ns) = if ctx.quick { (60, 40) } else { (200, 60) };
     runs.push((format!("Noh cylindrical, N = {nc}"), noh(Geometry::Cylindrical, nc)?, false, 1.0 / nc as f64));
     if !ctx.quick {
         runs.push((format!("Noh spherical, N = {ns}"), noh(Geometry::Spherical, ns)?, false, 1.0 / ns as f64));

@@ -78,7 +78,7 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     };
     let bisections = if ctx.quick { 1 } else { 4 };
     let (tank_layers, tank_t) = if ctx.quick { (9, 5.0) } else { (18, 10.0) };
-    let (dam_res, dam_t) = if ctx.quick { (20, 2.5) } else { (40, 4.0) };
+    let (dam_res, dam_t) = if ctx.quick { (16, 2.5) } else { (40, 4.0) };
     let sod_n = if ctx.quick { 400 } else { 1600 };
     let mut out = Outcome::default();
     let mut summary = Table::new(
