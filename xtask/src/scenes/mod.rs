@@ -291,7 +291,8 @@ mod tests {
         let ts = TimeStepControl { cfl: 3.0, ..Default::default() };
         let mut s = crate::stress::scenes::dam_solver(10, Integrator::Leapfrog, ts).unwrap();
         let n = s.particles().n_fluid();
-        let r = drive_checked(&mut s, 4.0, 0.05, &dir, "e", |s| s.particles().fluid_kinetic_energy().to_string(), false);
+        let r =
+            drive_checked(&mut s, 4.0, 0.05, &dir, "e", |s| s.particles().fluid_kinetic_energy().to_string(), false);
         let Err(DriveError::Solver { error, last_good, last_good_time, last_good_step }) = r else {
             panic!("expected a solver failure, got {r:?}");
         };
@@ -308,8 +309,7 @@ mod tests {
         let good = read_snapshot(&last_good).unwrap();
         assert_eq!(good.rows.len(), n);
         assert!(good.rows.iter().flatten().all(|v| v.is_finite()));
-        let frames: Vec<_> =
-            (0..).map(|k| dir.join(format!("snap_{k:04}.csv"))).take_while(|p| p.exists()).collect();
+        let frames: Vec<_> = (0..).map(|k| dir.join(format!("snap_{k:04}.csv"))).take_while(|p| p.exists()).collect();
         assert!(!frames.is_empty());
         for f in &frames {
             assert_eq!(read_snapshot(f).unwrap().rows.len(), n);

@@ -6,7 +6,9 @@ use crate::studies::axisym_noh::{ETA, Geometry, T_END, set_up};
 use crate::verify::Check;
 use glam::DVec2;
 use sph_axisym::setup::ring_smoothing_length;
-use sph_axisym::{RingKernel, RingLattice, RingMonaghanViscosity, RingPressure, axis_domain_periodic_z, ring_particles};
+use sph_axisym::{
+    RingKernel, RingLattice, RingMonaghanViscosity, RingPressure, axis_domain_periodic_z, ring_particles,
+};
 use sph_core::eos::IdealGas;
 use sph_core::lattice::SplitMix64;
 use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Solver, SolverConfig, TimeStepControl};
@@ -88,7 +90,8 @@ fn drive(
     run.steps = s.step_count();
     let p = s.particles().clone();
     // Rings that reached the axis: near r = 0 at the end though they started off it.
-    run.on_axis_end = (0..p.n_fluid()).filter(|&k| p.x[k].x < 1e-3 * dx && init_r[p.id[k] as usize] >= 1e-3 * dx).count();
+    run.on_axis_end =
+        (0..p.n_fluid()).filter(|&k| p.x[k].x < 1e-3 * dx && init_r[p.id[k] as usize] >= 1e-3 * dx).count();
     Ok((run, p))
 }
 
@@ -146,12 +149,28 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     let mut out = Outcome::default();
     let mut t = Table::new(
         "Axis runs",
-        &["run", "rings", "steps", "wall s", "min r / Δ", "r < 0 (ring-steps)", "on axis at start", "reached the axis", "plateau ρ error", "failure"],
+        &[
+            "run",
+            "rings",
+            "steps",
+            "wall s",
+            "min r / Δ",
+            "r < 0 (ring-steps)",
+            "on axis at start",
+            "reached the axis",
+            "plateau ρ error",
+            "failure",
+        ],
     );
     let crowd_n = if ctx.quick { 40 } else { 80 };
     let mut runs: Vec<(String, AxisRun, bool, f64)> = Vec::new();
     for integrator in [Integrator::Leapfrog, Integrator::PredictorCorrector] {
-        runs.push((format!("crowded axis, Δ = 1/{crowd_n}, {}", integrator.name()), crowded(crowd_n, integrator)?, true, 1.0 / crowd_n as f64));
+        runs.push((
+            format!("crowded axis, Δ = 1/{crowd_n}, {}", integrator.name()),
+            crowded(crowd_n, integrator)?,
+            true,
+            1.0 / crowd_n as f64,
+        ));
     }
     let (nc, ns) = if ctx.quick { (60, 40) } else { (200, 60) };
     runs.push((format!("Noh cylindrical, N = {nc}"), noh(Geometry::Cylindrical, nc)?, false, 1.0 / nc as f64));
@@ -171,10 +190,18 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
             if *crowded { "–".into() } else { fmt(r.plateau_error) },
             r.failure.clone().unwrap_or_default(),
         ]);
-        out.checks.push(Check::at_most(format!("{name}: run failed (0 = completed)"), if r.failure.is_some() { 1.0 } else { 0.0 }, 0.0));
+        out.checks.push(Check::at_most(
+            format!("{name}: run failed (0 = completed)"),
+            if r.failure.is_some() { 1.0 } else { 0.0 },
+            0.0,
+        ));
         out.checks.push(Check::at_most(format!("{name}: ring-steps with r < 0"), r.negative as f64, 0.0));
         if *crowded {
-            out.checks.push(Check::at_most(format!("{name}: rings that reached the axis and stayed"), r.on_axis_end as f64, 0.0));
+            out.checks.push(Check::at_most(
+                format!("{name}: rings that reached the axis and stayed"),
+                r.on_axis_end as f64,
+                0.0,
+            ));
         }
     }
     out.tables.push(t);

@@ -40,9 +40,15 @@ fn probe(ctx: &Ctx, name: &str, integrator: Integrator, ts: TimeStepControl) -> 
     std::fs::create_dir_all(&dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
     let mut s = dam_solver(20, integrator, ts)?;
     let n = s.particles().n_fluid();
-    let result = crate::scenes::drive_checked(&mut s, 4.0, 0.05, &dir, "kinetic_energy", |s| {
-        s.particles().fluid_kinetic_energy().to_string()
-    }, false);
+    let result = crate::scenes::drive_checked(
+        &mut s,
+        4.0,
+        0.05,
+        &dir,
+        "kinetic_energy",
+        |s| s.particles().fluid_kinetic_energy().to_string(),
+        false,
+    );
     let mut v = Verdict { diverged: false, consistent: false, last_good_ok: false, earlier_ok: false, row: vec![] };
     let (err_text, lg_time) = match result {
         Ok(()) => ("ran to the end without an error".to_string(), f64::NAN),
@@ -55,7 +61,8 @@ fn probe(ctx: &Ctx, name: &str, integrator: Integrator, ts: TimeStepControl) -> 
                     && s.particles().index_of(*id).is_some_and(|k| field_value(&s, k, field, *value));
             }
             // The last good state: whole, finite, the same bytes as the last snapshot.
-            let frames: Vec<_> = (0..).map(|k| dir.join(format!("snap_{k:04}.csv"))).take_while(|p| p.exists()).collect();
+            let frames: Vec<_> =
+                (0..).map(|k| dir.join(format!("snap_{k:04}.csv"))).take_while(|p| p.exists()).collect();
             let lg = read_snapshot(&last_good);
             v.last_good_ok = match (&lg, frames.last()) {
                 (Ok(snap), Some(last)) => {
@@ -71,11 +78,7 @@ fn probe(ctx: &Ctx, name: &str, integrator: Integrator, ts: TimeStepControl) -> 
             v.earlier_ok = !frames.is_empty()
                 && series_rows == frames.len()
                 && frames.iter().all(|f| read_snapshot(f).is_ok_and(|s| s.rows.len() == n));
-            v.row = vec![
-                name.into(),
-                frames.len().to_string(),
-                format!("{last_good_time:.3} (step {last_good_step})"),
-            ];
+            v.row = vec![name.into(), frames.len().to_string(), format!("{last_good_time:.3} (step {last_good_step})")];
             (error.to_string(), last_good_time)
         }
     };
@@ -97,7 +100,16 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     let mut out = Outcome::default();
     let mut t = Table::new(
         "Forced blow-ups",
-        &["run", "snapshots", "last good t", "Diverged", "names the bad state", "last_good.csv", "earlier output", "error"],
+        &[
+            "run",
+            "snapshots",
+            "last good t",
+            "Diverged",
+            "names the bad state",
+            "last_good.csv",
+            "earlier output",
+            "error",
+        ],
     );
     // The default stable step of the initial state, for the fixed-step variant.
     let dt0 = {
@@ -124,6 +136,9 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
         }
     }
     out.tables.push(t);
-    out.notes.push(format!("Fixed step 10 × {dt0:.3e} (the default-CFL step of the initial state). Output under {}/divergence/.", ctx.out.display()));
+    out.notes.push(format!(
+        "Fixed step 10 × {dt0:.3e} (the default-CFL step of the initial state). Output under {}/divergence/.",
+        ctx.out.display()
+    ));
     Ok(out)
 }

@@ -23,7 +23,12 @@ struct Setting {
 fn settings(base: TankSpec) -> Vec<Setting> {
     let mut v = Vec::new();
     for mach in [0.01, 0.03, 0.1, 0.2, 0.3] {
-        v.push(Setting { param: "Mach", value: format!("{mach}"), spec: TankSpec { mach, ..base }, robust: mach <= 0.1 });
+        v.push(Setting {
+            param: "Mach",
+            value: format!("{mach}"),
+            spec: TankSpec { mach, ..base },
+            robust: mach <= 0.1,
+        });
     }
     for gamma in [1.0, 3.0, 7.0] {
         v.push(Setting { param: "γ", value: format!("{gamma}"), spec: TankSpec { gamma, ..base }, robust: true });
@@ -53,7 +58,8 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     let mut out = Outcome::default();
     let mut cols = vec!["parameter", "value"];
     cols.extend(Scheme::ALL.iter().map(|s| s.name()));
-    let mut t = Table::new("Outcome per scheme: final L1 pressure error / ρ0gH when stable, else where it broke", &cols);
+    let mut t =
+        Table::new("Outcome per scheme: final L1 pressure error / ρ0gH when stable, else where it broke", &cols);
     for s in settings(base) {
         let mut row = vec![s.param.to_string(), s.value.clone()];
         for scheme in Scheme::ALL {

@@ -74,7 +74,11 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
             (r.penetrations + r.worst.outside) as f64,
             0.0,
         ));
-        out.checks.push(Check::at_most(format!("{label}: max E_kin/(MgH) over the run"), r.worst.kinetic, KINETIC_BOUND));
+        out.checks.push(Check::at_most(
+            format!("{label}: max E_kin/(MgH) over the run"),
+            r.worst.kinetic,
+            KINETIC_BOUND,
+        ));
         out.checks.push(Check::at_most(
             format!("{label}: max RMS(ρ/ρ_exact − 1) over the run"),
             r.worst.density_noise,
@@ -85,7 +89,11 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
             last.pressure_error,
             PRESSURE_BOUND,
         ));
-        out.checks.push(Check::at_most(format!("{label}: kinetic-energy growth, last quarter / t ≤ 5"), g, GROWTH_BOUND));
+        out.checks.push(Check::at_most(
+            format!("{label}: kinetic-energy growth, last quarter / t ≤ 5"),
+            g,
+            GROWTH_BOUND,
+        ));
         if let Some(f) = &r.failure {
             out.notes.push(format!("{label}: run stopped early: {f}"));
         }

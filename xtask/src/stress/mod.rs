@@ -148,7 +148,12 @@ pub fn run(quick: bool, only: Option<&str>, out: Option<PathBuf>) -> Result<bool
     let ctx = Ctx { quick, out: out.clone() };
     let t_all = Instant::now();
     let mut results: Vec<CaseResult> = Vec::new();
-    println!("stress{}: {} case(s), {} thread(s)", if quick { " --quick" } else { "" }, cases.len(), rayon::current_num_threads());
+    println!(
+        "stress{}: {} case(s), {} thread(s)",
+        if quick { " --quick" } else { "" },
+        cases.len(),
+        rayon::current_num_threads()
+    );
     for case in &cases {
         let t0 = Instant::now();
         let outcome = (case.run)(&ctx);
@@ -215,7 +220,14 @@ fn print_case(r: &CaseResult) {
     for t in &r.tables {
         println!("  {}", t.title);
         let widths: Vec<usize> = (0..t.columns.len())
-            .map(|k| t.rows.iter().map(|row| row.get(k).map_or(0, |c| c.chars().count())).chain([t.columns[k].chars().count()]).max().unwrap_or(0))
+            .map(|k| {
+                t.rows
+                    .iter()
+                    .map(|row| row.get(k).map_or(0, |c| c.chars().count()))
+                    .chain([t.columns[k].chars().count()])
+                    .max()
+                    .unwrap_or(0)
+            })
             .collect();
         let line = |cells: &[String]| {
             let s: Vec<String> = cells.iter().zip(&widths).map(|(c, w)| format!("{c:>w$}", w = *w)).collect();
@@ -245,7 +257,8 @@ fn write_reports(out: &Path, quick: bool, total: f64, results: &[CaseResult]) ->
     let report = Report { quick, threads: rayon::current_num_threads(), total_wall_s: total, cases: results };
     let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
     std::fs::write(out.join("report.json"), json).map_err(|e| format!("writing report.json: {e}"))?;
-    std::fs::write(out.join("report.md"), markdown(results, quick, total)).map_err(|e| format!("writing report.md: {e}"))
+    std::fs::write(out.join("report.md"), markdown(results, quick, total))
+        .map_err(|e| format!("writing report.md: {e}"))
 }
 
 fn markdown(results: &[CaseResult], quick: bool, total: f64) -> String {

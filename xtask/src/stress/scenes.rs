@@ -270,8 +270,11 @@ fn sample(p: &Particles<DVec2>, ex: &Exact, width: f64, step: u64, t: f64) -> Ta
     }
 }
 
-/// The tank's particles, walls, EOS and exact profile.
-fn tank_setup(spec: &TankSpec) -> Result<(Vec<ParticleInit<DVec2>>, Layered, Exact, Walls<DVec2>), String> {
+/// The tank's particles, EOS, exact profile and walls.
+type TankSetup = (Vec<ParticleInit<DVec2>>, Layered, Exact, Walls<DVec2>);
+
+/// Builds a tank.
+fn tank_setup(spec: &TankSpec) -> Result<TankSetup, String> {
     let e = |e: sph_core::SphError| e.to_string();
     let (h, dx) = (spec.depth, spec.depth / spec.layers as f64);
     let c0 = (G * h).sqrt() / spec.mach;
@@ -311,7 +314,12 @@ fn tank_setup(spec: &TankSpec) -> Result<(Vec<ParticleInit<DVec2>>, Layered, Exa
         GhostDensity::Tait { rho0: 1.0, c0, gamma },
     )
     .map_err(|e| e.to_string())?
-    .with_body(tank_2d(spec.width, 1.2 * h, Motion::fixed(), if spec.free_slip { Slip::FreeSlip } else { Slip::NoSlip })?);
+    .with_body(tank_2d(
+        spec.width,
+        1.2 * h,
+        Motion::fixed(),
+        if spec.free_slip { Slip::FreeSlip } else { Slip::NoSlip },
+    )?);
     Ok((init, eos, ex, walls))
 }
 
@@ -479,13 +487,10 @@ pub fn dam_solver(resolution: usize, integrator: Integrator, timestep: TimeStepC
             ParticleInit { x, v: DVec2::ZERO, m: rho * dx * dx, rho, h: 1.3 * dx, u: 0.0 }
         })
         .collect();
-    let walls = Walls::new(
-        <WendlandC2 as PairKernel<DVec2>>::CUTOFF,
-        g,
-        GhostDensity::Tait { rho0: 1.0, c0, gamma: 7.0 },
-    )
-    .map_err(|e| e.to_string())?
-    .with_body(tank_2d(4.0 * a, 3.0 * a, Motion::fixed(), Slip::FreeSlip)?);
+    let walls =
+        Walls::new(<WendlandC2 as PairKernel<DVec2>>::CUTOFF, g, GhostDensity::Tait { rho0: 1.0, c0, gamma: 7.0 })
+            .map_err(|e| e.to_string())?
+            .with_body(tank_2d(4.0 * a, 3.0 * a, Motion::fixed(), Slip::FreeSlip)?);
     let config = SolverConfig::<DVec2> {
         body_force: Some(g),
         integrator,
@@ -505,11 +510,7 @@ pub fn dam_solver(resolution: usize, integrator: Integrator, timestep: TimeStepC
 
 /// Runs the dam break.
 pub fn run_dam(spec: &DamSpec) -> Result<DamRun, String> {
-    let mut s = dam_solver(
-        spec.resolution,
-        spec.integrator,
-        TimeStepControl { cfl: spec.cfl, ..Default::default() },
-    )?;
+    let mut s = dam_solver(spec.resolution, spec.integrator, TimeStepControl { cfl: spec.cfl, ..Default::default() })?;
     let mut run = DamRun::default();
     let t0 = Instant::now();
     while s.time() < spec.t_end {
@@ -551,7 +552,8 @@ pub fn run_dam(spec: &DamSpec) -> Result<DamRun, String> {
             }
         }
         if dev > spec.band {
-            run.failure = Some(format!("|ρ/ρ0 − 1| = {dev:.3e} above the band {} at step {}", spec.band, s.step_count()));
+            run.failure =
+                Some(format!("|ρ/ρ0 − 1| = {dev:.3e} above the band {} at step {}", spec.band, s.step_count()));
             break;
         }
     }

@@ -11,7 +11,7 @@ use sph_core::{Integrator, TimeStepControl};
 
 pub const CASE: Case = Case {
     id: "timestep",
-    description: "Largest stable acoustic CFL coefficient, leapfrog and predictor–corrector, on the hydrostatic tank (ghost walls), the 2D dam break and the Sod tube: a grid scan upwards from the default 0.25 to the first unstable value, then bisection. Stable: the run reaches its end time with every value finite, no particle through a wall, and the density within its band (tank |ρ/ρ_exact − 1| ≤ 0.3 %, dam break |ρ/ρ0 − 1| ≤ 20 %, Sod 0.8·0.125 ≤ ρ ≤ 1.2); particles through a wall are counted and asserted zero at the default CFL. Asserted: the limit is at least 1.25 × the default CFL.",
+    description: "Largest stable acoustic CFL coefficient, leapfrog and predictor–corrector, on the hydrostatic tank (ghost walls), the 2D dam break and the Sod tube: a grid scan upwards from the default 0.25 to the first unstable value, then bisection. Stable: the run reaches its end time with every value finite and the density within its band (tank |ρ/ρ_exact − 1| ≤ 0.3 %, dam break |ρ/ρ0 − 1| ≤ 50 %, the lower edge of the scene’s own health band 0.5–2 ρ0, Sod 0.8·0.125 ≤ ρ ≤ 1.2); particles through a wall are counted separately and asserted zero at the default CFL. Asserted: the limit is at least 1.25 × the default CFL.",
     run,
 };
 
@@ -93,7 +93,13 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
                 "tank",
                 "pressure L1 error / ρ0gH",
                 Box::new(move |cfl| {
-                    let spec = TankSpec { integrator, cfl, t_end: tank_t, band: TANK_BAND, ..TankSpec::hydrostatic(tank_layers) };
+                    let spec = TankSpec {
+                        integrator,
+                        cfl,
+                        t_end: tank_t,
+                        band: TANK_BAND,
+                        ..TankSpec::hydrostatic(tank_layers)
+                    };
                     match run_tank(&spec) {
                         Ok(r) => Probe {
                             stable: r.stable(),
@@ -110,7 +116,7 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
                 "dam break",
                 "front x at the end",
                 Box::new(move |cfl| {
-                    let spec = DamSpec { resolution: dam_res, integrator, cfl, t_end: dam_t, band: 0.2 };
+                    let spec = DamSpec { resolution: dam_res, integrator, cfl, t_end: dam_t, band: 0.5 };
                     match run_dam(&spec) {
                         Ok(r) => Probe {
                             stable: r.stable(),

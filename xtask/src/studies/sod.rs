@@ -99,7 +99,8 @@ pub fn run_sod_cfl<K: Kernel>(n: usize, eta: f64, integrator: Integrator, cfl: f
             l1 += p.m[k] / p.rho[k] * (p.rho[k] - rho_e).abs();
         }
     }
-    let rho_range = p.rho[..p.n_fluid()].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, &r| (a.0.min(r), a.1.max(r)));
+    let rho_range =
+        p.rho[..p.n_fluid()].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, &r| (a.0.min(r), a.1.max(r)));
     Ok(SodRun { l1, wall_s, steps: solver.step_count(), particles: p.n_fluid(), rho_range })
 }
 

@@ -78,9 +78,7 @@ pub fn xy_plot(
     log_x: bool,
     log_y: bool,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let keep = |&(x, y): &(f64, f64)| {
-        x.is_finite() && y.is_finite() && (!log_x || x > 0.0) && (!log_y || y > 0.0)
-    };
+    let keep = |&(x, y): &(f64, f64)| x.is_finite() && y.is_finite() && (!log_x || x > 0.0) && (!log_y || y > 0.0);
     let data: Vec<Vec<(f64, f64)>> = lines.iter().map(|l| l.points.iter().copied().filter(keep).collect()).collect();
     let all: Vec<(f64, f64)> = data.iter().flatten().copied().collect();
     if all.is_empty() {
