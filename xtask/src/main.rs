@@ -5,13 +5,15 @@
 //! - `run`: built-in scenes (dam breaks, a wave-maker flap) with CSV output;
 //! - `bench`: throughput, scaling, run time against error, cost of unused terms;
 //! - `docs`: build the mdBook (`--check`: links, pages, study ids);
-//! - `proptest`: every property test of the workspace with a large case count.
+//! - `proptest`: every property test of the workspace with a large case count;
+//! - `stress`: robustness cases with documented bounds, writing `target/stress/report.{json,md}`.
 
 mod bench;
 mod docs;
 mod exact;
 mod proptest_runner;
 mod scenes;
+mod stress;
 mod studies;
 mod verify;
 
@@ -90,6 +92,19 @@ enum Cmd {
         #[arg(long)]
         seed: Option<u64>,
     },
+    /// Run the stress cases (time-step limits, long runs, disorder, extremes, axis,
+    /// divergence, determinism) and assert their documented bounds.
+    Stress {
+        /// The CI sizes (about two minutes on two cores).
+        #[arg(long)]
+        quick: bool,
+        /// Only cases whose id contains this pattern.
+        #[arg(long)]
+        only: Option<String>,
+        /// Output directory (default target/stress).
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -100,6 +115,7 @@ fn main() -> ExitCode {
         Cmd::Run { scene, list, resolution, out, t_end } => scenes::run(scene.as_deref(), list, resolution, out, t_end),
         Cmd::Bench { quick, only, out } => bench::run(quick, only.as_deref(), out),
         Cmd::Proptest { cases, only, seed } => proptest_runner::run(cases, only.as_deref(), seed),
+        Cmd::Stress { quick, only, out } => stress::run(quick, only.as_deref(), out),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

@@ -3,14 +3,14 @@
 mod axisym_hydrostatic;
 pub mod axisym_interpolation;
 mod axisym_lattice;
-mod axisym_noh;
+pub(crate) mod axisym_noh;
 mod axisym_ring_kernel;
 mod axisym_strain_rates;
 mod axisym_vs_3d;
-mod gradients;
+pub(crate) mod gradients;
 mod interpolation;
 mod kernel_moments;
-mod lattice_field;
+pub(crate) mod lattice_field;
 pub mod sod;
 pub mod taylor_green;
 mod walls_accelerating;

@@ -30,6 +30,8 @@ pub struct SodRun {
     pub steps: u64,
     /// Fluid particles (the fixed end buffers excluded).
     pub particles: usize,
+    /// Smallest and largest fluid density at the end.
+    pub rho_range: (f64, f64),
 }
 
 /// Fixed particles at both ends of the tube: they hold the undisturbed left and right
@@ -50,7 +52,7 @@ impl GhostSource<f64> for FixedBuffer {
 /// Runs Sod's problem with `n` particles in [−0.5, 0.5] (equal masses: 8n/9 left, n/9
 /// right). The fluid extends to ±0.75 with the same spacings, then fixed buffer particles.
 pub fn run_sod<K: Kernel>(n: usize, eta: f64, integrator: Integrator) -> Result<SodRun, String> {
-    run_sod_with::<K, SigmaTwo>(n, eta, integrator, SigmaTwo)
+    run_sod_general::<K, SigmaTwo>(n, eta, integrator, SigmaTwo, 0.5)
 }
 
 /// [`run_sod`] with the momentum and energy equations in the σ-form `sigma` (the run time
@@ -60,6 +62,22 @@ pub fn run_sod_with<K: Kernel, S: SigmaForm>(
     eta: f64,
     integrator: Integrator,
     sigma: S,
+) -> Result<SodRun, String> {
+    run_sod_general::<K, S>(n, eta, integrator, sigma, 0.5)
+}
+
+/// [`run_sod`] with the acoustic CFL coefficient `cfl` (the study uses 0.5).
+pub fn run_sod_cfl<K: Kernel>(n: usize, eta: f64, integrator: Integrator, cfl: f64) -> Result<SodRun, String> {
+    run_sod_general::<K, SigmaTwo>(n, eta, integrator, SigmaTwo, cfl)
+}
+
+/// Sod with every choice explicit: kernel, σ-form, integrator, CFL coefficient.
+pub fn run_sod_general<K: Kernel, S: SigmaForm>(
+    n: usize,
+    eta: f64,
+    integrator: Integrator,
+    sigma: S,
+    cfl: f64,
 ) -> Result<SodRun, String> {
     let nl = 8 * n / 9;
     let nr = n - nl;
@@ -80,7 +98,7 @@ pub fn run_sod_with<K: Kernel, S: SigmaForm>(
     let config = SolverConfig::<f64> {
         smoothing: SmoothingLength::Adaptive { eta },
         integrator,
-        timestep: TimeStepControl { cfl: 0.5, ..Default::default() },
+        timestep: TimeStepControl { cfl, ..Default::default() },
         ..Default::default()
     };
     let terms = (Pressure::<S, true>(sigma), MonaghanViscosity::<true>::new(1.0, 2.0).map_err(|e| e.to_string())?);
@@ -102,7 +120,9 @@ pub fn run_sod_with<K: Kernel, S: SigmaForm>(
             l1 += p.m[k] / p.rho[k] * (p.rho[k] - rho_e).abs();
         }
     }
-    Ok(SodRun { l1, wall_s, steps: solver.step_count(), particles: p.n_fluid() })
+    let rho_range =
+        p.rho[..p.n_fluid()].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, &r| (a.0.min(r), a.1.max(r)));
+    Ok(SodRun { l1, wall_s, steps: solver.step_count(), particles: p.n_fluid(), rho_range })
 }
 
 fn run(ctx: &Ctx) -> Result<Outcome, String> {
