@@ -23,9 +23,11 @@ pub mod geometry;
 pub mod ghosts;
 pub mod motion;
 pub mod repulsion;
+pub mod tension;
 
 pub use error::WallError;
 pub use geometry::{Circle, Cylinder, PointWall, Projection, Rectangle, Segment, WallGeometry};
 pub use ghosts::{GhostDensity, GhostStats, Slip, WallBody, Walls};
 pub use motion::{Motion, MotionState};
 pub use repulsion::WallRepulsion;
+pub use tension::NoWallTension;

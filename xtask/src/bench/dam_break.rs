@@ -8,7 +8,7 @@ use sph_core::eos::Tait;
 use sph_core::kernel::PairKernel;
 use sph_core::terms::{Continuity, FourtakasDiffusion, MonaghanViscosity, Pressure, SigmaTwo};
 use sph_core::{GhostSource, HealthLimits, Particles, Solver, SolverConfig, Vector};
-use sph_walls::{Motion, Slip, Walls};
+use sph_walls::{Motion, NoWallTension, Slip, WallRepulsion, Walls};
 
 /// Column width (the reference length) and gravity.
 const A: f64 = 1.0;
@@ -61,12 +61,15 @@ impl DamBreak {
             ..Default::default()
         }
     }
-    /// The scene's terms: continuity, σ = 2 pressure, Monaghan viscosity α = 0.02, δ-SPH
-    /// density diffusion (Fourtakas, δ = 0.1) — the physics of the peers' dam breaks.
+    /// The scene's terms: continuity, σ = 2 pressure, no wall tension with the wall
+    /// repulsion guard, Monaghan viscosity α = 0.02, δ-SPH density diffusion (Fourtakas,
+    /// δ = 0.1) — the physics of the peers' dam breaks and of `cargo xtask run dam-break-2d`.
     pub fn full_terms<V: Vector>(&self) -> Result<FullTerms<V>, String> {
         Ok((
             Continuity(SigmaTwo),
             Pressure::<SigmaTwo, false>(SigmaTwo),
+            NoWallTension(SigmaTwo),
+            WallRepulsion::new(self.dx(), 0.01 * self.c0() * self.c0()).map_err(|e| e.to_string())?,
             MonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?,
             FourtakasDiffusion::new(0.1, self.c0(), 1.0, 7.0, self.gravity::<V>()).map_err(|e| e.to_string())?,
         ))
@@ -86,8 +89,14 @@ impl DamBreak {
 }
 
 /// The full dam-break term tuple.
-pub type FullTerms<V> =
-    (Continuity<SigmaTwo>, Pressure<SigmaTwo, false>, MonaghanViscosity<false>, FourtakasDiffusion<V>);
+pub type FullTerms<V> = (
+    Continuity<SigmaTwo>,
+    Pressure<SigmaTwo, false>,
+    NoWallTension<SigmaTwo>,
+    WallRepulsion,
+    MonaghanViscosity<false>,
+    FourtakasDiffusion<V>,
+);
 
 /// Builds a solver for a dam break.
 pub fn solver<V, K, T, G>(

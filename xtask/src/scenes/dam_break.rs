@@ -7,7 +7,7 @@ use sph_core::eos::Tait;
 use sph_core::kernel::{PairKernel, WendlandC2};
 use sph_core::terms::{Continuity, FourtakasDiffusion, MonaghanViscosity, Pressure, SigmaTwo};
 use sph_core::{HealthLimits, ParticleInit, Particles, Solver, SolverConfig, Vector, lattice};
-use sph_walls::{GhostDensity, Motion, Slip, Walls};
+use sph_walls::{GhostDensity, Motion, NoWallTension, Slip, WallRepulsion, Walls};
 
 pub const DAM_BREAK_2D: Scene = Scene {
     name: "dam-break-2d",
@@ -78,6 +78,10 @@ fn run_scene<V: Vector>(
     let terms = (
         Continuity(SigmaTwo),
         Pressure::<SigmaTwo, false>(SigmaTwo),
+        // Walls push but do not pull, and the repulsion guards the thin toe (without them
+        // the toe goes through the floor: test `dam_break_toe_stays_above_the_floor`).
+        NoWallTension(SigmaTwo),
+        WallRepulsion::new(dx, 0.01 * c0 * c0).map_err(|e| e.to_string())?,
         MonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?,
         FourtakasDiffusion::new(0.1, c0, 1.0, 7.0, g).map_err(|e| e.to_string())?,
     );

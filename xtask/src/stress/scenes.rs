@@ -9,7 +9,7 @@ use sph_core::terms::{Continuity, FourtakasDiffusion, MonaghanViscosity, PairTer
 use sph_core::{
     GhostSource, Integrator, ParticleInit, Particles, Solver, SolverConfig, TimeStepControl, Vector, lattice,
 };
-use sph_walls::{GhostDensity, Motion, Slip, Walls};
+use sph_walls::{GhostDensity, Motion, NoWallTension, Slip, WallRepulsion, Walls};
 use std::time::Instant;
 
 /// Gravity of every scene.
@@ -46,26 +46,27 @@ impl Scheme {
     }
 }
 
-/// Runs `$body` with `$t` bound to the pair-term tuple of `$scheme`.
+/// Runs `$body` with `$t` bound to the pair-term tuple of `$scheme` (walls push, never pull:
+/// `NoWallTension` in every scheme).
 macro_rules! with_scheme {
     ($scheme:expr, $c0:expr, $rho0:expr, $gamma:expr, $g:expr, |$t:ident| $body:expr) => {{
         let visc = MonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?;
         let diff = || FourtakasDiffusion::new(0.1, $c0, $rho0, $gamma, $g).map_err(|e| e.to_string());
         match ($scheme.sigma_two, $scheme.delta) {
             (true, true) => {
-                let $t = (Continuity(SigmaTwo), Pressure::<SigmaTwo, false>(SigmaTwo), visc, diff()?);
+                let $t = (Continuity(SigmaTwo), Pressure::<SigmaTwo, false>(SigmaTwo), NoWallTension(SigmaTwo), visc, diff()?);
                 $body
             }
             (true, false) => {
-                let $t = (Continuity(SigmaTwo), Pressure::<SigmaTwo, false>(SigmaTwo), visc);
+                let $t = (Continuity(SigmaTwo), Pressure::<SigmaTwo, false>(SigmaTwo), NoWallTension(SigmaTwo), visc);
                 $body
             }
             (false, true) => {
-                let $t = (Continuity(SigmaOne), Pressure::<SigmaOne, false>(SigmaOne), visc, diff()?);
+                let $t = (Continuity(SigmaOne), Pressure::<SigmaOne, false>(SigmaOne), NoWallTension(SigmaOne), visc, diff()?);
                 $body
             }
             (false, false) => {
-                let $t = (Continuity(SigmaOne), Pressure::<SigmaOne, false>(SigmaOne), visc);
+                let $t = (Continuity(SigmaOne), Pressure::<SigmaOne, false>(SigmaOne), NoWallTension(SigmaOne), visc);
                 $body
             }
         }
@@ -468,7 +469,14 @@ pub type DamSolver = Solver<
     DVec2,
     WendlandC2,
     Tait,
-    (Continuity<SigmaTwo>, Pressure<SigmaTwo, false>, MonaghanViscosity<false>, FourtakasDiffusion<DVec2>),
+    (
+        Continuity<SigmaTwo>,
+        Pressure<SigmaTwo, false>,
+        NoWallTension<SigmaTwo>,
+        WallRepulsion,
+        MonaghanViscosity<false>,
+        FourtakasDiffusion<DVec2>,
+    ),
     Walls<DVec2>,
 >;
 
@@ -501,6 +509,8 @@ pub fn dam_solver(resolution: usize, integrator: Integrator, timestep: TimeStepC
     let terms = (
         Continuity(SigmaTwo),
         Pressure::<SigmaTwo, false>(SigmaTwo),
+        NoWallTension(SigmaTwo),
+        WallRepulsion::new(dx, 0.01 * c0 * c0).map_err(|e| e.to_string())?,
         MonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?,
         FourtakasDiffusion::new(0.1, c0, 1.0, 7.0, g).map_err(|e| e.to_string())?,
     );
@@ -586,4 +596,27 @@ where
         out.extend([p.m[k].to_bits(), p.rho[k].to_bits(), p.p[k].to_bits(), p.u[k].to_bits(), p.h[k].to_bits()]);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression (found by `cargo xtask stress`, case timestep): the thin, slightly
+    /// under-dense toe of the dam break (P ≈ −0.26 ρ0 g a) was pulled into the floor by its
+    /// own ghost images and went through it at t ≈ 0.76. With `NoWallTension` and the
+    /// `WallRepulsion` guard in the scene no particle leaves the tank.
+    #[test]
+    fn dam_break_toe_stays_above_the_floor() {
+        let mut s = dam_solver(16, Integrator::Leapfrog, TimeStepControl::default()).unwrap();
+        while s.time() < 1.5 {
+            s.step(None).unwrap();
+            assert_eq!(s.ghosts().stats().penetrations, 0, "penetration at t = {}", s.time());
+            let p = s.particles();
+            for k in 0..p.n_fluid() {
+                let x = p.x[k];
+                assert!(x.y >= 0.0 && (0.0..=4.0).contains(&x.x), "particle {} at {x:?}, t = {}", p.id[k], s.time());
+            }
+        }
+    }
 }
