@@ -58,7 +58,7 @@ mod tests {
         let eos = LinearEos::new(1.0, 1.0, 0.0).unwrap();
         let p = Particles::from_init(&init).unwrap();
         let cfg = SolverConfig::default();
-        let dv = if with {
+        if with {
             let mut s = Solver::<f64, CubicSpline, _, _, _>::new(
                 p,
                 cfg,
@@ -75,8 +75,7 @@ mod tests {
                     .unwrap();
             s.evaluate().unwrap();
             s.rates()[0].dv
-        };
-        dv
+        }
     }
 
     /// Regression (the dam-break toe through the floor): with negative pressures the plain

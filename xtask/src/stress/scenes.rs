@@ -54,7 +54,13 @@ macro_rules! with_scheme {
         let diff = || FourtakasDiffusion::new(0.1, $c0, $rho0, $gamma, $g).map_err(|e| e.to_string());
         match ($scheme.sigma_two, $scheme.delta) {
             (true, true) => {
-                let $t = (Continuity(SigmaTwo), Pressure::<SigmaTwo, false>(SigmaTwo), NoWallTension(SigmaTwo), visc, diff()?);
+                let $t = (
+                    Continuity(SigmaTwo),
+                    Pressure::<SigmaTwo, false>(SigmaTwo),
+                    NoWallTension(SigmaTwo),
+                    visc,
+                    diff()?,
+                );
                 $body
             }
             (true, false) => {
@@ -62,7 +68,13 @@ macro_rules! with_scheme {
                 $body
             }
             (false, true) => {
-                let $t = (Continuity(SigmaOne), Pressure::<SigmaOne, false>(SigmaOne), NoWallTension(SigmaOne), visc, diff()?);
+                let $t = (
+                    Continuity(SigmaOne),
+                    Pressure::<SigmaOne, false>(SigmaOne),
+                    NoWallTension(SigmaOne),
+                    visc,
+                    diff()?,
+                );
                 $body
             }
             (false, false) => {
