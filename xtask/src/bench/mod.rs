@@ -3,7 +3,6 @@
 //! SVG plots. Every figure is the median of several repetitions (min and max kept), and
 //! every comparison is a ratio measured in the same run. Docs page `benchmarks.md`.
 
-mod dam_break;
 mod measure;
 mod pareto;
 mod plot;

@@ -2,8 +2,8 @@
 //! search, ghosts, continuity, EOS, σ = 2 momentum, artificial viscosity, δ-SPH diffusion,
 //! leapfrog integration) at several sizes, 1 and 2 threads, with the phase split.
 
-use super::dam_break::{DamBreak, solver};
 use super::measure::{Rep, Stats, neighbours_per_particle, pool, time_steps};
+use crate::scenes::dam_setup::{DamBreak, solver};
 use serde::Serialize;
 use sph_core::eos::Tait;
 use sph_core::kernel::{CubicSpline, PairKernel, WendlandC2};

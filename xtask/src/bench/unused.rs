@@ -6,8 +6,8 @@
 //! `NoGhosts`, and driving the solver through a boxed per-step dispatch as a scene runner
 //! that picks terms from a file would. Those ratios should be 1 within the noise.
 
-use super::dam_break::DamBreak;
 use super::measure::{Stats, pool};
+use crate::scenes::dam_setup::DamBreak;
 use serde::Serialize;
 use sph_core::eos::Tait;
 use sph_core::kernel::WendlandC2;
@@ -99,44 +99,49 @@ pub fn run(quick: bool, reps: usize) -> Result<Vec<UnusedRow>, String> {
             mk("lean: continuity + σ=2 pressure, gravity, walls"),
             0,
             false,
-            runner(super::dam_break::solver(&d, ext, true, base(), d.walls_2d::<WendlandC2>()?)?),
+            runner(crate::scenes::dam_setup::solver(&d, ext, true, base(), d.walls_2d::<WendlandC2>()?)?),
         ),
         (
             mk("+ artificial viscosity (Monaghan α = 0.02)"),
             0,
             false,
-            runner(super::dam_break::solver(&d, ext, true, (b0, b1, av), d.walls_2d::<WendlandC2>()?)?),
+            runner(crate::scenes::dam_setup::solver(&d, ext, true, (b0, b1, av), d.walls_2d::<WendlandC2>()?)?),
         ),
         (
             mk("+ laminar viscosity (Morris)"),
             0,
             false,
-            runner(super::dam_break::solver(&d, ext, true, (b0, b1, laminar), d.walls_2d::<WendlandC2>()?)?),
+            runner(crate::scenes::dam_setup::solver(&d, ext, true, (b0, b1, laminar), d.walls_2d::<WendlandC2>()?)?),
         ),
         (
             mk("+ δ-SPH diffusion (Fourtakas)"),
             0,
             false,
-            runner(super::dam_break::solver(&d, ext, true, (b0, b1, diffusion), d.walls_2d::<WendlandC2>()?)?),
+            runner(crate::scenes::dam_setup::solver(&d, ext, true, (b0, b1, diffusion), d.walls_2d::<WendlandC2>()?)?),
         ),
         (
             mk("gravity off (body_force: None)"),
             0,
             true,
-            runner(super::dam_break::solver(&d, ext, false, base(), d.walls_2d::<WendlandC2>()?)?),
+            runner(crate::scenes::dam_setup::solver(&d, ext, false, base(), d.walls_2d::<WendlandC2>()?)?),
         ),
         (
             mk("lean, stepped through a per-step dyn dispatch"),
             0,
             true,
-            dyn_runner(super::dam_break::solver(&d, ext, true, base(), d.walls_2d::<WendlandC2>()?)?),
+            dyn_runner(crate::scenes::dam_setup::solver(&d, ext, true, base(), d.walls_2d::<WendlandC2>()?)?),
         ),
-        (mk("no walls (NoGhosts)"), 6, false, runner(super::dam_break::solver(&d, ext, true, base(), NoGhosts)?)),
+        (
+            mk("no walls (NoGhosts)"),
+            6,
+            false,
+            runner(crate::scenes::dam_setup::solver(&d, ext, true, base(), NoGhosts)?),
+        ),
         (
             mk("walls off: an empty Walls instead of NoGhosts"),
             6,
             true,
-            runner(super::dam_break::solver(&d, ext, true, base(), empty_walls)?),
+            runner(crate::scenes::dam_setup::solver(&d, ext, true, base(), empty_walls)?),
         ),
     ];
     let steps = if quick { 40 } else { 30 };

@@ -1,13 +1,10 @@
 //! Dam breaks in 2D and 3D: a water column released at one end of a tank.
 
+use super::dam_setup::{DamBreak, solver};
 use super::{Scene, SceneOptions, drive};
-use crate::studies::walls_tank::{hydrostatic_density, tank_2d, tank_3d};
-use glam::{DVec2, DVec3};
-use sph_core::eos::Tait;
-use sph_core::kernel::{PairKernel, WendlandC2};
-use sph_core::terms::{Continuity, FourtakasDiffusion, MonaghanViscosity, Pressure, SigmaTwo};
-use sph_core::{HealthLimits, ParticleInit, Particles, Solver, SolverConfig, Vector, lattice};
-use sph_walls::{GhostDensity, Motion, NoWallTension, Slip, WallRepulsion, Walls};
+use sph_core::kernel::WendlandC2;
+use sph_core::{Particles, Vector};
+use sph_walls::Walls;
 
 pub const DAM_BREAK_2D: Scene = Scene {
     name: "dam-break-2d",
@@ -20,22 +17,6 @@ pub const DAM_BREAK_3D: Scene = Scene {
     description: "3D dam break: a column a × a × 2a at the end of a 4a × a × 3a tank; same series as 2D",
     run: run_3d,
 };
-
-const A: f64 = 1.0;
-const G: f64 = 1.0;
-
-fn column<V: Vector>(extent: V, dx: f64, eos: &Tait) -> Result<Vec<ParticleInit<V>>, String> {
-    let up = V::DIM - 1;
-    let height = extent.get(up);
-    Ok(lattice::regular(V::zero(), extent, dx)
-        .map_err(|e| e.to_string())?
-        .into_iter()
-        .map(|x| {
-            let rho = hydrostatic_density(eos, G, height - x.get(up));
-            ParticleInit { x, v: V::zero(), m: rho * dx.powi(V::DIM as i32), rho, h: 1.3 * dx, u: 0.0 }
-        })
-        .collect())
-}
 
 /// Front position (largest x of fluid within 2dx of the floor) and height at the back wall
 /// (largest height of fluid within 2dx of x = 0).
@@ -54,41 +35,16 @@ fn front_and_height<V: Vector>(p: &Particles<V>, dx: f64) -> (f64, f64) {
     (front, height)
 }
 
-fn run_scene<V: Vector>(
-    opts: &SceneOptions,
-    extent: V,
-    walls_body: sph_walls::WallBody<V>,
-    default_res: usize,
-) -> Result<(), String> {
-    let n = opts.resolution.unwrap_or(default_res);
-    let dx = A / n as f64;
-    let c0 = 10.0 * (G * 2.0 * A).sqrt();
-    let eos = Tait::new(1.0, c0, 7.0, 0.0).map_err(|e| e.to_string())?;
-    let mut g = V::zero();
-    g.set(V::DIM - 1, -G);
-    let init = column(extent, dx, &eos)?;
-    let walls = Walls::new(<WendlandC2 as PairKernel<V>>::CUTOFF, g, GhostDensity::Tait { rho0: 1.0, c0, gamma: 7.0 })
-        .map_err(|e| e.to_string())?
-        .with_body(walls_body);
-    let config = SolverConfig::<V> {
-        body_force: Some(g),
-        health: HealthLimits { density_band: Some((1.0, 0.5, 2.0)), max_speed: Some(10.0 * c0) },
-        ..Default::default()
-    };
-    let terms = (
-        Continuity(SigmaTwo),
-        Pressure::<SigmaTwo, false>(SigmaTwo),
-        // Walls push but do not pull, and the repulsion guards the thin toe (without them
-        // the toe goes through the floor: test `dam_break_toe_stays_above_the_floor`).
-        NoWallTension(SigmaTwo),
-        WallRepulsion::new(dx, 0.01 * c0 * c0).map_err(|e| e.to_string())?,
-        MonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?,
-        FourtakasDiffusion::new(0.1, c0, 1.0, 7.0, g).map_err(|e| e.to_string())?,
+/// Runs the scene's dam break (`DamBreak`, h = 1.3 dx) with the walls `walls`.
+fn run_scene<V: Vector>(opts: &SceneOptions, extent: V, walls: Walls<V>, d: DamBreak) -> Result<(), String> {
+    let dx = d.dx();
+    let mut solver = solver::<V, WendlandC2, _, _>(&d, extent, true, d.full_terms::<V>()?, walls)?;
+    println!(
+        "{} fluid particles, dx = {dx}, Wendland C2, h = {} dx, c0 = {:.3}",
+        solver.particles().n_fluid(),
+        d.h_over_dx,
+        d.c0()
     );
-    let particles = Particles::from_init(&init).map_err(|e| e.to_string())?;
-    println!("{} fluid particles, dx = {dx}, Wendland C2, h = 1.3 dx, c0 = {c0:.3}", particles.n_fluid());
-    let mut solver =
-        Solver::<V, WendlandC2, _, _, _>::new(particles, config, eos, terms, walls).map_err(|e| e.to_string())?;
     let t_end = opts.t_end.unwrap_or(4.0);
     drive(&mut solver, t_end, 0.1, &opts.out, "x_front,column_height,kinetic_energy", |s| {
         let (f, h) = front_and_height(s.particles(), dx);
@@ -97,9 +53,11 @@ fn run_scene<V: Vector>(
 }
 
 fn run_2d(opts: &SceneOptions) -> Result<(), String> {
-    run_scene(opts, DVec2::new(A, 2.0 * A), tank_2d(4.0 * A, 3.0 * A, Motion::fixed(), Slip::FreeSlip)?, 40)
+    let d = DamBreak { n: opts.resolution.unwrap_or(40), h_over_dx: 1.3 };
+    run_scene(opts, DamBreak::EXTENT_2D, d.walls_2d::<WendlandC2>()?, d)
 }
 
 fn run_3d(opts: &SceneOptions) -> Result<(), String> {
-    run_scene(opts, DVec3::new(A, A, 2.0 * A), tank_3d(4.0 * A, A, 3.0 * A, Slip::FreeSlip)?, 12)
+    let d = DamBreak { n: opts.resolution.unwrap_or(12), h_over_dx: 1.3 };
+    run_scene(opts, DamBreak::EXTENT_3D, d.walls_3d::<WendlandC2>()?, d)
 }

@@ -6,6 +6,7 @@
 //! stays readable, and the state at the last output time is written as `last_good.csv`.
 
 mod dam_break;
+pub mod dam_setup;
 mod flap;
 
 use indicatif::{ProgressBar, ProgressStyle};

@@ -1,6 +1,7 @@
 //! The scenes the stress cases push: the hydrostatic tank (ghost walls, optionally two
 //! layers of different density), the 2D dam break, with the scheme chosen at run time.
 
+use crate::scenes::dam_setup::{DamBreak, FullTerms};
 use crate::studies::walls_tank::{hydrostatic_density, tank_2d};
 use glam::DVec2;
 use sph_core::eos::{EquationOfState, Tait};
@@ -9,7 +10,7 @@ use sph_core::terms::{Continuity, FourtakasDiffusion, MonaghanViscosity, PairTer
 use sph_core::{
     GhostSource, Integrator, ParticleInit, Particles, Solver, SolverConfig, TimeStepControl, Vector, lattice,
 };
-use sph_walls::{GhostDensity, Motion, NoWallTension, Slip, WallRepulsion, Walls};
+use sph_walls::{GhostDensity, Motion, NoWallTension, Slip, Walls};
 use std::time::Instant;
 
 /// Gravity of every scene.
@@ -476,57 +477,15 @@ impl DamRun {
     }
 }
 
-/// A built dam-break solver.
-pub type DamSolver = Solver<
-    DVec2,
-    WendlandC2,
-    Tait,
-    (
-        Continuity<SigmaTwo>,
-        Pressure<SigmaTwo, false>,
-        NoWallTension<SigmaTwo>,
-        WallRepulsion,
-        MonaghanViscosity<false>,
-        FourtakasDiffusion<DVec2>,
-    ),
-    Walls<DVec2>,
->;
+/// A built dam-break solver (the set-up of `cargo xtask run dam-break-2d`).
+pub type DamSolver = Solver<DVec2, WendlandC2, Tait, FullTerms<DVec2>, Walls<DVec2>>;
 
-/// Builds the dam-break solver (`health`: the scene's density band 0.5–2 and speed cap 10 c0).
+/// Builds the dam-break solver of the scene (`health`: the density band 0.5–2 and speed cap
+/// 10 c0), `resolution` particles across the column, h = 1.3 dx.
 pub fn dam_solver(resolution: usize, integrator: Integrator, timestep: TimeStepControl) -> Result<DamSolver, String> {
-    let a = 1.0;
-    let dx = a / resolution as f64;
-    let c0 = 10.0 * (G * 2.0 * a).sqrt();
-    let eos = Tait::new(1.0, c0, 7.0, 0.0).map_err(|e| e.to_string())?;
-    let g = DVec2::new(0.0, -G);
-    let init: Vec<_> = lattice::regular(DVec2::ZERO, DVec2::new(a, 2.0 * a), dx)
-        .map_err(|e| e.to_string())?
-        .into_iter()
-        .map(|x| {
-            let rho = hydrostatic_density(&eos, G, 2.0 * a - x.y);
-            ParticleInit { x, v: DVec2::ZERO, m: rho * dx * dx, rho, h: 1.3 * dx, u: 0.0 }
-        })
-        .collect();
-    let walls =
-        Walls::new(<WendlandC2 as PairKernel<DVec2>>::CUTOFF, g, GhostDensity::Tait { rho0: 1.0, c0, gamma: 7.0 })
-            .map_err(|e| e.to_string())?
-            .with_body(tank_2d(4.0 * a, 3.0 * a, Motion::fixed(), Slip::FreeSlip)?);
-    let config = SolverConfig::<DVec2> {
-        body_force: Some(g),
-        integrator,
-        timestep,
-        health: sph_core::HealthLimits { density_band: Some((1.0, 0.5, 2.0)), max_speed: Some(10.0 * c0) },
-        ..Default::default()
-    };
-    let terms = (
-        Continuity(SigmaTwo),
-        Pressure::<SigmaTwo, false>(SigmaTwo),
-        NoWallTension(SigmaTwo),
-        WallRepulsion::new(dx, 0.01 * c0 * c0).map_err(|e| e.to_string())?,
-        MonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?,
-        FourtakasDiffusion::new(0.1, c0, 1.0, 7.0, g).map_err(|e| e.to_string())?,
-    );
-    Solver::new(Particles::from_init(&init).map_err(|e| e.to_string())?, config, eos, terms, walls)
+    let d = DamBreak { n: resolution, h_over_dx: 1.3 };
+    let config = SolverConfig { integrator, timestep, ..d.config::<DVec2>(true) };
+    Solver::new(d.particles(DamBreak::EXTENT_2D)?, config, d.eos()?, d.full_terms()?, d.walls_2d::<WendlandC2>()?)
         .map_err(|e| e.to_string())
 }
 

@@ -1,6 +1,7 @@
-//! The benchmark scene: the dam break of `cargo xtask run dam-break-2d/3d` at a chosen size,
-//! kernel and h/dx, with every optional part (viscosity, diffusion, gravity, walls) chosen by
-//! the caller's types, so the same scene can be timed with and without each of them.
+//! The dam break of `cargo xtask run dam-break-2d/3d`, `cargo xtask bench` and
+//! `cargo xtask stress` (one set-up for all three), at a chosen size, kernel and h/dx, with
+//! every optional part (viscosity, diffusion, gravity, walls) chosen by the caller's types, so
+//! the same scene can be timed with and without each of them.
 
 use crate::studies::walls_tank::{tank_2d, tank_3d, walls, water_column};
 use glam::{DVec2, DVec3};
