@@ -10,7 +10,7 @@ use sph_axisym::{
     RingContinuity, RingKernel, RingMonaghanViscosity, RingPair, RingPressure, axis_domain, ring_particles,
 };
 use sph_core::eos::IdealGas;
-use sph_core::gather::Neighbourhood;
+use sph_core::gather::{Neighbourhood, gather};
 use sph_core::lattice::SplitMix64;
 use sph_core::{CellGrid, NoGhosts, ParticleInit, Solver, SolverConfig};
 
@@ -47,7 +47,27 @@ fn z_momentum_residual(init: &[ParticleInit<DVec2>], seed: u64) -> (f64, f64) {
     let mut a = vec![DVec2::ZERO; x.len()];
     stress_acceleration(&nb, &stress, &mut a);
     let total: f64 = a.iter().zip(&m).map(|(a, m)| m * a.y).sum();
-    let size: f64 = a.iter().zip(&m).map(|(a, m)| (m * a.y).abs()).sum();
+    // The round-off scale is the size of the pieces each pair term is made of, not of the net
+    // accelerations: the r-derivative pieces (2/h²)(r_i − r_j I1/I0) W cancel within a pair
+    // when β is large, and in z-momentum the σ_rz parts of the i→j and j→i terms cancel only
+    // through that identity. So bound each piece by m_j W (2/h²)(r_i + r_j + |Δz|) times
+    // the stresses' magnitudes (regression: n = 3, seed = 156006 left 3.6e-19 against a net
+    // Σ|m a_z| of only 7.0e-8).
+    let mut pair_sizes = vec![0.0f64; x.len()];
+    gather(
+        &nb,
+        sph_axisym::KAPPA,
+        &mut pair_sizes,
+        |_| 0.0,
+        |i, n, acc: &mut f64| {
+            let (xi, xj) = (x[i], x[n.j]);
+            let p = RingPair::new(xi.x, xj.x, n.x_ij.y, n.h);
+            let mag = |s: AxiStress, rho: f64| s.to_array().iter().map(|c| c.abs()).sum::<f64>() / (rho * rho);
+            let pieces = 2.0 / (n.h * n.h) * (xi.x + xj.x + n.x_ij.y.abs());
+            *acc += m[n.j] * p.w * pieces * (mag(stress[i], rho[i]) + mag(stress[n.j], rho[n.j]));
+        },
+    );
+    let size: f64 = pair_sizes.iter().zip(&m).map(|(s, m)| m * s).sum();
     (total, size)
 }
 
@@ -56,6 +76,15 @@ fn z_momentum_is_conserved_for_a_random_stress_field() {
     let init = random_rings(200, 3);
     let (total, size) = z_momentum_residual(&init, 3);
     assert!(total.abs() < 1e-14 * size, "Σ m a_z = {total:e} of {size:e}");
+}
+
+/// Regression: three rings where the pair terms' pieces cancel (the proptest case that failed
+/// when the residual was measured against the net Σ|m a_z|).
+#[test]
+fn z_momentum_residual_is_measured_against_the_pair_terms() {
+    let init = random_rings(3, 156006);
+    let (total, size) = z_momentum_residual(&init, 156006);
+    assert!(total.abs() <= 1e-14 * size, "Σ m a_z = {total:e} of {size:e}");
 }
 
 #[test]
