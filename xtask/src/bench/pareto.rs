@@ -3,7 +3,8 @@
 //! error). The Pareto front is the set of points no other point beats on both; per problem
 //! and per error level the report names the fastest configuration that reaches it.
 
-use crate::studies::{axisym_interpolation, sod, taylor_green, walls_hydrostatic};
+use crate::studies::axisym_noh::Geometry;
+use crate::studies::{axisym_hydrostatic, axisym_interpolation, axisym_noh, sod, taylor_green, walls_hydrostatic};
 use serde::Serialize;
 use sph_core::Integrator;
 use sph_core::kernel::{CubicSpline, QuinticSpline, WendlandC2, WendlandC4};
@@ -215,6 +216,41 @@ fn ring_sweep(quick: bool) -> Problem {
     finish("axisym/interpolation", "max bulk error / max |F|", points)
 }
 
+/// The r–z water column in a cylinder (`axisym/hydrostatic`): integrator × ring δ-SPH on or
+/// off × H/dx (the ring kernel and the ring pressure form are the geometry's only ones).
+fn axisym_column_sweep(quick: bool) -> Problem {
+    let ns: &[usize] = if quick { &[9, 18] } else { &[9, 18, 36] };
+    let mut points = Vec::new();
+    for integ in INTEGRATORS {
+        for &n in ns {
+            for (diffusion, name) in [(true, "ring δ-SPH"), (false, "no δ-SPH")] {
+                let r = axisym_hydrostatic::run_column_sweep(n, integ, diffusion);
+                push(&mut points, format!("ring kernel, {name}, {}", integ.name()), n, r);
+            }
+        }
+    }
+    finish("axisym/hydrostatic", "L1 pressure error / ρ0 g H", points)
+}
+
+/// The cylindrical Noh implosion in r–z (`axisym/noh`): integrator × viscosity (α, β) ×
+/// rings per unit length.
+fn axisym_noh_sweep(quick: bool) -> Problem {
+    let ns: &[usize] = if quick { &[25, 50] } else { &[25, 50, 100] };
+    // The weaker viscosity needs 5–7× the steps (the post-shock rings crowd and their h
+    // shrinks), so the quick run keeps the study's own (α, β) = (1, 2).
+    let viscosities: &[(f64, f64)] = if quick { &[(1.0, 2.0)] } else { &[(1.0, 2.0), (0.5, 1.0)] };
+    let mut points = Vec::new();
+    for integ in INTEGRATORS {
+        for &n in ns {
+            for &ab in viscosities {
+                let r = axisym_noh::run_noh_sweep(Geometry::Cylindrical, n, integ, ab);
+                push(&mut points, format!("ring kernel, α = {}, β = {}, {}", ab.0, ab.1, integ.name()), n, r);
+            }
+        }
+    }
+    finish("axisym/noh", "cylindrical plateau density error", points)
+}
+
 /// Every problem's sweep, on one thread (wall time is the cost a user pays per core).
 pub fn run(quick: bool, wanted: &(dyn Fn(&str) -> bool + Sync)) -> Result<Vec<Problem>, String> {
     let p1 = super::measure::pool(1)?;
@@ -232,9 +268,22 @@ pub fn run(quick: bool, wanted: &(dyn Fn(&str) -> bool + Sync)) -> Result<Vec<Pr
         if wanted("pareto/ring-interpolation") {
             out.push(ring_sweep(quick));
         }
+        if wanted("pareto/axisym-hydrostatic") {
+            out.push(axisym_column_sweep(quick));
+        }
+        if wanted("pareto/axisym-noh") {
+            out.push(axisym_noh_sweep(quick));
+        }
     });
     Ok(out)
 }
 
 /// Case names of this section.
-pub const CASES: [&str; 4] = ["pareto/sod", "pareto/taylor-green", "pareto/hydrostatic", "pareto/ring-interpolation"];
+pub const CASES: [&str; 6] = [
+    "pareto/sod",
+    "pareto/taylor-green",
+    "pareto/hydrostatic",
+    "pareto/ring-interpolation",
+    "pareto/axisym-hydrostatic",
+    "pareto/axisym-noh",
+];

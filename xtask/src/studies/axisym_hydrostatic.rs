@@ -8,7 +8,8 @@ use sph_axisym::{
     RingWalls, axis_domain, cylinder_tank, ring_particles,
 };
 use sph_core::eos::{EquationOfState, Tait};
-use sph_core::{GhostSource, Solver, SolverConfig};
+use sph_core::terms::PairTerm;
+use sph_core::{GhostSource, Integrator, Solver, SolverConfig};
 use sph_walls::{GhostDensity, GhostStats, Slip, Walls};
 use std::time::Instant;
 
@@ -70,6 +71,45 @@ impl Ghosts for Walls<DVec2> {
 }
 
 fn run_column<W: Ghosts>(nl: usize, eos: Tait, t_end: f64, t_damp: f64) -> Result<ColumnRun, String> {
+    let terms = (
+        RingContinuity,
+        RingPressure::<false>,
+        RingMonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?,
+        RingFourtakasDiffusion::new(0.1, eos.c0(), eos.rho0(), eos.gamma(), -G).map_err(|e| e.to_string())?,
+    );
+    run_column_with::<W, _>(nl, eos, t_end, t_damp, terms, Integrator::Leapfrog)
+}
+
+/// The study's column with a chosen integrator, with (`diffusion`) or without the ring
+/// Fourtakas δ-SPH term: the run-time-against-error sweep of `cargo xtask bench`. Returns
+/// (wall seconds of the time loop, L1 pressure error / ρ0 g H).
+pub(crate) fn run_column_sweep(nl: usize, integrator: Integrator, diffusion: bool) -> Result<(f64, f64), String> {
+    let c0 = 10.0 * (G * H).sqrt();
+    let eos = Tait::new(1.0, c0, 7.0, 0.0).map_err(|e| e.to_string())?;
+    let t_end = 5.0 * (H / G).sqrt();
+    let (cont, pressure) = (RingContinuity, RingPressure::<false>);
+    let av = RingMonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?;
+    let r = if diffusion {
+        let delta =
+            RingFourtakasDiffusion::new(0.1, eos.c0(), eos.rho0(), eos.gamma(), -G).map_err(|e| e.to_string())?;
+        run_column_with::<RingWalls, _>(nl, eos, t_end, 0.5 * t_end, (cont, pressure, av, delta), integrator)?
+    } else {
+        run_column_with::<RingWalls, _>(nl, eos, t_end, 0.5 * t_end, (cont, pressure, av), integrator)?
+    };
+    if r.penetrations > 0 {
+        return Err(format!("{} rings through a wall", r.penetrations));
+    }
+    Ok((r.wall_s, r.err))
+}
+
+fn run_column_with<W: Ghosts, T: PairTerm<DVec2>>(
+    nl: usize,
+    eos: Tait,
+    t_end: f64,
+    t_damp: f64,
+    terms: T,
+    integrator: Integrator,
+) -> Result<ColumnRun, String> {
     let dx = H / nl as f64;
     let es = |e: sph_axisym::AxisymError| e.to_string();
     let lattice = RingLattice { r_max: R, z_min: 0.0, z_max: H, dx, eta: ETA, rho0: eos.rho0(), u0: 0.0 };
@@ -87,13 +127,7 @@ fn run_column<W: Ghosts>(nl: usize, eos: Tait, t_end: f64, t_damp: f64) -> Resul
         .map_err(|e| e.to_string())?
         .with_body(cylinder_tank(R, 1.5 * H, Slip::NoSlip).map_err(es)?);
     let walls = W::make(walls)?;
-    let config = SolverConfig::<DVec2> { domain: axis_domain(), body_force: Some(g), ..Default::default() };
-    let terms = (
-        RingContinuity,
-        RingPressure::<false>,
-        RingMonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?,
-        RingFourtakasDiffusion::new(0.1, eos.c0(), eos.rho0(), eos.gamma(), -G).map_err(es)?,
-    );
+    let config = SolverConfig::<DVec2> { domain: axis_domain(), body_force: Some(g), integrator, ..Default::default() };
     let mut solver =
         Solver::<DVec2, RingKernel, _, _, _>::new(particles, config, eos, terms, walls).map_err(|e| e.to_string())?;
     let t0 = Instant::now();

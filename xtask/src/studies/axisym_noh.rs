@@ -94,16 +94,32 @@ pub(crate) fn set_up(geom: Geometry, n: usize) -> Result<(Vec<ParticleInit<DVec2
 }
 
 fn run_noh(geom: Geometry, n: usize) -> Result<NohRun, String> {
+    run_noh_with(geom, n, Integrator::PredictorCorrector, (1.0, 2.0))
+}
+
+/// The study's implosion with a chosen integrator and viscosity `(α, β)`: the
+/// run-time-against-error sweep of `cargo xtask bench`. Returns (wall seconds, plateau
+/// density error).
+pub(crate) fn run_noh_sweep(
+    geom: Geometry,
+    n: usize,
+    integrator: Integrator,
+    alpha_beta: (f64, f64),
+) -> Result<(f64, f64), String> {
+    run_noh_with(geom, n, integrator, alpha_beta).map(|r| (r.wall_s, r.plateau_error))
+}
+
+fn run_noh_with(geom: Geometry, n: usize, integrator: Integrator, (alpha, beta): (f64, f64)) -> Result<NohRun, String> {
     let (init, domain) = set_up(geom, n)?;
     let rings = init.len();
     let particles = ring_particles(&init).map_err(|e| e.to_string())?;
     let config = SolverConfig::<DVec2> {
         domain,
-        integrator: Integrator::PredictorCorrector,
+        integrator,
         timestep: TimeStepControl { cfl: 0.3, ..Default::default() },
         ..Default::default()
     };
-    let terms = (RingPressure::<true>, RingMonaghanViscosity::<true>::new(1.0, 2.0).map_err(|e| e.to_string())?);
+    let terms = (RingPressure::<true>, RingMonaghanViscosity::<true>::new(alpha, beta).map_err(|e| e.to_string())?);
     let eos = IdealGas::new(GAMMA).map_err(|e| e.to_string())?;
     let mut solver = Solver::<DVec2, RingKernel, _, _, NoGhosts>::new(particles, config, eos, terms, NoGhosts)
         .map_err(|e| e.to_string())?;

@@ -1,6 +1,6 @@
 //! The registered verification studies.
 
-mod axisym_hydrostatic;
+pub(crate) mod axisym_hydrostatic;
 pub mod axisym_interpolation;
 mod axisym_lattice;
 pub(crate) mod axisym_noh;
