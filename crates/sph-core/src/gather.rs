@@ -5,7 +5,7 @@
 //! list, so the result is bitwise identical for any number of rayon threads.
 
 use crate::neighbour::CellGrid;
-use crate::terms::lanes::{LANES, Lane, LaneVector};
+use crate::terms::lanes::{LANES, Lane, LaneVector, select};
 use crate::vector::Vector;
 use rayon::prelude::*;
 
@@ -104,6 +104,9 @@ pub struct NeighbourLanes {
     pub j: [usize; LANES],
     /// False for the padding lanes.
     pub valid: [bool; LANES],
+    /// `valid` as a bit mask per lane (all ones or zero), for branch-free selects
+    /// ([`crate::terms::lanes::select`]).
+    pub mask: [u64; LANES],
     /// `x_i − x_j` (nearest image), component-wise.
     pub x_ij: LaneVector,
     /// `|x_ij|²`.
@@ -283,19 +286,24 @@ where
             // per pass in `gather_lanes`).
             let hj: Lane = core::array::from_fn(|l| unsafe { *self.nb.h.get_unchecked(jj[l]) });
             let h: Lane = core::array::from_fn(|l| 0.5 * (hi + hj[l]));
-            let valid: [bool; LANES] = core::array::from_fn(|l| {
+            // The test as a bit mask per lane (all ones or zero): the selects below are then
+            // plain and/or on the bits, which pack, where a select on a `bool` array had the
+            // compiler rebuild a vector mask from bytes at every use.
+            let mask: [u64; LANES] = core::array::from_fn(|l| {
                 let rmax = self.support * h[l];
-                (k0 + l < block.n) & (r2[l] <= rmax * rmax)
+                0u64.wrapping_sub(u64::from((k0 + l < block.n) & (r2[l] <= rmax * rmax)))
             });
             let mut n = NeighbourLanes {
-                j: core::array::from_fn(|l| if valid[l] { jj[l] } else { i }),
-                valid,
+                j: core::array::from_fn(|l| ((jj[l] as u64 & mask[l]) | (i as u64 & !mask[l])) as usize),
+                valid: core::array::from_fn(|l| mask[l] != 0),
+                mask,
                 x_ij: [[0.0; LANES]; 3],
-                r2: core::array::from_fn(|l| if valid[l] { r2[l] } else { 0.0 }),
-                h: core::array::from_fn(|l| if valid[l] { h[l] } else { hi }),
+                r2: select(&mask, &r2, 0.0),
+                h: select(&mask, &h, hi),
             };
             for a in 0..V::DIM {
-                n.x_ij[a] = core::array::from_fn(|l| if valid[l] { block.x[a][k0 + l] } else { 0.0 });
+                let x: Lane = core::array::from_fn(|l| block.x[a][k0 + l]);
+                n.x_ij[a] = select(&mask, &x, 0.0);
             }
             self.pair.pair(i, &n, acc);
             k += LANES;

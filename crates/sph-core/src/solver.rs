@@ -12,7 +12,7 @@ use crate::kernel::PairKernel;
 use crate::neighbour::{CellGrid, Domain};
 use crate::particles::{ParticleKind, Particles, PermuteScratch};
 use crate::shifting::ParticleShifting;
-use crate::terms::lanes::masked;
+use crate::terms::lanes::select;
 use crate::terms::{Fields, LANES, PairLanes, PairTerm, Rate, RateLanes};
 use crate::vector::{Matrix, Vector};
 use rayon::prelude::*;
@@ -949,7 +949,7 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPa
         let mut v_ij = [[0.0; LANES]; 3];
         let (mut m_j, mut rho_j, mut inv_rho_j, mut p_j, mut c_j) =
             ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
-        let mut ghost = [false; LANES];
+        let mut ghost_mask = [0u64; LANES];
         for l in 0..LANES {
             let j = n.j[l];
             // SAFETY: j is an entry of the cell order (or the target i), below the length
@@ -960,7 +960,8 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPa
                 inv_rho_j[l] = *f.inv_rho.get_unchecked(j);
                 p_j[l] = *f.p.get_unchecked(j);
                 c_j[l] = *f.c.get_unchecked(j);
-                ghost[l] = n.valid[l] && *f.kind.get_unchecked(j) == ParticleKind::Ghost;
+                ghost_mask[l] =
+                    n.mask[l] & 0u64.wrapping_sub(u64::from(*f.kind.get_unchecked(j) == ParticleKind::Ghost));
                 *f.v.get_unchecked(j)
             };
             for a in 0..V::DIM {
@@ -971,12 +972,15 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPa
         // the terms need no masks there (see `PairLanes`).
         let mut grad = K::pair_gradient_lanes(f.x[i], &n.x_ij, &n.r2, &n.h);
         for g in grad.iter_mut().take(V::DIM) {
-            *g = masked(&n.valid, *g);
+            *g = select(&n.mask, g, 0.0);
         }
         let lanes = PairLanes {
             i,
             j: n.j,
             valid: n.valid,
+            mask: n.mask,
+            ghost: core::array::from_fn(|l| ghost_mask[l] != 0),
+            ghost_mask,
             x_ij: n.x_ij,
             r2: n.r2,
             h: n.h,
@@ -987,7 +991,6 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPa
             inv_rho_j,
             p_j,
             c_j,
-            ghost,
             f,
         };
         self.terms.pair_lanes(&lanes, acc);

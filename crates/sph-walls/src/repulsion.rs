@@ -52,11 +52,12 @@ impl<V: Vector> PairTerm<V> for WallRepulsion {
     }
     #[inline(always)]
     fn pair_lanes(&self, p: &PairLanes<'_, V>, acc: &mut RateLanes) {
-        let ghost = p.ghost;
         let r02 = self.r0 * self.r0;
-        let on: [bool; LANES] = core::array::from_fn(|l| ghost[l] && p.r2[l] < r02 && p.r2[l] > 0.0);
+        // Bit masks, not bools: they pack (see `PairLanes::mask`).
+        let on: [u64; LANES] =
+            core::array::from_fn(|l| p.ghost_mask[l] & 0u64.wrapping_sub(u64::from((p.r2[l] < r02) & (p.r2[l] > 0.0))));
         // Almost every chunk is out of range: one branch each.
-        if !on.iter().any(|&o| o) {
+        if on.iter().fold(0, |a, &o| a | o) == 0 {
             return;
         }
         let s: Lane = core::array::from_fn(|l| {

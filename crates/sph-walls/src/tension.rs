@@ -39,21 +39,21 @@ impl<V: Vector, S: SigmaForm> PairTerm<V> for NoWallTension<S> {
     }
     #[inline(always)]
     fn pair_lanes(&self, p: &PairLanes<'_, V>, acc: &mut RateLanes) {
-        let ghost = p.ghost;
+        let ghost = p.ghost_mask;
         // Most chunks have no ghost at all (the fluid away from the walls): one branch each.
-        if !ghost.iter().any(|&g| g) {
+        if ghost.iter().fold(0, |a, &g| a | g) == 0 {
             return;
         }
         let f = p.f;
         let (rho_i, inv_i, p_i) = (f.rho[p.i], f.inv_rho[p.i], f.p[p.i].min(0.0));
         let (rho_j, inv_j, p_j, m_j) = (p.rho_j, p.inv_rho_j, p.p_j, p.m_j);
-        let mut on = [false; LANES];
+        let mut on = [0u64; LANES];
         let mut s: Lane = [0.0; LANES];
         for l in 0..LANES {
             let pj = p_j[l].min(0.0);
             let (wi, wj) = self.0.pressure_weights_inv(rho_i, rho_j[l], inv_i, inv_j[l]);
             s[l] = m_j[l] * (p_i * wi + pj * wj);
-            on[l] = ghost[l] && !(p_i == 0.0 && pj == 0.0);
+            on[l] = ghost[l] & 0u64.wrapping_sub(u64::from(!((p_i == 0.0) & (pj == 0.0))));
         }
         acc.add_dv_where::<V>(&on, &p.grad, &s);
     }

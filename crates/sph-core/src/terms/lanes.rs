@@ -47,6 +47,16 @@ pub fn lane_dot<V: Vector>(a: &LaneVector, b: &LaneVector) -> Lane {
     s
 }
 
+/// `a` where the lane's bit mask is set (all ones), else `b`: a select written as and/or on
+/// the bits, which the compiler packs without rebuilding a mask.
+///
+/// Explained in [docs: benchmarks.md, The hot path](sph-docs:benchmarks.html#the-hot-path).
+#[inline(always)]
+pub fn select(mask: &[u64; LANES], a: &Lane, b: f64) -> Lane {
+    let b = b.to_bits();
+    core::array::from_fn(|l| f64::from_bits((a[l].to_bits() & mask[l]) | (b & !mask[l])))
+}
+
 /// `v` where the lane is valid, else 0: what an invalid (padding) lane contributes.
 ///
 /// Explained in [docs: benchmarks.md, The hot path](sph-docs:benchmarks.html#the-hot-path).
@@ -71,6 +81,9 @@ pub struct PairLanes<'a, V: Vector> {
     pub j: [usize; LANES],
     /// False for padding lanes past the end of the target's pairs: they must add nothing.
     pub valid: [bool; LANES],
+    /// `valid` as a bit mask per lane (all ones or zero), for [`select`]: cheaper than a
+    /// select on `valid` in packed code.
+    pub mask: [u64; LANES],
     /// `x_i − x_j`.
     pub x_ij: LaneVector,
     /// `|x_ij|²`.
@@ -93,6 +106,8 @@ pub struct PairLanes<'a, V: Vector> {
     pub c_j: Lane,
     /// Valid lanes whose neighbour is a ghost (boundary) particle.
     pub ghost: [bool; LANES],
+    /// `ghost` as a bit mask per lane (as [`PairLanes::mask`]).
+    pub ghost_mask: [u64; LANES],
     /// The fields.
     pub f: &'a Fields<'a, V>,
 }
@@ -118,8 +133,11 @@ impl<'a, V: Vector> PairLanes<'a, V> {
         for l in 0..LANES {
             let d = vi - self.f.v_viscous[self.j[l]];
             for (a, c) in out.iter_mut().enumerate().take(V::DIM) {
-                c[l] = if self.valid[l] { d.get(a) } else { 0.0 };
+                c[l] = d.get(a);
             }
+        }
+        for c in out.iter_mut().take(V::DIM) {
+            *c = select(&self.mask, c, 0.0);
         }
         out
     }
@@ -197,11 +215,11 @@ impl RateLanes {
         }
     }
 
-    /// `dv[a][l] += g[a][l] · s[l]` on the lanes where `on` holds.
+    /// `dv[a][l] += g[a][l] · s[l]` on the lanes whose bit mask `on` is set (all ones).
     #[inline(always)]
-    pub fn add_dv_where<V: Vector>(&mut self, on: &[bool; LANES], g: &LaneVector, s: &Lane) {
+    pub fn add_dv_where<V: Vector>(&mut self, on: &[u64; LANES], g: &LaneVector, s: &Lane) {
         for a in 0..V::DIM {
-            let d = masked(on, core::array::from_fn(|l| g[a][l] * s[l]));
+            let d = select(on, &core::array::from_fn(|l| g[a][l] * s[l]), 0.0);
             for l in 0..LANES {
                 self.dv[a][l] += d[l];
             }

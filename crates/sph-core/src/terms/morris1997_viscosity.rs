@@ -1,6 +1,6 @@
 //! Laminar viscosity of Morris, Fox & Zhu (1997), the viscous part of seed eq. 30.
 
-use super::lanes::{Lane, lane_dot, masked};
+use super::lanes::{Lane, lane_dot, select};
 use super::{Pair, PairLanes, PairTerm, Rate, RateLanes};
 use crate::error::{Result, non_negative};
 use crate::vector::Vector;
@@ -55,14 +55,15 @@ impl<V: Vector> PairTerm<V> for MorrisViscosity {
         let v = p.v_ij_viscous();
         // The scalar expression lane by lane, in the same order; padding lanes (r2 = 0 and
         // possibly h = 0, so 0/0) are masked to an exact zero.
-        let s: Lane = masked(
-            &p.valid,
-            core::array::from_fn(|l| {
+        let s: Lane = select(
+            &p.mask,
+            &core::array::from_fn(|l| {
                 let rj = p.rho_j[l];
                 let mu_sum = self.nu * (ri + rj);
                 let h = p.h[l];
                 p.m_j[l] * mu_sum / (ri * rj) * xg[l] / p.r2[l].max(0.01 * h * h)
             }),
+            0.0,
         );
         acc.add_dv::<V>(&v, &s, false);
     }
