@@ -132,18 +132,61 @@ pub trait LanePair<A>: Sync {
 const LANE_BLOCK: usize = 256;
 const _: () = assert!(LANE_BLOCK.is_power_of_two() && LANE_BLOCK.is_multiple_of(LANES));
 
+/// Slots of a [`LaneBlock`]: [`LANE_BLOCK`] plus room for the last chunk of the AVX2 fill,
+/// which stores four candidates at once and may overrun a full block by up to three.
+const LANE_SLOTS: usize = LANE_BLOCK + LANES;
+
 /// The block of [`gather`], component-wise, for the lane pass.
 struct LaneBlock {
-    j: [u32; LANE_BLOCK],
-    x: [[f64; LANE_BLOCK]; 3],
-    r2: [f64; LANE_BLOCK],
+    j: [u32; LANE_SLOTS],
+    x: [[f64; LANE_SLOTS]; 3],
+    r2: [f64; LANE_SLOTS],
+    n: usize,
+    runs: Runs,
+}
+
+/// Most runs one target's stencil can yield: (2·SUBDIVISION + 1)^(d−1) rows, each split
+/// into at most 2·SUBDIVISION + 1 cells where it wraps a periodic x axis (125 in 3D).
+const MAX_RUNS: usize = 128;
+const _: () = {
+    let s = 2 * crate::neighbour::SUBDIVISION + 1;
+    assert!(s * s * s <= MAX_RUNS && MAX_RUNS.is_power_of_two());
+};
+
+/// The candidate runs of one target ([`CellGrid::for_each_range`]): start, end and image
+/// shift (component-wise), for the packed fill.
+struct Runs {
+    start: [u32; MAX_RUNS],
+    end: [u32; MAX_RUNS],
+    shift: [[f64; MAX_RUNS]; 3],
     n: usize,
 }
 
 impl LaneBlock {
     #[inline(always)]
     fn new() -> Self {
-        Self { j: [0; LANE_BLOCK], x: [[0.0; LANE_BLOCK]; 3], r2: [0.0; LANE_BLOCK], n: 0 }
+        Self {
+            j: [0; LANE_SLOTS],
+            x: [[0.0; LANE_SLOTS]; 3],
+            r2: [0.0; LANE_SLOTS],
+            n: 0,
+            runs: Runs { start: [0; MAX_RUNS], end: [0; MAX_RUNS], shift: [[0.0; MAX_RUNS]; 3], n: 0 },
+        }
+    }
+
+    /// After a flush of the first [`LANE_BLOCK`] candidates: moves the (at most three) that
+    /// the AVX2 fill stored past them to the front.
+    #[inline(always)]
+    fn carry_over(&mut self, n: usize) {
+        let rest = n - LANE_BLOCK;
+        for k in 0..rest.min(LANES) {
+            self.j[k] = self.j[LANE_BLOCK + k];
+            for a in 0..3 {
+                self.x[a][k] = self.x[a][LANE_BLOCK + k];
+            }
+            self.r2[k] = self.r2[LANE_BLOCK + k];
+        }
+        self.n = rest;
     }
 
     /// As [`Block::fill`].
@@ -198,8 +241,15 @@ pub fn gather_lanes<V, A, B, I, P, F>(
         // Not a neighbourhood the pass can run on (a grid built over other positions).
         panic!("gather_lanes: the cell list, h and the targets must cover the same particles");
     }
-    let pass = LanePass { nb, support, init: &init, pair, finish: &finish, _acc: core::marker::PhantomData };
+    // The packed fill reads whole chunks of four: the grid's padded copies must cover it.
+    let n = grid_len(nb);
+    let grid = nb.grid;
+    let padded = grid.cell_order_padded().len() == n + crate::neighbour::RUN_PADDING
+        && (0..V::DIM).all(|a| grid.sorted_component(a).len() == n + crate::neighbour::RUN_PADDING);
     let avx2 = simd::avx2();
+    let packed_fill = avx2 && padded;
+    let pass =
+        LanePass { nb, support, init: &init, pair, finish: &finish, packed_fill, _acc: core::marker::PhantomData };
     let job = |(k, chunk): (usize, &mut [B])| {
         let mut block = LaneBlock::new();
         if avx2 {
@@ -232,6 +282,8 @@ struct LanePass<'a, 'n, V: Vector, A, I, P, F> {
     init: &'a I,
     pair: &'a P,
     finish: &'a F,
+    /// The AVX2 copy runs and the grid's padded copies cover the packed candidate fill.
+    packed_fill: bool,
     _acc: core::marker::PhantomData<fn() -> A>,
 }
 
@@ -255,6 +307,43 @@ where
             let xi = nb.x[i];
             let hi = nb.h[i];
             block.n = 0;
+            #[cfg(target_arch = "x86_64")]
+            if self.packed_fill {
+                // The packed fill: the runs first (a tiny closure), then one call that fills
+                // the block from all of them, four candidates per distance test, left-packed.
+                // Same candidates, same values, same order as the scalar fill below.
+                let runs = &mut block.runs;
+                runs.n = 0;
+                grid.for_each_range(xi, |s, e, shift| {
+                    // At most MAX_RUNS calls (the const check on MAX_RUNS); the mask only
+                    // lets the compiler drop the bounds check.
+                    let r = runs.n & (MAX_RUNS - 1);
+                    runs.start[r] = s as u32;
+                    runs.end[r] = e as u32;
+                    for a in 0..V::DIM {
+                        runs.shift[a][r] = shift.get(a);
+                    }
+                    runs.n += 1;
+                });
+                let mut at = (0, block.runs.start[0] as usize);
+                loop {
+                    // SAFETY: `packed_fill` implies `simd::avx2()` (the CPU has AVX2, FMA and
+                    // POPCNT) and the padded copies the fill reads.
+                    at = unsafe { simd::fill_runs_avx2(block, xi, grid, at, r2grid) };
+                    if block.n < LANE_BLOCK {
+                        break;
+                    }
+                    // Full: the first LANE_BLOCK candidates (a multiple of LANES, so the chunks
+                    // stay aligned to the stream), then the overrun to the front.
+                    let n = block.n;
+                    block.n = LANE_BLOCK;
+                    self.flush(block, i, hi, &mut acc);
+                    block.carry_over(n);
+                }
+                self.flush(block, i, hi, &mut acc);
+                *slot = (self.finish)(acc);
+                continue;
+            }
             grid.for_each_range(xi, |mut s, e, shift| {
                 while s < e {
                     let take = (e - s).min(LANE_BLOCK - block.n);
@@ -325,8 +414,8 @@ pub fn allow_simd(allowed: bool) {
 
 /// Run-time selection of the AVX2 copy of the lane pass.
 mod simd {
-    /// True when the CPU has AVX2 and FMA (checked once, cached by the standard library) and
-    /// [`super::allow_simd`] has not turned the copy off.
+    /// True when the CPU has AVX2, FMA and POPCNT (checked once, cached by the standard
+    /// library) and [`super::allow_simd`] has not turned the copy off.
     #[inline]
     pub(super) fn avx2() -> bool {
         #[cfg(target_arch = "x86_64")]
@@ -334,11 +423,140 @@ mod simd {
             super::SIMD_ALLOWED.load(core::sync::atomic::Ordering::Relaxed)
                 && std::arch::is_x86_feature_detected!("avx2")
                 && std::arch::is_x86_feature_detected!("fma")
+                && std::arch::is_x86_feature_detected!("popcnt")
         }
         #[cfg(not(target_arch = "x86_64"))]
         {
             false
         }
+    }
+
+    /// For each mask of four lanes, the 32-bit lane indices that left-pack the 64-bit lanes
+    /// set in it (`vpermps` on four doubles seen as eight floats); the unused tail repeats
+    /// lane 0 (any in-range index will do: those slots are overwritten or masked).
+    #[cfg(target_arch = "x86_64")]
+    const PACK64: [[i32; 8]; 16] = {
+        let mut t = [[0i32; 8]; 16];
+        let mut m = 0;
+        while m < 16 {
+            let mut k = 0;
+            let mut l: i32 = 0;
+            while l < 4 {
+                if m & (1 << l) != 0 {
+                    t[m][2 * k] = 2 * l;
+                    t[m][2 * k + 1] = 2 * l + 1;
+                    k += 1;
+                }
+                l += 1;
+            }
+            m += 1;
+        }
+        t
+    };
+
+    /// As [`PACK64`] for four 32-bit lanes (`vpermilps`).
+    #[cfg(target_arch = "x86_64")]
+    const PACK32: [[i32; 4]; 16] = {
+        let mut t = [[0i32; 4]; 16];
+        let mut m = 0;
+        while m < 16 {
+            let mut k = 0;
+            let mut l: i32 = 0;
+            while l < 4 {
+                if m & (1 << l) != 0 {
+                    t[m][k] = l;
+                    k += 1;
+                }
+                l += 1;
+            }
+            m += 1;
+        }
+        t
+    };
+
+    /// The packed candidate fill of the lane pass: appends the candidates of the target's
+    /// runs (`block.runs`, from run `at.0` at entry `at.1`) within `r2max` of `xi` to the
+    /// block, four at a time, until the runs end or the block holds at least
+    /// [`super::LANE_BLOCK`] candidates; returns where it stopped (run, entry). Each chunk is
+    /// one distance test in packed arithmetic (the same IEEE operations, in the same order, as
+    /// [`super::LaneBlock::fill`]: `xi − (x_j + shift)`, then `((dx² + dy²) + dz²)`), a 4-bit
+    /// mask, and left-packing permutes from [`PACK64`]/[`PACK32`] that store the passing
+    /// candidates at slot `n` in stream order. The block then holds exactly what the scalar
+    /// fill would have put there.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and POPCNT ([`avx2`]), and the grid's padded copies must
+    /// hold `n + RUN_PADDING` entries (checked once per pass in `gather_lanes`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,popcnt")]
+    pub(super) unsafe fn fill_runs_avx2<V: super::Vector>(
+        block: &mut super::LaneBlock,
+        xi: V,
+        grid: &crate::neighbour::CellGrid<V>,
+        (mut r, mut s): (usize, usize),
+        r2max: f64,
+    ) -> (usize, usize) {
+        use core::arch::x86_64::*;
+        const { assert!(super::LANES == 4 && crate::neighbour::RUN_PADDING >= 4) };
+        let js = grid.cell_order_padded().as_ptr();
+        let mut xs = [js.cast::<f64>(); 3];
+        let mut xi_a = [_mm256_setzero_pd(); 3];
+        for a in 0..V::DIM {
+            xs[a] = grid.sorted_component(a).as_ptr();
+            xi_a[a] = _mm256_set1_pd(xi.get(a));
+        }
+        let lane = _mm256_set_epi64x(3, 2, 1, 0);
+        let r2max = _mm256_set1_pd(r2max);
+        let mut n = block.n;
+        let runs = block.runs.n.min(super::MAX_RUNS);
+        while r < runs {
+            let e = block.runs.end[r] as usize;
+            let mut sh = [_mm256_setzero_pd(); 3];
+            for a in 0..V::DIM {
+                sh[a] = _mm256_set1_pd(block.runs.shift[a][r]);
+            }
+            while s < e {
+                if n >= super::LANE_BLOCK {
+                    block.n = n;
+                    return (r, s);
+                }
+                // SAFETY: s < e ≤ n_particles, so the loads at s..s + 4 stay below
+                // n_particles + RUN_PADDING (the padded lengths); n < LANE_BLOCK, so the
+                // stores at n..n + 4 stay within LANE_SLOTS.
+                unsafe {
+                    let mut d = [_mm256_setzero_pd(); 3];
+                    for a in 0..V::DIM {
+                        let x = _mm256_loadu_pd(xs[a].add(s));
+                        d[a] = _mm256_sub_pd(xi_a[a], _mm256_add_pd(x, sh[a]));
+                    }
+                    let mut r2 = _mm256_mul_pd(d[0], d[0]);
+                    for da in d.iter().take(V::DIM).skip(1) {
+                        r2 = _mm256_add_pd(r2, _mm256_mul_pd(*da, *da));
+                    }
+                    let inside = _mm256_cmp_pd::<_CMP_LE_OQ>(r2, r2max);
+                    let in_run = _mm256_cmpgt_epi64(_mm256_set1_epi64x((e - s) as i64), lane);
+                    let mask = _mm256_movemask_pd(_mm256_and_pd(inside, _mm256_castsi256_pd(in_run))) as usize & 15;
+                    let p64 = _mm256_loadu_si256(PACK64[mask].as_ptr().cast());
+                    for a in 0..V::DIM {
+                        let v = _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(d[a]), p64));
+                        _mm256_storeu_pd(block.x[a].as_mut_ptr().add(n), v);
+                    }
+                    let v = _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(r2), p64));
+                    _mm256_storeu_pd(block.r2.as_mut_ptr().add(n), v);
+                    let j = _mm_loadu_ps(js.add(s).cast());
+                    let p32 = _mm_loadu_si128(PACK32[mask].as_ptr().cast());
+                    _mm_storeu_ps(block.j.as_mut_ptr().add(n).cast(), _mm_permutevar_ps(j, p32));
+                    n += (mask as u32).count_ones() as usize;
+                }
+                s += super::LANES;
+            }
+            r += 1;
+            if r < runs {
+                s = block.runs.start[r] as usize;
+            }
+        }
+        block.n = n;
+        (r, s)
     }
 
     /// [`super::LanePass::run`] compiled for AVX2 (its whole body is inlined here).

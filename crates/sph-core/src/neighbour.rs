@@ -121,6 +121,12 @@ impl Domain {
 /// Explained in [docs: neighbours.md §3](sph-docs:neighbours.html#3-storage-and-speed).
 pub const SUBDIVISION: usize = 2;
 
+/// Entries past the end of [`CellGrid::sorted_component`] and [`CellGrid::cell_order_padded`],
+/// so that a chunked reader of a run never reads out of bounds.
+///
+/// Explained in [docs: neighbours.md §3](sph-docs:neighbours.html#3-storage-and-speed).
+pub const RUN_PADDING: usize = 4;
+
 /// Relative slack on the radius when trimming the stencil, so that rounding in the cell
 /// geometry can only add a cell (whose candidates the distance test rejects), never drop one.
 const TRIM_SLACK: f64 = 1e-9;
@@ -152,6 +158,10 @@ pub struct CellGrid<V: Vector> {
     cell_start: Vec<u32>,
     entries: Vec<u32>,
     sorted_x: Vec<V>,
+    /// `sorted_x` component-wise, padded with [`RUN_PADDING`] zeros.
+    sorted_components: [Vec<f64>; 3],
+    /// `entries` padded with [`RUN_PADDING`] zeros.
+    entries_padded: Vec<u32>,
     cell_of: Vec<u32>,
     counts: Vec<u32>,
 }
@@ -281,6 +291,15 @@ impl<V: Vector> CellGrid<V> {
             self.sorted_x[*slot as usize] = x[k];
             *slot += 1;
         }
+        for a in 0..V::DIM {
+            let c = &mut self.sorted_components[a];
+            c.clear();
+            c.extend(self.sorted_x.iter().map(|p| p.get(a)));
+            c.resize(n + RUN_PADDING, 0.0);
+        }
+        self.entries_padded.clear();
+        self.entries_padded.extend_from_slice(&self.entries);
+        self.entries_padded.resize(n + RUN_PADDING, 0);
         Ok(())
     }
 
@@ -397,6 +416,19 @@ impl<V: Vector> CellGrid<V> {
     /// Positions in cell order (entry `k` is particle [`CellGrid::cell_order`]`[k]`).
     pub fn sorted_x(&self) -> &[V] {
         &self.sorted_x
+    }
+
+    /// Component `axis` (< the dimension) of [`CellGrid::sorted_x`], followed by
+    /// [`RUN_PADDING`] zeros, so that a run can be read in whole chunks of up to
+    /// [`RUN_PADDING`] entries (the reader masks the entries past the run's end).
+    pub fn sorted_component(&self, axis: usize) -> &[f64] {
+        &self.sorted_components[axis]
+    }
+
+    /// [`CellGrid::cell_order`] followed by [`RUN_PADDING`] zeros (as
+    /// [`CellGrid::sorted_component`]).
+    pub fn cell_order_padded(&self) -> &[u32] {
+        &self.entries_padded
     }
 
     /// Calls `f(j)` for every indexed particle in the cells that overlap the box

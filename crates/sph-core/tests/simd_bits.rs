@@ -1,6 +1,7 @@
 //! The AVX2 copy of the lane pair pass gives the same bits as the baseline copy.
 //!
-//! `gather_lanes` runs a copy of the pair pass compiled for AVX2 when the CPU has it. Both
+//! `gather_lanes` runs a copy of the pair pass compiled for AVX2 when the CPU has it, with a
+//! packed candidate fill (four distance tests at once, left-packed into the block). Both
 //! copies do the same IEEE operations in the same order (Rust never contracts a multiply and
 //! an add into an FMA by itself), so the rates must agree bit for bit; this test evaluates
 //! one right-hand side each way, in 2D (Wendland C2) and 3D (cubic spline), with the terms of
@@ -79,4 +80,15 @@ fn avx2_and_baseline_pair_passes_agree_bit_for_bit() {
     let (a, b) =
         (rates_bits::<DVec3, CubicSpline>(0.1, 1.73, true), rates_bits::<DVec3, CubicSpline>(0.1, 1.73, false));
     assert!(a == b, "3D: the AVX2 pass differs from the baseline pass");
+}
+
+/// With more than a block's worth of neighbours (the lane block holds 256 candidates; here
+/// h = 2.6 dx gives interior particles ≈ 590), the AVX2 fill overruns a full block by up to
+/// three candidates and carries them over after the flush; the chunks must stay aligned to
+/// the neighbour stream, so the bits still match the baseline pass.
+#[test]
+fn avx2_pass_with_more_neighbours_than_a_block_agrees_bit_for_bit() {
+    let (a, b) = (rates_bits::<DVec3, CubicSpline>(0.1, 2.6, true), rates_bits::<DVec3, CubicSpline>(0.1, 2.6, false));
+    assert_eq!(a.len(), b.len());
+    assert!(a == b, "3D, h = 2.6 dx: the AVX2 pass differs from the baseline pass");
 }
