@@ -250,22 +250,24 @@ pub fn gather_lanes<V, A, B, I, P, F>(
     let packed_fill = avx2 && padded;
     let pass =
         LanePass { nb, support, init: &init, pair, finish: &finish, packed_fill, _acc: core::marker::PhantomData };
-    let job = |(k, chunk): (usize, &mut [B])| {
-        let mut block = LaneBlock::new();
+    let job = |block: &mut LaneBlock, (k, chunk): (usize, &mut [B])| {
         if avx2 {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `simd::avx2()` checked at run time that the CPU has AVX2 and FMA.
             unsafe {
-                simd::run_avx2(&pass, &mut block, k * LANE_JOB, chunk)
+                simd::run_avx2(&pass, block, k * LANE_JOB, chunk)
             };
         } else {
-            pass.run(&mut block, k * LANE_JOB, chunk);
+            pass.run(block, k * LANE_JOB, chunk);
         }
     };
+    // One block (13 KiB, zeroed once) per serial run or rayon split, not per job: the block
+    // keeps no state between targets that matters (each target starts at n = 0).
     if out.len() < PARALLEL_THRESHOLD {
-        out.chunks_mut(LANE_JOB).enumerate().for_each(job);
+        let mut block = LaneBlock::new();
+        out.chunks_mut(LANE_JOB).enumerate().for_each(|item| job(&mut block, item));
     } else {
-        out.par_chunks_mut(LANE_JOB).enumerate().for_each(job);
+        out.par_chunks_mut(LANE_JOB).enumerate().for_each_init(LaneBlock::new, job);
     }
 }
 
