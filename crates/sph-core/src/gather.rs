@@ -5,7 +5,7 @@
 //! list, so the result is bitwise identical for any number of rayon threads.
 
 use crate::neighbour::CellGrid;
-use crate::terms::lanes::{LANES, Lane, LaneVector, select};
+use crate::terms::lanes::{LANES, Lane, LaneVector, lane_mask, select};
 use crate::vector::Vector;
 use rayon::prelude::*;
 
@@ -382,7 +382,7 @@ where
             // compiler rebuild a vector mask from bytes at every use.
             let mask: [u64; LANES] = core::array::from_fn(|l| {
                 let rmax = self.support * h[l];
-                0u64.wrapping_sub(u64::from((k0 + l < block.n) & (r2[l] <= rmax * rmax)))
+                lane_mask((k0 + l < block.n) & (r2[l] <= rmax * rmax))
             });
             let mut n = NeighbourLanes {
                 j: core::array::from_fn(|l| ((jj[l] as u64 & mask[l]) | (i as u64 & !mask[l])) as usize),
@@ -433,20 +433,25 @@ mod simd {
         }
     }
 
-    /// For each mask of four lanes, the 32-bit lane indices that left-pack the 64-bit lanes
-    /// set in it (`vpermps` on four doubles seen as eight floats); the unused tail repeats
-    /// lane 0 (any in-range index will do: those slots are overwritten or masked).
+    /// For each mask of four lanes, the indices that left-pack the lanes set in it, for lanes
+    /// of `N / 4` elements each: with `N = 8`, the 32-bit indices that move 64-bit lanes
+    /// (`vpermps` on four doubles seen as eight floats); with `N = 4`, 32-bit lanes
+    /// (`vpermilps`). The unused tail repeats element 0 (any in-range index will do: those
+    /// slots are overwritten or masked).
     #[cfg(target_arch = "x86_64")]
-    const PACK64: [[i32; 8]; 16] = {
-        let mut t = [[0i32; 8]; 16];
+    const fn left_pack<const N: usize>() -> [[i32; N]; 16] {
+        let per = N / 4;
+        let mut t = [[0i32; N]; 16];
         let mut m = 0;
         while m < 16 {
-            let mut k = 0;
-            let mut l: i32 = 0;
+            let (mut k, mut l) = (0, 0);
             while l < 4 {
                 if m & (1 << l) != 0 {
-                    t[m][2 * k] = 2 * l;
-                    t[m][2 * k + 1] = 2 * l + 1;
+                    let mut q = 0;
+                    while q < per {
+                        t[m][per * k + q] = (per * l + q) as i32;
+                        q += 1;
+                    }
                     k += 1;
                 }
                 l += 1;
@@ -454,27 +459,15 @@ mod simd {
             m += 1;
         }
         t
-    };
+    }
 
-    /// As [`PACK64`] for four 32-bit lanes (`vpermilps`).
+    /// [`left_pack`] for the separations and `r²` (64-bit lanes).
     #[cfg(target_arch = "x86_64")]
-    const PACK32: [[i32; 4]; 16] = {
-        let mut t = [[0i32; 4]; 16];
-        let mut m = 0;
-        while m < 16 {
-            let mut k = 0;
-            let mut l: i32 = 0;
-            while l < 4 {
-                if m & (1 << l) != 0 {
-                    t[m][k] = l;
-                    k += 1;
-                }
-                l += 1;
-            }
-            m += 1;
-        }
-        t
-    };
+    const PACK64: [[i32; 8]; 16] = left_pack::<8>();
+
+    /// [`left_pack`] for the neighbour indices (32-bit lanes).
+    #[cfg(target_arch = "x86_64")]
+    const PACK32: [[i32; 4]; 16] = left_pack::<4>();
 
     /// The packed candidate fill of the lane pass: appends the candidates of the target's
     /// runs (`block.runs`, from run `at.0` at entry `at.1`) within `r2max` of `xi` to the

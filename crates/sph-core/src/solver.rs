@@ -12,7 +12,7 @@ use crate::kernel::PairKernel;
 use crate::neighbour::{CellGrid, Domain};
 use crate::particles::{ParticleKind, Particles, PermuteScratch};
 use crate::shifting::ParticleShifting;
-use crate::terms::lanes::select;
+use crate::terms::lanes::{lane_mask, select};
 use crate::terms::{Fields, LANES, PairLanes, PairTerm, Rate, RateLanes};
 use crate::vector::{Matrix, Vector};
 use rayon::prelude::*;
@@ -960,8 +960,7 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPa
                 inv_rho_j[l] = *f.inv_rho.get_unchecked(j);
                 p_j[l] = *f.p.get_unchecked(j);
                 c_j[l] = *f.c.get_unchecked(j);
-                ghost_mask[l] =
-                    n.mask[l] & 0u64.wrapping_sub(u64::from(*f.kind.get_unchecked(j) == ParticleKind::Ghost));
+                ghost_mask[l] = n.mask[l] & lane_mask(*f.kind.get_unchecked(j) == ParticleKind::Ghost);
                 *f.v.get_unchecked(j)
             };
             for a in 0..V::DIM {

@@ -4,7 +4,7 @@
 //! Docs page `walls.md`, §9.
 
 use crate::error::WallError;
-use sph_core::terms::lanes::{LANES, Lane};
+use sph_core::terms::lanes::{LANES, Lane, lane_mask};
 use sph_core::terms::{Pair, PairLanes, PairTerm, Rate, RateLanes};
 use sph_core::{ParticleKind, Vector};
 
@@ -54,8 +54,7 @@ impl<V: Vector> PairTerm<V> for WallRepulsion {
     fn pair_lanes(&self, p: &PairLanes<'_, V>, acc: &mut RateLanes) {
         let r02 = self.r0 * self.r0;
         // Bit masks, not bools: they pack (see `PairLanes::mask`).
-        let on: [u64; LANES] =
-            core::array::from_fn(|l| p.ghost_mask[l] & 0u64.wrapping_sub(u64::from((p.r2[l] < r02) & (p.r2[l] > 0.0))));
+        let on: [u64; LANES] = core::array::from_fn(|l| p.ghost_mask[l] & lane_mask((p.r2[l] < r02) & (p.r2[l] > 0.0)));
         // Almost every chunk is out of range: one branch each.
         if on.iter().fold(0, |a, &o| a | o) == 0 {
             return;

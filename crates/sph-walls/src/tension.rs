@@ -12,7 +12,7 @@
 //! tension inside the fluid is physical). Compose it after [`sph_core::terms::Pressure`]
 //! with the same σ-form; it is off unless a scene adds it. Docs page `walls.md`.
 
-use sph_core::terms::lanes::{LANES, Lane};
+use sph_core::terms::lanes::{LANES, Lane, lane_mask};
 use sph_core::terms::{Pair, PairLanes, PairTerm, Rate, RateLanes, SigmaForm};
 use sph_core::{ParticleKind, Vector};
 
@@ -53,7 +53,7 @@ impl<V: Vector, S: SigmaForm> PairTerm<V> for NoWallTension<S> {
             let pj = p_j[l].min(0.0);
             let (wi, wj) = self.0.pressure_weights_inv(rho_i, rho_j[l], inv_i, inv_j[l]);
             s[l] = m_j[l] * (p_i * wi + pj * wj);
-            on[l] = ghost[l] & 0u64.wrapping_sub(u64::from(!((p_i == 0.0) & (pj == 0.0))));
+            on[l] = ghost[l] & lane_mask(!((p_i == 0.0) & (pj == 0.0)));
         }
         acc.add_dv_where::<V>(&on, &p.grad, &s);
     }

@@ -47,6 +47,14 @@ pub fn lane_dot<V: Vector>(a: &LaneVector, b: &LaneVector) -> Lane {
     s
 }
 
+/// The lane mask of a condition: all ones when it holds, zero otherwise (see [`select`]).
+///
+/// Explained in [docs: benchmarks.md, The hot path](sph-docs:benchmarks.html#the-hot-path).
+#[inline(always)]
+pub fn lane_mask(cond: bool) -> u64 {
+    0u64.wrapping_sub(u64::from(cond))
+}
+
 /// `a` where the lane's bit mask is set (all ones), else `b`: a select written as and/or on
 /// the bits, which the compiler packs without rebuilding a mask.
 ///
