@@ -95,17 +95,15 @@ impl<V: Vector> Block<V> {
 /// Invalid lanes (past the target's last neighbour, or outside `support · h_ij`) have
 /// `j = i`, `x_ij = 0` and `r2 = 0`: a pair of the target with itself at zero separation,
 /// whose contribution vanishes for every term that carries a factor `x_ij`, `v_ij` or a
-/// radial kernel gradient; other terms must check [`NeighbourLanes::valid`].
+/// radial kernel gradient; other terms must mask with [`NeighbourLanes::mask`].
 ///
 /// Explained in [docs: benchmarks.md, The hot path](sph-docs:benchmarks.html#the-hot-path).
 #[derive(Clone, Copy, Debug)]
 pub struct NeighbourLanes {
     /// Neighbour indices.
     pub j: [usize; LANES],
-    /// False for the padding lanes.
-    pub valid: [bool; LANES],
-    /// `valid` as a bit mask per lane (all ones or zero), for branch-free selects
-    /// ([`crate::terms::lanes::select`]).
+    /// All ones on the valid lanes, zero on the padding lanes: a bit mask for branch-free
+    /// selects ([`crate::terms::lanes::select`]).
     pub mask: [u64; LANES],
     /// `x_i − x_j` (nearest image), component-wise.
     pub x_ij: LaneVector,
@@ -386,7 +384,6 @@ where
             });
             let mut n = NeighbourLanes {
                 j: core::array::from_fn(|l| ((jj[l] as u64 & mask[l]) | (i as u64 & !mask[l])) as usize),
-                valid: core::array::from_fn(|l| mask[l] != 0),
                 mask,
                 x_ij: [[0.0; LANES]; 3],
                 r2: select(&mask, &r2, 0.0),

@@ -976,9 +976,7 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPa
         let lanes = PairLanes {
             i,
             j: n.j,
-            valid: n.valid,
             mask: n.mask,
-            ghost: core::array::from_fn(|l| ghost_mask[l] != 0),
             ghost_mask,
             x_ij: n.x_ij,
             r2: n.r2,

@@ -65,20 +65,12 @@ pub fn select(mask: &[u64; LANES], a: &Lane, b: f64) -> Lane {
     core::array::from_fn(|l| f64::from_bits((a[l].to_bits() & mask[l]) | (b & !mask[l])))
 }
 
-/// `v` where the lane is valid, else 0: what an invalid (padding) lane contributes.
-///
-/// Explained in [docs: benchmarks.md, The hot path](sph-docs:benchmarks.html#the-hot-path).
-#[inline(always)]
-pub fn masked(valid: &[bool; LANES], v: Lane) -> Lane {
-    core::array::from_fn(|l| if valid[l] { v[l] } else { 0.0 })
-}
-
 /// [`LANES`] interacting pairs of one target `i`, as the lane form of a term sees them.
 ///
 /// The invalid lanes (padding past the target's last pair) have `j = i` and
 /// `x_ij = v_ij = grad = 0`, `r2 = 0`: every term whose contribution carries one of those
 /// factors adds an exact zero there and needs no mask; a term that does not (a constant
-/// source, a non-radial kernel's self-interaction) must test [`PairLanes::valid`].
+/// source, a non-radial kernel's self-interaction) must mask with [`PairLanes::mask`].
 ///
 /// Explained in [docs: benchmarks.md, The hot path](sph-docs:benchmarks.html#the-hot-path).
 #[derive(Clone, Copy, Debug)]
@@ -87,10 +79,9 @@ pub struct PairLanes<'a, V: Vector> {
     pub i: usize,
     /// Neighbour indices (a padding lane holds some valid index).
     pub j: [usize; LANES],
-    /// False for padding lanes past the end of the target's pairs: they must add nothing.
-    pub valid: [bool; LANES],
-    /// `valid` as a bit mask per lane (all ones or zero), for [`select`]: cheaper than a
-    /// select on `valid` in packed code.
+    /// All ones on the valid lanes, zero on the padding lanes past the end of the target's
+    /// pairs (which must add nothing): a bit mask for [`select`], which packs where a select
+    /// on a `bool` array does not ([`PairLanes::is_valid`] reads one lane).
     pub mask: [u64; LANES],
     /// `x_i − x_j`.
     pub x_ij: LaneVector,
@@ -112,15 +103,20 @@ pub struct PairLanes<'a, V: Vector> {
     pub p_j: Lane,
     /// `c_j`.
     pub c_j: Lane,
-    /// Valid lanes whose neighbour is a ghost (boundary) particle.
-    pub ghost: [bool; LANES],
-    /// `ghost` as a bit mask per lane (as [`PairLanes::mask`]).
+    /// All ones on the valid lanes whose neighbour is a ghost (boundary) particle, zero
+    /// elsewhere (a bit mask, as [`PairLanes::mask`]).
     pub ghost_mask: [u64; LANES],
     /// The fields.
     pub f: &'a Fields<'a, V>,
 }
 
 impl<'a, V: Vector> PairLanes<'a, V> {
+    /// Whether lane `l` is a real pair (not padding).
+    #[inline(always)]
+    pub fn is_valid(&self, l: usize) -> bool {
+        self.mask[l] != 0
+    }
+
     /// `s[j]` for every lane (for fields the struct does not carry already).
     #[inline(always)]
     pub fn gather(&self, s: &[f64]) -> Lane {

@@ -132,7 +132,7 @@ pub trait PairTerm<V: Vector>: Copy + Send + Sync + core::fmt::Debug {
     #[inline(always)]
     fn pair_lanes(&self, p: &PairLanes<'_, V>, acc: &mut RateLanes) {
         for l in 0..LANES {
-            if p.valid[l] {
+            if p.is_valid(l) {
                 let mut r = acc.lane::<V>(l);
                 self.pair(&p.pair(l), &mut r);
                 acc.set_lane(l, r);
