@@ -139,6 +139,47 @@ fn floor_to_isize(x: f64) -> isize {
     t - isize::from((t as f64) > x)
 }
 
+/// Below this many particles the counting sort runs as one part (thread start-up dominates).
+const PARALLEL_SORT_MIN: usize = 8192;
+
+/// Most parts of the parallel counting sort (each keeps one count per cell).
+const MAX_SORT_PARTS: usize = 16;
+
+/// A slice that parallel jobs write at disjoint indices (the counting sort's scatter).
+struct DisjointWrites<T> {
+    ptr: *mut T,
+    len: usize,
+}
+
+// SAFETY: the jobs only write through it, at indices no two jobs share (the caller's
+// contract on `write`), and the borrow it came from outlives them.
+unsafe impl<T: Send> Sync for DisjointWrites<T> {}
+
+impl<T> DisjointWrites<T> {
+    fn new(s: &mut [T]) -> Self {
+        Self { ptr: s.as_mut_ptr(), len: s.len() }
+    }
+
+    /// Writes `v` at `k` (ignored past the end).
+    ///
+    /// # Safety
+    /// No other job may write or read index `k` while the slice is shared.
+    #[inline(always)]
+    unsafe fn write(&self, k: usize, v: T) {
+        if k < self.len {
+            // SAFETY: in bounds (checked above); no other job touches index k (the caller).
+            unsafe { self.ptr.add(k).write(v) };
+        }
+    }
+}
+
+/// The outputs of the counting sort's scatter.
+struct SortOutputs<V> {
+    entries: DisjointWrites<u32>,
+    sorted_x: DisjointWrites<V>,
+    components: [DisjointWrites<f64>; 3],
+}
+
 /// Upper bound on the number of cells, relative to the particle count (plus a floor), so a
 /// runaway particle gives an error instead of an enormous allocation.
 const CELLS_PER_PARTICLE_LIMIT: u64 = 64;
@@ -156,11 +197,10 @@ pub struct CellGrid<V: Vector> {
     lengths: [f64; 3],
     periodic: [bool; 3],
     cell_start: Vec<u32>,
-    entries: Vec<u32>,
     sorted_x: Vec<V>,
     /// `sorted_x` component-wise, padded with [`RUN_PADDING`] zeros.
     sorted_components: [Vec<f64>; 3],
-    /// `entries` padded with [`RUN_PADDING`] zeros.
+    /// The cell order, padded with [`RUN_PADDING`] zeros.
     entries_padded: Vec<u32>,
     cell_of: Vec<u32>,
     counts: Vec<u32>,
@@ -182,7 +222,7 @@ impl<V: Vector> CellGrid<V> {
     }
     /// Particle indices in cell order (a permutation of `0..n`).
     pub fn cell_order(&self) -> &[u32] {
-        &self.entries
+        &self.entries_padded[..self.sorted_x.len()]
     }
 
     /// Builds the cell list for positions `x` and search radius `radius` (> 0).
@@ -272,35 +312,89 @@ impl<V: Vector> CellGrid<V> {
         cell_of.par_iter_mut().zip(x.par_iter()).for_each(|(c, p)| *c = grid.cell_index(*p) as u32);
         self.cell_of = cell_of;
 
-        // Stable counting sort (serial: deterministic, O(n)).
-        self.counts.clear();
-        self.counts.resize(ncells + 1, 0);
-        for &c in &self.cell_of {
-            self.counts[c as usize + 1] += 1;
-        }
-        for k in 0..ncells {
-            self.counts[k + 1] += self.counts[k];
-        }
-        self.cell_start.clear();
-        self.cell_start.extend_from_slice(&self.counts);
-        self.entries.resize(n, 0);
-        self.sorted_x.resize(n, V::zero());
-        for (k, &c) in self.cell_of.iter().enumerate() {
-            let slot = &mut self.counts[c as usize];
-            self.entries[*slot as usize] = k as u32;
-            self.sorted_x[*slot as usize] = x[k];
-            *slot += 1;
-        }
-        for a in 0..V::DIM {
-            let c = &mut self.sorted_components[a];
-            c.clear();
-            c.extend(self.sorted_x.iter().map(|p| p.get(a)));
-            c.resize(n + RUN_PADDING, 0.0);
-        }
-        self.entries_padded.clear();
-        self.entries_padded.extend_from_slice(&self.entries);
-        self.entries_padded.resize(n + RUN_PADDING, 0);
+        self.counting_sort(x, ncells);
         Ok(())
+    }
+
+    /// The stable counting sort of the particles by cell: `cell_start`, the cell order, and
+    /// the sorted positions (whole and component-wise, padded).
+    ///
+    /// A stable sort has one result, so splitting it changes nothing: each of `parts`
+    /// consecutive index ranges counts its cells in parallel; in every cell, a part's slots
+    /// follow those of the parts before it (the one serial pass, over the cells); then the
+    /// parts write their particles to those slots in parallel, in index order. The result
+    /// is bitwise the same for any number of threads (test
+    /// `neighbour::tests::parallel_counting_sort_matches_the_serial_one`).
+    fn counting_sort(&mut self, x: &[V], ncells: usize) {
+        let n = x.len();
+        let parts = if n < PARALLEL_SORT_MIN { 1 } else { rayon::current_num_threads().clamp(1, MAX_SORT_PARTS) };
+        let len = n.div_ceil(parts).max(1);
+        let parts = n.div_ceil(len).max(1);
+        self.counts.resize(parts * ncells, 0);
+        self.counts.par_chunks_mut(ncells).zip(self.cell_of.par_chunks(len)).for_each(|(counts, cells)| {
+            counts.fill(0);
+            for &c in cells {
+                // c < ncells (cell_index clamps every axis to the grid).
+                if let Some(k) = counts.get_mut(c as usize) {
+                    *k += 1;
+                }
+            }
+        });
+        // Where each part's slots in each cell start (in place of its count).
+        self.cell_start.resize(ncells + 1, 0);
+        let mut next = 0u32;
+        for c in 0..ncells {
+            self.cell_start[c] = next;
+            for p in 0..parts {
+                let k = &mut self.counts[p * ncells + c];
+                let count = *k;
+                *k = next;
+                next += count;
+            }
+        }
+        self.cell_start[ncells] = next;
+
+        self.sorted_x.resize(n, V::zero());
+        self.entries_padded.resize(n + RUN_PADDING, 0);
+        self.entries_padded[n..].fill(0);
+        for a in 0..3 {
+            let c = &mut self.sorted_components[a];
+            if a < V::DIM {
+                c.resize(n + RUN_PADDING, 0.0);
+                c[n..].fill(0.0);
+            } else {
+                c.clear();
+            }
+        }
+        let out = SortOutputs {
+            entries: DisjointWrites::new(&mut self.entries_padded[..n]),
+            sorted_x: DisjointWrites::new(&mut self.sorted_x),
+            components: [0, 1, 2].map(|a| {
+                let c = &mut self.sorted_components[a];
+                let m = c.len().min(n);
+                DisjointWrites::new(&mut c[..m])
+            }),
+        };
+        self.counts.par_chunks_mut(ncells).zip(self.cell_of.par_chunks(len)).enumerate().for_each(
+            |(p, (slots, cells))| {
+                for (k, &c) in (p * len..).zip(cells) {
+                    let Some(slot) = slots.get_mut(c as usize) else { continue };
+                    let at = *slot as usize;
+                    *slot += 1;
+                    let xk = x[k];
+                    // SAFETY: the slots of the parts are disjoint (the pass above gave each
+                    // part and cell its own range of `count` slots, all below n), and each
+                    // slot is written once: no two jobs write the same entry.
+                    unsafe {
+                        out.entries.write(at, k as u32);
+                        out.sorted_x.write(at, xk);
+                        for a in 0..V::DIM {
+                            out.components[a].write(at, xk.get(a));
+                        }
+                    }
+                }
+            },
+        );
     }
 
     #[inline(always)]
@@ -435,7 +529,7 @@ impl<V: Vector> CellGrid<V> {
     /// `[lo, hi]` (clamped to the grid); the caller does the exact test. Costs the cells and
     /// particles near the box, not the whole set: used to find the particles near a wall.
     pub fn for_each_in_box(&self, lo: V, hi: V, mut f: impl FnMut(usize)) {
-        if self.entries.is_empty() {
+        if self.sorted_x.is_empty() {
             return;
         }
         let mut c0 = [0usize; 3];
@@ -459,7 +553,7 @@ impl<V: Vector> CellGrid<V> {
             for cy in c0[1]..=c1[1] {
                 let row = (cz * self.dims[1] + cy) * self.dims[0];
                 let (s, e) = (self.cell_start[row + c0[0]] as usize, self.cell_start[row + c1[0] + 1] as usize);
-                for &j in &self.entries[s..e] {
+                for &j in &self.cell_order()[s..e] {
                     f(j as usize);
                 }
             }
@@ -469,7 +563,7 @@ impl<V: Vector> CellGrid<V> {
     #[inline(always)]
     fn scan(&self, s: usize, e: usize, xi: V, shift: V, r2max: f64, f: &mut impl FnMut(usize, V, f64)) {
         let xs = &self.sorted_x[s..e];
-        let js = &self.entries[s..e];
+        let js = &self.cell_order()[s..e];
         for (xj, &j) in xs.iter().zip(js) {
             let d = xi - (*xj + shift);
             let r2 = d.norm2();
@@ -499,6 +593,51 @@ impl<V: Vector> CellGrid<V> {
 mod tests {
     use super::*;
     use glam::DVec2;
+
+    /// The parallel counting sort (one part per thread above `PARALLEL_SORT_MIN`) gives the
+    /// stable order of a reference sort by cell, and the same bits, on any number of threads.
+    #[test]
+    fn parallel_counting_sort_matches_the_serial_one() {
+        // A scrambled cloud (a fixed linear congruential sequence), larger than the serial
+        // threshold, with many particles per cell so that the stable order matters.
+        let n = 3 * PARALLEL_SORT_MIN + 17;
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let x: Vec<DVec2> = (0..n).map(|_| DVec2::new(3.0 * next(), 2.0 * next())).collect();
+        let build = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut g = CellGrid::<DVec2>::new();
+                g.build(&x, 0.05, &Domain::OPEN).unwrap();
+                g
+            })
+        };
+        let one = build(1);
+        let mut reference: Vec<u32> = (0..n as u32).collect();
+        reference.sort_by_key(|&k| one.cell_index(x[k as usize]));
+        assert_eq!(one.cell_order(), &reference[..]);
+        for threads in [2, 3, 5] {
+            let g = build(threads);
+            assert_eq!(g.cell_order(), one.cell_order(), "{threads} threads");
+            assert_eq!(g.cell_start, one.cell_start, "{threads} threads");
+            assert_eq!(g.cell_order_padded(), one.cell_order_padded(), "{threads} threads");
+            for a in 0..2 {
+                let bits = |g: &CellGrid<DVec2>| g.sorted_component(a).iter().map(|c| c.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&g), bits(&one), "{threads} threads, axis {a}");
+            }
+            let sorted: Vec<DVec2> = g.cell_order().iter().map(|&k| x[k as usize]).collect();
+            assert_eq!(g.sorted_x(), &sorted[..]);
+        }
+        // Each cell's run holds exactly its particles.
+        for (c, w) in one.cell_start.windows(2).enumerate() {
+            for &k in &one.cell_order()[w[0] as usize..w[1] as usize] {
+                assert_eq!(one.cell_index(x[k as usize]), c);
+            }
+        }
+    }
 
     #[test]
     fn periodic_box_too_small_is_an_error() {

@@ -644,42 +644,41 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         let cont = T::INTEGRATES_DENSITY;
         let energy = E::NEEDS_ENERGY;
         let s = &mut self.scratch;
-        s.v0.resize(nf, V::zero());
-        s.rho0.resize(nf, 0.0);
-        s.u0.resize(nf, 0.0);
         let p = &mut self.particles;
         // Kick, drift, and predict the end-of-step velocity/density for the evaluation.
-        for k in 0..nf {
-            let r = self.rates[k];
-            let mut vh = p.v[k] + r.dv * half;
-            let mut x = dom.wrap(p.x[k] + vh * dt);
-            let mut v = vh + r.dv * half;
-            dom.reflect(&mut x, &mut [&mut vh, &mut v]);
-            s.v0[k] = vh;
-            p.x[k] = x;
-            p.v[k] = v;
+        let state = StepState::of(&mut p.x, &mut p.v, &mut p.rho, &mut p.u, nf);
+        let start = StepState::of(&mut s.x0, &mut s.v0, &mut s.rho0, &mut s.u0, nf);
+        par_particles(state, start, &self.rates, |x, v, rho, u, (_, vh0, rho0, u0), r| {
+            let mut vh = *v + r.dv * half;
+            let mut xn = dom.wrap(*x + vh * dt);
+            let mut vn = vh + r.dv * half;
+            dom.reflect(&mut xn, &mut [&mut vh, &mut vn]);
+            *vh0 = vh;
+            *x = xn;
+            *v = vn;
             if cont {
-                s.rho0[k] = p.rho[k] + r.drho * half;
-                p.rho[k] = s.rho0[k] + r.drho * half;
+                *rho0 = *rho + r.drho * half;
+                *rho = *rho0 + r.drho * half;
             }
             if energy {
-                s.u0[k] = p.u[k] + r.du * half;
-                p.u[k] = s.u0[k] + r.du * half;
+                *u0 = *u + r.du * half;
+                *u = *u0 + r.du * half;
             }
-        }
+        });
         self.evaluate()?;
         let p = &mut self.particles;
-        let s = &self.scratch;
-        for k in 0..nf {
-            let r = self.rates[k];
-            p.v[k] = s.v0[k] + r.dv * half;
+        let s = &mut self.scratch;
+        let state = StepState::of(&mut p.x, &mut p.v, &mut p.rho, &mut p.u, nf);
+        let start = StepState::of(&mut s.x0, &mut s.v0, &mut s.rho0, &mut s.u0, nf);
+        par_particles(state, start, &self.rates, |_, v, rho, u, (_, v0, rho0, u0), r| {
+            *v = *v0 + r.dv * half;
             if cont {
-                p.rho[k] = s.rho0[k] + r.drho * half;
+                *rho = *rho0 + r.drho * half;
             }
             if energy {
-                p.u[k] = s.u0[k] + r.du * half;
+                *u = *u0 + r.du * half;
             }
-        }
+        });
         // The rates were evaluated at the predicted state; keep them as the next step's
         // first kick (one evaluation per step).
         Ok(())
@@ -702,43 +701,45 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
             s.rho0.extend_from_slice(&p.rho[..nf]);
             s.u0.clear();
             s.u0.extend_from_slice(&p.u[..nf]);
-            for k in 0..nf {
-                let r = self.rates[k];
-                let mut x = dom.wrap(p.x[k] + p.v[k] * half);
-                let mut v = p.v[k] + r.dv * half;
+            let state = StepState::of(&mut p.x, &mut p.v, &mut p.rho, &mut p.u, nf);
+            let start = StepState::of(&mut s.x0, &mut s.v0, &mut s.rho0, &mut s.u0, nf);
+            par_particles(state, start, &self.rates, |x, v, rho, u, (x0, v0, _, _), r| {
+                let mut xn = dom.wrap(*x + *v * half);
+                let mut vn = *v + r.dv * half;
                 // A particle the predictor carries across a reflecting plane is evaluated at
                 // its mirror image; mirror its start state too, so the corrector drifts it
                 // from there with the (mirrored) midpoint velocity.
-                mirror_start(&dom, x, &mut s.x0[k], &mut s.v0[k]);
-                dom.reflect(&mut x, &mut [&mut v]);
-                p.x[k] = x;
-                p.v[k] = v;
+                mirror_start(&dom, xn, x0, v0);
+                dom.reflect(&mut xn, &mut [&mut vn]);
+                *x = xn;
+                *v = vn;
                 if cont {
-                    p.rho[k] += r.drho * half;
+                    *rho += r.drho * half;
                 }
                 if energy {
-                    p.u[k] += r.du * half;
+                    *u += r.du * half;
                 }
-            }
+            });
         }
         self.evaluate()?;
-        let s = &self.scratch;
+        let s = &mut self.scratch;
         let p = &mut self.particles;
-        for k in 0..nf {
-            let r = self.rates[k];
+        let state = StepState::of(&mut p.x, &mut p.v, &mut p.rho, &mut p.u, nf);
+        let start = StepState::of(&mut s.x0, &mut s.v0, &mut s.rho0, &mut s.u0, nf);
+        par_particles(state, start, &self.rates, |x, v, rho, u, (x0, v0, rho0, u0), r| {
             // Midpoint rule: the drift uses the midpoint velocity.
-            let mut x = dom.wrap(s.x0[k] + p.v[k] * dt);
-            let mut v = s.v0[k] + r.dv * dt;
-            dom.reflect(&mut x, &mut [&mut v]);
-            p.x[k] = x;
-            p.v[k] = v;
+            let mut xn = dom.wrap(*x0 + *v * dt);
+            let mut vn = *v0 + r.dv * dt;
+            dom.reflect(&mut xn, &mut [&mut vn]);
+            *x = xn;
+            *v = vn;
             if cont {
-                p.rho[k] = s.rho0[k] + r.drho * dt;
+                *rho = *rho0 + r.drho * dt;
             }
             if energy {
-                p.u[k] = s.u0[k] + r.du * dt;
+                *u = *u0 + r.du * dt;
             }
-        }
+        });
         self.rates_valid = false;
         Ok(())
     }
@@ -1009,6 +1010,63 @@ fn mirror_start<V: Vector>(dom: &Domain, x: V, x0: &mut V, v0: &mut V) {
             v0.set(a, -v0.get(a));
         }
     }
+}
+
+/// The per-particle state an integrator updates: position, velocity, density, energy (the
+/// first `nf` entries, the fluid).
+struct StepState<'a, V> {
+    x: &'a mut [V],
+    v: &'a mut [V],
+    rho: &'a mut [f64],
+    u: &'a mut [f64],
+}
+
+impl<'a, V: Vector> StepState<'a, V> {
+    /// The first `nf` entries of each field; a field shorter than that (a start-of-step copy
+    /// the integrator does not use) is grown to `nf` first, so every field has `nf` entries.
+    fn of(x: &'a mut Vec<V>, v: &'a mut Vec<V>, rho: &'a mut Vec<f64>, u: &'a mut Vec<f64>, nf: usize) -> Self {
+        for f in [&mut *x, &mut *v] {
+            if f.len() < nf {
+                f.resize(nf, V::zero());
+            }
+        }
+        for f in [&mut *rho, &mut *u] {
+            if f.len() < nf {
+                f.resize(nf, 0.0);
+            }
+        }
+        Self { x: &mut x[..nf], v: &mut v[..nf], rho: &mut rho[..nf], u: &mut u[..nf] }
+    }
+}
+
+/// Particles per rayon job of the integrators' loops.
+const STEP_CHUNK: usize = 2048;
+
+/// `f(x, v, ρ, u, (x0, v0, ρ0, u0), rate)` for every fluid particle, in parallel: an
+/// element-wise update (each particle writes only its own entries), so the result does not
+/// depend on the thread count.
+fn par_particles<V: Vector>(
+    state: StepState<'_, V>,
+    start: StepState<'_, V>,
+    rates: &[Rate<V>],
+    f: impl Fn(&mut V, &mut V, &mut f64, &mut f64, (&mut V, &mut V, &mut f64, &mut f64), Rate<V>) + Sync,
+) {
+    let c = STEP_CHUNK;
+    state
+        .x
+        .par_chunks_mut(c)
+        .zip(state.v.par_chunks_mut(c))
+        .zip(state.rho.par_chunks_mut(c).zip(state.u.par_chunks_mut(c)))
+        .zip(start.x.par_chunks_mut(c).zip(start.v.par_chunks_mut(c)))
+        .zip(start.rho.par_chunks_mut(c).zip(start.u.par_chunks_mut(c)))
+        .zip(rates.par_chunks(c))
+        .for_each(|(((((x, v), (rho, u)), (x0, v0)), (rho0, u0)), r)| {
+            let start = x0.iter_mut().zip(v0.iter_mut()).zip(rho0.iter_mut().zip(u0.iter_mut()));
+            let own = x.iter_mut().zip(v.iter_mut()).zip(rho.iter_mut().zip(u.iter_mut()));
+            for ((((x, v), (rho, u)), ((x0, v0), (rho0, u0))), r) in own.zip(start).zip(r) {
+                f(x, v, rho, u, (x0, v0, rho0, u0), *r);
+            }
+        });
 }
 
 /// Per-particle sums of the shifting pass.

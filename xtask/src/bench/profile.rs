@@ -45,6 +45,20 @@ where
         t.evaluations,
         n as f64 * nbrs * t.evaluations as f64
     );
+    // Wall time of the measured steps, split by phase (the figures to compare between two
+    // binaries run alternately; callgrind's instruction counts are the steadier measure).
+    let total = t.total().as_secs_f64();
+    let ms = |d: std::time::Duration| 1e3 * d.as_secs_f64() / steps.max(1) as f64;
+    eprintln!(
+        "{name}: {:.3} M particle-steps/s; per step {:.3} ms: pairs {:.3}, neighbours {:.3}, ghosts {:.3}, density+EOS {:.3}, other {:.3}",
+        n as f64 * steps as f64 / total / 1e6,
+        ms(t.total()),
+        ms(t.pairs),
+        ms(t.neighbours),
+        ms(t.ghosts),
+        ms(t.density),
+        ms(t.other)
+    );
     Ok(())
 }
 
