@@ -51,14 +51,14 @@ pub trait Kernel: Copy + Default + Send + Sync + core::fmt::Debug + 'static {
     #[inline(always)]
     fn value<V: Vector>(r: f64, h: f64) -> f64 {
         let inv_h = 1.0 / h;
-        Self::normalisation(V::DIM) * inv_h.powi(V::DIM as i32) * Self::shape(r * inv_h, V::DIM)
+        Self::normalisation(V::DIM) * powi_by_squaring(inv_h, V::DIM) * Self::shape(r * inv_h, V::DIM)
     }
 
     /// Radial derivative `∂W/∂r`.
     #[inline(always)]
     fn dw_dr<V: Vector>(r: f64, h: f64) -> f64 {
         let inv_h = 1.0 / h;
-        Self::normalisation(V::DIM) * inv_h.powi(V::DIM as i32 + 1) * Self::shape_derivative(r * inv_h, V::DIM)
+        Self::normalisation(V::DIM) * powi_by_squaring(inv_h, V::DIM + 1) * Self::shape_derivative(r * inv_h, V::DIM)
     }
 
     /// $F(r) = \frac{1}{r} \frac{\partial W}{\partial r} = \sigma_d h^{-(d+2)} f^\prime(q)/q$, so that
@@ -68,7 +68,7 @@ pub trait Kernel: Copy + Default + Send + Sync + core::fmt::Debug + 'static {
     #[inline(always)]
     fn gradient_factor<V: Vector>(r: f64, h: f64) -> f64 {
         let inv_h = 1.0 / h;
-        Self::normalisation(V::DIM) * inv_h.powi(V::DIM as i32 + 2) * Self::shape_derivative_over_q(r * inv_h, V::DIM)
+        Self::normalisation(V::DIM) * powi_by_squaring(inv_h, V::DIM + 2) * Self::shape_derivative_over_q(r * inv_h, V::DIM)
     }
 
     /// `f'(q)/q`, finite at `q = 0` where the gradient `x_ij f'(q)/q` vanishes with `x_ij`.
@@ -90,6 +90,27 @@ pub trait Kernel: Copy + Default + Send + Sync + core::fmt::Debug + 'static {
     #[inline(always)]
     fn radius(h: f64) -> f64 {
         Self::SUPPORT * h
+    }
+}
+
+/// `x^n` by binary exponentiation (square, and multiply in at each set bit, from the lowest):
+/// the products, in the order, that `f64::powi` with a constant exponent compiles to (LLVM
+/// expands a constant `powi` so, and compiler-rt's `__powidf2` computes the same products),
+/// so the bits are the same. Written out because a loop over lanes calling `powi` is not
+/// vectorised (the intrinsic is expanded lane by lane, after the vectoriser has run), while
+/// these multiplications are (test `kernel::tests::powi_by_squaring_is_powi`).
+#[inline(always)]
+pub(crate) fn powi_by_squaring(mut x: f64, mut n: usize) -> f64 {
+    let mut r = 1.0;
+    loop {
+        if n & 1 == 1 {
+            r *= x;
+        }
+        n >>= 1;
+        if n == 0 {
+            return r;
+        }
+        x *= x;
     }
 }
 
@@ -275,6 +296,19 @@ mod tests {
                 let d = K::shape_derivative(q, dim);
                 assert!((fd - d).abs() < 1e-6 * (1.0 + d.abs()), "{} q={q} {fd} {d}", K::NAME);
             }
+        }
+    }
+
+    /// The hand-written power gives the bits of `powi` for the exponents the kernels use
+    /// (and a few more), over a range of magnitudes.
+    #[test]
+    fn powi_by_squaring_is_powi() {
+        let mut x = 1.0e-3_f64;
+        while x < 1.0e3 {
+            for n in 0..=9usize {
+                assert_eq!(powi_by_squaring(x, n).to_bits(), x.powi(n as i32).to_bits(), "{x}^{n}");
+            }
+            x *= 1.37;
         }
     }
 
