@@ -773,6 +773,24 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         let p = &self.particles;
         let nf = p.n_fluid();
         let hl = self.config.health;
+        // The common case first: one branch-free pass (packed compares, no early exit) that
+        // says whether any particle is at fault; the search for the first one runs only then.
+        // It was 4–5% of a 2D step as a per-particle search with a branch per check.
+        let healthy = p.x[..nf]
+            .par_chunks(HEALTH_CHUNK)
+            .zip(p.v[..nf].par_chunks(HEALTH_CHUNK))
+            .zip(p.rho[..nf].par_chunks(HEALTH_CHUNK))
+            .zip(p.p[..nf].par_chunks(HEALTH_CHUNK).zip(p.u[..nf].par_chunks(HEALTH_CHUNK)))
+            .all(|(((x, v), rho), (pr, u))| {
+                let mut ok = true;
+                for ((((x, v), &rho), &pr), &u) in x.iter().zip(v).zip(rho).zip(pr).zip(u) {
+                    ok &= particle_ok::<V, E>(*x, *v, rho, pr, u, &hl);
+                }
+                ok
+            });
+        if healthy {
+            return Ok(());
+        }
         let bad = (0..nf).into_par_iter().find_first(|&k| self.particle_fault(k, &hl).is_some());
         if let Some(k) = bad {
             let (field, value, reason) = self.particle_fault(k, &hl).unwrap_or(("?", f64::NAN, "?"));
@@ -1010,6 +1028,30 @@ fn mirror_start<V: Vector>(dom: &Domain, x: V, x0: &mut V, v0: &mut V) {
             v0.set(a, -v0.get(a));
         }
     }
+}
+
+/// Particles per rayon job of the health check's fast pass.
+const HEALTH_CHUNK: usize = 4096;
+
+/// Whether a particle passes every check of [`Solver::particle_fault`] (the same expressions,
+/// combined without branches so that a loop over particles vectorises).
+#[inline(always)]
+fn particle_ok<V: Vector, E: EquationOfState>(x: V, v: V, rho: f64, p: f64, u: f64, hl: &HealthLimits) -> bool {
+    let mut ok = rho.is_finite() & (rho > 0.0) & p.is_finite();
+    for a in 0..V::DIM {
+        ok &= x.get(a).is_finite() & v.get(a).is_finite();
+    }
+    if E::NEEDS_ENERGY {
+        ok &= u.is_finite();
+    }
+    if let Some((rho_ref, lo, hi)) = hl.density_band {
+        let r = rho / rho_ref;
+        ok &= !(r < lo || r > hi);
+    }
+    if let Some(vmax) = hl.max_speed {
+        ok &= !(v.norm() > vmax);
+    }
+    ok
 }
 
 /// The per-particle state an integrator updates: position, velocity, density, energy (the

@@ -350,3 +350,59 @@ fn unusable_time_step() {
     assert!(matches!(err, SphError::BadTimeStep { .. }), "{err:?}");
     assert_display(&err, &["time step"]);
 }
+
+/// Regression for the branch-free fast pass of `check_health`: every check it combines
+/// still reports the offending particle and field, in any chunk of the pass (the set spans
+/// several of its 4096-particle chunks), and the lowest index wins when two are at fault.
+#[test]
+fn every_health_check_is_caught_by_the_fast_pass() {
+    let pts = lattice::regular(DVec2::ZERO, DVec2::new(1.0, 1.0), 0.01).unwrap();
+    assert!(pts.len() > 2 * 4096, "{} particles: not enough for several chunks", pts.len());
+    let init: Vec<_> = pts.iter().map(|&x| ParticleInit { x, m: 0.1, rho: 1000.0, h: 0.013, ..good2() }).collect();
+    let cfg = SolverConfig {
+        health: HealthLimits { density_band: Some((1000.0, 0.5, 2.0)), max_speed: Some(10.0) },
+        resort_interval: 0,
+        ..SolverConfig::default()
+    };
+    let fresh = || -> TestSolver {
+        Solver::new(
+            Particles::from_init(&init).unwrap(),
+            cfg,
+            Tait::new(1000.0, 10.0, 7.0, 0.0).unwrap(),
+            (Pressure::<_, false>(SigmaTwo),),
+            NoGhosts,
+        )
+        .unwrap()
+    };
+    assert!(fresh().check_health().is_ok());
+    type Corrupt = fn(&mut Particles<DVec2>, usize);
+    let cases: [(&str, Corrupt); 8] = [
+        ("x", |p, k| p.x[k].y = f64::NAN),
+        ("v", |p, k| p.v[k].x = f64::INFINITY),
+        ("rho", |p, k| p.rho[k] = -1.0),
+        ("rho", |p, k| p.rho[k] = f64::NAN),
+        ("p", |p, k| p.p[k] = f64::NAN),
+        ("rho", |p, k| p.rho[k] = 2500.0),
+        ("rho", |p, k| p.rho[k] = 400.0),
+        ("v", |p, k| p.v[k] = DVec2::new(0.0, -11.0)),
+    ];
+    for (field, corrupt) in cases {
+        for k in [0, 4095, 4096, pts.len() - 1] {
+            let mut s = fresh();
+            let id = s.particles().id[k];
+            corrupt(s.particles_mut(), k);
+            match s.check_health().unwrap_err() {
+                SphError::Diverged { id: i, field: f, .. } => {
+                    assert_eq!((i, f), (id, field), "particle {k}");
+                }
+                other => panic!("{other:?}"),
+            }
+        }
+    }
+    // Two at fault: the lower index is reported.
+    let mut s = fresh();
+    let id = s.particles().id[5000];
+    s.particles_mut().rho[7000] = f64::NAN;
+    s.particles_mut().v[5000].x = 20.0;
+    assert!(matches!(s.check_health().unwrap_err(), SphError::Diverged { id: i, field: "v", .. } if i == id));
+}

@@ -68,7 +68,9 @@ pub trait Kernel: Copy + Default + Send + Sync + core::fmt::Debug + 'static {
     #[inline(always)]
     fn gradient_factor<V: Vector>(r: f64, h: f64) -> f64 {
         let inv_h = 1.0 / h;
-        Self::normalisation(V::DIM) * powi_by_squaring(inv_h, V::DIM + 2) * Self::shape_derivative_over_q(r * inv_h, V::DIM)
+        Self::normalisation(V::DIM)
+            * powi_by_squaring(inv_h, V::DIM + 2)
+            * Self::shape_derivative_over_q(r * inv_h, V::DIM)
     }
 
     /// `f'(q)/q`, finite at `q = 0` where the gradient `x_ij f'(q)/q` vanishes with `x_ij`.
