@@ -131,11 +131,16 @@ pub const RUN_PADDING: usize = 4;
 /// geometry can only add a cell (whose candidates the distance test rejects), never drop one.
 const TRIM_SLACK: f64 = 1e-9;
 
-/// `⌊x⌋` as an integer without the `floor` library call (baseline x86-64 has no rounding
-/// instruction, so `f64::floor` is a function call); exact for `|x| < 2^52`.
+/// `⌊x⌋` clamped to `[lo, hi]` (`|lo|, |hi| < 2^52`), as an integer: without the `floor`
+/// library call (baseline x86-64 has no rounding instruction, so `f64::floor` is a function
+/// call) and without the range checks of a saturating `as` cast (the value is clamped
+/// first, so the unchecked conversion is in range; NaN clamps to `lo`).
 #[inline(always)]
-fn floor_to_isize(x: f64) -> isize {
-    let t = x as isize;
+fn floor_clamped(x: f64, lo: isize, hi: isize) -> isize {
+    let x = x.max(lo as f64).min(hi as f64);
+    // SAFETY: x is finite and within [lo, hi] (max/min return the non-NaN operand), which
+    // isize represents.
+    let t = unsafe { x.to_int_unchecked::<isize>() };
     t - isize::from((t as f64) > x)
 }
 
@@ -193,6 +198,8 @@ pub struct CellGrid<V: Vector> {
     radius: f64,
     origin: [f64; 3],
     inv_cell: [f64; 3],
+    /// `1 / inv_cell` (0 on the axes beyond the dimension).
+    cell_size: [f64; 3],
     dims: [usize; 3],
     lengths: [f64; 3],
     periodic: [bool; 3],
@@ -304,6 +311,7 @@ impl<V: Vector> CellGrid<V> {
             });
         }
         let ncells = total as usize;
+        self.cell_size = core::array::from_fn(|a| if a < V::DIM { 1.0 / self.inv_cell[a] } else { 0.0 });
 
         // Cell of every particle, in parallel.
         self.cell_of.resize(n, 0);
@@ -402,7 +410,11 @@ impl<V: Vector> CellGrid<V> {
         // Clamp: positions exactly on the upper periodic bound, or rounding at the edge. For
         // k ≥ 0 the truncating cast is ⌊k⌋; the library call `floor` is not needed.
         let k = (c - self.origin[a]) * self.inv_cell[a];
-        (k.max(0.0) as usize).min(self.dims[a] - 1)
+        let last = self.dims[a].saturating_sub(1);
+        // Clamped first (NaN to 0), so the conversion needs no range checks.
+        let k = k.max(0.0).min(last as f64);
+        // SAFETY: k is finite and within [0, last], which usize represents.
+        unsafe { k.to_int_unchecked::<usize>() }
     }
 
     #[inline(always)]
@@ -454,7 +466,9 @@ impl<V: Vector> CellGrid<V> {
                 return 0.0; // (also the axes beyond V::DIM, whose inv_cell is 0)
             }
             let cells = if o > 0 { o as f64 - t[a] } else { (-o - 1) as f64 + t[a] };
-            cells / self.inv_cell[a]
+            // A product, not a division: the gap may be an ulp off the quotient, which the
+            // trim's slack (TRIM_SLACK) absorbs, so no run with a candidate is dropped.
+            cells * self.cell_size[a]
         };
         let span = |a: usize| -> (isize, isize) { if a < V::DIM { (-S, S) } else { (0, 0) } };
         let (z0, z1) = span(2);
@@ -476,8 +490,8 @@ impl<V: Vector> CellGrid<V> {
                 let Some((cy, sy)) = self.neighbour_cell(1, c[1], oy) else { continue };
                 // The chord of the sphere at this row, in x cells around xi's own.
                 let w = rest.sqrt() * self.inv_cell[0];
-                let ox0 = floor_to_isize(t[0] - w).max(-S);
-                let ox1 = floor_to_isize(t[0] + w).min(S);
+                let ox0 = floor_clamped(t[0] - w, -S, S);
+                let ox1 = floor_clamped(t[0] + w, -S, S);
                 let row = (cz * self.dims[1] + cy) * nx;
                 let mut shift = V::zero();
                 if V::DIM > 1 {
