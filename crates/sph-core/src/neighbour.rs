@@ -144,6 +144,34 @@ fn floor_clamped(x: f64, lo: isize, hi: isize) -> isize {
     t - isize::from((t as f64) > x)
 }
 
+/// Particles per rayon job of the cell list's per-particle passes (bounding box, cells).
+const BUILD_CHUNK: usize = 8192;
+
+/// Bounding box of `x` (NaN components are ignored, as `f64::min` would; an infinite one
+/// makes the box infinite). A compare-and-select per component, which packs, where
+/// `f64::min`'s NaN rule costs a compare and a blend more; chunks of [`BUILD_CHUNK`] in
+/// parallel, combined in order.
+fn bounding_box<V: Vector>(x: &[V]) -> ([f64; 3], [f64; 3]) {
+    let chunk_box = |xs: &[V]| {
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for p in xs {
+            for a in 0..V::DIM {
+                let c = p.get(a);
+                lo[a] = if c < lo[a] { c } else { lo[a] };
+                hi[a] = if c > hi[a] { c } else { hi[a] };
+            }
+        }
+        (lo, hi)
+    };
+    let merge = |(l1, h1): ([f64; 3], [f64; 3]), (l2, h2): ([f64; 3], [f64; 3])| {
+        (core::array::from_fn(|a| l1[a].min(l2[a])), core::array::from_fn(|a| h1[a].max(h2[a])))
+    };
+    if x.len() <= BUILD_CHUNK {
+        return chunk_box(x);
+    }
+    x.par_chunks(BUILD_CHUNK).map(chunk_box).reduce(|| ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]), merge)
+}
+
 /// Below this many particles the counting sort runs as one part (thread start-up dominates).
 const PARALLEL_SORT_MIN: usize = 8192;
 
@@ -244,24 +272,7 @@ impl<V: Vector> CellGrid<V> {
         self.radius = radius;
         let n = x.len();
         // Bounding box of the non-periodic axes.
-        let (lo, hi) = x
-            .par_iter()
-            .fold(
-                || ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
-                |(mut lo, mut hi), p| {
-                    for a in 0..V::DIM {
-                        lo[a] = lo[a].min(p.get(a));
-                        hi[a] = hi[a].max(p.get(a));
-                    }
-                    (lo, hi)
-                },
-            )
-            .reduce(
-                || ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
-                |(l1, h1), (l2, h2)| {
-                    (core::array::from_fn(|a| l1[a].min(l2[a])), core::array::from_fn(|a| h1[a].max(h2[a])))
-                },
-            );
+        let (lo, hi) = bounding_box(x);
         let mut total: u64 = 1;
         for a in 0..3 {
             if a >= V::DIM {
@@ -317,7 +328,11 @@ impl<V: Vector> CellGrid<V> {
         self.cell_of.resize(n, 0);
         let mut cell_of = core::mem::take(&mut self.cell_of);
         let grid = &*self;
-        cell_of.par_iter_mut().zip(x.par_iter()).for_each(|(c, p)| *c = grid.cell_index(*p) as u32);
+        cell_of.par_chunks_mut(BUILD_CHUNK).zip(x.par_chunks(BUILD_CHUNK)).for_each(|(cs, ps)| {
+            for (c, p) in cs.iter_mut().zip(ps) {
+                *c = grid.cell_index(*p) as u32;
+            }
+        });
         self.cell_of = cell_of;
 
         self.counting_sort(x, ncells);
