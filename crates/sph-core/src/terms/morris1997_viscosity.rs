@@ -1,6 +1,6 @@
 //! Laminar viscosity of Morris, Fox & Zhu (1997), the viscous part of seed eq. 30.
 
-use super::lanes::{Lane, lane_dot, select};
+use super::lanes::{Lane, lane_dot};
 use super::{Pair, PairLanes, PairTerm, Rate, RateLanes};
 use crate::error::{Result, non_negative};
 use crate::vector::Vector;
@@ -8,7 +8,8 @@ use crate::vector::Vector;
 /// $$\frac{d\mathbf v_i}{dt} \mathrel{+}= \sum_j m_j \frac{\mu_i + \mu_j}{\rho_i \rho_j}
 /// \frac{\mathbf x_{ij} \cdot \nabla_i W_{ij}}{\max(r_{ij}^2, 0.01 h^2)} \mathbf v_{ij}$$
 ///
-/// with $\mu = \rho \nu$ (uniform kinematic viscosity $\nu$). It approximates
+/// with $\mu = \rho \nu$ (uniform kinematic viscosity $\nu$), evaluated as
+/// $m_j \nu (1/\rho_i + 1/\rho_j) \dots$ (the same factor, with one division per pair instead of two). It approximates
 /// $\frac1\rho \nabla \cdot (\mu \nabla \mathbf v)$, the incompressible limit of
 /// $\nabla \cdot \boldsymbol\sigma_\text{visc} / \rho$ with $\boldsymbol\sigma_\text{visc}$ from
 /// eq. 30; the pair force is along
@@ -43,28 +44,22 @@ impl<V: Vector> PairTerm<V> for MorrisViscosity {
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
-        let (ri, rj) = (f.rho[p.i], f.rho[p.j]);
-        let mu_sum = self.nu * (ri + rj);
-        let s = f.m[p.j] * mu_sum / (ri * rj) * p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
+        // (μ_i + μ_j)/(ρ_i ρ_j) = ν (1/ρ_i + 1/ρ_j): one division per pair, not two.
+        let s =
+            f.m[p.j] * (self.nu * (f.inv_rho[p.i] + f.inv_rho[p.j])) * p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
         acc.dv += p.v_ij_viscous() * s;
     }
     #[inline(always)]
     fn pair_lanes(&self, p: &PairLanes<'_, V>, acc: &mut RateLanes) {
-        let ri = p.f.rho[p.i];
+        let inv_i = p.f.inv_rho[p.i];
         let xg = lane_dot::<V>(&p.x_ij, &p.grad);
         let v = p.v_ij_viscous();
-        // The scalar expression lane by lane, in the same order; padding lanes (r2 = 0 and
-        // possibly h = 0, so 0/0) are masked to an exact zero.
-        let s: Lane = select(
-            &p.mask,
-            &core::array::from_fn(|l| {
-                let rj = p.rho_j[l];
-                let mu_sum = self.nu * (ri + rj);
-                let h = p.h[l];
-                p.m_j[l] * mu_sum / (ri * rj) * xg[l] / p.r2[l].max(0.01 * h * h)
-            }),
-            0.0,
-        );
+        // The scalar expression lane by lane, in the same order. No mask: a padding lane has
+        // x_ij·∇W = 0 and h = h_i > 0 (validated), so it adds an exact zero.
+        let s: Lane = core::array::from_fn(|l| {
+            let h = p.h[l];
+            p.m_j[l] * (self.nu * (inv_i + p.inv_rho_j[l])) * xg[l] / p.r2[l].max(0.01 * h * h)
+        });
         acc.add_dv::<V>(&v, &s, false);
     }
     fn kinematic_viscosity(&self) -> f64 {
