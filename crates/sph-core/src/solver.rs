@@ -1045,11 +1045,14 @@ fn particle_ok<V: Vector, E: EquationOfState>(x: V, v: V, rho: f64, p: f64, u: f
         ok &= u.is_finite();
     }
     if let Some((rho_ref, lo, hi)) = hl.density_band {
+        // The band check passes NaN, and the speed check too (a NaN ρ or v is caught above),
+        // so the positive forms below decide as `particle_fault` does.
         let r = rho / rho_ref;
-        ok &= !(r < lo || r > hi);
+        ok &= (r >= lo) & (r <= hi) | r.is_nan();
     }
     if let Some(vmax) = hl.max_speed {
-        ok &= !(v.norm() > vmax);
+        let speed = v.norm();
+        ok &= (speed <= vmax) | speed.is_nan();
     }
     ok
 }
