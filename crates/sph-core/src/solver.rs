@@ -543,10 +543,8 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
         let g = self.config.body_force;
         self.rates.resize(nf, Rate::default());
-        pair_pass::<V, K, T>(&nb, &fields, self.terms, &mut self.rates);
-        if let Some(g) = g {
-            self.rates.par_iter_mut().for_each(|r| r.dv += g);
-        }
+        // The body force is added as each target's sum is stored (no second pass over the rates).
+        pair_pass::<V, K, T>(&nb, &fields, self.terms, g, &mut self.rates);
         self.rates_valid = true;
         self.times.pairs += lap(&mut clock);
         self.times.evaluations += 1;
@@ -928,7 +926,8 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
     }
 }
 
-/// The pair pass of the terms: `rates[i] = Σ_j terms(i, j)` over the fluid targets.
+/// The pair pass of the terms: `rates[i] = Σ_j terms(i, j)` (plus the body force on `dv`)
+/// over the fluid targets.
 ///
 /// Not inlined into [`Solver::evaluate`], so that profiles (callgrind) show it as one
 /// function: the cost of one call per evaluation is nothing next to the pass.
@@ -937,6 +936,7 @@ fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
     nb: &Neighbourhood<'_, V>,
     fields: &Fields<'_, V>,
     terms: T,
+    body_force: Option<V>,
     rates: &mut [Rate<V>],
 ) {
     // The lanes read the neighbours' fields unchecked (`TermPass::pair`): every neighbour
@@ -949,7 +949,14 @@ fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
         .all(|len| len >= n);
     assert!(sized && rates.len() <= n, "pair pass: the fields must cover the cell list's {n} particles");
     let pass = TermPass::<V, K, T> { fields, terms, _kernel: core::marker::PhantomData };
-    gather_lanes(nb, K::CUTOFF, rates, |_| RateLanes::default(), &pass, |acc| acc.sum::<V>());
+    let finish = |acc: RateLanes| {
+        let mut r = acc.sum::<V>();
+        if let Some(g) = body_force {
+            r.dv += g;
+        }
+        r
+    };
+    gather_lanes(nb, K::CUTOFF, rates, |_| RateLanes::default(), &pass, finish);
 }
 
 /// The pair of the pair pass: kernel gradients and velocity differences of the lanes, then
