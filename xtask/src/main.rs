@@ -85,7 +85,8 @@ enum Cmd {
     },
     /// Run a fixed number of steps of one throughput case (for `valgrind --tool=callgrind`).
     Profile {
-        /// A throughput case name, or part of it (e.g. `2d-peer`).
+        /// A throughput case name, or part of it (e.g. `2d-peer`), or `unused-lean` / `unused-morris`
+        /// (two scenes of the unused-terms benchmark).
         case: String,
         /// Steps after the first.
         #[arg(long, default_value_t = 5)]

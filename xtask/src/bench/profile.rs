@@ -10,28 +10,23 @@ use sph_core::kernel::PairKernel;
 use sph_core::terms::PairTerm;
 use sph_core::{GhostSource, Solver, Vector};
 
-/// Runs `steps` steps of the throughput case whose name contains `case` on `threads` threads.
+/// Runs `steps` steps of the throughput case whose name contains `case` (or of the unused-terms
+/// benchmark's `unused-lean` / `unused-morris` scene) on `threads` threads.
 pub fn run(case: &str, steps: usize, threads: usize) -> Result<bool, String> {
     let pool = pool(threads)?;
     // The lean and lean + Morris scenes of the unused-terms benchmark (2D, quick size).
     if case == "unused-lean" || case == "unused-morris" {
+        use super::unused::{dam, laminar, lean_terms};
         use crate::scenes::dam_setup::{DamBreak, solver};
         use sph_core::kernel::WendlandC2;
-        use sph_core::terms::{Continuity, MorrisViscosity, Pressure, SigmaTwo};
-        let d = DamBreak::for_particles(2e4, 2, 1.41);
-        let base = (Continuity(SigmaTwo), Pressure::<SigmaTwo, false>(SigmaTwo));
-        let ext = DamBreak::EXTENT_2D;
-        let walls = d.walls_2d::<WendlandC2>()?;
+        let d = dam(true);
+        let (ext, walls, base) = (DamBreak::EXTENT_2D, d.walls_2d::<WendlandC2>()?, lean_terms());
         return pool.install(|| {
             if case == "unused-lean" {
                 steps_of(&mut solver::<_, WendlandC2, _, _>(&d, ext, true, base, walls)?, case, steps)?;
             } else {
-                let laminar = MorrisViscosity::new(1e-6).map_err(|e| e.to_string())?;
-                steps_of(
-                    &mut solver::<_, WendlandC2, _, _>(&d, ext, true, (base.0, base.1, laminar), walls)?,
-                    case,
-                    steps,
-                )?;
+                let terms = (base.0, base.1, laminar()?);
+                steps_of(&mut solver::<_, WendlandC2, _, _>(&d, ext, true, terms, walls)?, case, steps)?;
             }
             Ok(true)
         });

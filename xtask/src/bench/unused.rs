@@ -80,13 +80,28 @@ where
 }
 
 /// Runs the variants interleaved, `reps` repetitions of `steps` steps each, on one thread.
+/// The scene every variant starts from (2·10⁴ fluid particles with `quick`, else 10⁵).
+pub fn dam(quick: bool) -> DamBreak {
+    DamBreak::for_particles(if quick { 2e4 } else { 1e5 }, 2, 1.41)
+}
+
+/// The lean scene's terms.
+pub fn lean_terms() -> (Continuity<SigmaTwo>, Pressure<SigmaTwo, false>) {
+    (Continuity(SigmaTwo), Pressure::<SigmaTwo, false>(SigmaTwo))
+}
+
+/// The laminar viscosity the Morris variant adds.
+pub fn laminar() -> Result<MorrisViscosity, String> {
+    MorrisViscosity::new(1e-6).map_err(|e| e.to_string())
+}
+
 pub fn run(quick: bool, reps: usize) -> Result<Vec<UnusedRow>, String> {
-    let d = DamBreak::for_particles(if quick { 2e4 } else { 1e5 }, 2, 1.41);
+    let d = dam(quick);
     let g: glam::DVec2 = d.gravity();
     let c0 = d.c0();
-    let base = || (Continuity(SigmaTwo), Pressure::<SigmaTwo, false>(SigmaTwo));
+    let base = lean_terms;
     let av = MonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?;
-    let laminar = MorrisViscosity::new(1e-6).map_err(|e| e.to_string())?;
+    let laminar = laminar()?;
     let diffusion = FourtakasDiffusion::new(0.1, c0, 1.0, 7.0, g).map_err(|e| e.to_string())?;
     let ext = DamBreak::EXTENT_2D;
     let empty_walls =
