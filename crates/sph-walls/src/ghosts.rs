@@ -170,7 +170,8 @@ pub struct GhostStats {
     pub ghosts: usize,
     /// Of which corner (composed) images.
     pub corner_images: usize,
-    /// Fluid particles found on the wrong side of a wall (penetrations).
+    /// Fluid particles found on the wrong side of a wall (penetrations), among those within
+    /// a kernel support of the wall's bounding box (deeper ones are not looked for).
     pub penetrations: usize,
 }
 
@@ -190,7 +191,17 @@ pub struct Walls<V: Vector> {
     stats: GhostStats,
     /// Some body is no-slip: ghosts then carry a separate viscous velocity.
     no_slip: bool,
+    /// Most walls for which the contact search scans the fluid instead of building a cell
+    /// list ([`SCAN_MAX_WALLS`]; a field so that a test can run both searches).
+    scan_max_walls: usize,
 }
+
+/// With at most this many walls, the contact search tests every fluid particle against each
+/// wall's box instead of building a cell list over the fluid first: a few compares per
+/// particle and wall, where the cell list's build (a counting sort over every cell of the
+/// fluid's bounding box) cost more than the rest of the ghost generation together (1.1 M of
+/// 1.9 M instructions per evaluation in the 2D dam break, `cargo xtask profile 2d-peer`).
+const SCAN_MAX_WALLS: usize = 8;
 
 impl<V: Vector> core::fmt::Debug for Walls<V> {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
@@ -237,6 +248,7 @@ impl<V: Vector> Walls<V> {
             records: Vec::new(),
             stats: GhostStats::default(),
             no_slip: false,
+            scan_max_walls: SCAN_MAX_WALLS,
         })
     }
     /// Adds a body.
@@ -370,14 +382,32 @@ impl<V: Vector> GhostSource<V> for Walls<V> {
         }
         let h_max = particles.h[..nf].iter().fold(0.0f64, |a, &b| a.max(b));
         let reach = self.support * h_max;
-        self.grid.build(&particles.x[..nf], reach, &Domain::OPEN)?;
-        // Contacts: for each wall, only the fluid particles in the cells around it.
+        let n_walls: usize = self.bodies.iter().map(|b| b.walls.len()).sum();
+        let scan = n_walls <= self.scan_max_walls;
+        if !scan {
+            self.grid.build(&particles.x[..nf], reach, &Domain::OPEN)?;
+        }
+        // Contacts: for each wall, only the fluid particles in its box grown by the reach
+        // (scanned, or from the cells around the box). Either way a superset of the particles
+        // within `reach` of the wall, which the projection below sorts out, so both searches
+        // find the same contacts (test `the_scan_and_the_cell_list_find_the_same_ghosts`).
         let mut found = core::mem::take(&mut self.found);
         for (bi, body) in self.bodies.iter().enumerate() {
             let st = self.states[bi];
             for (wi, wall) in body.walls.iter().enumerate() {
                 let (lo, hi) = world_bounds(wall.bounds(), body.motion.reference(), &st);
-                self.grid.for_each_in_box(lo - V::splat(reach), hi + V::splat(reach), |j| found.push(j));
+                if scan {
+                    // Grown a little more than the reach: a foot point may lie a tolerance
+                    // (1e-12 of the wall's length) past the wall's ends, and the frame change
+                    // rounds; the projection decides exactly.
+                    let size = (0..V::DIM).fold(reach, |m, a| m.max(lo.get(a).abs()).max(hi.get(a).abs()));
+                    let grow = V::splat(reach + 1e-9 * size);
+                    let (blo, bhi) = (lo - grow, hi + grow);
+                    let inside = |x: &V| (0..V::DIM).all(|a| x.get(a) >= blo.get(a) && x.get(a) <= bhi.get(a));
+                    found.extend(particles.x[..nf].iter().enumerate().filter(|(_, x)| inside(x)).map(|(j, _)| j));
+                } else {
+                    self.grid.for_each_in_box(lo - V::splat(reach), hi + V::splat(reach), |j| found.push(j));
+                }
                 for &j in &found {
                     let x = particles.x[j];
                     let Some(proj) = self.project(bi, wi, &st, x, true) else { continue };
@@ -543,6 +573,59 @@ mod tests {
         assert_eq!(p.len(), 2);
         assert!((p.x[1] - DVec2::new(1.1, 0.0)).length() < 1e-12, "{:?}", p.x[1]);
         assert!((p.v[1] - DVec2::new(0.0, 2.2)).length() < 1e-12, "{:?}", p.v[1]);
+    }
+
+    /// The contact search scans the fluid for few walls and uses a cell list for many: both
+    /// must make the same ghosts, bit for bit, in the same order (a tank of three segments,
+    /// a cylinder and a drum, with particles near, on and behind the walls and in corners).
+    #[test]
+    fn the_scan_and_the_cell_list_find_the_same_ghosts() {
+        use crate::geometry::Segment;
+        let make = |scan_max_walls: usize| {
+            let mut w = Walls::new(2.0, DVec2::new(0.0, -1.0), GhostDensity::Mirror)
+                .unwrap()
+                .with_body(
+                    WallBody::new("tank", Motion::fixed(), Slip::FreeSlip)
+                        .with_wall(
+                            Segment::new("bottom", DVec2::new(0.0, 0.0), DVec2::new(2.0, 0.0), DVec2::Y).unwrap(),
+                        )
+                        .with_wall(Segment::new("left", DVec2::new(0.0, 1.5), DVec2::new(0.0, 0.0), DVec2::X).unwrap())
+                        .with_wall(
+                            Segment::new("right", DVec2::new(2.0, 0.0), DVec2::new(2.0, 1.5), -DVec2::X).unwrap(),
+                        ),
+                )
+                .with_body(
+                    WallBody::new("cylinder", Motion::spin(DVec2::new(1.2, 0.6), 0.7), Slip::NoSlip)
+                        .with_wall(Circle::new("cylinder", DVec2::new(1.2, 0.6), 0.2, false).unwrap()),
+                );
+            w.scan_max_walls = scan_max_walls;
+            w
+        };
+        let mut init = Vec::new();
+        let dx = 0.05;
+        for i in -2..42 {
+            for k in -2..30 {
+                // A slight shear of the lattice, so that rows do not sit exactly on the walls.
+                let x = DVec2::new(i as f64 * dx + 0.013 * k as f64 * dx, k as f64 * dx + 0.007 * i as f64 * dx);
+                init.push(ParticleInit { x, v: DVec2::new(0.1, -0.2), m: 1.0, rho: 1.0, h: 0.04, u: 0.0 });
+            }
+        }
+        let (mut scan, mut grid) = (make(usize::MAX), make(0));
+        for t in [0.0, 0.3] {
+            let (mut ps, mut pg) = (Particles::from_init(&init).unwrap(), Particles::from_init(&init).unwrap());
+            scan.generate(t, &mut ps).unwrap();
+            grid.generate(t, &mut pg).unwrap();
+            let (a, b) = (scan.stats(), grid.stats());
+            assert!(a.ghosts > 100 && a.corner_images > 0, "{a:?}");
+            assert_eq!((a.ghosts, a.corner_images), (b.ghosts, b.corner_images));
+            assert!(a.penetrations > 0 && a.penetrations <= b.penetrations, "{a:?} {b:?}");
+            assert_eq!(ps.len(), pg.len());
+            let bits = |p: &Particles<DVec2>| {
+                (0..p.len()).map(|k| (p.x[k].to_array(), p.v[k].to_array(), p.m[k], p.rho[k])).collect::<Vec<_>>()
+            };
+            let (bs, bg) = (bits(&ps), bits(&pg));
+            assert!(bs.iter().zip(&bg).all(|(x, y)| format!("{x:?}") == format!("{y:?}")));
+        }
     }
 
     /// Fluid turning at ω inside a free-slip drum spinning at Ω ≠ ω: the ghost density must
