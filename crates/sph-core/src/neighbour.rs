@@ -145,7 +145,11 @@ fn floor_clamped(x: f64, lo: isize, hi: isize) -> isize {
 }
 
 /// Particles per rayon job of the cell list's per-particle passes (bounding box, cells).
-const BUILD_CHUNK: usize = 8192;
+/// Below it the build runs on one thread: at the 2D peer's 22,000 particles (fluid and
+/// ghosts) a build split over two threads took 0.34–0.44 ms against 0.25–0.37 ms on one
+/// (the sorted arrays then move between the cores' caches; `cargo xtask profile 2d-peer
+/// --threads 2`, the neighbours phase, with 8192 here and below).
+const BUILD_CHUNK: usize = 1 << 16;
 
 /// Bounding box of `x` (NaN components are ignored, as `f64::min` would; an infinite one
 /// makes the box infinite). A compare-and-select per component, which packs, where
@@ -172,8 +176,9 @@ fn bounding_box<V: Vector>(x: &[V]) -> ([f64; 3], [f64; 3]) {
     x.par_chunks(BUILD_CHUNK).map(chunk_box).reduce(|| ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]), merge)
 }
 
-/// Below this many particles the counting sort runs as one part (thread start-up dominates).
-const PARALLEL_SORT_MIN: usize = 8192;
+/// Below this many particles the counting sort runs as one part (thread start-up and the
+/// moves between the cores' caches dominate; see [`BUILD_CHUNK`]).
+const PARALLEL_SORT_MIN: usize = 1 << 16;
 
 /// Most parts of the parallel counting sort (each keeps one count per cell).
 const MAX_SORT_PARTS: usize = 16;
