@@ -5,7 +5,8 @@
 //! list, so the result is bitwise identical for any number of rayon threads.
 
 use crate::neighbour::CellGrid;
-use crate::terms::lanes::{LANES, Lane, LaneVector, lane_mask, select};
+use crate::terms::lanes::LANES;
+use crate::terms::simd::{F64x4, Portable};
 use crate::vector::Vector;
 use rayon::prelude::*;
 
@@ -99,19 +100,34 @@ impl<V: Vector> Block<V> {
 ///
 /// Explained in [docs: benchmarks.md, The hot path](sph-docs:benchmarks.html#the-hot-path).
 #[derive(Clone, Copy, Debug)]
-pub struct NeighbourLanes {
+pub struct NeighbourLanes<S: F64x4> {
     /// Neighbour indices.
     pub j: [usize; LANES],
-    /// All ones on the valid lanes, zero on the padding lanes: a bit mask for branch-free
-    /// selects ([`crate::terms::lanes::select`]).
-    pub mask: [u64; LANES],
-    /// `x_i − x_j` (nearest image), component-wise.
-    pub x_ij: LaneVector,
+    /// All ones on the valid lanes, zero on the padding lanes: a mask for
+    /// [`F64x4::select`].
+    pub mask: S,
+    /// `x_i − x_j` (nearest image), component-wise (components beyond `V::DIM` are zero).
+    pub x_ij: [S; 3],
     /// `|x_ij|²`.
-    pub r2: Lane,
+    pub r2: S,
     /// `(h_i + h_j)/2`.
-    pub h: Lane,
+    pub h: S,
 }
+
+/// The valid-lane masks of a chunk by the number of its lanes before the end of the block.
+const VALID_LANES: [[u64; LANES]; LANES + 1] = {
+    let mut t = [[0u64; LANES]; LANES + 1];
+    let mut n = 0;
+    while n <= LANES {
+        let mut l = 0;
+        while l < n {
+            t[n][l] = u64::MAX;
+            l += 1;
+        }
+        n += 1;
+    }
+    t
+};
 
 /// What [`gather_lanes`] does with [`LANES`] neighbours of target `i`: a trait rather than
 /// a closure so that its `#[inline(always)]` body is compiled into both the baseline and
@@ -119,8 +135,9 @@ pub struct NeighbourLanes {
 ///
 /// Explained in [docs: benchmarks.md, The hot path](sph-docs:benchmarks.html#the-hot-path).
 pub trait LanePair<A>: Sync {
-    /// Adds the lanes' contributions to `acc`.
-    fn pair(&self, i: usize, n: &NeighbourLanes, acc: &mut A);
+    /// Adds the lanes' contributions to `acc`; `S` is the vector type of the copy of the
+    /// pass that runs ([`crate::terms::simd`]).
+    fn pair<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc: &mut A);
 }
 
 /// Candidates per block of the lane pass. Larger than [`BLOCK`]: the flush of a full block
@@ -256,7 +273,7 @@ pub fn gather_lanes<V, A, B, I, P, F>(
                 simd::run_avx2(&pass, block, k * LANE_JOB, chunk)
             };
         } else {
-            pass.run(block, k * LANE_JOB, chunk);
+            pass.run::<Portable>(block, k * LANE_JOB, chunk);
         }
     };
     // One block (13 KiB, zeroed once) per serial run or rayon split, not per job: the block
@@ -294,9 +311,9 @@ where
     P: LanePair<A>,
     F: Fn(A) -> B,
 {
-    /// The targets `first..first + out.len()`.
+    /// The targets `first..first + out.len()`, with the lanes as `S`.
     #[inline(always)]
-    fn run(&self, block: &mut LaneBlock, first: usize, out: &mut [B]) {
+    fn run<S: F64x4>(&self, block: &mut LaneBlock, first: usize, out: &mut [B]) {
         let nb = self.nb;
         let grid = nb.grid;
         let (xs, js) = (grid.sorted_x(), grid.cell_order());
@@ -337,10 +354,10 @@ where
                     // stay aligned to the stream), then the overrun to the front.
                     let n = block.n;
                     block.n = LANE_BLOCK;
-                    self.flush(block, i, hi, &mut acc);
+                    self.flush::<S>(block, i, hi, &mut acc);
                     block.carry_over(n);
                 }
-                self.flush(block, i, hi, &mut acc);
+                self.flush::<S>(block, i, hi, &mut acc);
                 *slot = (self.finish)(acc);
                 continue;
             }
@@ -350,50 +367,48 @@ where
                     block.fill(xi, &xs[s..s + take], &js[s..s + take], shift, r2grid);
                     s += take;
                     if block.n == LANE_BLOCK {
-                        self.flush(block, i, hi, &mut acc);
+                        self.flush::<S>(block, i, hi, &mut acc);
                     }
                 }
             });
-            self.flush(block, i, hi, &mut acc);
+            self.flush::<S>(block, i, hi, &mut acc);
             *slot = (self.finish)(acc);
         }
     }
 
     /// Runs the pair over the block's candidates, [`LANES`] at a time.
     #[inline(always)]
-    fn flush(&self, block: &mut LaneBlock, i: usize, hi: f64, acc: &mut A) {
+    fn flush<S: F64x4>(&self, block: &mut LaneBlock, i: usize, hi: f64, acc: &mut A) {
         let mut k = 0;
         while k < block.n {
             // k is a multiple of LANES below LANE_BLOCK (a multiple of LANES); the mask keeps
             // that visible to the compiler, which drops the bounds checks.
             let k0 = k & (LANE_BLOCK - LANES);
-            // Branch-free (selects), so the compiler packs it.
+            // Branch-free (selects), in explicit vectors.
             let jj: [usize; LANES] = core::array::from_fn(|l| block.j[k0 + l] as usize);
-            let r2: Lane = core::array::from_fn(|l| block.r2[k0 + l]);
+            let r2 = S::from_array(core::array::from_fn(|l| block.r2[k0 + l]));
             // SAFETY: every j is an entry of the cell order (slots past block.n hold earlier
             // entries or zeros), a permutation of 0..n with n ≤ nb.h.len() (checked once
             // per pass in `gather_lanes`).
-            let hj: Lane = core::array::from_fn(|l| unsafe { *self.nb.h.get_unchecked(jj[l]) });
-            let h: Lane = core::array::from_fn(|l| 0.5 * (hi + hj[l]));
-            // The test as a bit mask per lane (all ones or zero): the selects below are then
-            // plain and/or on the bits, which pack, where a select on a `bool` array had the
-            // compiler rebuild a vector mask from bytes at every use.
-            let mask: [u64; LANES] = core::array::from_fn(|l| {
-                let rmax = self.support * h[l];
-                lane_mask((k0 + l < block.n) & (r2[l] <= rmax * rmax))
-            });
-            let mut n = NeighbourLanes {
-                j: core::array::from_fn(|l| ((jj[l] as u64 & mask[l]) | (i as u64 & !mask[l])) as usize),
-                mask,
-                x_ij: [[0.0; LANES]; 3],
-                r2: select(&mask, &r2, 0.0),
-                h: select(&mask, &h, hi),
-            };
-            for a in 0..V::DIM {
-                let x: Lane = core::array::from_fn(|l| block.x[a][k0 + l]);
-                n.x_ij[a] = select(&mask, &x, 0.0);
+            let hj = S::from_array(core::array::from_fn(|l| unsafe { *self.nb.h.get_unchecked(jj[l]) }));
+            let h = S::splat(0.5) * (S::splat(hi) + hj);
+            let rmax = S::splat(self.support) * h;
+            let valid = S::from_bits(VALID_LANES[(block.n - k0).min(LANES)]);
+            let mask = valid.and(r2.le(rmax * rmax));
+            let bits = mask.to_bits();
+            let zero = S::splat(0.0);
+            let mut x_ij = [zero; 3];
+            for (a, x) in x_ij.iter_mut().enumerate().take(V::DIM) {
+                *x = mask.select(S::from_array(core::array::from_fn(|l| block.x[a][k0 + l])), zero);
             }
-            self.pair.pair(i, &n, acc);
+            let n = NeighbourLanes {
+                j: core::array::from_fn(|l| ((jj[l] as u64 & bits[l]) | (i as u64 & !bits[l])) as usize),
+                mask,
+                x_ij,
+                r2: mask.select(r2, zero),
+                h: mask.select(h, S::splat(hi)),
+            };
+            self.pair.pair::<S>(i, &n, acc);
             k += LANES;
         }
         block.n = 0;
@@ -568,7 +583,7 @@ mod simd {
         P: super::LanePair<A>,
         F: Fn(A) -> B,
     {
-        pass.run(block, first, out);
+        pass.run::<crate::terms::simd::Avx2>(block, first, out);
     }
 }
 

@@ -12,8 +12,9 @@ use crate::kernel::PairKernel;
 use crate::neighbour::{CellGrid, Domain};
 use crate::particles::{ParticleKind, Particles, PermuteScratch};
 use crate::shifting::ParticleShifting;
-use crate::terms::lanes::{lane_mask, select};
-use crate::terms::{Fields, LANES, PairLanes, PairTerm, Rate, RateLanes};
+use crate::terms::lanes::lane_mask;
+use crate::terms::simd::{F64x4, PairSimd, RateSimd};
+use crate::terms::{Fields, LANES, PairTerm, Rate, RateLanes};
 use crate::vector::{Matrix, Vector};
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
@@ -969,7 +970,7 @@ struct TermPass<'a, V: Vector, K, T> {
 
 impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPass<'_, V, K, T> {
     #[inline(always)]
-    fn pair(&self, i: usize, n: &NeighbourLanes, acc: &mut RateLanes) {
+    fn pair<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc: &mut RateLanes) {
         let f = self.fields;
         let vi = f.v[i];
         let mut v_ij = [[0.0; LANES]; 3];
@@ -986,37 +987,41 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPa
                 inv_rho_j[l] = *f.inv_rho.get_unchecked(j);
                 p_j[l] = *f.p.get_unchecked(j);
                 c_j[l] = *f.c.get_unchecked(j);
-                ghost_mask[l] = n.mask[l] & lane_mask(*f.kind.get_unchecked(j) == ParticleKind::Ghost);
+                ghost_mask[l] = lane_mask(*f.kind.get_unchecked(j) == ParticleKind::Ghost);
                 *f.v.get_unchecked(j)
             };
             for a in 0..V::DIM {
                 v_ij[a][l] = vi.get(a) - vj.get(a);
             }
         }
+        let vec = |c: &[[f64; LANES]; 3]| [S::from_array(c[0]), S::from_array(c[1]), S::from_array(c[2])];
+        let (mask, x_ij, r2, h) = (n.mask, n.x_ij, n.r2, n.h);
         // Zero on the invalid lanes (a non-radial kernel need not vanish at x_ij = 0), so
         // the terms need no masks there (see `PairLanes`).
-        let mut grad = K::pair_gradient_lanes(f.x[i], &n.x_ij, &n.r2, &n.h);
+        let mut grad = K::pair_gradient_simd::<S>(f.x[i], &x_ij, r2, h);
         for g in grad.iter_mut().take(V::DIM) {
-            *g = select(&n.mask, g, 0.0);
+            *g = mask.select(*g, S::splat(0.0));
         }
-        let lanes = PairLanes {
+        let lanes = PairSimd {
             i,
             j: n.j,
-            mask: n.mask,
-            ghost_mask,
-            x_ij: n.x_ij,
-            r2: n.r2,
-            h: n.h,
+            mask,
+            ghost_mask: mask.and(S::from_bits(ghost_mask)),
+            x_ij,
+            r2,
+            h,
             grad,
-            v_ij,
-            m_j,
-            rho_j,
-            inv_rho_j,
-            p_j,
-            c_j,
+            v_ij: vec(&v_ij),
+            m_j: S::from_array(m_j),
+            rho_j: S::from_array(rho_j),
+            inv_rho_j: S::from_array(inv_rho_j),
+            p_j: S::from_array(p_j),
+            c_j: S::from_array(c_j),
             f,
         };
-        self.terms.pair_lanes(&lanes, acc);
+        let mut r = RateSimd::<S>::from_lanes(acc);
+        self.terms.pair_simd(&lanes, &mut r);
+        *acc = r.to_lanes();
     }
 }
 

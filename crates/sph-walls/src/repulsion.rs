@@ -5,7 +5,7 @@
 
 use crate::error::WallError;
 use sph_core::terms::lanes::{LANES, Lane, lane_mask};
-use sph_core::terms::{Pair, PairLanes, PairTerm, Rate, RateLanes};
+use sph_core::terms::{F64x4, Pair, PairLanes, PairSimd, PairTerm, Rate, RateLanes, RateSimd};
 use sph_core::{ParticleKind, Vector};
 
 /// A short-range repulsion from ghost particles: for a ghost `j` closer than `r0`,
@@ -67,6 +67,23 @@ impl<V: Vector> PairTerm<V> for WallRepulsion {
             self.strength * (q12 - q4) / p.r2[l]
         });
         acc.add_dv_where::<V>(&on, &p.x_ij, &s);
+    }
+    #[inline(always)]
+    fn pair_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc: &mut RateSimd<S>) {
+        let r02 = S::splat(self.r0 * self.r0);
+        let on = p.ghost_mask.and(p.r2.lt(r02)).and(p.r2.gt(S::splat(0.0)));
+        // Almost every chunk is out of range: one branch each.
+        if !on.any() {
+            return;
+        }
+        // Lanes that are off may divide by 0 here; their value is selected out.
+        let q2 = r02 / p.r2;
+        let q4 = q2 * q2;
+        let q12 = q4 * q4 * q4;
+        let s = S::splat(self.strength) * (q12 - q4) / p.r2;
+        for a in 0..V::DIM {
+            acc.dv[a] = acc.dv[a] + on.select(p.x_ij[a] * s, S::splat(0.0));
+        }
     }
 }
 

@@ -13,7 +13,7 @@
 //! with the same σ-form; it is off unless a scene adds it. Docs page `walls.md`.
 
 use sph_core::terms::lanes::{LANES, Lane, lane_mask};
-use sph_core::terms::{Pair, PairLanes, PairTerm, Rate, RateLanes, SigmaForm};
+use sph_core::terms::{F64x4, Pair, PairLanes, PairSimd, PairTerm, Rate, RateLanes, RateSimd, SigmaForm};
 use sph_core::{ParticleKind, Vector};
 
 /// Removes the attraction of ghost walls (see the module docs); `S` must be the σ-form of
@@ -56,6 +56,16 @@ impl<V: Vector, S: SigmaForm> PairTerm<V> for NoWallTension<S> {
             on[l] = ghost[l] & lane_mask(!((p_i == 0.0) & (pj == 0.0)));
         }
         acc.add_dv_where::<V>(&on, &p.grad, &s);
+    }
+    #[inline(always)]
+    fn pair_simd<X: F64x4>(&self, p: &PairSimd<'_, V, X>, acc: &mut RateSimd<X>) {
+        // The ghost test first, on the vector; the chunks with a ghost go through the lanes.
+        if !p.ghost_mask.any() {
+            return;
+        }
+        let mut r = acc.to_lanes();
+        self.pair_lanes(&p.to_lanes(), &mut r);
+        *acc = RateSimd::from_lanes(&r);
     }
 }
 

@@ -1,6 +1,7 @@
 //! The cubic B-spline M4 (Monaghan & Lattanzio 1985), seed eq. 16 and eqs. 80–88.
 
 use super::Kernel;
+use crate::terms::simd::F64x4;
 
 /// Cubic spline M4, support 2h.
 ///
@@ -42,6 +43,18 @@ impl Kernel for CubicSpline {
         } else {
             0.0
         }
+    }
+
+    #[inline(always)]
+    fn shape_derivative_over_q_simd<S: F64x4>(q: S, _dim: usize) -> S {
+        // `shape_derivative(q)/q` for q > 0 (the default `shape_derivative_over_q`), both
+        // pieces computed and selected.
+        let inner = (S::splat(2.25) * q - S::splat(3.0)) * q;
+        let t = S::splat(2.0) - q;
+        let outer = S::splat(-0.75) * t * t;
+        let zero = S::splat(0.0);
+        let d = q.lt(S::splat(1.0)).select(inner, q.lt(S::splat(2.0)).select(outer, zero));
+        q.gt(zero).select(d / q, zero)
     }
 
     #[inline(always)]

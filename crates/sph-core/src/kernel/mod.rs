@@ -15,6 +15,7 @@
 //! (seed eqs. 74–88, with the seed's sign and prefactor corrected: see the errata page).
 //! Maths renders with KaTeX on docs.rs and in `cargo xtask docs` (`katex-header.html`).
 
+use crate::terms::simd::F64x4;
 mod cubic_spline;
 mod gaussian;
 mod quintic_spline;
@@ -79,6 +80,14 @@ pub trait Kernel: Copy + Default + Send + Sync + core::fmt::Debug + 'static {
     #[inline(always)]
     fn shape_derivative_over_q(q: f64, dim: usize) -> f64 {
         if q > 0.0 { Self::shape_derivative(q, dim) / q } else { 0.0 }
+    }
+
+    /// [`Kernel::shape_derivative_over_q`] on four lanes ([`F64x4`]). The default runs it
+    /// lane by lane; the kernels of the benchmarks override it with packed operations that
+    /// give each lane the same bits.
+    #[inline(always)]
+    fn shape_derivative_over_q_simd<S: F64x4>(q: S, dim: usize) -> S {
+        S::from_array(q.to_array().map(|q| Self::shape_derivative_over_q(q, dim)))
     }
 
     /// Kernel gradient with respect to particle i: `∇_i W(|x_ij|, h)`, `x_ij = x_i − x_j`.
@@ -149,6 +158,17 @@ pub trait PairKernel<V: Vector>: Copy + Default + Send + Sync + core::fmt::Debug
         }
         g
     }
+    /// [`PairKernel::pair_gradient_lanes`] on [`F64x4`] lanes (the form the pair pass
+    /// calls). The default goes through the array lanes; the radial kernels use packed
+    /// operations (same bits).
+    ///
+    /// Derivation: [docs: kernels.md, The kernel gradient](sph-docs:kernels.html#the-kernel-gradient).
+    #[inline(always)]
+    fn pair_gradient_simd<S: F64x4>(xi: V, x_ij: &[S; 3], r2: S, h: S) -> [S; 3] {
+        let x = [x_ij[0].to_array(), x_ij[1].to_array(), x_ij[2].to_array()];
+        let g = Self::pair_gradient_lanes(xi, &x, &r2.to_array(), &h.to_array());
+        [S::from_array(g[0]), S::from_array(g[1]), S::from_array(g[2])]
+    }
     /// Weight at separation `r` in the bulk around `x_i` (the `W(Δx)` of the shifting
     /// anti-clustering term).
     fn reference_value(xi: V, r: f64, h: f64) -> f64;
@@ -172,6 +192,30 @@ impl<V: Vector, K: Kernel> PairKernel<V> for K {
             for l in 0..LANES {
                 g[a][l] = x_ij[a][l] * f[l];
             }
+        }
+        g
+    }
+    #[inline(always)]
+    fn pair_gradient_simd<S: F64x4>(_xi: V, x_ij: &[S; 3], r2: S, h: S) -> [S; 3] {
+        // `gradient_factor` on four lanes: σ_d · h^-(d+2) · f'(q)/q, the same operations in
+        // the same order.
+        let inv_h = S::splat(1.0) / h;
+        let mut p = S::splat(1.0);
+        let (mut x, mut n) = (inv_h, V::DIM + 2);
+        loop {
+            if n & 1 == 1 {
+                p = p * x;
+            }
+            n >>= 1;
+            if n == 0 {
+                break;
+            }
+            x = x * x;
+        }
+        let f = S::splat(K::normalisation(V::DIM)) * p * K::shape_derivative_over_q_simd(r2.sqrt() * inv_h, V::DIM);
+        let mut g = [S::splat(0.0); 3];
+        for a in 0..V::DIM {
+            g[a] = x_ij[a] * f;
         }
         g
     }

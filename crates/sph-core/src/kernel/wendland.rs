@@ -1,6 +1,7 @@
 //! Wendland (1995) compactly supported kernels, in the support-2h scaling of Dehnen & Aly (2012).
 
 use super::Kernel;
+use crate::terms::simd::F64x4;
 
 /// Wendland C2, support 2h.
 ///
@@ -43,6 +44,12 @@ impl Kernel for WendlandC2 {
     fn shape_derivative_over_q(q: f64, dim: usize) -> f64 {
         let t = (1.0 - 0.5 * q).max(0.0);
         if dim == 1 { -3.0 * t * t } else { -5.0 * t * t * t }
+    }
+
+    #[inline(always)]
+    fn shape_derivative_over_q_simd<S: F64x4>(q: S, dim: usize) -> S {
+        let t = (S::splat(1.0) - S::splat(0.5) * q).max_of(S::splat(0.0));
+        if dim == 1 { S::splat(-3.0) * t * t } else { S::splat(-5.0) * t * t * t }
     }
 
     #[inline(always)]

@@ -1,6 +1,7 @@
 //! The continuity equation in the σ-family, seed eqs. 45, 47, 49 (and 124).
 
 use super::lanes::{LANES, lane_dot};
+use super::simd::{F64x4, PairSimd, RateSimd};
 use super::{Pair, PairLanes, PairTerm, Rate, RateLanes, SigmaForm};
 use crate::vector::Vector;
 
@@ -30,5 +31,12 @@ impl<V: Vector, S: SigmaForm> PairTerm<V> for Continuity<S> {
         for l in 0..LANES {
             acc.drho[l] += m_j[l] * self.0.continuity_weight_inv(rho_i, rho_j[l], inv_j[l]) * vg[l];
         }
+    }
+    #[inline(always)]
+    fn pair_simd<X: F64x4>(&self, p: &PairSimd<'_, V, X>, acc: &mut RateSimd<X>) {
+        let rho_i = p.f.rho[p.i];
+        let vg = PairSimd::<V, X>::dot(&p.v_ij, &p.grad);
+        // No mask: v_ij·∇W = 0 on the invalid lanes.
+        acc.drho = acc.drho + p.m_j * self.0.continuity_weight_simd(rho_i, p.rho_j, p.inv_rho_j) * vg;
     }
 }

@@ -6,6 +6,7 @@
 //! noise of weakly compressible runs and leaves a constant field alone).
 
 use super::lanes::{LANES, Lane, LaneVector, lane_dot};
+use super::simd::{F64x4, PairSimd, RateSimd};
 use super::{Pair, PairLanes, PairTerm, Rate, RateLanes};
 use crate::error::{Result, non_negative, positive};
 use crate::vector::Vector;
@@ -171,6 +172,38 @@ impl<V: Vector> PairTerm<V> for FourtakasDiffusion<V> {
             let dyn_diff = (rho_j[l] - rho_i) - self.rho0 * root[l];
             acc.drho[l] += self.delta_c0 * h * 2.0 * dyn_diff * lap * vj;
         }
+    }
+    #[inline(always)]
+    fn pair_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc: &mut RateSimd<S>) {
+        let rho_i = p.f.rho[p.i];
+        let xg = PairSimd::<V, S>::dot(&p.x_ij, &p.grad);
+        let mut g = [S::splat(0.0); 3];
+        for a in 0..V::DIM {
+            g[a] = S::splat(self.g_scaled.get(a));
+        }
+        let u = -PairSimd::<V, S>::dot(&g, &p.x_ij);
+        // The series on every lane, the exact form on the (rare) lanes beyond its range.
+        let mut root = S::splat(self.series[SERIES_TERMS - 1]);
+        for &c in self.series[..SERIES_TERMS - 1].iter().rev() {
+            root = root * u + S::splat(c);
+        }
+        root = root * u;
+        let far = u.abs().ge(S::splat(SERIES_LIMIT));
+        if far.any() {
+            let (mut r, uu, fb) = (root.to_array(), u.to_array(), far.to_bits());
+            for l in 0..LANES {
+                if fb[l] != 0 {
+                    r[l] = root_minus_one(uu[l], self.inv_gamma, &self.series);
+                }
+            }
+            root = S::from_array(r);
+        }
+        // No mask: x_ij·∇W = 0 on the invalid lanes.
+        let vj = p.m_j * p.inv_rho_j;
+        let h = p.h;
+        let lap = -xg / p.r2.max_of(S::splat(0.01) * h * h);
+        let dyn_diff = (p.rho_j - S::splat(rho_i)) - S::splat(self.rho0) * root;
+        acc.drho = acc.drho + S::splat(self.delta_c0) * h * S::splat(2.0) * dyn_diff * lap * vj;
     }
 }
 

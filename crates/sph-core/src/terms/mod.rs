@@ -14,6 +14,7 @@ pub mod lanes;
 mod momentum;
 mod monaghan1992_viscosity;
 mod morris1997_viscosity;
+pub mod simd;
 mod stress_divergence;
 
 pub use continuity::Continuity;
@@ -22,6 +23,7 @@ pub use lanes::{LANES, PairLanes, RateLanes};
 pub use momentum::{Pressure, Sigma, SigmaForm, SigmaOne, SigmaTwo};
 pub use monaghan1992_viscosity::MonaghanViscosity;
 pub use morris1997_viscosity::MorrisViscosity;
+pub use simd::{F64x4, PairSimd, Portable, RateSimd};
 pub use stress_divergence::StressDivergence;
 
 use crate::vector::Vector;
@@ -139,6 +141,16 @@ pub trait PairTerm<V: Vector>: Copy + Send + Sync + core::fmt::Debug {
             }
         }
     }
+    /// The explicit-vector form of [`PairTerm::pair_lanes`] (see [`simd`]): what the
+    /// solver's pair pass calls, with `S` the vector type of the copy of the pass that runs.
+    /// The default goes through the array lanes of `pair_lanes`; the hot terms override it,
+    /// giving each pair the same bits.
+    #[inline(always)]
+    fn pair_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc: &mut RateSimd<S>) {
+        let mut r = acc.to_lanes();
+        self.pair_lanes(&p.to_lanes(), &mut r);
+        *acc = RateSimd::from_lanes(&r);
+    }
     /// Largest kinematic viscosity the term applies (for the viscous time-step limit).
     fn kinematic_viscosity(&self) -> f64 {
         0.0
@@ -154,6 +166,8 @@ impl<V: Vector> PairTerm<V> for () {
     fn pair(&self, _p: &Pair<'_, V>, _acc: &mut Rate<V>) {}
     #[inline(always)]
     fn pair_lanes(&self, _p: &PairLanes<'_, V>, _acc: &mut RateLanes) {}
+    #[inline(always)]
+    fn pair_simd<S: F64x4>(&self, _p: &PairSimd<'_, V, S>, _acc: &mut RateSimd<S>) {}
 }
 
 macro_rules! tuple_terms {
@@ -169,6 +183,10 @@ macro_rules! tuple_terms {
             #[inline(always)]
             fn pair_lanes(&self, p: &PairLanes<'_, V>, acc: &mut RateLanes) {
                 $(self.$n.pair_lanes(p, acc);)+
+            }
+            #[inline(always)]
+            fn pair_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc: &mut RateSimd<S>) {
+                $(self.$n.pair_simd(p, acc);)+
             }
             fn kinematic_viscosity(&self) -> f64 {
                 0.0f64 $(.max(self.$n.kinematic_viscosity()))+

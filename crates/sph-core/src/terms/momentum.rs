@@ -13,6 +13,7 @@
 //! exactly. σ = 2 is eq. 48, σ = 1 eq. 50.
 
 use super::lanes::{LANES, Lane, lane_dot};
+use super::simd::{F64x4, PairSimd, RateSimd};
 use super::{Pair, PairLanes, PairTerm, Rate, RateLanes};
 use crate::vector::Vector;
 
@@ -34,6 +35,19 @@ pub trait SigmaForm: Copy + Send + Sync + core::fmt::Debug + Default {
     #[inline(always)]
     fn pressure_weights_inv(&self, rho_i: f64, rho_j: f64, _inv_i: f64, _inv_j: f64) -> (f64, f64) {
         self.pressure_weights(rho_i, rho_j)
+    }
+    /// [`SigmaForm::continuity_weight_inv`] on four lanes of neighbours (same bits per lane).
+    #[inline(always)]
+    fn continuity_weight_simd<S: F64x4>(&self, rho_i: f64, rho_j: S, inv_j: S) -> S {
+        let (r, v) = (rho_j.to_array(), inv_j.to_array());
+        S::from_array(core::array::from_fn(|l| self.continuity_weight_inv(rho_i, r[l], v[l])))
+    }
+    /// [`SigmaForm::pressure_weights_inv`] on four lanes of neighbours (same bits per lane).
+    #[inline(always)]
+    fn pressure_weights_simd<S: F64x4>(&self, rho_i: f64, rho_j: S, inv_i: f64, inv_j: S) -> (S, S) {
+        let (r, v) = (rho_j.to_array(), inv_j.to_array());
+        let w: [(f64, f64); LANES] = core::array::from_fn(|l| self.pressure_weights_inv(rho_i, r[l], inv_i, v[l]));
+        (S::from_array(w.map(|w| w.0)), S::from_array(w.map(|w| w.1)))
     }
 }
 
@@ -66,6 +80,14 @@ impl SigmaForm for SigmaTwo {
     fn pressure_weights_inv(&self, _ri: f64, _rj: f64, inv_i: f64, inv_j: f64) -> (f64, f64) {
         (inv_i * inv_i, inv_j * inv_j)
     }
+    #[inline(always)]
+    fn continuity_weight_simd<S: F64x4>(&self, _ri: f64, _rj: S, _inv_j: S) -> S {
+        S::splat(1.0)
+    }
+    #[inline(always)]
+    fn pressure_weights_simd<S: F64x4>(&self, _ri: f64, _rj: S, inv_i: f64, inv_j: S) -> (S, S) {
+        (S::splat(inv_i * inv_i), inv_j * inv_j)
+    }
 }
 
 impl SigmaForm for SigmaOne {
@@ -85,6 +107,15 @@ impl SigmaForm for SigmaOne {
     #[inline(always)]
     fn pressure_weights_inv(&self, _ri: f64, _rj: f64, inv_i: f64, inv_j: f64) -> (f64, f64) {
         let w = inv_i * inv_j;
+        (w, w)
+    }
+    #[inline(always)]
+    fn continuity_weight_simd<S: F64x4>(&self, ri: f64, _rj: S, inv_j: S) -> S {
+        S::splat(ri) * inv_j
+    }
+    #[inline(always)]
+    fn pressure_weights_simd<S: F64x4>(&self, _ri: f64, _rj: S, inv_i: f64, inv_j: S) -> (S, S) {
+        let w = S::splat(inv_i) * inv_j;
         (w, w)
     }
 }
@@ -145,6 +176,20 @@ impl<V: Vector, S: SigmaForm, const ENERGY: bool> PairTerm<V> for Pressure<S, EN
             for l in 0..LANES {
                 acc.du[l] += m_j[l] * ai[l] * vg[l];
             }
+        }
+    }
+    #[inline(always)]
+    fn pair_simd<X: F64x4>(&self, p: &PairSimd<'_, V, X>, acc: &mut RateSimd<X>) {
+        let f = p.f;
+        let (rho_i, inv_i, p_i) = (f.rho[p.i], f.inv_rho[p.i], f.p[p.i]);
+        let (wi, wj) = self.0.pressure_weights_simd(rho_i, p.rho_j, inv_i, p.inv_rho_j);
+        let ai = X::splat(p_i) * wi;
+        let s = p.m_j * (ai + p.p_j * wj);
+        // No masks: ∇W = 0 on the invalid lanes.
+        acc.add_dv::<V>(&p.grad, s, true);
+        if ENERGY {
+            let vg = PairSimd::<V, X>::dot(&p.v_ij, &p.grad);
+            acc.du = acc.du + p.m_j * ai * vg;
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Monaghan's artificial viscosity (Monaghan & Gingold 1983; Monaghan 1992), seed eqs. 53–54.
 
 use super::lanes::{LANES, Lane, lane_dot};
+use super::simd::{F64x4, PairSimd, RateSimd};
 use super::{Pair, PairLanes, PairTerm, Rate, RateLanes};
 use crate::error::{Result, non_negative};
 use crate::vector::Vector;
@@ -92,6 +93,26 @@ impl<V: Vector, const ENERGY: bool> PairTerm<V> for MonaghanViscosity<ENERGY> {
             for l in 0..LANES {
                 acc.du[l] += 0.5 * m_j[l] * pi_ij[l] * vg[l];
             }
+        }
+    }
+    #[inline(always)]
+    fn pair_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc: &mut RateSimd<S>) {
+        let f = p.f;
+        // As `pi_ij_lanes`, with the `minpd` rule for the approaching-pairs cut.
+        let v_ij = p.v_ij_viscous();
+        let vr = PairSimd::<V, S>::dot(&v_ij, &p.x_ij).min_of(S::splat(0.0));
+        let (c_i, rho_i) = (f.c[p.i], f.rho[p.i]);
+        let c_bar = S::splat(0.5) * (S::splat(c_i) + p.c_j);
+        let rho_bar = S::splat(0.5) * (S::splat(rho_i) + p.rho_j);
+        let h = p.h;
+        let d = p.r2 + S::splat(0.01) * h * h;
+        let hv = h * vr;
+        let pi_ij = hv * (S::splat(self.beta) * hv - S::splat(self.alpha) * c_bar * d) / (d * d * rho_bar);
+        // No masks: ∇W = 0 (and Π = 0) on the invalid lanes.
+        acc.add_dv::<V>(&p.grad, p.m_j * pi_ij, true);
+        if ENERGY {
+            let vg = PairSimd::<V, S>::dot(&v_ij, &p.grad);
+            acc.du = acc.du + S::splat(0.5) * p.m_j * pi_ij * vg;
         }
     }
     fn artificial_viscosity(&self) -> (f64, f64) {
