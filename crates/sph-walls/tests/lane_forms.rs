@@ -11,7 +11,10 @@ use sph_core::eos::Tait;
 use sph_core::glam::DVec2;
 use sph_core::kernel::{Kernel, WendlandC2};
 use sph_core::lattice;
-use sph_core::terms::{MonaghanViscosity, MorrisViscosity, Pair, PairTerm, Rate};
+use sph_core::terms::{
+    Continuity, FourtakasDiffusion, MonaghanViscosity, MorrisViscosity, Pair, PairTerm, Pressure, Rate, SigmaOne,
+    SigmaTwo,
+};
 use sph_core::{ParticleInit, Particles, Solver, SolverConfig, Vector};
 use sph_walls::{GhostDensity, Motion, Segment, Slip, WallBody, Walls};
 
@@ -20,6 +23,10 @@ use sph_walls::{GhostDensity, Motion, Segment, Slip, WallBody, Walls};
 struct ScalarOnly<T>(T);
 
 impl<V: Vector, T: PairTerm<V>> PairTerm<V> for ScalarOnly<T> {
+    // The same solver set-up as the wrapped term (summation or integrated density).
+    const INTEGRATES_DENSITY: bool = T::INTEGRATES_DENSITY;
+    const NEEDS_DENSITY_GRADIENT: bool = T::NEEDS_DENSITY_GRADIENT;
+    const NEEDS_STRESS: bool = T::NEEDS_STRESS;
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         self.0.pair(p, acc);
     }
@@ -78,4 +85,28 @@ fn morris_lane_form_matches_its_scalar_pair() {
 fn monaghan_lane_form_matches_its_scalar_pair() {
     let av = MonaghanViscosity::<true>::new(0.5, 1.0).unwrap();
     assert_same_bits(&rates((av,)), &rates((ScalarOnly(av),)), "Monaghan");
+}
+
+/// The explicit-vector forms (`PairTerm::pair_simd`) of the terms of the benchmarks' scenes,
+/// each against its scalar `pair`, with energy where the term has it, both σ forms, and the
+/// wall guard with ghosts within its range.
+#[test]
+fn explicit_vector_forms_match_their_scalar_pairs() {
+    let c2 = Continuity(SigmaTwo);
+    assert_same_bits(&rates((c2,)), &rates((ScalarOnly(c2),)), "continuity σ = 2");
+    let c1 = Continuity(SigmaOne);
+    assert_same_bits(&rates((c1,)), &rates((ScalarOnly(c1),)), "continuity σ = 1");
+    let p2 = Pressure::<SigmaTwo, true>(SigmaTwo);
+    assert_same_bits(&rates((p2,)), &rates((ScalarOnly(p2),)), "pressure σ = 2");
+    let p1 = Pressure::<SigmaOne, false>(SigmaOne);
+    assert_same_bits(&rates((p1,)), &rates((ScalarOnly(p1),)), "pressure σ = 1");
+    let av = MonaghanViscosity::<false>::new(1.0, 2.0).unwrap();
+    assert_same_bits(&rates((av,)), &rates((ScalarOnly(av),)), "Monaghan without energy");
+    // A large g γ/c0² so that some pairs fall beyond the series and take the exact branch.
+    for g in [1.0, 40.0] {
+        let d = FourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, DVec2::new(0.0, -g)).unwrap();
+        assert_same_bits(&rates((d,)), &rates((ScalarOnly(d),)), "Fourtakas");
+    }
+    let guard = sph_walls::WallRepulsion::new(0.05, 0.01).unwrap();
+    assert_same_bits(&rates((guard,)), &rates((ScalarOnly(guard),)), "wall repulsion");
 }

@@ -358,6 +358,32 @@ mod tests {
         }
     }
 
+    /// The packed `f'(q)/q` of every kernel gives each lane the bits of the scalar one, in
+    /// every dimension, on both sides of every piece boundary and past the support.
+    #[test]
+    fn packed_shape_derivatives_are_the_scalar_ones() {
+        use crate::terms::simd::{F64x4, Portable};
+        fn check<K: Kernel>() {
+            for dim in 1..=3 {
+                let mut q = 0.0f64;
+                while q < 3.6 {
+                    let qs = [q, q + 1e-9, (q - 1e-9).max(0.0), q * 0.999];
+                    let packed = K::shape_derivative_over_q_simd(Portable::from_array(qs), dim).to_array();
+                    for l in 0..4 {
+                        let scalar = K::shape_derivative_over_q(qs[l], dim);
+                        assert_eq!(packed[l].to_bits(), scalar.to_bits(), "{} dim {dim} q = {}", K::NAME, qs[l]);
+                    }
+                    q += 0.0625;
+                }
+            }
+        }
+        check::<CubicSpline>();
+        check::<QuinticSpline>();
+        check::<WendlandC2>();
+        check::<WendlandC4>();
+        check::<TruncatedGaussian>();
+    }
+
     #[test]
     fn every_kernel_is_normalised_and_differentiated_consistently() {
         check::<CubicSpline>();

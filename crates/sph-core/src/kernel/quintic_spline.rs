@@ -1,6 +1,7 @@
 //! The quintic B-spline M6 (Schoenberg 1946; Morris 1996).
 
 use super::Kernel;
+use crate::terms::simd::F64x4;
 
 /// Quintic spline M6, support 3h.
 ///
@@ -37,6 +38,20 @@ impl Kernel for QuinticSpline {
     #[inline(always)]
     fn shape_derivative(q: f64, _dim: usize) -> f64 {
         -5.0 * (p4(3.0 - q) - 6.0 * p4(2.0 - q) + 15.0 * p4(1.0 - q))
+    }
+
+    #[inline(always)]
+    fn shape_derivative_over_q_simd<S: F64x4>(q: S, _dim: usize) -> S {
+        // `shape_derivative(q)/q` for q > 0 (the default `shape_derivative_over_q`).
+        let zero = S::splat(0.0);
+        let p4 = |t: S| {
+            let t = t.max_of(zero);
+            let t2 = t * t;
+            t2 * t2
+        };
+        let d = S::splat(-5.0)
+            * (p4(S::splat(3.0) - q) - S::splat(6.0) * p4(S::splat(2.0) - q) + S::splat(15.0) * p4(S::splat(1.0) - q));
+        q.gt(zero).select(d / q, zero)
     }
 
     #[inline(always)]

@@ -98,6 +98,17 @@ impl Kernel for WendlandC4 {
     }
 
     #[inline(always)]
+    fn shape_derivative_over_q_simd<S: F64x4>(q: S, dim: usize) -> S {
+        let t = (S::splat(1.0) - S::splat(0.5) * q).max_of(S::splat(0.0));
+        let t2 = t * t;
+        if dim == 1 {
+            S::splat(-3.5) * (S::splat(2.0) * q + S::splat(1.0)) * t2 * t2
+        } else {
+            S::splat(-(7.0 / 3.0)) * (S::splat(5.0) * q + S::splat(2.0)) * t2 * t2 * t
+        }
+    }
+
+    #[inline(always)]
     fn normalisation(dim: usize) -> f64 {
         match dim {
             1 => 0.75,

@@ -415,3 +415,45 @@ impl<S: F64x4> RateSimd<S> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Values that exercise the IEEE corners: signed zeros, infinities, NaN, subnormals.
+    const VALUES: [f64; 12] =
+        [0.0, -0.0, 1.0, -2.5, 1e-310, -1e-310, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 3.0e300, -7.25, 0.1];
+
+    /// Every operation of the AVX2 type gives the bits of the portable one, lane by lane
+    /// (on machines with AVX2; the pass never makes the AVX2 type elsewhere).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_lanes_are_the_portable_lanes() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        // Arithmetic results with every NaN as one pattern (which NaN payload an operation
+        // with two NaN operands returns is not part of the contract); masks bit for bit.
+        fn ops<S: F64x4>(a: Lane, b: Lane) -> Vec<[u64; LANES]> {
+            let canon = |v: S| v.to_array().map(|x| if x.is_nan() { u64::MAX - 1 } else { x.to_bits() });
+            let (x, y) = (S::from_array(a), S::from_array(b));
+            let m = x.lt(y);
+            let values = [x + y, x - y, x * y, x / y, -x, x.sqrt(), x.min_of(y), x.max_of(y), x.abs(), S::splat(a[0])];
+            let masks = [x.le(y), x.lt(y), x.gt(y), x.ge(y), m.and(x.ge(S::splat(0.0))), m.select(x, y)];
+            values
+                .into_iter()
+                .map(canon)
+                .chain(masks.iter().map(|v| v.to_bits()))
+                .chain([[u64::from(m.any()); LANES]])
+                .collect()
+        }
+        for (k, &a0) in VALUES.iter().enumerate() {
+            for &b0 in &VALUES {
+                let a = [a0, b0, VALUES[(k + 3) % VALUES.len()], -a0];
+                let b = [b0, a0, -b0, VALUES[(k + 5) % VALUES.len()]];
+                let (p, v) = (ops::<Portable>(a, b), ops::<Avx2>(a, b));
+                assert_eq!(p, v, "a = {a:?}, b = {b:?}");
+            }
+        }
+    }
+}
