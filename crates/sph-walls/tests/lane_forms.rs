@@ -107,6 +107,8 @@ fn explicit_vector_forms_match_their_scalar_pairs() {
         let d = FourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, DVec2::new(0.0, -g)).unwrap();
         assert_same_bits(&rates((d,)), &rates((ScalarOnly(d),)), "Fourtakas");
     }
+    let nu = MorrisViscosity::new(0.02).unwrap();
+    assert_same_bits(&rates((nu,)), &rates((ScalarOnly(nu),)), "Morris");
     let guard = sph_walls::WallRepulsion::new(0.05, 0.01).unwrap();
     assert_same_bits(&rates((guard,)), &rates((ScalarOnly(guard),)), "wall repulsion");
 }

@@ -1,6 +1,7 @@
 //! Laminar viscosity of Morris, Fox & Zhu (1997), the viscous part of seed eq. 30.
 
 use super::lanes::{Lane, lane_dot};
+use super::simd::{F64x4, PairSimd, RateSimd};
 use super::{Pair, PairLanes, PairTerm, Rate, RateLanes};
 use crate::error::{Result, non_negative};
 use crate::vector::Vector;
@@ -61,6 +62,17 @@ impl<V: Vector> PairTerm<V> for MorrisViscosity {
             p.m_j[l] * (self.nu * (inv_i + p.inv_rho_j[l])) * xg[l] / p.r2[l].max(0.01 * h * h)
         });
         acc.add_dv::<V>(&v, &s, false);
+    }
+    #[inline(always)]
+    fn pair_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc: &mut RateSimd<S>) {
+        let inv_i = p.f.inv_rho[p.i];
+        let xg = PairSimd::<V, S>::dot(&p.x_ij, &p.grad);
+        let v = p.v_ij_viscous();
+        // As `pair_lanes` (no mask: a padding lane adds an exact zero).
+        let h = p.h;
+        let s =
+            p.m_j * (S::splat(self.nu) * (S::splat(inv_i) + p.inv_rho_j)) * xg / p.r2.max_of(S::splat(0.01) * h * h);
+        acc.add_dv::<V>(&v, s, false);
     }
     fn kinematic_viscosity(&self) -> f64 {
         self.nu
