@@ -115,7 +115,7 @@ pub struct NeighbourLanes<S: F64x4> {
 }
 
 /// The valid-lane masks of a chunk by the number of its lanes before the end of the block.
-const VALID_LANES: [[u64; LANES]; LANES + 1] = {
+pub(crate) const VALID_LANES: [[u64; LANES]; LANES + 1] = {
     let mut t = [[0u64; LANES]; LANES + 1];
     let mut n = 0;
     while n <= LANES {
@@ -144,25 +144,25 @@ pub trait LanePair<A>: Sync {
 /// runs inside the candidate closure, which the compiler keeps out of line (and so out of
 /// the AVX2 copy); with 256 slots nearly every target, even in 3D (≈ 170 neighbours),
 /// flushes only once, at its end, in the AVX2 copy. 9 KiB of stack per job.
-const LANE_BLOCK: usize = 256;
+pub(crate) const LANE_BLOCK: usize = 256;
 const _: () = assert!(LANE_BLOCK.is_power_of_two() && LANE_BLOCK.is_multiple_of(LANES));
 
 /// Slots of a [`LaneBlock`]: [`LANE_BLOCK`] plus room for the last chunk of the AVX2 fill,
 /// which stores four candidates at once and may overrun a full block by up to three.
-const LANE_SLOTS: usize = LANE_BLOCK + LANES;
+pub(crate) const LANE_SLOTS: usize = LANE_BLOCK + LANES;
 
 /// The block of [`gather`], component-wise, for the lane pass.
-struct LaneBlock {
-    j: [u32; LANE_SLOTS],
-    x: [[f64; LANE_SLOTS]; 3],
-    r2: [f64; LANE_SLOTS],
-    n: usize,
-    runs: Runs,
+pub(crate) struct LaneBlock {
+    pub(crate) j: [u32; LANE_SLOTS],
+    pub(crate) x: [[f64; LANE_SLOTS]; 3],
+    pub(crate) r2: [f64; LANE_SLOTS],
+    pub(crate) n: usize,
+    pub(crate) runs: Runs,
 }
 
 /// Most runs one target's stencil can yield: (2·SUBDIVISION + 1)^(d−1) rows, each split
 /// into at most 2·SUBDIVISION + 1 cells where it wraps a periodic x axis (125 in 3D).
-const MAX_RUNS: usize = 128;
+pub(crate) const MAX_RUNS: usize = 128;
 const _: () = {
     let s = 2 * crate::neighbour::SUBDIVISION + 1;
     assert!(s * s * s <= MAX_RUNS && MAX_RUNS.is_power_of_two());
@@ -170,16 +170,16 @@ const _: () = {
 
 /// The candidate runs of one target ([`CellGrid::for_each_range`]): start, end and image
 /// shift (component-wise), for the packed fill.
-struct Runs {
-    start: [u32; MAX_RUNS],
-    end: [u32; MAX_RUNS],
-    shift: [[f64; MAX_RUNS]; 3],
-    n: usize,
+pub(crate) struct Runs {
+    pub(crate) start: [u32; MAX_RUNS],
+    pub(crate) end: [u32; MAX_RUNS],
+    pub(crate) shift: [[f64; MAX_RUNS]; 3],
+    pub(crate) n: usize,
 }
 
 impl LaneBlock {
     #[inline(always)]
-    fn new() -> Self {
+    pub(crate) fn new() -> Self {
         Self {
             j: [0; LANE_SLOTS],
             x: [[0.0; LANE_SLOTS]; 3],
@@ -192,7 +192,7 @@ impl LaneBlock {
     /// After a flush of the first [`LANE_BLOCK`] candidates: moves the (at most three) that
     /// the AVX2 fill stored past them to the front.
     #[inline(always)]
-    fn carry_over(&mut self, n: usize) {
+    pub(crate) fn carry_over(&mut self, n: usize) {
         let rest = n - LANE_BLOCK;
         for k in 0..rest.min(LANES) {
             self.j[k] = self.j[LANE_BLOCK + k];
@@ -202,6 +202,63 @@ impl LaneBlock {
             self.r2[k] = self.r2[LANE_BLOCK + k];
         }
         self.n = rest;
+    }
+
+    /// Records the candidate runs of the target at `xi` for the packed fill.
+    #[inline(always)]
+    pub(crate) fn collect_runs<V: Vector>(&mut self, grid: &CellGrid<V>, xi: V) {
+        let runs = &mut self.runs;
+        runs.n = 0;
+        grid.for_each_range(xi, |s, e, shift| {
+            // At most MAX_RUNS calls (the const check on MAX_RUNS); the mask only lets the
+            // compiler drop the bounds check.
+            let r = runs.n & (MAX_RUNS - 1);
+            runs.start[r] = s as u32;
+            runs.end[r] = e as u32;
+            for a in 0..V::DIM {
+                runs.shift[a][r] = shift.get(a);
+            }
+            runs.n += 1;
+        });
+    }
+
+    /// The chunk of [`LANES`] candidates from slot `k0` (a multiple of [`LANES`] below
+    /// [`LANE_BLOCK`]) of target `i` (smoothing length `hi`) as lanes: the lanes past the
+    /// block's end or outside `support · h_ij` (`h` the smoothing lengths) are padding
+    /// ([`NeighbourLanes`]). Branch-free (selects), in explicit vectors.
+    #[inline(always)]
+    pub(crate) fn lanes<V: Vector, S: F64x4>(
+        &self,
+        k0: usize,
+        i: usize,
+        hi: f64,
+        h: &[f64],
+        support: f64,
+    ) -> NeighbourLanes<S> {
+        let k0 = k0 & (LANE_BLOCK - LANES);
+        let jj: [usize; LANES] = core::array::from_fn(|l| self.j[k0 + l] as usize);
+        let r2 = S::from_array(core::array::from_fn(|l| self.r2[k0 + l]));
+        // SAFETY: every j is an entry of the cell order (slots past n hold earlier entries
+        // or zeros), a permutation of 0..n with n ≤ h.len() (checked once per pass by the
+        // callers).
+        let hj = S::from_array(core::array::from_fn(|l| unsafe { *h.get_unchecked(jj[l]) }));
+        let hij = S::splat(0.5) * (S::splat(hi) + hj);
+        let rmax = S::splat(support) * hij;
+        let valid = S::from_bits(VALID_LANES[self.n.saturating_sub(k0).min(LANES)]);
+        let mask = valid.and(r2.le(rmax * rmax));
+        let bits = mask.to_bits();
+        let zero = S::splat(0.0);
+        let mut x_ij = [zero; 3];
+        for (a, x) in x_ij.iter_mut().enumerate().take(V::DIM) {
+            *x = mask.select(S::from_array(core::array::from_fn(|l| self.x[a][k0 + l])), zero);
+        }
+        NeighbourLanes {
+            j: core::array::from_fn(|l| ((jj[l] as u64 & bits[l]) | (i as u64 & !bits[l])) as usize),
+            mask,
+            x_ij,
+            r2: mask.select(r2, zero),
+            h: mask.select(hij, S::splat(hi)),
+        }
     }
 
     /// As [`Block::fill`].
@@ -329,19 +386,7 @@ where
                 // The packed fill: the runs first (a tiny closure), then one call that fills
                 // the block from all of them, four candidates per distance test, left-packed.
                 // Same candidates, same values, same order as the scalar fill below.
-                let runs = &mut block.runs;
-                runs.n = 0;
-                grid.for_each_range(xi, |s, e, shift| {
-                    // At most MAX_RUNS calls (the const check on MAX_RUNS); the mask only
-                    // lets the compiler drop the bounds check.
-                    let r = runs.n & (MAX_RUNS - 1);
-                    runs.start[r] = s as u32;
-                    runs.end[r] = e as u32;
-                    for a in 0..V::DIM {
-                        runs.shift[a][r] = shift.get(a);
-                    }
-                    runs.n += 1;
-                });
+                block.collect_runs(grid, xi);
                 let mut at = (0, block.runs.start[0] as usize);
                 loop {
                     // SAFETY: `packed_fill` implies `simd::avx2()` (the CPU has AVX2, FMA and
@@ -381,33 +426,9 @@ where
     fn flush<S: F64x4>(&self, block: &mut LaneBlock, i: usize, hi: f64, acc: &mut A) {
         let mut k = 0;
         while k < block.n {
-            // k is a multiple of LANES below LANE_BLOCK (a multiple of LANES); the mask keeps
-            // that visible to the compiler, which drops the bounds checks.
-            let k0 = k & (LANE_BLOCK - LANES);
-            // Branch-free (selects), in explicit vectors.
-            let jj: [usize; LANES] = core::array::from_fn(|l| block.j[k0 + l] as usize);
-            let r2 = S::from_array(core::array::from_fn(|l| block.r2[k0 + l]));
-            // SAFETY: every j is an entry of the cell order (slots past block.n hold earlier
-            // entries or zeros), a permutation of 0..n with n ≤ nb.h.len() (checked once
-            // per pass in `gather_lanes`).
-            let hj = S::from_array(core::array::from_fn(|l| unsafe { *self.nb.h.get_unchecked(jj[l]) }));
-            let h = S::splat(0.5) * (S::splat(hi) + hj);
-            let rmax = S::splat(self.support) * h;
-            let valid = S::from_bits(VALID_LANES[(block.n - k0).min(LANES)]);
-            let mask = valid.and(r2.le(rmax * rmax));
-            let bits = mask.to_bits();
-            let zero = S::splat(0.0);
-            let mut x_ij = [zero; 3];
-            for (a, x) in x_ij.iter_mut().enumerate().take(V::DIM) {
-                *x = mask.select(S::from_array(core::array::from_fn(|l| block.x[a][k0 + l])), zero);
-            }
-            let n = NeighbourLanes {
-                j: core::array::from_fn(|l| ((jj[l] as u64 & bits[l]) | (i as u64 & !bits[l])) as usize),
-                mask,
-                x_ij,
-                r2: mask.select(r2, zero),
-                h: mask.select(h, S::splat(hi)),
-            };
+            // k is a multiple of LANES below LANE_BLOCK (a multiple of LANES); `lanes` masks
+            // it so, which keeps that visible to the compiler (no bounds checks).
+            let n = block.lanes::<V, S>(k, i, hi, self.nb.h, self.support);
             self.pair.pair::<S>(i, &n, acc);
             k += LANES;
         }
@@ -427,11 +448,11 @@ pub fn allow_simd(allowed: bool) {
 }
 
 /// Run-time selection of the AVX2 copy of the lane pass.
-mod simd {
+pub(crate) mod simd {
     /// True when the CPU has AVX2, FMA and POPCNT (checked once, cached by the standard
     /// library) and [`super::allow_simd`] has not turned the copy off.
     #[inline]
-    pub(super) fn avx2() -> bool {
+    pub(crate) fn avx2() -> bool {
         #[cfg(target_arch = "x86_64")]
         {
             super::SIMD_ALLOWED.load(core::sync::atomic::Ordering::Relaxed)
@@ -475,11 +496,11 @@ mod simd {
 
     /// [`left_pack`] for the separations and `r²` (64-bit lanes).
     #[cfg(target_arch = "x86_64")]
-    const PACK64: [[i32; 8]; 16] = left_pack::<8>();
+    pub(crate) const PACK64: [[i32; 8]; 16] = left_pack::<8>();
 
     /// [`left_pack`] for the neighbour indices (32-bit lanes).
     #[cfg(target_arch = "x86_64")]
-    const PACK32: [[i32; 4]; 16] = left_pack::<4>();
+    pub(crate) const PACK32: [[i32; 4]; 16] = left_pack::<4>();
 
     /// The packed candidate fill of the lane pass: appends the candidates of the target's
     /// runs (`block.runs`, from run `at.0` at entry `at.1`) within `r2max` of `xi` to the

@@ -35,6 +35,7 @@ pub mod gradient;
 pub mod kernel;
 pub mod lattice;
 pub mod neighbour;
+pub mod pairs_once;
 pub mod particles;
 pub mod shifting;
 pub mod solver;
@@ -46,8 +47,8 @@ pub use glam;
 pub use neighbour::{CellGrid, Domain};
 pub use particles::{ParticleInit, ParticleKind, Particles};
 pub use solver::{
-    Checkpoint, GhostSource, HealthLimits, Integrator, NoGhosts, PhaseTimes, SmoothingLength, Solver, SolverConfig,
-    StressModel, TimeStepControl,
+    Checkpoint, GhostSource, HealthLimits, Integrator, NoGhosts, PairPass, PhaseTimes, SmoothingLength, Solver,
+    SolverConfig, StressModel, TimeStepControl,
 };
 pub use vector::{Matrix, Vector};
 

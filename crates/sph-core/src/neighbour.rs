@@ -214,6 +214,7 @@ impl<T> DisjointWrites<T> {
 /// The outputs of the counting sort's scatter.
 struct SortOutputs<V> {
     entries: DisjointWrites<u32>,
+    positions: DisjointWrites<u32>,
     sorted_x: DisjointWrites<V>,
     components: [DisjointWrites<f64>; 3],
 }
@@ -242,6 +243,8 @@ pub struct CellGrid<V: Vector> {
     sorted_components: [Vec<f64>; 3],
     /// The cell order, padded with [`RUN_PADDING`] zeros.
     entries_padded: Vec<u32>,
+    /// The inverse of the cell order: where particle `k` sits in it.
+    positions: Vec<u32>,
     cell_of: Vec<u32>,
     counts: Vec<u32>,
 }
@@ -263,6 +266,30 @@ impl<V: Vector> CellGrid<V> {
     /// Particle indices in cell order (a permutation of `0..n`).
     pub fn cell_order(&self) -> &[u32] {
         &self.entries_padded[..self.sorted_x.len()]
+    }
+
+    /// Where each particle sits in [`CellGrid::cell_order`] (its inverse permutation).
+    pub fn positions(&self) -> &[u32] {
+        &self.positions
+    }
+
+    /// Whether some axis is periodic.
+    pub fn has_periodic_axis(&self) -> bool {
+        self.periodic.iter().any(|&p| p)
+    }
+
+    /// Cell layers along the last axis (z in 3D, y in 2D, x in 1D): the slowest index of the
+    /// cell order, so that the entries of layers `a..b` are one run of it.
+    pub fn layers(&self) -> usize {
+        if self.sorted_x.is_empty() { 0 } else { self.dims[V::DIM - 1] }
+    }
+
+    /// Where layer `layer` (see [`CellGrid::layers`]) starts in the cell order; `layers()`
+    /// (or more) gives its length.
+    pub fn layer_start(&self, layer: usize) -> usize {
+        let per: usize = self.dims[..V::DIM - 1].iter().product();
+        let cell = (layer.min(self.layers()) * per).min(self.cell_start.len().saturating_sub(1));
+        self.cell_start.get(cell).map_or(0, |&s| s as usize)
     }
 
     /// Builds the cell list for positions `x` and search radius `radius` (> 0).
@@ -383,6 +410,7 @@ impl<V: Vector> CellGrid<V> {
         self.cell_start[ncells] = next;
 
         self.sorted_x.resize(n, V::zero());
+        self.positions.resize(n, 0);
         self.entries_padded.resize(n + RUN_PADDING, 0);
         self.entries_padded[n..].fill(0);
         for a in 0..3 {
@@ -396,6 +424,7 @@ impl<V: Vector> CellGrid<V> {
         }
         let out = SortOutputs {
             entries: DisjointWrites::new(&mut self.entries_padded[..n]),
+            positions: DisjointWrites::new(&mut self.positions),
             sorted_x: DisjointWrites::new(&mut self.sorted_x),
             components: [0, 1, 2].map(|a| {
                 let c = &mut self.sorted_components[a];
@@ -412,9 +441,11 @@ impl<V: Vector> CellGrid<V> {
                     let xk = x[k];
                     // SAFETY: the slots of the parts are disjoint (the pass above gave each
                     // part and cell its own range of `count` slots, all below n), and each
-                    // slot is written once: no two jobs write the same entry.
+                    // slot is written once: no two jobs write the same entry; `positions[k]`
+                    // is written only by the part that holds particle k.
                     unsafe {
                         out.entries.write(at, k as u32);
+                        out.positions.write(k, at as u32);
                         out.sorted_x.write(at, xk);
                         for a in 0..V::DIM {
                             out.components[a].write(at, xk.get(a));

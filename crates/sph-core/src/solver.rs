@@ -10,6 +10,7 @@ use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather, gather_lane
 use crate::gradient::{GradientKind, gradient, renormalisation, strain_rate, velocity_gradient};
 use crate::kernel::PairKernel;
 use crate::neighbour::{CellGrid, Domain};
+use crate::pairs_once::{LanePairBoth, PairsOnceScratch, pairs_once};
 use crate::particles::{ParticleKind, Particles, PermuteScratch};
 use crate::shifting::ParticleShifting;
 use crate::terms::lanes::lane_mask;
@@ -167,6 +168,22 @@ pub struct SolverConfig<V: Vector> {
     pub shifting: Option<ParticleShifting>,
     /// Stress model, used only when a term needs stress.
     pub stress: StressModel,
+    /// How the pair pass visits the pairs of fluid particles.
+    pub pair_pass: PairPass,
+}
+
+/// How the solver's pair pass visits the pairs of fluid particles.
+///
+/// Explained in [docs: benchmarks.md, Each fluid pair once](sph-docs:benchmarks.html#each-fluid-pair-once).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PairPass {
+    /// Each pair of fluid particles once ([`crate::pairs_once`]) when every term has a
+    /// two-sided form ([`PairTerm::TWO_SIDED`]), the kernel's gradient is antisymmetric
+    /// ([`PairKernel::ANTISYMMETRIC`]) and no axis is periodic; otherwise from both sides.
+    #[default]
+    Auto,
+    /// Every pair from both sides ([`crate::gather::gather_lanes`]), whatever the terms.
+    BothSides,
 }
 
 impl<V: Vector> Default for SolverConfig<V> {
@@ -181,6 +198,7 @@ impl<V: Vector> Default for SolverConfig<V> {
             health: HealthLimits::default(),
             shifting: None,
             stress: StressModel::Pressure,
+            pair_pass: PairPass::Auto,
         }
     }
 }
@@ -202,6 +220,7 @@ struct Scratch<V: Vector> {
     rate_tmp: Vec<Rate<V>>,
     rho_tmp: Vec<f64>,
     inv_rho: Vec<f64>,
+    once: PairsOnceScratch<V>,
 }
 
 impl<V: Vector> Default for Scratch<V> {
@@ -221,6 +240,7 @@ impl<V: Vector> Default for Scratch<V> {
             rate_tmp: Vec::new(),
             rho_tmp: Vec::new(),
             inv_rho: Vec::new(),
+            once: PairsOnceScratch::default(),
         }
     }
 }
@@ -545,7 +565,12 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         let g = self.config.body_force;
         self.rates.resize(nf, Rate::default());
         // The body force is added as each target's sum is stored (no second pass over the rates).
-        pair_pass::<V, K, T>(&nb, &fields, self.terms, g, &mut self.rates);
+        let once = T::TWO_SIDED
+            && K::ANTISYMMETRIC
+            && self.config.pair_pass == PairPass::Auto
+            && !self.grid.has_periodic_axis();
+        let scratch = if once { Some(&mut self.scratch.once) } else { None };
+        pair_pass::<V, K, T>(&nb, &fields, self.terms, g, scratch, &mut self.rates);
         self.rates_valid = true;
         self.times.pairs += lap(&mut clock);
         self.times.evaluations += 1;
@@ -928,7 +953,8 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
 }
 
 /// The pair pass of the terms: `rates[i] = Σ_j terms(i, j)` (plus the body force on `dv`)
-/// over the fluid targets.
+/// over the fluid targets; with `once` scratch, each pair of fluid particles once
+/// ([`crate::pairs_once`]), else from both sides.
 ///
 /// Not inlined into [`Solver::evaluate`], so that profiles (callgrind) show it as one
 /// function: the cost of one call per evaluation is nothing next to the pass.
@@ -938,6 +964,7 @@ fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
     fields: &Fields<'_, V>,
     terms: T,
     body_force: Option<V>,
+    once: Option<&mut PairsOnceScratch<V>>,
     rates: &mut [Rate<V>],
 ) {
     // The lanes read the neighbours' fields unchecked (`TermPass::pair`): every neighbour
@@ -950,14 +977,19 @@ fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
         .all(|len| len >= n);
     assert!(sized && rates.len() <= n, "pair pass: the fields must cover the cell list's {n} particles");
     let pass = TermPass::<V, K, T> { fields, terms, _kernel: core::marker::PhantomData };
-    let finish = |acc: RateLanes| {
-        let mut r = acc.sum::<V>();
+    let add_body_force = |mut r: Rate<V>| {
         if let Some(g) = body_force {
             r.dv += g;
         }
         r
     };
-    gather_lanes(nb, K::CUTOFF, rates, |_| RateLanes::default(), &pass, finish);
+    match once {
+        Some(scratch) => pairs_once(nb, K::CUTOFF, scratch, &pass, rates, add_body_force),
+        None => {
+            let finish = |acc: RateLanes| add_body_force(acc.sum::<V>());
+            gather_lanes(nb, K::CUTOFF, rates, |_| RateLanes::default(), &pass, finish);
+        }
+    }
 }
 
 /// The pair of the pair pass: kernel gradients and velocity differences of the lanes, then
@@ -971,6 +1003,29 @@ struct TermPass<'a, V: Vector, K, T> {
 impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPass<'_, V, K, T> {
     #[inline(always)]
     fn pair<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc: &mut RateLanes) {
+        let lanes = self.lanes::<S, true>(i, n);
+        let mut r = RateSimd::<S>::from_lanes(acc);
+        self.terms.pair_simd(&lanes, &mut r);
+        *acc = r.to_lanes();
+    }
+}
+
+impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePairBoth for TermPass<'_, V, K, T> {
+    #[inline(always)]
+    fn both<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc_i: &mut RateLanes, acc_j: &mut RateLanes) {
+        // Fluid neighbours only: no kinds to read.
+        let lanes = self.lanes::<S, false>(i, n);
+        let (mut ri, mut rj) = (RateSimd::<S>::from_lanes(acc_i), RateSimd::<S>::from_lanes(acc_j));
+        self.terms.pair_both_simd(&lanes, &mut ri, &mut rj);
+        (*acc_i, *acc_j) = (ri.to_lanes(), rj.to_lanes());
+    }
+}
+
+impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
+    /// The lanes' fields, kernel gradients and velocity differences; the ghost mask only
+    /// when `GHOSTS` (else no lane is a ghost).
+    #[inline(always)]
+    fn lanes<S: F64x4, const GHOSTS: bool>(&self, i: usize, n: &NeighbourLanes<S>) -> PairSimd<'_, V, S> {
         let f = self.fields;
         let vi = f.v[i];
         let mut v_ij = [[0.0; LANES]; 3];
@@ -987,7 +1042,9 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPa
                 inv_rho_j[l] = *f.inv_rho.get_unchecked(j);
                 p_j[l] = *f.p.get_unchecked(j);
                 c_j[l] = *f.c.get_unchecked(j);
-                ghost_mask[l] = lane_mask(*f.kind.get_unchecked(j) == ParticleKind::Ghost);
+                if GHOSTS {
+                    ghost_mask[l] = lane_mask(*f.kind.get_unchecked(j) == ParticleKind::Ghost);
+                }
                 *f.v.get_unchecked(j)
             };
             for a in 0..V::DIM {
@@ -1002,7 +1059,7 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPa
         for g in grad.iter_mut().take(V::DIM) {
             *g = mask.select(*g, S::splat(0.0));
         }
-        let lanes = PairSimd {
+        PairSimd {
             i,
             j: n.j,
             mask,
@@ -1018,10 +1075,7 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPa
             p_j: S::from_array(p_j),
             c_j: S::from_array(c_j),
             f,
-        };
-        let mut r = RateSimd::<S>::from_lanes(acc);
-        self.terms.pair_simd(&lanes, &mut r);
-        *acc = r.to_lanes();
+        }
     }
 }
 

@@ -41,6 +41,10 @@ impl WallRepulsion {
 }
 
 impl<V: Vector> PairTerm<V> for WallRepulsion {
+    const TWO_SIDED: bool = true;
+    /// A ghost-pair term: nothing between fluid particles.
+    #[inline(always)]
+    fn pair_both_simd<S: F64x4>(&self, _p: &PairSimd<'_, V, S>, _i: &mut RateSimd<S>, _j: &mut RateSimd<S>) {}
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         if p.f.kind[p.j] == ParticleKind::Ghost && p.r2 < self.r0 * self.r0 && p.r2 > 0.0 {
@@ -117,6 +121,10 @@ impl WallCushion {
 }
 
 impl<V: Vector> PairTerm<V> for WallCushion {
+    const TWO_SIDED: bool = true;
+    /// A ghost-pair term: nothing between fluid particles.
+    #[inline(always)]
+    fn pair_both_simd<S: F64x4>(&self, _p: &PairSimd<'_, V, S>, _i: &mut RateSimd<S>, _j: &mut RateSimd<S>) {}
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         if p.f.kind[p.j] == ParticleKind::Ghost && p.r2 < self.r0 * self.r0 && p.r2 > 0.0 {

@@ -24,6 +24,10 @@ use sph_core::{ParticleKind, Vector};
 pub struct NoWallTension<S: SigmaForm>(pub S);
 
 impl<V: Vector, S: SigmaForm> PairTerm<V> for NoWallTension<S> {
+    const TWO_SIDED: bool = true;
+    /// A ghost-pair term: nothing between fluid particles.
+    #[inline(always)]
+    fn pair_both_simd<X: F64x4>(&self, _p: &PairSimd<'_, V, X>, _i: &mut RateSimd<X>, _j: &mut RateSimd<X>) {}
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;

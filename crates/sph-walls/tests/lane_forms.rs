@@ -5,7 +5,9 @@
 //! `pair` lane by lane. Wrapping a term so that only its `pair` is visible gives that
 //! reference, and the rates of one evaluation must agree bit for bit. The scene is a jittered
 //! 2D block of fluid in a no-slip box with a swirling velocity, so every lane sees fluid and
-//! ghost neighbours and `Pair::v_ij_viscous` differs from `v_ij` at the walls.
+//! ghost neighbours and `Pair::v_ij_viscous` differs from `v_ij` at the walls. Those
+//! comparisons run the pass from both sides (`PairPass::BothSides`); the last tests check the
+//! pass that visits each fluid pair once against it, and across thread counts.
 
 use sph_core::eos::Tait;
 use sph_core::glam::DVec2;
@@ -15,7 +17,7 @@ use sph_core::terms::{
     Continuity, FourtakasDiffusion, MonaghanViscosity, MorrisViscosity, Pair, PairTerm, Pressure, Rate, SigmaOne,
     SigmaTwo,
 };
-use sph_core::{ParticleInit, Particles, Solver, SolverConfig, Vector};
+use sph_core::{Domain, PairPass, ParticleInit, Particles, Solver, SolverConfig, Vector};
 use sph_walls::{GhostDensity, Motion, Segment, Slip, WallBody, Walls};
 
 /// A term seen only through its scalar `pair` (so the pass uses the default lane form).
@@ -39,7 +41,11 @@ impl<V: Vector, T: PairTerm<V>> PairTerm<V> for ScalarOnly<T> {
 }
 
 fn rates<T: PairTerm<DVec2>>(terms: T) -> Vec<Rate<DVec2>> {
-    let dx = 1.0 / 24.0;
+    rates_with(terms, PairPass::BothSides, 1.0 / 24.0)
+}
+
+/// The rates of one evaluation of the scene with `terms`, the pass `pass` and spacing `dx`.
+fn rates_with<T: PairTerm<DVec2>>(terms: T, pass: PairPass, dx: f64) -> Vec<Rate<DVec2>> {
     let mut x = lattice::regular(DVec2::ZERO, DVec2::new(1.0, 0.75), dx).unwrap();
     lattice::perturb(&mut x, dx, 0.2, 5);
     let init: Vec<_> = x
@@ -61,7 +67,8 @@ fn rates<T: PairTerm<DVec2>>(terms: T) -> Vec<Rate<DVec2>> {
     );
     let eos = Tait::new(1.0, 10.0, 7.0, 0.0).unwrap();
     let p = Particles::from_init(&init).unwrap();
-    let mut s = Solver::<DVec2, WendlandC2, _, _, _>::new(p, SolverConfig::default(), eos, terms, walls).unwrap();
+    let config = SolverConfig { pair_pass: pass, ..SolverConfig::default() };
+    let mut s = Solver::<DVec2, WendlandC2, _, _, _>::new(p, config, eos, terms, walls).unwrap();
     s.evaluate().unwrap();
     assert!(s.particles().has_viscous_velocities(), "no-slip ghosts must carry a viscous velocity");
     s.rates().to_vec()
@@ -111,4 +118,98 @@ fn explicit_vector_forms_match_their_scalar_pairs() {
     assert_same_bits(&rates((nu,)), &rates((ScalarOnly(nu),)), "Morris");
     let guard = sph_walls::WallRepulsion::new(0.05, 0.01).unwrap();
     assert_same_bits(&rates((guard,)), &rates((ScalarOnly(guard),)), "wall repulsion");
+}
+
+/// Each fluid pair once (`PairPass::Auto` with two-sided terms and no periodic axis) gives
+/// the rates of both sides up to the summation order: within a few ulps of the largest rate,
+/// for each two-sided term and for the dam-break set, with fluid and ghost neighbours; and
+/// it is a different pass (some bits differ), not the same one twice.
+#[test]
+fn pairs_once_matches_both_sides() {
+    fn check<T: PairTerm<DVec2>>(terms: T, what: &str) {
+        assert!(T::TWO_SIDED, "{what} must have a two-sided form");
+        let dx = 1.0 / 32.0;
+        let (once, both) = (rates_with(terms, PairPass::Auto, dx), rates_with(terms, PairPass::BothSides, dx));
+        let comps = |r: &Rate<DVec2>| [r.drho, r.dv.x, r.dv.y, r.du];
+        let mut scale = [0.0f64; 4];
+        for r in &both {
+            for (s, c) in scale.iter_mut().zip(comps(r)) {
+                *s = s.max(c.abs());
+            }
+        }
+        let mut differ = false;
+        for (k, (a, b)) in once.iter().zip(&both).enumerate() {
+            for (c, ((x, y), s)) in comps(a).into_iter().zip(comps(b)).zip(scale).enumerate() {
+                assert!(
+                    (x - y).abs() <= 1e-13 * s,
+                    "{what}: particle {k}, component {c}: once {x} vs both sides {y} (scale {s})"
+                );
+                differ |= x.to_bits() != y.to_bits();
+            }
+        }
+        assert!(differ, "{what}: the pass that visits each pair once gave the bits of both sides");
+    }
+    check((Continuity(SigmaTwo),), "continuity σ = 2");
+    check((Continuity(SigmaOne),), "continuity σ = 1");
+    check((Pressure::<SigmaTwo, true>(SigmaTwo),), "pressure σ = 2 with energy");
+    check((Pressure::<SigmaOne, true>(SigmaOne),), "pressure σ = 1 with energy");
+    check((MonaghanViscosity::<true>::new(0.5, 1.0).unwrap(),), "Monaghan with heating");
+    // The second g puts some pairs beyond the series (the exact roots of both sides).
+    for g in [1.0, 40.0] {
+        check((FourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, DVec2::new(0.0, -g)).unwrap(),), "Fourtakas");
+    }
+    check(
+        (
+            Continuity(SigmaTwo),
+            Pressure::<SigmaTwo, false>(SigmaTwo),
+            sph_walls::NoWallTension(SigmaTwo),
+            sph_walls::WallRepulsion::new(0.05, 0.01).unwrap(),
+            MonaghanViscosity::<false>::new(0.02, 0.0).unwrap(),
+            FourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, DVec2::new(0.0, -1.0)).unwrap(),
+        ),
+        "the dam-break terms",
+    );
+}
+
+/// The pass that visits each fluid pair once gives the same bits on one and two threads
+/// (its slabs, not the threads, fix the order of every sum).
+#[test]
+fn pairs_once_is_the_same_on_any_thread_count() {
+    let terms = (
+        Continuity(SigmaTwo),
+        Pressure::<SigmaTwo, true>(SigmaTwo),
+        MonaghanViscosity::<true>::new(0.5, 1.0).unwrap(),
+        FourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, DVec2::new(0.0, -1.0)).unwrap(),
+    );
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| rates_with(terms, PairPass::Auto, 1.0 / 96.0))
+    };
+    let one = run(1);
+    for threads in [2, 3] {
+        assert_same_bits(&run(threads), &one, &format!("{threads} threads against one"));
+    }
+}
+
+/// With a periodic axis the pass runs from both sides whatever the setting (a periodic image
+/// may put a later particle before its partner): `Auto` gives the bits of `BothSides`.
+#[test]
+fn a_periodic_axis_keeps_both_sides() {
+    let dx = 1.0 / 24.0;
+    let x = lattice::regular(DVec2::ZERO, DVec2::ONE, dx).unwrap();
+    let init: Vec<_> = x
+        .iter()
+        .map(|&x| ParticleInit { x, v: DVec2::new((6.0 * x.y).sin(), 0.0), m: dx * dx, rho: 1.0, h: 1.4 * dx, u: 0.0 })
+        .collect();
+    let run = |pass: PairPass| {
+        let domain = Domain::periodic_box(DVec2::ZERO, DVec2::ONE).unwrap();
+        let config = SolverConfig { pair_pass: pass, domain, ..SolverConfig::default() };
+        let eos = Tait::new(1.0, 10.0, 7.0, 0.0).unwrap();
+        let terms = (Continuity(SigmaTwo), MonaghanViscosity::<false>::new(0.5, 1.0).unwrap());
+        let p = Particles::from_init(&init).unwrap();
+        let mut s = Solver::<DVec2, WendlandC2, _, _, _>::new(p, config, eos, terms, sph_core::NoGhosts).unwrap();
+        s.evaluate().unwrap();
+        s.rates().to_vec()
+    };
+    assert_same_bits(&run(PairPass::Auto), &run(PairPass::BothSides), "periodic");
 }

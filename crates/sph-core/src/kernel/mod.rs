@@ -136,6 +136,10 @@ pub(crate) fn powi_by_squaring(mut x: f64, mut n: usize) -> f64 {
 pub trait PairKernel<V: Vector>: Copy + Default + Send + Sync + core::fmt::Debug + 'static {
     /// Cut-off radius in units of h: pairs with `|x_ij| > CUTOFF · h` do not interact.
     const CUTOFF: f64;
+    /// True when `∇_j W_ji = −∇_i W_ij` for every pair (a radial kernel): then a pair's two
+    /// sides share one gradient, and the solver may visit each fluid pair once
+    /// ([`crate::pairs_once`]).
+    const ANTISYMMETRIC: bool = false;
     /// Weight `W_ij` of neighbour `j` seen from `i` at `x_i`, with `x_ij = x_i − x_j`.
     fn pair_value(xi: V, x_ij: V, r2: f64, h: f64) -> f64;
     /// Gradient `∇_i W_ij` with respect to the position of `i`.
@@ -176,6 +180,7 @@ pub trait PairKernel<V: Vector>: Copy + Default + Send + Sync + core::fmt::Debug
 
 impl<V: Vector, K: Kernel> PairKernel<V> for K {
     const CUTOFF: f64 = K::SUPPORT;
+    const ANTISYMMETRIC: bool = true;
     #[inline(always)]
     fn pair_value(_xi: V, _x_ij: V, r2: f64, h: f64) -> f64 {
         K::value::<V>(r2.sqrt(), h)

@@ -16,6 +16,7 @@ pub struct Continuity<S: SigmaForm>(pub S);
 
 impl<V: Vector, S: SigmaForm> PairTerm<V> for Continuity<S> {
     const INTEGRATES_DENSITY: bool = true;
+    const TWO_SIDED: bool = true;
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
@@ -38,5 +39,15 @@ impl<V: Vector, S: SigmaForm> PairTerm<V> for Continuity<S> {
         let vg = PairSimd::<V, X>::dot(&p.v_ij, &p.grad);
         // No mask: v_ij·∇W = 0 on the invalid lanes.
         acc.drho = acc.drho + p.m_j * self.0.continuity_weight_simd(rho_i, p.rho_j, p.inv_rho_j) * vg;
+    }
+    /// `v_ji·∇_j W_ji = v_ij·∇_i W_ij`: j gets `m_i w(ρ_j, ρ_i)` times the same product.
+    #[inline(always)]
+    fn pair_both_simd<X: F64x4>(&self, p: &PairSimd<'_, V, X>, acc_i: &mut RateSimd<X>, acc_j: &mut RateSimd<X>) {
+        let f = p.f;
+        let (rho_i, inv_i, m_i) = (f.rho[p.i], f.inv_rho[p.i], f.m[p.i]);
+        let vg = PairSimd::<V, X>::dot(&p.v_ij, &p.grad);
+        let (wi, wj) = self.0.continuity_weights_both_simd(rho_i, inv_i, p.rho_j, p.inv_rho_j);
+        acc_i.drho = acc_i.drho + p.m_j * wi * vg;
+        acc_j.drho = acc_j.drho + X::splat(m_i) * wj * vg;
     }
 }

@@ -142,6 +142,7 @@ fn root_minus_one(u: f64, inv_gamma: f64, series: &[f64; SERIES_TERMS]) -> f64 {
 }
 
 impl<V: Vector> PairTerm<V> for FourtakasDiffusion<V> {
+    const TWO_SIDED: bool = true;
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
@@ -204,6 +205,59 @@ impl<V: Vector> PairTerm<V> for FourtakasDiffusion<V> {
         let lap = -xg / p.r2.max_of(S::splat(0.01) * h * h);
         let dyn_diff = (p.rho_j - S::splat(rho_i)) - S::splat(self.rho0) * root;
         acc.drho = acc.drho + S::splat(self.delta_c0) * h * S::splat(2.0) * dyn_diff * lap * vj;
+    }
+    /// The Laplacian weight is symmetric (`x_ji·∇_j W_ji = x_ij·∇_i W_ij`); the hydrostatic
+    /// reference flips with the pair, `ρ^H_ji = ρ0 ((1 − u)^{1/γ} − 1)`, so both roots come
+    /// from the even and odd parts of one series in `u²`.
+    #[inline(always)]
+    fn pair_both_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc_i: &mut RateSimd<S>, acc_j: &mut RateSimd<S>) {
+        let f = p.f;
+        let (rho_i, inv_i, m_i) = (f.rho[p.i], f.inv_rho[p.i], f.m[p.i]);
+        let xg = PairSimd::<V, S>::dot(&p.x_ij, &p.grad);
+        let mut g = [S::splat(0.0); 3];
+        for a in 0..V::DIM {
+            g[a] = S::splat(self.g_scaled.get(a));
+        }
+        let u = -PairSimd::<V, S>::dot(&g, &p.x_ij);
+        let (mut root_i, mut root_j) = self.roots_both(u);
+        let far = u.abs().ge(S::splat(SERIES_LIMIT));
+        if far.any() {
+            let (mut ri, mut rj, uu, fb) = (root_i.to_array(), root_j.to_array(), u.to_array(), far.to_bits());
+            for l in 0..LANES {
+                if fb[l] != 0 {
+                    ri[l] = root_minus_one(uu[l], self.inv_gamma, &self.series);
+                    rj[l] = root_minus_one(-uu[l], self.inv_gamma, &self.series);
+                }
+            }
+            (root_i, root_j) = (S::from_array(ri), S::from_array(rj));
+        }
+        // No mask: x_ij·∇W = 0 on the invalid lanes.
+        let h = p.h;
+        let lap = -xg / p.r2.max_of(S::splat(0.01) * h * h);
+        let k = S::splat(self.delta_c0) * h * S::splat(2.0) * lap;
+        let rho0 = S::splat(self.rho0);
+        let diff = p.rho_j - S::splat(rho_i);
+        acc_i.drho = acc_i.drho + k * (diff - rho0 * root_i) * (p.m_j * p.inv_rho_j);
+        acc_j.drho = acc_j.drho + k * (-diff - rho0 * root_j) * S::splat(m_i * inv_i);
+    }
+}
+
+impl<V: Vector> FourtakasDiffusion<V> {
+    /// `((1 + u)^{1/γ} − 1, (1 − u)^{1/γ} − 1)` by the series of [`root_minus_one`] split
+    /// into its odd and even parts (Horner in `u²`), valid for `|u| <` [`SERIES_LIMIT`].
+    #[inline(always)]
+    fn roots_both<S: F64x4>(&self, u: S) -> (S, S) {
+        // series[k] = C(1/γ, k + 1): odd powers at even k, even powers at odd k.
+        const { assert!(SERIES_TERMS % 2 == 0) };
+        let u2 = u * u;
+        let mut odd = S::splat(self.series[SERIES_TERMS - 2]);
+        let mut even = S::splat(self.series[SERIES_TERMS - 1]);
+        for k in (0..SERIES_TERMS / 2 - 1).rev() {
+            odd = odd * u2 + S::splat(self.series[2 * k]);
+            even = even * u2 + S::splat(self.series[2 * k + 1]);
+        }
+        let (odd, even) = (odd * u, even * u2);
+        (even + odd, even - odd)
     }
 }
 

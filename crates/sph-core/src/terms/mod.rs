@@ -125,6 +125,10 @@ pub trait PairTerm<V: Vector>: Copy + Send + Sync + core::fmt::Debug {
     /// True when the term integrates density (a continuity equation); with none, the solver
     /// uses summation density.
     const INTEGRATES_DENSITY: bool = false;
+    /// True when [`PairTerm::pair_both_simd`] gives both sides of a pair of fluid particles,
+    /// so that the solver may visit each such pair once ([`crate::pairs_once`]). A tuple is
+    /// two-sided when all its terms are.
+    const TWO_SIDED: bool = false;
     /// Adds the pair's contribution to particle i's rates.
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>);
     /// Adds the contributions of [`LANES`] pairs to the lane partial sums (the form the
@@ -151,6 +155,20 @@ pub trait PairTerm<V: Vector>: Copy + Send + Sync + core::fmt::Debug {
         self.pair_lanes(&p.to_lanes(), &mut r);
         *acc = RateSimd::from_lanes(&r);
     }
+    /// Both sides of [`LANES`] pairs of *fluid* particles `(i, j_l)` (no lane is a ghost):
+    /// adds i's contributions to `acc_i`, as [`PairTerm::pair_simd`] does, and to lane `l`
+    /// of `acc_j` what `pair_simd` would add to `j_l` from the pair `(j_l, i)`, reusing what
+    /// the two share (with a radial kernel `∇_j W_ji = −∇_i W_ij`). The default adds i's
+    /// side only: right for a term that adds nothing between fluid particles (a wall
+    /// term), which may then set [`PairTerm::TWO_SIDED`]; any other term that sets it
+    /// overrides this.
+    ///
+    /// Derivation: [docs: benchmarks.md, Each fluid pair once](sph-docs:benchmarks.html#each-fluid-pair-once).
+    #[inline(always)]
+    fn pair_both_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc_i: &mut RateSimd<S>, acc_j: &mut RateSimd<S>) {
+        let _ = acc_j;
+        self.pair_simd(p, acc_i);
+    }
     /// Largest kinematic viscosity the term applies (for the viscous time-step limit).
     fn kinematic_viscosity(&self) -> f64 {
         0.0
@@ -162,12 +180,15 @@ pub trait PairTerm<V: Vector>: Copy + Send + Sync + core::fmt::Debug {
 }
 
 impl<V: Vector> PairTerm<V> for () {
+    const TWO_SIDED: bool = true;
     #[inline(always)]
     fn pair(&self, _p: &Pair<'_, V>, _acc: &mut Rate<V>) {}
     #[inline(always)]
     fn pair_lanes(&self, _p: &PairLanes<'_, V>, _acc: &mut RateLanes) {}
     #[inline(always)]
     fn pair_simd<S: F64x4>(&self, _p: &PairSimd<'_, V, S>, _acc: &mut RateSimd<S>) {}
+    #[inline(always)]
+    fn pair_both_simd<S: F64x4>(&self, _p: &PairSimd<'_, V, S>, _i: &mut RateSimd<S>, _j: &mut RateSimd<S>) {}
 }
 
 macro_rules! tuple_terms {
@@ -176,6 +197,7 @@ macro_rules! tuple_terms {
             const NEEDS_DENSITY_GRADIENT: bool = false $(|| $t::NEEDS_DENSITY_GRADIENT)+;
             const NEEDS_STRESS: bool = false $(|| $t::NEEDS_STRESS)+;
             const INTEGRATES_DENSITY: bool = false $(|| $t::INTEGRATES_DENSITY)+;
+            const TWO_SIDED: bool = true $(&& $t::TWO_SIDED)+;
             #[inline(always)]
             fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
                 $(self.$n.pair(p, acc);)+
@@ -187,6 +209,10 @@ macro_rules! tuple_terms {
             #[inline(always)]
             fn pair_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc: &mut RateSimd<S>) {
                 $(self.$n.pair_simd(p, acc);)+
+            }
+            #[inline(always)]
+            fn pair_both_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc_i: &mut RateSimd<S>, acc_j: &mut RateSimd<S>) {
+                $(self.$n.pair_both_simd(p, acc_i, acc_j);)+
             }
             fn kinematic_viscosity(&self) -> f64 {
                 0.0f64 $(.max(self.$n.kinematic_viscosity()))+

@@ -49,6 +49,14 @@ pub trait SigmaForm: Copy + Send + Sync + core::fmt::Debug + Default {
         let w: [(f64, f64); LANES] = core::array::from_fn(|l| self.pressure_weights_inv(rho_i, r[l], inv_i, v[l]));
         (S::from_array(w.map(|w| w.0)), S::from_array(w.map(|w| w.1)))
     }
+    /// The continuity weights of both sides of four pairs, `(w(ρ_i, ρ_j), w(ρ_j, ρ_i))` per
+    /// lane ([`SigmaForm::continuity_weight_inv`]), for [`PairTerm::pair_both_simd`].
+    #[inline(always)]
+    fn continuity_weights_both_simd<S: F64x4>(&self, rho_i: f64, inv_i: f64, rho_j: S, inv_j: S) -> (S, S) {
+        let wi = self.continuity_weight_simd(rho_i, rho_j, inv_j);
+        let r = rho_j.to_array();
+        (wi, S::from_array(core::array::from_fn(|l| self.continuity_weight_inv(r[l], rho_i, inv_i))))
+    }
 }
 
 /// σ = 2 (seed eqs. 47–48): $\dfrac{P_i}{\rho_i^2} + \dfrac{P_j}{\rho_j^2}$.
@@ -88,6 +96,10 @@ impl SigmaForm for SigmaTwo {
     fn pressure_weights_simd<S: F64x4>(&self, _ri: f64, _rj: S, inv_i: f64, inv_j: S) -> (S, S) {
         (S::splat(inv_i * inv_i), inv_j * inv_j)
     }
+    #[inline(always)]
+    fn continuity_weights_both_simd<S: F64x4>(&self, _ri: f64, _inv_i: f64, _rj: S, _inv_j: S) -> (S, S) {
+        (S::splat(1.0), S::splat(1.0))
+    }
 }
 
 impl SigmaForm for SigmaOne {
@@ -118,6 +130,10 @@ impl SigmaForm for SigmaOne {
         let w = S::splat(inv_i) * inv_j;
         (w, w)
     }
+    #[inline(always)]
+    fn continuity_weights_both_simd<S: F64x4>(&self, ri: f64, inv_i: f64, rj: S, inv_j: S) -> (S, S) {
+        (S::splat(ri) * inv_j, rj * S::splat(inv_i))
+    }
 }
 
 impl SigmaForm for Sigma {
@@ -145,6 +161,7 @@ impl SigmaForm for Sigma {
 pub struct Pressure<S: SigmaForm, const ENERGY: bool>(pub S);
 
 impl<V: Vector, S: SigmaForm, const ENERGY: bool> PairTerm<V> for Pressure<S, ENERGY> {
+    const TWO_SIDED: bool = true;
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
@@ -190,6 +207,26 @@ impl<V: Vector, S: SigmaForm, const ENERGY: bool> PairTerm<V> for Pressure<S, EN
         if ENERGY {
             let vg = PairSimd::<V, X>::dot(&p.v_ij, &p.grad);
             acc.du = acc.du + p.m_j * ai * vg;
+        }
+    }
+    /// The bracket of eq. 46 is symmetric under i ↔ j (every σ-form's weights swap with
+    /// their arguments) and `∇_j W_ji = −∇_i W_ij`: j gets `+m_i (bracket) ∇_i W_ij`, and
+    /// the work `m_i (P_j w_j) v_ij·∇_i W_ij`.
+    #[inline(always)]
+    fn pair_both_simd<X: F64x4>(&self, p: &PairSimd<'_, V, X>, acc_i: &mut RateSimd<X>, acc_j: &mut RateSimd<X>) {
+        let f = p.f;
+        let (rho_i, inv_i, p_i, m_i) = (f.rho[p.i], f.inv_rho[p.i], f.p[p.i], f.m[p.i]);
+        let (wi, wj) = self.0.pressure_weights_simd(rho_i, p.rho_j, inv_i, p.inv_rho_j);
+        let ai = X::splat(p_i) * wi;
+        let aj = p.p_j * wj;
+        let bracket = ai + aj;
+        // No masks: ∇W = 0 on the invalid lanes.
+        acc_i.add_dv::<V>(&p.grad, p.m_j * bracket, true);
+        acc_j.add_dv::<V>(&p.grad, X::splat(m_i) * bracket, false);
+        if ENERGY {
+            let vg = PairSimd::<V, X>::dot(&p.v_ij, &p.grad);
+            acc_i.du = acc_i.du + p.m_j * ai * vg;
+            acc_j.du = acc_j.du + X::splat(m_i) * aj * vg;
         }
     }
 }

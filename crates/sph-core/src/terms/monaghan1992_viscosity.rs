@@ -71,6 +71,7 @@ impl<const ENERGY: bool> MonaghanViscosity<ENERGY> {
 }
 
 impl<V: Vector, const ENERGY: bool> PairTerm<V> for MonaghanViscosity<ENERGY> {
+    const TWO_SIDED: bool = true;
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
@@ -97,17 +98,8 @@ impl<V: Vector, const ENERGY: bool> PairTerm<V> for MonaghanViscosity<ENERGY> {
     }
     #[inline(always)]
     fn pair_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc: &mut RateSimd<S>) {
-        let f = p.f;
-        // As `pi_ij_lanes`, with the `minpd` rule for the approaching-pairs cut.
         let v_ij = p.v_ij_viscous();
-        let vr = PairSimd::<V, S>::dot(&v_ij, &p.x_ij).min_of(S::splat(0.0));
-        let (c_i, rho_i) = (f.c[p.i], f.rho[p.i]);
-        let c_bar = S::splat(0.5) * (S::splat(c_i) + p.c_j);
-        let rho_bar = S::splat(0.5) * (S::splat(rho_i) + p.rho_j);
-        let h = p.h;
-        let d = p.r2 + S::splat(0.01) * h * h;
-        let hv = h * vr;
-        let pi_ij = hv * (S::splat(self.beta) * hv - S::splat(self.alpha) * c_bar * d) / (d * d * rho_bar);
+        let pi_ij = self.pi_ij_simd(p, &v_ij);
         // No masks: ∇W = 0 (and Π = 0) on the invalid lanes.
         acc.add_dv::<V>(&p.grad, p.m_j * pi_ij, true);
         if ENERGY {
@@ -115,7 +107,41 @@ impl<V: Vector, const ENERGY: bool> PairTerm<V> for MonaghanViscosity<ENERGY> {
             acc.du = acc.du + S::splat(0.5) * p.m_j * pi_ij * vg;
         }
     }
+    /// `Π_ij` is symmetric under i ↔ j and `∇_j W_ji = −∇_i W_ij`: j gets
+    /// `+m_i Π_ij ∇_i W_ij` (and the same heating with `m_i`).
+    #[inline(always)]
+    fn pair_both_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc_i: &mut RateSimd<S>, acc_j: &mut RateSimd<S>) {
+        // Fluid pairs only: the viscous velocity is the velocity.
+        let v_ij = p.v_ij;
+        let pi_ij = self.pi_ij_simd(p, &v_ij);
+        let m_i = S::splat(p.f.m[p.i]);
+        acc_i.add_dv::<V>(&p.grad, p.m_j * pi_ij, true);
+        acc_j.add_dv::<V>(&p.grad, m_i * pi_ij, false);
+        if ENERGY {
+            let half_vg = S::splat(0.5) * pi_ij * PairSimd::<V, S>::dot(&v_ij, &p.grad);
+            acc_i.du = acc_i.du + p.m_j * half_vg;
+            acc_j.du = acc_j.du + m_i * half_vg;
+        }
+    }
     fn artificial_viscosity(&self) -> (f64, f64) {
         (self.alpha, self.beta)
+    }
+}
+
+impl<const ENERGY: bool> MonaghanViscosity<ENERGY> {
+    /// [`MonaghanViscosity::pi_ij`] on explicit vectors, with the `minpd` rule for the
+    /// approaching-pairs cut (`v_ij` the velocity differences the viscosity sees).
+    #[inline(always)]
+    fn pi_ij_simd<V: Vector, S: F64x4>(&self, p: &PairSimd<'_, V, S>, v_ij: &[S; 3]) -> S {
+        let f = p.f;
+        let v_ij = *v_ij;
+        let vr = PairSimd::<V, S>::dot(&v_ij, &p.x_ij).min_of(S::splat(0.0));
+        let (c_i, rho_i) = (f.c[p.i], f.rho[p.i]);
+        let c_bar = S::splat(0.5) * (S::splat(c_i) + p.c_j);
+        let rho_bar = S::splat(0.5) * (S::splat(rho_i) + p.rho_j);
+        let h = p.h;
+        let d = p.r2 + S::splat(0.01) * h * h;
+        let hv = h * vr;
+        hv * (S::splat(self.beta) * hv - S::splat(self.alpha) * c_bar * d) / (d * d * rho_bar)
     }
 }
