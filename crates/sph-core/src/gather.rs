@@ -207,9 +207,21 @@ impl LaneBlock {
     /// Records the candidate runs of the target at `xi` for the packed fill.
     #[inline(always)]
     pub(crate) fn collect_runs<V: Vector>(&mut self, grid: &CellGrid<V>, xi: V) {
+        self.collect_runs_ahead(grid, xi, |_, _| true);
+    }
+
+    /// As [`LaneBlock::collect_runs`], with the rows before the target's own only when
+    /// `behind` says so ([`CellGrid::for_each_range_ahead`]).
+    #[inline(always)]
+    pub(crate) fn collect_runs_ahead<V: Vector>(
+        &mut self,
+        grid: &CellGrid<V>,
+        xi: V,
+        behind: impl Fn(usize, usize) -> bool,
+    ) {
         let runs = &mut self.runs;
         runs.n = 0;
-        grid.for_each_range(xi, |s, e, shift| {
+        grid.for_each_range_ahead(xi, behind, |s, e, shift| {
             // At most MAX_RUNS calls (the const check on MAX_RUNS); the mask only lets the
             // compiler drop the bounds check.
             let r = runs.n & (MAX_RUNS - 1);

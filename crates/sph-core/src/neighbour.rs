@@ -498,7 +498,23 @@ impl<V: Vector> CellGrid<V> {
     /// periodic x axis. This is the candidate stream of [`crate::gather::gather`], which
     /// filters it by distance in blocks without branches.
     #[inline(always)]
-    pub fn for_each_range(&self, xi: V, mut f: impl FnMut(usize, usize, V)) {
+    pub fn for_each_range(&self, xi: V, f: impl FnMut(usize, usize, V)) {
+        self.walk_stencil(xi, |_, _| true, f);
+    }
+
+    /// As [`CellGrid::for_each_range`], but each row before `xi`'s own (lower z, or the same
+    /// z and lower y), whose entries all come before `xi`'s cell in the cell order, only when
+    /// `behind(start, end)` is true for the entries `start..end` of its untrimmed cells. The
+    /// pass that visits each pair once ([`crate::pairs_once`]) needs those rows only for
+    /// their ghosts, and a prefix count of ghosts tells it whether there are any before the
+    /// row is trimmed. With a periodic axis every row is visited.
+    #[inline(always)]
+    pub fn for_each_range_ahead(&self, xi: V, behind: impl Fn(usize, usize) -> bool, f: impl FnMut(usize, usize, V)) {
+        self.walk_stencil(xi, behind, f);
+    }
+
+    #[inline(always)]
+    fn walk_stencil(&self, xi: V, behind: impl Fn(usize, usize) -> bool, mut f: impl FnMut(usize, usize, V)) {
         const S: isize = SUBDIVISION as isize;
         let r = self.radius * (1.0 + TRIM_SLACK);
         let r2 = r * r;
@@ -526,6 +542,15 @@ impl<V: Vector> CellGrid<V> {
         let (y0, y1) = span(1);
         let nx = self.dims[0];
         let cx = c[0];
+        let periodic = self.periodic.iter().any(|&p| p);
+        // Whether the row of cells (cz, cy) before xi's own is wanted, from its untrimmed
+        // cells' entries (`get`, not indexing: for `for_each_range` the test is dead code).
+        let wanted = |cz: usize, cy: usize| {
+            let row = (cz * self.dims[1] + cy) * nx;
+            let (a, b) = (row + cx.saturating_sub(SUBDIVISION), row + (cx + SUBDIVISION + 1).min(nx));
+            let entry = |k: usize| self.cell_start.get(k).map_or(0, |&e| e as usize);
+            periodic || behind(entry(a), entry(b))
+        };
         for oz in z0..=z1 {
             let gz = gap(2, oz);
             if gz > r {
@@ -539,6 +564,9 @@ impl<V: Vector> CellGrid<V> {
                     continue;
                 }
                 let Some((cy, sy)) = self.neighbour_cell(1, c[1], oy) else { continue };
+                if (oz < 0 || oz == 0 && oy < 0) && !wanted(cz, cy) {
+                    continue;
+                }
                 // The chord of the sphere at this row, in x cells around xi's own.
                 let w = rest.sqrt() * self.inv_cell[0];
                 let ox0 = floor_clamped(t[0] - w, -S, S);

@@ -55,9 +55,6 @@ const SLAB_LAYERS: usize = SUBDIVISION;
 /// Below this many indexed particles the pass runs serially.
 const PARALLEL_MIN: usize = 512;
 
-/// Slab pairs per rayon job, at most: a job's blocks are set up once for all of them.
-const JOBS_PER_THREAD: usize = 4;
-
 /// Sums cleared per rayon job.
 const CLEAR_CHUNK: usize = 8192;
 
@@ -122,7 +119,7 @@ pub fn pairs_once<V, P, F>(
         packed_fill: avx2 && padded && n < i32::MAX as usize,
         slabs,
     };
-    let threads = if n < PARALLEL_MIN { 0 } else { rayon::current_num_threads() };
+    let threads = if n < PARALLEL_MIN { 1 } else { rayon::current_num_threads() };
     for phase in 0..2 {
         if ns <= phase {
             break;
@@ -130,7 +127,11 @@ pub fn pairs_once<V, P, F>(
         // Window w holds slabs phase + 2w and the next: the targets of the first and the
         // particles they write to.
         let windows = (ns - phase).div_ceil(2);
-        let grain = if threads == 0 { windows } else { windows.div_ceil(JOBS_PER_THREAD * threads).max(1) };
+        // One job on one thread; else one window a job: the windows' work is uneven (a
+        // free surface, the walls), and finer jobs balance better than the set-up of each
+        // job's blocks costs (measured: 2D peer pairs on 2 threads 2.7 ms with four jobs a
+        // thread, 2.3–2.45 ms with one window a job).
+        let grain = if threads <= 1 { windows } else { 1 };
         let first = pass.window_start(phase, 0);
         let job = |buf: &mut [Rate<V>], base: usize, w: core::ops::Range<usize>| {
             let mut blocks = OnceBlocks::new();
@@ -152,6 +153,9 @@ pub fn pairs_once<V, P, F>(
     });
 }
 
+/// A job over a run of windows: `(sums from base, base, windows)`.
+type WindowJob<'a, R> = dyn Fn(&mut [R], usize, core::ops::Range<usize>) + Sync + 'a;
+
 /// Runs `job` over the windows `w` (a contiguous run of the cell order from `base`, which
 /// `buf` holds), split in halves on rayon until at most `grain` windows remain.
 fn split_windows<R: Send>(
@@ -160,7 +164,7 @@ fn split_windows<R: Send>(
     w: core::ops::Range<usize>,
     grain: usize,
     start: &(dyn Fn(usize) -> usize + Sync),
-    job: &(dyn Fn(&mut [R], usize, core::ops::Range<usize>) + Sync),
+    job: &WindowJob<'_, R>,
 ) {
     if w.len() <= grain {
         job(buf, base, w);
@@ -356,7 +360,10 @@ impl<V: Vector, P: LanePairBoth> OncePass<'_, '_, V, P> {
         if self.packed_fill {
             #[cfg(target_arch = "x86_64")]
             {
-                b.fluid.collect_runs(grid, xi);
+                // The rows before the target's own hold nothing it needs unless they hold ghosts.
+                let ghosts = self.ghosts_before;
+                let behind = |a: usize, b: usize| ghosts.get(b).zip(ghosts.get(a)).is_some_and(|(b, a)| b > a);
+                b.fluid.collect_runs_ahead(grid, xi, behind);
                 b.cut_runs(pos, self.ghosts_before);
                 let mut at = (0, b.segments.start[0] as usize);
                 loop {

@@ -248,7 +248,7 @@ impl<V: Vector> FourtakasDiffusion<V> {
     #[inline(always)]
     fn roots_both<S: F64x4>(&self, u: S) -> (S, S) {
         // series[k] = C(1/γ, k + 1): odd powers at even k, even powers at odd k.
-        const { assert!(SERIES_TERMS % 2 == 0) };
+        const { assert!(SERIES_TERMS.is_multiple_of(2)) };
         let u2 = u * u;
         let mut odd = S::splat(self.series[SERIES_TERMS - 2]);
         let mut even = S::splat(self.series[SERIES_TERMS - 1]);
