@@ -154,6 +154,7 @@ fn pairs_once_matches_both_sides() {
     check((Pressure::<SigmaTwo, true>(SigmaTwo),), "pressure σ = 2 with energy");
     check((Pressure::<SigmaOne, true>(SigmaOne),), "pressure σ = 1 with energy");
     check((MonaghanViscosity::<true>::new(0.5, 1.0).unwrap(),), "Monaghan with heating");
+    check((MorrisViscosity::new(0.02).unwrap(),), "Morris");
     // The second g puts some pairs beyond the series (the exact roots of both sides).
     for g in [1.0, 40.0] {
         check((FourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, DVec2::new(0.0, -g)).unwrap(),), "Fourtakas");

@@ -42,6 +42,7 @@ impl MorrisViscosity {
 }
 
 impl<V: Vector> PairTerm<V> for MorrisViscosity {
+    const TWO_SIDED: bool = true;
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
@@ -73,6 +74,19 @@ impl<V: Vector> PairTerm<V> for MorrisViscosity {
         let s =
             p.m_j * (S::splat(self.nu) * (S::splat(inv_i) + p.inv_rho_j)) * xg / p.r2.max_of(S::splat(0.01) * h * h);
         acc.add_dv::<V>(&v, s, false);
+    }
+    /// The factor `ν (1/ρ_i + 1/ρ_j) x_ij·∇_i W_ij / max(r², 0.01 h²)` is symmetric and
+    /// `v_ji = −v_ij`: j gets `−m_i` times it times `v_ij` (fluid pairs: the viscous velocity
+    /// is the velocity).
+    #[inline(always)]
+    fn pair_both_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc_i: &mut RateSimd<S>, acc_j: &mut RateSimd<S>) {
+        let f = p.f;
+        let (inv_i, m_i) = (f.inv_rho[p.i], f.m[p.i]);
+        let xg = PairSimd::<V, S>::dot(&p.x_ij, &p.grad);
+        let h = p.h;
+        let k = (S::splat(self.nu) * (S::splat(inv_i) + p.inv_rho_j)) * xg / p.r2.max_of(S::splat(0.01) * h * h);
+        acc_i.add_dv::<V>(&p.v_ij, p.m_j * k, false);
+        acc_j.add_dv::<V>(&p.v_ij, S::splat(m_i) * k, true);
     }
     fn kinematic_viscosity(&self) -> f64 {
         self.nu
