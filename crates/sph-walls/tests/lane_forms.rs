@@ -7,9 +7,11 @@
 //! 2D block of fluid in a no-slip box with a swirling velocity, so every lane sees fluid and
 //! ghost neighbours and `Pair::v_ij_viscous` differs from `v_ij` at the walls. Those
 //! comparisons run the pass from both sides (`PairPass::BothSides`); the last tests check the
-//! pass that visits each fluid pair once against it, and across thread counts.
+//! pass that visits each fluid pair once against it, across thread counts, and its AVX2
+//! copy against its baseline copy.
 
 use sph_core::eos::Tait;
+use sph_core::gather::allow_simd;
 use sph_core::glam::DVec2;
 use sph_core::kernel::{Kernel, WendlandC2};
 use sph_core::lattice;
@@ -18,7 +20,7 @@ use sph_core::terms::{
     SigmaTwo,
 };
 use sph_core::{Domain, PairPass, ParticleInit, Particles, Solver, SolverConfig, Vector};
-use sph_walls::{GhostDensity, Motion, Segment, Slip, WallBody, Walls};
+use sph_walls::{GhostDensity, Motion, NoWallTension, Segment, Slip, WallBody, Walls};
 
 /// A term seen only through its scalar `pair` (so the pass uses the default lane form).
 #[derive(Clone, Copy, Debug)]
@@ -163,7 +165,7 @@ fn pairs_once_matches_both_sides() {
         (
             Continuity(SigmaTwo),
             Pressure::<SigmaTwo, false>(SigmaTwo),
-            sph_walls::NoWallTension(SigmaTwo),
+            NoWallTension(SigmaTwo),
             sph_walls::WallRepulsion::new(0.05, 0.01).unwrap(),
             MonaghanViscosity::<false>::new(0.02, 0.0).unwrap(),
             FourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, DVec2::new(0.0, -1.0)).unwrap(),
@@ -213,4 +215,60 @@ fn a_periodic_axis_keeps_both_sides() {
         s.rates().to_vec()
     };
     assert_same_bits(&run(PairPass::Auto), &run(PairPass::BothSides), "periodic");
+}
+
+fn simd_rates_bits(h_over_dx: f64, simd: bool) -> Vec<u64> {
+    let dx = 1.0 / 48.0;
+    let mut x = lattice::regular(DVec2::ZERO, DVec2::new(1.0, 0.75), dx).unwrap();
+    lattice::perturb(&mut x, dx, 0.2, 7);
+    let init: Vec<_> = x
+        .iter()
+        .map(|&x| ParticleInit {
+            x,
+            v: DVec2::new((6.0 * x.y).sin(), -(5.0 * x.x).cos()),
+            m: dx * dx,
+            rho: 1.0 + 0.01 * (7.0 * x.x).sin(),
+            h: h_over_dx * dx,
+            u: 0.0,
+        })
+        .collect();
+    let g = DVec2::new(0.0, -1.0);
+    let walls = Walls::new(WendlandC2::SUPPORT, g, GhostDensity::Mirror).unwrap().with_body(
+        WallBody::new("box", Motion::sliding(DVec2::new(0.3, 0.0)), Slip::NoSlip)
+            .with_wall(Segment::new("floor", DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::Y).unwrap())
+            .with_wall(Segment::new("left", DVec2::ZERO, DVec2::new(0.0, 1.0), DVec2::X).unwrap())
+            .with_wall(Segment::new("right", DVec2::new(1.0, 0.0), DVec2::new(1.0, 1.0), -DVec2::X).unwrap()),
+    );
+    let terms = (
+        Continuity(SigmaTwo),
+        Pressure::<SigmaTwo, true>(SigmaTwo),
+        NoWallTension(SigmaTwo),
+        MonaghanViscosity::<true>::new(0.1, 0.2).unwrap(),
+        FourtakasDiffusion::new(0.1, 20.0, 1.0, 7.0, g).unwrap(),
+    );
+    let config = SolverConfig { body_force: Some(g), pair_pass: PairPass::Auto, ..SolverConfig::default() };
+    let eos = Tait::new(1.0, 20.0, 7.0, 0.0).unwrap();
+    let p = Particles::from_init(&init).unwrap();
+    let mut s = Solver::<DVec2, WendlandC2, _, _, _>::new(p, config, eos, terms, walls).unwrap();
+    allow_simd(simd);
+    s.evaluate().unwrap();
+    allow_simd(true);
+    s.rates().iter().flat_map(|r| [r.drho.to_bits(), r.dv.x.to_bits(), r.dv.y.to_bits(), r.du.to_bits()]).collect()
+}
+
+/// The AVX2 copy of the pass that visits each fluid pair once gives the same bits as its
+/// baseline copy: both must put the same candidates in the same order into the two blocks
+/// (later fluid neighbours, ghosts) and do the same IEEE operations. With h = 7 dx a target
+/// has more than a block (256) of later fluid neighbours, and near the walls more than a
+/// block of ghosts, so both blocks overrun and carry over. On a machine without AVX2 both
+/// evaluations take the baseline copy and the test is trivially true. The switch is
+/// process-wide, but both copies give the same bits, so the other tests of this binary are
+/// unaffected while it is off.
+#[test]
+fn avx2_and_baseline_pairs_once_agree_bit_for_bit() {
+    for h_over_dx in [1.41, 7.0] {
+        let (a, b) = (simd_rates_bits(h_over_dx, true), simd_rates_bits(h_over_dx, false));
+        assert_eq!(a.len(), b.len());
+        assert!(a == b, "h = {h_over_dx} dx: the AVX2 pass differs from the baseline pass");
+    }
 }
