@@ -48,6 +48,11 @@ fn rates<T: PairTerm<DVec2>>(terms: T) -> Vec<Rate<DVec2>> {
 
 /// The rates of one evaluation of the scene with `terms`, the pass `pass` and spacing `dx`.
 fn rates_with<T: PairTerm<DVec2>>(terms: T, pass: PairPass, dx: f64) -> Vec<Rate<DVec2>> {
+    rates_in_box(terms, pass, dx, 1.4, true)
+}
+
+/// [`rates_with`] with `h = h_over_dx · dx`, and the AVX2 copies of the passes allowed or not.
+fn rates_in_box<T: PairTerm<DVec2>>(terms: T, pass: PairPass, dx: f64, h_over_dx: f64, simd: bool) -> Vec<Rate<DVec2>> {
     let mut x = lattice::regular(DVec2::ZERO, DVec2::new(1.0, 0.75), dx).unwrap();
     lattice::perturb(&mut x, dx, 0.2, 5);
     let init: Vec<_> = x
@@ -57,7 +62,7 @@ fn rates_with<T: PairTerm<DVec2>>(terms: T, pass: PairPass, dx: f64) -> Vec<Rate
             v: DVec2::new((6.0 * x.y).sin(), -(5.0 * x.x).cos()),
             m: dx * dx,
             rho: 1.0 + 0.01 * (7.0 * x.x).sin(),
-            h: 1.4 * dx,
+            h: h_over_dx * dx,
             u: 0.0,
         })
         .collect();
@@ -71,7 +76,15 @@ fn rates_with<T: PairTerm<DVec2>>(terms: T, pass: PairPass, dx: f64) -> Vec<Rate
     let p = Particles::from_init(&init).unwrap();
     let config = SolverConfig { pair_pass: pass, ..SolverConfig::default() };
     let mut s = Solver::<DVec2, WendlandC2, _, _, _>::new(p, config, eos, terms, walls).unwrap();
+    // Only the AVX2 test turns the process-wide switch off (and back on), so no other test
+    // of this binary races it.
+    if !simd {
+        allow_simd(false);
+    }
     s.evaluate().unwrap();
+    if !simd {
+        allow_simd(true);
+    }
     assert!(s.particles().has_viscous_velocities(), "no-slip ghosts must carry a viscous velocity");
     s.rates().to_vec()
 }
@@ -217,45 +230,6 @@ fn a_periodic_axis_keeps_both_sides() {
     assert_same_bits(&run(PairPass::Auto), &run(PairPass::BothSides), "periodic");
 }
 
-fn simd_rates_bits(h_over_dx: f64, simd: bool) -> Vec<u64> {
-    let dx = 1.0 / 48.0;
-    let mut x = lattice::regular(DVec2::ZERO, DVec2::new(1.0, 0.75), dx).unwrap();
-    lattice::perturb(&mut x, dx, 0.2, 7);
-    let init: Vec<_> = x
-        .iter()
-        .map(|&x| ParticleInit {
-            x,
-            v: DVec2::new((6.0 * x.y).sin(), -(5.0 * x.x).cos()),
-            m: dx * dx,
-            rho: 1.0 + 0.01 * (7.0 * x.x).sin(),
-            h: h_over_dx * dx,
-            u: 0.0,
-        })
-        .collect();
-    let g = DVec2::new(0.0, -1.0);
-    let walls = Walls::new(WendlandC2::SUPPORT, g, GhostDensity::Mirror).unwrap().with_body(
-        WallBody::new("box", Motion::sliding(DVec2::new(0.3, 0.0)), Slip::NoSlip)
-            .with_wall(Segment::new("floor", DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::Y).unwrap())
-            .with_wall(Segment::new("left", DVec2::ZERO, DVec2::new(0.0, 1.0), DVec2::X).unwrap())
-            .with_wall(Segment::new("right", DVec2::new(1.0, 0.0), DVec2::new(1.0, 1.0), -DVec2::X).unwrap()),
-    );
-    let terms = (
-        Continuity(SigmaTwo),
-        Pressure::<SigmaTwo, true>(SigmaTwo),
-        NoWallTension(SigmaTwo),
-        MonaghanViscosity::<true>::new(0.1, 0.2).unwrap(),
-        FourtakasDiffusion::new(0.1, 20.0, 1.0, 7.0, g).unwrap(),
-    );
-    let config = SolverConfig { body_force: Some(g), pair_pass: PairPass::Auto, ..SolverConfig::default() };
-    let eos = Tait::new(1.0, 20.0, 7.0, 0.0).unwrap();
-    let p = Particles::from_init(&init).unwrap();
-    let mut s = Solver::<DVec2, WendlandC2, _, _, _>::new(p, config, eos, terms, walls).unwrap();
-    allow_simd(simd);
-    s.evaluate().unwrap();
-    allow_simd(true);
-    s.rates().iter().flat_map(|r| [r.drho.to_bits(), r.dv.x.to_bits(), r.dv.y.to_bits(), r.du.to_bits()]).collect()
-}
-
 /// The AVX2 copy of the pass that visits each fluid pair once gives the same bits as its
 /// baseline copy: both must put the same candidates in the same order into the two blocks
 /// (later fluid neighbours, ghosts) and do the same IEEE operations. With h = 7 dx a target
@@ -266,9 +240,15 @@ fn simd_rates_bits(h_over_dx: f64, simd: bool) -> Vec<u64> {
 /// unaffected while it is off.
 #[test]
 fn avx2_and_baseline_pairs_once_agree_bit_for_bit() {
+    let terms = (
+        Continuity(SigmaTwo),
+        Pressure::<SigmaTwo, true>(SigmaTwo),
+        NoWallTension(SigmaTwo),
+        MonaghanViscosity::<true>::new(0.1, 0.2).unwrap(),
+        FourtakasDiffusion::new(0.1, 20.0, 1.0, 7.0, DVec2::new(0.0, -1.0)).unwrap(),
+    );
     for h_over_dx in [1.41, 7.0] {
-        let (a, b) = (simd_rates_bits(h_over_dx, true), simd_rates_bits(h_over_dx, false));
-        assert_eq!(a.len(), b.len());
-        assert!(a == b, "h = {h_over_dx} dx: the AVX2 pass differs from the baseline pass");
+        let run = |simd: bool| rates_in_box(terms, PairPass::Auto, 1.0 / 48.0, h_over_dx, simd);
+        assert_same_bits(&run(true), &run(false), &format!("h = {h_over_dx} dx: AVX2 against baseline"));
     }
 }
