@@ -62,12 +62,13 @@ struct Block<V> {
     x_ij: [V; BLOCK],
     r2: [f64; BLOCK],
     n: usize,
+    runs: Runs,
 }
 
 impl<V: Vector> Block<V> {
     #[inline(always)]
     fn new() -> Self {
-        Self { j: [0; BLOCK], x_ij: [V::zero(); BLOCK], r2: [0.0; BLOCK], n: 0 }
+        Self { j: [0; BLOCK], x_ij: [V::zero(); BLOCK], r2: [0.0; BLOCK], n: 0, runs: Runs::new() }
     }
 
     /// Appends the candidates `xs` (indices `js`, image shift `shift`) within `r2max` of
@@ -177,16 +178,66 @@ pub(crate) struct Runs {
     pub(crate) n: usize,
 }
 
+impl Runs {
+    #[inline(always)]
+    pub(crate) fn new() -> Self {
+        Self { start: [0; MAX_RUNS], end: [0; MAX_RUNS], shift: [[0.0; MAX_RUNS]; 3], n: 0 }
+    }
+
+    /// Records the candidate runs of the target at `xi`: all of them, or with
+    /// `ghosts_before` (a prefix count of ghosts over the cell order) the rows before the
+    /// target's own only when they hold a ghost ([`CellGrid::for_each_range_ahead`]).
+    /// Inlined: the packed fills of the AVX2 copies call it (out of line it cost them 1.5%
+    /// more instructions, 2D peer); everything else calls [`Runs::collect_out_of_line`].
+    #[inline(always)]
+    pub(crate) fn collect<V: Vector>(&mut self, grid: &CellGrid<V>, xi: V, ghosts_before: Option<&[u32]>) {
+        self.n = 0;
+        let behind =
+            |a: usize, b: usize| ghosts_before.is_none_or(|g| g.get(b).zip(g.get(a)).is_some_and(|(b, a)| b > a));
+        grid.for_each_range_ahead(xi, behind, |s, e, shift| {
+            // At most MAX_RUNS calls (the const check on MAX_RUNS); the mask only lets the
+            // compiler drop the bounds check.
+            let r = self.n & (MAX_RUNS - 1);
+            self.start[r] = s as u32;
+            self.end[r] = e as u32;
+            for a in 0..V::DIM {
+                self.shift[a][r] = shift.get(a);
+            }
+            self.n += 1;
+        });
+    }
+
+    /// [`Runs::collect`] out of line and generic over the dimension alone, for the scalar
+    /// fills: every pass of every scene shares one copy of the stencil walk (a copy per
+    /// pass and term tuple was an eighth of a test binary's code), and one call per target
+    /// is noise next to its pairs.
+    #[inline(never)]
+    pub(crate) fn collect_out_of_line<V: Vector>(&mut self, grid: &CellGrid<V>, xi: V) {
+        self.collect(grid, xi, None);
+    }
+
+    /// Run `r`: its entries `start..end` of the cell order and its image shift.
+    #[inline(always)]
+    pub(crate) fn get<V: Vector>(&self, r: usize) -> (usize, usize, V) {
+        let r = r & (MAX_RUNS - 1);
+        let mut shift = V::zero();
+        for a in 0..V::DIM {
+            shift.set(a, self.shift[a][r]);
+        }
+        (self.start[r] as usize, self.end[r] as usize, shift)
+    }
+
+    /// How many runs there are.
+    #[inline(always)]
+    pub(crate) fn len(&self) -> usize {
+        self.n.min(MAX_RUNS)
+    }
+}
+
 impl LaneBlock {
     #[inline(always)]
     pub(crate) fn new() -> Self {
-        Self {
-            j: [0; LANE_SLOTS],
-            x: [[0.0; LANE_SLOTS]; 3],
-            r2: [0.0; LANE_SLOTS],
-            n: 0,
-            runs: Runs { start: [0; MAX_RUNS], end: [0; MAX_RUNS], shift: [[0.0; MAX_RUNS]; 3], n: 0 },
-        }
+        Self { j: [0; LANE_SLOTS], x: [[0.0; LANE_SLOTS]; 3], r2: [0.0; LANE_SLOTS], n: 0, runs: Runs::new() }
     }
 
     /// After a flush of the first [`LANE_BLOCK`] candidates: moves the (at most three) that
@@ -204,34 +255,10 @@ impl LaneBlock {
         self.n = rest;
     }
 
-    /// Records the candidate runs of the target at `xi` for the packed fill.
+    /// Records the candidate runs of the target at `xi` ([`Runs::collect`]), inlined.
     #[inline(always)]
     pub(crate) fn collect_runs<V: Vector>(&mut self, grid: &CellGrid<V>, xi: V) {
-        self.collect_runs_ahead(grid, xi, |_, _| true);
-    }
-
-    /// As [`LaneBlock::collect_runs`], with the rows before the target's own only when
-    /// `behind` says so ([`CellGrid::for_each_range_ahead`]).
-    #[inline(always)]
-    pub(crate) fn collect_runs_ahead<V: Vector>(
-        &mut self,
-        grid: &CellGrid<V>,
-        xi: V,
-        behind: impl Fn(usize, usize) -> bool,
-    ) {
-        let runs = &mut self.runs;
-        runs.n = 0;
-        grid.for_each_range_ahead(xi, behind, |s, e, shift| {
-            // At most MAX_RUNS calls (the const check on MAX_RUNS); the mask only lets the
-            // compiler drop the bounds check.
-            let r = runs.n & (MAX_RUNS - 1);
-            runs.start[r] = s as u32;
-            runs.end[r] = e as u32;
-            for a in 0..V::DIM {
-                runs.shift[a][r] = shift.get(a);
-            }
-            runs.n += 1;
-        });
+        self.runs.collect(grid, xi, None);
     }
 
     /// The chunk of [`LANES`] candidates from slot `k0` (a multiple of [`LANES`] below
@@ -383,18 +410,17 @@ where
     /// The targets `first..first + out.len()`, with the lanes as `S`.
     #[inline(always)]
     fn run<S: F64x4>(&self, block: &mut LaneBlock, first: usize, out: &mut [B]) {
-        let nb = self.nb;
-        let grid = nb.grid;
-        let (xs, js) = (grid.sorted_x(), grid.cell_order());
-        let r2grid = grid.radius() * grid.radius();
         for (k, slot) in out.iter_mut().enumerate() {
             let i = first + k;
             let mut acc = (self.init)(i);
-            let xi = nb.x[i];
-            let hi = nb.h[i];
-            block.n = 0;
+            // (`packed_fill` is false off x86-64: `simd::avx2()` is. The baseline copy has
+            // only the scalar path.)
             #[cfg(target_arch = "x86_64")]
-            if self.packed_fill {
+            if S::PACKED && self.packed_fill {
+                let grid = self.nb.grid;
+                let r2grid = grid.radius() * grid.radius();
+                let (xi, hi) = (self.nb.x[i], self.nb.h[i]);
+                block.n = 0;
                 // The packed fill: the runs first (a tiny closure), then one call that fills
                 // the block from all of them, four candidates per distance test, left-packed.
                 // Same candidates, same values, same order as the scalar fill below.
@@ -418,19 +444,36 @@ where
                 *slot = (self.finish)(acc);
                 continue;
             }
-            grid.for_each_range(xi, |mut s, e, shift| {
-                while s < e {
-                    let take = (e - s).min(LANE_BLOCK - block.n);
-                    block.fill(xi, &xs[s..s + take], &js[s..s + take], shift, r2grid);
-                    s += take;
-                    if block.n == LANE_BLOCK {
-                        self.flush::<S>(block, i, hi, &mut acc);
-                    }
-                }
-            });
-            self.flush::<S>(block, i, hi, &mut acc);
+            self.scalar_target(block, i, &mut acc);
             *slot = (self.finish)(acc);
         }
+    }
+
+    /// Target `i` with the scalar fill and the baseline lanes: the baseline copy's path, and
+    /// the AVX2 copy's where the packed fill cannot run. Out of line, so that each pass has
+    /// one copy of it (a call per target is noise next to its pairs), and the same bits as
+    /// the packed fill (same candidates in the same order, same IEEE operations).
+    #[inline(never)]
+    fn scalar_target(&self, block: &mut LaneBlock, i: usize, acc: &mut A) {
+        let nb = self.nb;
+        let grid = nb.grid;
+        let (xs, js) = (grid.sorted_x(), grid.cell_order());
+        let r2grid = grid.radius() * grid.radius();
+        let (xi, hi) = (nb.x[i], nb.h[i]);
+        block.n = 0;
+        block.runs.collect_out_of_line(grid, xi);
+        for r in 0..block.runs.len() {
+            let (mut s, e, shift) = block.runs.get::<V>(r);
+            while s < e {
+                let take = (e - s).min(LANE_BLOCK - block.n);
+                block.fill(xi, &xs[s..s + take], &js[s..s + take], shift, r2grid);
+                s += take;
+                if block.n == LANE_BLOCK {
+                    self.flush::<Portable>(block, i, hi, acc);
+                }
+            }
+        }
+        self.flush::<Portable>(block, i, hi, acc);
     }
 
     /// Runs the pair over the block's candidates, [`LANES`] at a time.
@@ -654,7 +697,9 @@ where
             }
             block.n = 0;
         };
-        grid.for_each_range(xi, |mut s, e, shift| {
+        block.runs.collect_out_of_line(grid, xi);
+        for r in 0..block.runs.len() {
+            let (mut s, e, shift) = block.runs.get::<V>(r);
             while s < e {
                 let take = (e - s).min(BLOCK - block.n);
                 block.fill(xi, &xs[s..s + take], &js[s..s + take], shift, r2grid);
@@ -663,7 +708,7 @@ where
                     flush(block, &mut acc);
                 }
             }
-        });
+        }
         flush(block, &mut acc);
         *slot = acc;
     };

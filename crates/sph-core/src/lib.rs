@@ -39,6 +39,7 @@ pub mod pairs_once;
 pub mod particles;
 pub mod shifting;
 pub mod solver;
+mod step_phases;
 pub mod terms;
 pub mod vector;
 

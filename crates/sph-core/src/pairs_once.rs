@@ -49,6 +49,35 @@ pub struct PairsOnceScratch<V> {
     ghosts_before: Vec<u32>,
 }
 
+impl<V: Vector> PairsOnceScratch<V> {
+    /// Readies the scratch for a pass over `grid` with `n_fluid` targets: the ghost prefix
+    /// count, the sums cleared, the slab bounds. Generic over the dimension alone, so every
+    /// scene of a build shares one copy.
+    fn prepare(&mut self, grid: &CellGrid<V>, n_fluid: usize) {
+        let Self { sums, slabs, ghosts_before } = self;
+        let n = grid.cell_order().len();
+        // Which runs hold ghosts: the packed fill skips the fluid behind a target when no ghost
+        // is among it, and tests no kinds ahead of it when none is there.
+        ghosts_before.clear();
+        ghosts_before.push(0);
+        let mut count = 0u32;
+        ghosts_before.extend(grid.cell_order().iter().map(|&j| {
+            count += u32::from(j as usize >= n_fluid);
+            count
+        }));
+        if sums.len() == n {
+            sums.par_chunks_mut(CLEAR_CHUNK).for_each(|c| c.fill(Rate::default()));
+        } else {
+            sums.clear();
+            sums.resize(n, Rate::default());
+        }
+        slabs.clear();
+        let layers = grid.layers();
+        slabs.extend((0..layers).step_by(SLAB_LAYERS).map(|l| grid.layer_start(l)));
+        slabs.push(n);
+    }
+}
+
 /// Cell layers per slab: the stencil's reach along the slowest axis.
 const SLAB_LAYERS: usize = SUBDIVISION;
 
@@ -84,27 +113,9 @@ pub fn pairs_once<V, P, F>(
     if nb.h.len() < n || nb.x.len() < n || out.len() > n || grid.positions().len() != n || grid.has_periodic_axis() {
         panic!("pairs_once: the cell list (no periodic axis), h and the targets must cover the same particles");
     }
-    let PairsOnceScratch { sums, slabs, ghosts_before } = scratch;
-    // Which runs hold ghosts: the packed fill skips the fluid behind a target when no ghost
-    // is among it, and tests no kinds ahead of it when none is there.
     let n_fluid = out.len();
-    ghosts_before.clear();
-    ghosts_before.push(0);
-    let mut count = 0u32;
-    ghosts_before.extend(grid.cell_order().iter().map(|&j| {
-        count += u32::from(j as usize >= n_fluid);
-        count
-    }));
-    if sums.len() == n {
-        sums.par_chunks_mut(CLEAR_CHUNK).for_each(|c| c.fill(Rate::default()));
-    } else {
-        sums.clear();
-        sums.resize(n, Rate::default());
-    }
-    slabs.clear();
-    let layers = grid.layers();
-    slabs.extend((0..layers).step_by(SLAB_LAYERS).map(|l| grid.layer_start(l)));
-    slabs.push(n);
+    scratch.prepare(grid, n_fluid);
+    let PairsOnceScratch { sums, slabs, ghosts_before } = scratch;
     let ns = slabs.len() - 1;
 
     let padded = grid.cell_order_padded().len() == n + RUN_PADDING
@@ -349,6 +360,12 @@ impl<V: Vector, P: LanePairBoth> OncePass<'_, '_, V, P> {
     /// One target at position `pos` of the cell order.
     #[inline(always)]
     fn target<S: F64x4>(&self, b: &mut OnceBlocks, pos: usize, i: usize, buf: &mut [Rate<V>], base: usize) {
+        // (`packed_fill` is false off x86-64: `simd::avx2()` is. The baseline copy has only
+        // the scalar path.)
+        if !(S::PACKED && self.packed_fill) {
+            self.scalar_target(b, pos, i, buf, base);
+            return;
+        }
         let nb = self.nb;
         let grid = nb.grid;
         let r2grid = grid.radius() * grid.radius();
@@ -356,54 +373,69 @@ impl<V: Vector, P: LanePairBoth> OncePass<'_, '_, V, P> {
         let mut acc = RateLanes::default();
         b.fluid.n = 0;
         b.ghost.n = 0;
-        // (`packed_fill` is false off x86-64: `simd::avx2()` is.)
-        if self.packed_fill {
-            #[cfg(target_arch = "x86_64")]
-            {
-                // The rows before the target's own hold nothing it needs unless they hold ghosts.
-                let ghosts = self.ghosts_before;
-                let behind = |a: usize, b: usize| ghosts.get(b).zip(ghosts.get(a)).is_some_and(|(b, a)| b > a);
-                b.fluid.collect_runs_ahead(grid, xi, behind);
-                b.cut_runs(pos, self.ghosts_before);
-                let mut at = (0, b.segments.start[0] as usize);
-                loop {
-                    // SAFETY: `packed_fill` implies `simd::avx2()` (AVX2, FMA and POPCNT), the
-                    // padded copies the fill reads, and fewer than 2³¹ particles.
-                    at = unsafe { avx2_copy::fill_avx2(b, xi, grid, at, r2grid, self.n_fluid) };
-                    let (nf, ng) = (b.fluid.n, b.ghost.n);
-                    if nf >= LANE_BLOCK {
-                        b.fluid.n = LANE_BLOCK;
-                        self.flush_fluid::<S>(b, i, hi, &mut acc, buf, base);
-                        b.carry_over_fluid(nf);
-                    }
-                    if ng >= LANE_BLOCK {
-                        b.ghost.n = LANE_BLOCK;
-                        self.flush_ghost::<S>(&mut b.ghost, i, hi, &mut acc);
-                        b.ghost.carry_over(ng);
-                    }
-                    if nf < LANE_BLOCK && ng < LANE_BLOCK {
-                        break;
-                    }
+        #[cfg(target_arch = "x86_64")]
+        {
+            // The rows before the target's own hold nothing it needs unless they hold ghosts.
+            b.fluid.runs.collect(grid, xi, Some(self.ghosts_before));
+            b.cut_runs(pos, self.ghosts_before);
+            let mut at = (0, b.segments.start[0] as usize);
+            loop {
+                // SAFETY: `packed_fill` implies `simd::avx2()` (AVX2, FMA and POPCNT), the
+                // padded copies the fill reads, and fewer than 2³¹ particles.
+                at = unsafe { avx2_copy::fill_avx2(b, xi, grid, at, r2grid, self.n_fluid) };
+                let (nf, ng) = (b.fluid.n, b.ghost.n);
+                if nf >= LANE_BLOCK {
+                    b.fluid.n = LANE_BLOCK;
+                    self.flush_fluid::<S>(b, i, hi, &mut acc, buf, base);
+                    b.carry_over_fluid(nf);
+                }
+                if ng >= LANE_BLOCK {
+                    b.ghost.n = LANE_BLOCK;
+                    self.flush_ghost::<S>(&mut b.ghost, i, hi, &mut acc);
+                    b.ghost.carry_over(ng);
+                }
+                if nf < LANE_BLOCK && ng < LANE_BLOCK {
+                    break;
                 }
             }
-        } else {
-            let (xs, js) = (grid.sorted_x(), grid.cell_order());
-            grid.for_each_range(xi, |mut s, e, shift| {
-                while s < e {
-                    let take = (e - s).min(LANE_BLOCK - b.fluid.n.max(b.ghost.n));
-                    b.fill(xi, &xs[s..s + take], &js[s..s + take], s, shift, r2grid, (pos, self.n_fluid));
-                    s += take;
-                    if b.fluid.n == LANE_BLOCK {
-                        self.flush_fluid::<S>(b, i, hi, &mut acc, buf, base);
-                    }
-                    if b.ghost.n == LANE_BLOCK {
-                        self.flush_ghost::<S>(&mut b.ghost, i, hi, &mut acc);
-                    }
-                }
-            });
         }
         self.flush_fluid::<S>(b, i, hi, &mut acc, buf, base);
         self.flush_ghost::<S>(&mut b.ghost, i, hi, &mut acc);
+        if let Some(own) = buf.get_mut(pos - base) {
+            add_rate(own, &acc.sum::<V>());
+        }
+    }
+
+    /// Target `i` at position `pos` with the scalar fill (every row) and the baseline lanes:
+    /// the baseline copy's path, and the AVX2 copy's where the packed fill cannot run. Out of
+    /// line, so that each pass has one copy of it, and the same bits as the packed fill
+    /// (same candidates in the same order, same IEEE operations).
+    #[inline(never)]
+    fn scalar_target(&self, b: &mut OnceBlocks, pos: usize, i: usize, buf: &mut [Rate<V>], base: usize) {
+        let grid = self.nb.grid;
+        let r2grid = grid.radius() * grid.radius();
+        let (xi, hi) = (self.nb.x[i], self.nb.h[i]);
+        let mut acc = RateLanes::default();
+        b.fluid.n = 0;
+        b.ghost.n = 0;
+        let (xs, js) = (grid.sorted_x(), grid.cell_order());
+        b.fluid.runs.collect_out_of_line(grid, xi);
+        for r in 0..b.fluid.runs.len() {
+            let (mut s, e, shift) = b.fluid.runs.get::<V>(r);
+            while s < e {
+                let take = (e - s).min(LANE_BLOCK - b.fluid.n.max(b.ghost.n));
+                b.fill(xi, &xs[s..s + take], &js[s..s + take], s, shift, r2grid, (pos, self.n_fluid));
+                s += take;
+                if b.fluid.n == LANE_BLOCK {
+                    self.flush_fluid::<Portable>(b, i, hi, &mut acc, buf, base);
+                }
+                if b.ghost.n == LANE_BLOCK {
+                    self.flush_ghost::<Portable>(&mut b.ghost, i, hi, &mut acc);
+                }
+            }
+        }
+        self.flush_fluid::<Portable>(b, i, hi, &mut acc, buf, base);
+        self.flush_ghost::<Portable>(&mut b.ghost, i, hi, &mut acc);
         if let Some(own) = buf.get_mut(pos - base) {
             add_rate(own, &acc.sum::<V>());
         }

@@ -6,18 +6,18 @@
 
 use crate::eos::EquationOfState;
 use crate::error::{Result, SphError};
-use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather, gather_lanes};
+use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather_lanes};
 use crate::gradient::{GradientKind, gradient, renormalisation, strain_rate, velocity_gradient};
 use crate::kernel::PairKernel;
 use crate::neighbour::{CellGrid, Domain};
 use crate::pairs_once::{LanePairBoth, PairsOnceScratch, pairs_once};
 use crate::particles::{ParticleKind, Particles, PermuteScratch};
 use crate::shifting::ParticleShifting;
+use crate::step_phases::{self, StepState};
 use crate::terms::lanes::lane_mask;
 use crate::terms::simd::{F64x4, PairSimd, RateSimd};
 use crate::terms::{Fields, LANES, PairTerm, Rate, RateLanes};
 use crate::vector::{Matrix, Vector};
-use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
 /// Time since `*clock`, and restarts it.
@@ -214,7 +214,7 @@ struct Scratch<V: Vector> {
     renorm: Vec<V::Matrix>,
     stress: Vec<V::Matrix>,
     vgrad: Vec<V::Matrix>,
-    shift_acc: Vec<ShiftAcc<V>>,
+    shift_acc: Vec<step_phases::ShiftAcc<V>>,
     perm: Vec<u32>,
     permute: PermuteScratch<V>,
     rate_tmp: Vec<Rate<V>>,
@@ -311,27 +311,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
     /// Builds a solver. Validates the configuration and the particles (positions inside
     /// the periodic box are wrapped).
     pub fn new(mut particles: Particles<V>, config: SolverConfig<V>, eos: E, terms: T, ghosts: G) -> Result<Self> {
-        if particles.n_fluid() == 0 {
-            return Err(SphError::EmptyParticleSet);
-        }
-        let ts = config.timestep;
-        for (name, v) in [("cfl", ts.cfl), ("force coefficient", ts.force), ("viscous coefficient", ts.viscous)] {
-            crate::error::positive(name, v)?;
-        }
-        if let Some(dt) = ts.fixed {
-            crate::error::positive("fixed dt", dt)?;
-        }
-        if let SmoothingLength::Adaptive { eta } = config.smoothing {
-            crate::error::positive("eta", eta)?;
-        }
-        if let Some(g) = config.body_force {
-            for a in 0..V::DIM {
-                crate::error::finite("body force", g.get(a))?;
-            }
-        }
-        for k in 0..particles.n_fluid() {
-            particles.x[k] = config.domain.wrap(particles.x[k]);
-        }
+        validate(&mut particles, &config)?;
         let n = particles.n_fluid();
         Ok(Self {
             particles,
@@ -443,12 +423,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         let nf = self.particles.n_fluid();
         self.particles.clear_ghosts();
         if let SmoothingLength::Adaptive { eta } = self.config.smoothing {
-            let inv_d = 1.0 / V::DIM as f64;
-            let p = &mut self.particles;
-            p.h[..nf]
-                .par_iter_mut()
-                .zip(p.m[..nf].par_iter().zip(p.rho[..nf].par_iter()))
-                .for_each(|(h, (m, rho))| *h = eta * (m / rho).powf(inv_d));
+            step_phases::adapt_smoothing(&mut self.particles, nf, eta);
         }
         self.times.other += lap(&mut clock);
         self.ghosts.generate(self.time, &mut self.particles)?;
@@ -460,19 +435,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         if !T::INTEGRATES_DENSITY {
             let mut rho = core::mem::take(&mut self.scratch.rho_tmp);
             rho.resize(nf, 0.0);
-            {
-                let p = &self.particles;
-                let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
-                gather(
-                    &nb,
-                    K::CUTOFF,
-                    &mut rho,
-                    |_| 0.0,
-                    |i, n, acc: &mut f64| {
-                        *acc += p.m[n.j] * K::pair_value(p.x[i], n.x_ij, n.r2, n.h);
-                    },
-                );
-            }
+            step_phases::summation_density::<V, K>(&self.grid, &self.particles, &mut rho);
             self.particles.rho[..nf].copy_from_slice(&rho);
             self.scratch.rho_tmp = rho;
             self.times.density += lap(&mut clock);
@@ -482,63 +445,14 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
 
         // Equation of state for fluid and ghosts, and the inverse densities of the pair pass.
         {
-            let eos = self.eos;
             let p = &mut self.particles;
-            let inv = &mut self.scratch.inv_rho;
-            inv.resize(p.rho.len(), 0.0);
-            p.p.par_iter_mut()
-                .zip(p.c.par_iter_mut())
-                .zip(p.rho.par_iter().zip(p.u.par_iter()))
-                .zip(inv.par_iter_mut())
-                .for_each(|(((pr, c), (rho, u)), inv)| {
-                    *pr = eos.pressure(*rho, *u);
-                    *c = eos.sound_speed(*rho, *u);
-                    *inv = 1.0 / *rho;
-                });
+            let fields = ((&p.rho[..], &p.u[..]), (&mut p.p[..], &mut p.c[..]));
+            step_phases::equation_of_state(self.eos, fields.0, fields.1, &mut self.scratch.inv_rho);
         }
 
-        let n_all = self.particles.len();
         if T::NEEDS_DENSITY_GRADIENT || T::NEEDS_STRESS {
-            let p = &self.particles;
-            let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
-            self.scratch.renorm.resize(n_all, V::Matrix::zero());
-            renormalisation::<V, K>(&nb, &mut self.scratch.renorm);
-            if T::NEEDS_DENSITY_GRADIENT {
-                self.scratch.grad_rho.resize(n_all, V::zero());
-                gradient::<V, K>(
-                    &nb,
-                    &p.rho,
-                    GradientKind::Renormalised,
-                    &self.scratch.renorm,
-                    &mut self.scratch.grad_rho,
-                );
-            }
-            if T::NEEDS_STRESS {
-                self.scratch.stress.resize(n_all, V::Matrix::zero());
-                match self.config.stress {
-                    StressModel::Pressure => {
-                        for (s, pr) in self.scratch.stress.iter_mut().zip(&p.p) {
-                            *s = V::Matrix::identity() * (-pr);
-                        }
-                    }
-                    StressModel::Newtonian { mu } => {
-                        self.scratch.vgrad.resize(n_all, V::Matrix::zero());
-                        // Viscous stress: a no-slip ghost's no-slip image (walls.md §3.6).
-                        velocity_gradient::<V, K>(
-                            &nb,
-                            p.viscous_velocities(),
-                            GradientKind::Renormalised,
-                            &self.scratch.renorm,
-                            &mut self.scratch.vgrad,
-                        );
-                        for ((s, g), pr) in self.scratch.stress.iter_mut().zip(&self.scratch.vgrad).zip(&p.p) {
-                            let d = strain_rate::<V>(g);
-                            let iso = -(pr + 2.0 * mu / 3.0 * d.trace());
-                            *s = V::Matrix::identity() * iso + d * (2.0 * mu);
-                        }
-                    }
-                }
-            }
+            let needs = (T::NEEDS_DENSITY_GRADIENT, T::NEEDS_STRESS);
+            gradients_and_stress::<V, K>(&self.grid, &self.particles, self.config.stress, needs, &mut self.scratch);
         }
 
         self.times.density += lap(&mut clock);
@@ -583,36 +497,15 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         if let Some(dt) = ts.fixed {
             return Ok(dt);
         }
-        let p = &self.particles;
-        let nf = p.n_fluid();
         let (alpha, _beta) = self.terms.artificial_viscosity();
-        let av = 1.0 + 1.2 * alpha;
-        let nu_terms = self.terms.kinematic_viscosity();
         // A Newtonian stress model carries its own viscosity (μ/ρ per particle).
         let mu_stress = match self.config.stress {
             StressModel::Newtonian { mu } if T::NEEDS_STRESS => mu,
             _ => 0.0,
         };
-        let dt = (0..nf)
-            .into_par_iter()
-            .map(|k| {
-                let h = p.h[k];
-                let nu = nu_terms.max(mu_stress / p.rho[k]);
-                let mut dt = ts.cfl * h / (av * p.c[k] + p.v[k].norm());
-                let a = self.rates[k].dv.norm();
-                if a > 0.0 {
-                    dt = dt.min(ts.force * (h / a).sqrt());
-                }
-                if nu > 0.0 {
-                    dt = dt.min(ts.viscous * h * h / nu);
-                }
-                dt
-            })
-            .reduce(|| f64::INFINITY, f64::min);
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(SphError::BadTimeStep { dt, time: self.time, reason: "no finite positive criterion" });
-        }
-        Ok(dt)
+        let criteria =
+            step_phases::Criteria { ts, av: 1.0 + 1.2 * alpha, nu_terms: self.terms.kinematic_viscosity(), mu_stress };
+        step_phases::stable_dt(&self.particles, &self.rates, criteria, self.time)
     }
 
     /// Advances one step of size `dt` (or of the stable step when `dt` is `None`).
@@ -663,46 +556,20 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
 
     fn leapfrog(&mut self, dt: f64) -> Result<()> {
         let nf = self.particles.n_fluid();
-        let half = 0.5 * dt;
         let dom = self.config.domain;
-        let cont = T::INTEGRATES_DENSITY;
-        let energy = E::NEEDS_ENERGY;
+        let carried = self.carried();
         let s = &mut self.scratch;
         let p = &mut self.particles;
         // Kick, drift, and predict the end-of-step velocity/density for the evaluation.
         let state = StepState::of(&mut p.x, &mut p.v, &mut p.rho, &mut p.u, nf);
         let start = StepState::of(&mut s.x0, &mut s.v0, &mut s.rho0, &mut s.u0, nf);
-        par_particles(state, start, &self.rates, |x, v, rho, u, (_, vh0, rho0, u0), r| {
-            let mut vh = *v + r.dv * half;
-            let mut xn = dom.wrap(*x + vh * dt);
-            let mut vn = vh + r.dv * half;
-            dom.reflect(&mut xn, &mut [&mut vh, &mut vn]);
-            *vh0 = vh;
-            *x = xn;
-            *v = vn;
-            if cont {
-                *rho0 = *rho + r.drho * half;
-                *rho = *rho0 + r.drho * half;
-            }
-            if energy {
-                *u0 = *u + r.du * half;
-                *u = *u0 + r.du * half;
-            }
-        });
+        step_phases::leapfrog_predict(state, start, &self.rates, dt, &dom, carried);
         self.evaluate()?;
         let p = &mut self.particles;
         let s = &mut self.scratch;
         let state = StepState::of(&mut p.x, &mut p.v, &mut p.rho, &mut p.u, nf);
         let start = StepState::of(&mut s.x0, &mut s.v0, &mut s.rho0, &mut s.u0, nf);
-        par_particles(state, start, &self.rates, |_, v, rho, u, (_, v0, rho0, u0), r| {
-            *v = *v0 + r.dv * half;
-            if cont {
-                *rho = *rho0 + r.drho * half;
-            }
-            if energy {
-                *u = *u0 + r.du * half;
-            }
-        });
+        step_phases::leapfrog_close(state, start, &self.rates, dt, carried);
         // The rates were evaluated at the predicted state; keep them as the next step's
         // first kick (one evaluation per step).
         Ok(())
@@ -710,10 +577,8 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
 
     fn predictor_corrector(&mut self, dt: f64) -> Result<()> {
         let nf = self.particles.n_fluid();
-        let half = 0.5 * dt;
         let dom = self.config.domain;
-        let cont = T::INTEGRATES_DENSITY;
-        let energy = E::NEEDS_ENERGY;
+        let carried = self.carried();
         {
             let s = &mut self.scratch;
             let p = &mut self.particles;
@@ -727,45 +592,21 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
             s.u0.extend_from_slice(&p.u[..nf]);
             let state = StepState::of(&mut p.x, &mut p.v, &mut p.rho, &mut p.u, nf);
             let start = StepState::of(&mut s.x0, &mut s.v0, &mut s.rho0, &mut s.u0, nf);
-            par_particles(state, start, &self.rates, |x, v, rho, u, (x0, v0, _, _), r| {
-                let mut xn = dom.wrap(*x + *v * half);
-                let mut vn = *v + r.dv * half;
-                // A particle the predictor carries across a reflecting plane is evaluated at
-                // its mirror image; mirror its start state too, so the corrector drifts it
-                // from there with the (mirrored) midpoint velocity.
-                mirror_start(&dom, xn, x0, v0);
-                dom.reflect(&mut xn, &mut [&mut vn]);
-                *x = xn;
-                *v = vn;
-                if cont {
-                    *rho += r.drho * half;
-                }
-                if energy {
-                    *u += r.du * half;
-                }
-            });
+            step_phases::midpoint_predict(state, start, &self.rates, dt, &dom, carried);
         }
         self.evaluate()?;
         let s = &mut self.scratch;
         let p = &mut self.particles;
         let state = StepState::of(&mut p.x, &mut p.v, &mut p.rho, &mut p.u, nf);
         let start = StepState::of(&mut s.x0, &mut s.v0, &mut s.rho0, &mut s.u0, nf);
-        par_particles(state, start, &self.rates, |x, v, rho, u, (x0, v0, rho0, u0), r| {
-            // Midpoint rule: the drift uses the midpoint velocity.
-            let mut xn = dom.wrap(*x0 + *v * dt);
-            let mut vn = *v0 + r.dv * dt;
-            dom.reflect(&mut xn, &mut [&mut vn]);
-            *x = xn;
-            *v = vn;
-            if cont {
-                *rho = *rho0 + r.drho * dt;
-            }
-            if energy {
-                *u = *u0 + r.du * dt;
-            }
-        });
+        step_phases::midpoint_correct(state, start, &self.rates, dt, &dom, carried);
         self.rates_valid = false;
         Ok(())
+    }
+
+    /// The integrated fields besides position and velocity.
+    fn carried(&self) -> step_phases::Carried {
+        step_phases::Carried { density: T::INTEGRATES_DENSITY, energy: E::NEEDS_ENERGY }
     }
 
     /// Re-orders the fluid by cell for memory locality (rates travel with the particles).
@@ -795,67 +636,12 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
     /// first offending particle (lowest index, so the report is deterministic).
     pub fn check_health(&self) -> Result<()> {
         let p = &self.particles;
-        let nf = p.n_fluid();
-        let hl = self.config.health;
-        // The common case first: one branch-free pass (packed compares, no early exit) that
-        // says whether any particle is at fault; the search for the first one runs only then.
-        // It was 4–5% of a 2D step as a per-particle search with a branch per check.
-        let healthy = p.x[..nf]
-            .par_chunks(HEALTH_CHUNK)
-            .zip(p.v[..nf].par_chunks(HEALTH_CHUNK))
-            .zip(p.rho[..nf].par_chunks(HEALTH_CHUNK))
-            .zip(p.p[..nf].par_chunks(HEALTH_CHUNK).zip(p.u[..nf].par_chunks(HEALTH_CHUNK)))
-            .all(|(((x, v), rho), (pr, u))| {
-                let mut ok = true;
-                for ((((x, v), &rho), &pr), &u) in x.iter().zip(v).zip(rho).zip(pr).zip(u) {
-                    ok &= particle_ok::<V, E>(*x, *v, rho, pr, u, &hl);
-                }
-                ok
-            });
-        if healthy {
-            return Ok(());
-        }
-        let bad = (0..nf).into_par_iter().find_first(|&k| self.particle_fault(k, &hl).is_some());
-        if let Some(k) = bad {
-            let (field, value, reason) = self.particle_fault(k, &hl).unwrap_or(("?", f64::NAN, "?"));
-            return Err(SphError::Diverged { step: self.step, time: self.time, id: p.id[k], field, value, reason });
-        }
-        Ok(())
-    }
-
-    fn particle_fault(&self, k: usize, hl: &HealthLimits) -> Option<(&'static str, f64, &'static str)> {
-        let p = &self.particles;
-        for a in 0..V::DIM {
-            if !p.x[k].get(a).is_finite() {
-                return Some(("x", p.x[k].get(a), "non-finite"));
-            }
-            if !p.v[k].get(a).is_finite() {
-                return Some(("v", p.v[k].get(a), "non-finite"));
+        match step_phases::first_fault(p, &self.config.health, E::NEEDS_ENERGY) {
+            None => Ok(()),
+            Some((k, (field, value, reason))) => {
+                Err(SphError::Diverged { step: self.step, time: self.time, id: p.id[k], field, value, reason })
             }
         }
-        let rho = p.rho[k];
-        if !(rho.is_finite() && rho > 0.0) {
-            return Some(("rho", rho, "non-finite or non-positive"));
-        }
-        if E::NEEDS_ENERGY && !p.u[k].is_finite() {
-            return Some(("u", p.u[k], "non-finite"));
-        }
-        if !p.p[k].is_finite() {
-            return Some(("p", p.p[k], "non-finite"));
-        }
-        if let Some((rho_ref, lo, hi)) = hl.density_band {
-            let r = rho / rho_ref;
-            if r < lo || r > hi {
-                return Some(("rho", rho, "outside the allowed density band"));
-            }
-        }
-        if let Some(vmax) = hl.max_speed {
-            let s = p.v[k].norm();
-            if s > vmax {
-                return Some(("v", s, "speed above the allowed maximum"));
-            }
-        }
-        None
     }
 
     /// Particle shifting (Lind et al. 2012; Sun et al. 2017), applied after the step.
@@ -877,78 +663,92 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
             let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
             self.grid.build(&self.particles.x, K::CUTOFF * h_max, &self.config.domain)?;
         }
-        let p = &self.particles;
-        let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
-        let sc = &mut self.scratch;
-        sc.shift_acc.resize(nf, ShiftAcc::zero());
-
-        let need_l = s.free_surface.is_some() || s.correct_fields;
-        let correct = s.correct_fields;
-        let cont = T::INTEGRATES_DENSITY;
-        gather(
-            &nb,
-            K::CUTOFF,
-            &mut sc.shift_acc,
-            |_| ShiftAcc::zero(),
-            |i, n, acc: &mut ShiftAcc<V>| {
-                let xi = p.x[i];
-                let w = K::pair_value(xi, n.x_ij, n.r2, n.h) / K::reference_value(xi, s.dx_over_h * n.h, n.h);
-                let vj = p.m[n.j] / p.rho[n.j];
-                let g = K::pair_gradient(xi, n.x_ij, n.r2, n.h) * vj;
-                acc.grad_c += g * (1.0 + s.r * w.powi(s.n));
-                if need_l {
-                    acc.l += (-n.x_ij).outer(g);
-                }
-                if correct {
-                    acc.grad_v += (p.v[n.j] - p.v[i]).outer(g);
-                    if cont {
-                        acc.grad_rho += g * (p.rho[n.j] - p.rho[i]);
-                    }
-                }
-            },
+        let dom = self.config.domain;
+        let density = T::INTEGRATES_DENSITY;
+        step_phases::shift_particles::<V, K>(
+            &self.grid,
+            &mut self.particles,
+            &mut self.scratch.shift_acc,
+            (s, dt, u_max),
+            &dom,
+            density,
         );
-        let p = &mut self.particles;
-        for k in 0..nf {
-            let acc = sc.shift_acc[k];
-            let h = p.h[k];
-            let b =
-                if need_l { acc.l.try_inverse().unwrap_or_else(V::Matrix::identity) } else { V::Matrix::identity() };
-            let mut dr = acc.grad_c * (-s.a * h * u_max * dt);
-            if let Some((splash, surface)) = s.free_surface {
-                let lambda = acc.l.min_sym_eigenvalue();
-                if lambda < splash {
-                    dr = V::zero();
-                } else if lambda < surface {
-                    // Outward normal from the renormalised gradient of the unit field.
-                    let nvec = -b.transpose().mul_vec(acc.grad_c);
-                    let len = nvec.norm();
-                    if len > 0.0 {
-                        let nn = nvec * (1.0 / len);
-                        dr -= nn * dr.dot(nn);
-                    }
-                }
-            }
-            let cap = s.max_fraction * h;
-            let len = dr.norm();
-            if len > cap {
-                dr = dr * (cap / len);
-            }
-            let mut x = self.config.domain.wrap(p.x[k] + dr);
-            self.config.domain.reflect(&mut x, &mut [&mut p.v[k]]);
-            p.x[k] = x;
-            if correct {
-                // Renormalised gradients: G B and Bᵀ g (see gradient.rs).
-                let gv = acc.grad_v * 1.0;
-                let gv = V::Matrix::from_fn(|r, c| (0..V::DIM).map(|m| gv.get(r, m) * b.get(m, c)).sum());
-                p.v[k] += gv.mul_vec(dr);
-                if cont {
-                    p.rho[k] += b.transpose().mul_vec(acc.grad_rho).dot(dr);
-                }
-            }
-        }
         self.particles.clear_ghosts();
         self.rates_valid = false;
         Ok(())
+    }
+}
+
+/// Checks the configuration and the particles of a new solver (and wraps the positions
+/// into the periodic box); generic over the dimension alone.
+fn validate<V: Vector>(particles: &mut Particles<V>, config: &SolverConfig<V>) -> Result<()> {
+    if particles.n_fluid() == 0 {
+        return Err(SphError::EmptyParticleSet);
+    }
+    let ts = config.timestep;
+    for (name, v) in [("cfl", ts.cfl), ("force coefficient", ts.force), ("viscous coefficient", ts.viscous)] {
+        crate::error::positive(name, v)?;
+    }
+    if let Some(dt) = ts.fixed {
+        crate::error::positive("fixed dt", dt)?;
+    }
+    if let SmoothingLength::Adaptive { eta } = config.smoothing {
+        crate::error::positive("eta", eta)?;
+    }
+    if let Some(g) = config.body_force {
+        for a in 0..V::DIM {
+            crate::error::finite("body force", g.get(a))?;
+        }
+    }
+    for k in 0..particles.n_fluid() {
+        particles.x[k] = config.domain.wrap(particles.x[k]);
+    }
+    Ok(())
+}
+
+/// The renormalised density gradients and the stress tensors, for the terms that read them
+/// (`needs`: the density gradient, the stress). Generic over the dimension and kernel
+/// alone, so every scene of a build shares one copy.
+fn gradients_and_stress<V: Vector, K: PairKernel<V>>(
+    grid: &CellGrid<V>,
+    p: &Particles<V>,
+    stress: StressModel,
+    (needs_gradient, needs_stress): (bool, bool),
+    scratch: &mut Scratch<V>,
+) {
+    let n_all = p.len();
+    let nb = Neighbourhood { grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
+    scratch.renorm.resize(n_all, V::Matrix::zero());
+    renormalisation::<V, K>(&nb, &mut scratch.renorm);
+    if needs_gradient {
+        scratch.grad_rho.resize(n_all, V::zero());
+        gradient::<V, K>(&nb, &p.rho, GradientKind::Renormalised, &scratch.renorm, &mut scratch.grad_rho);
+    }
+    if needs_stress {
+        scratch.stress.resize(n_all, V::Matrix::zero());
+        match stress {
+            StressModel::Pressure => {
+                for (s, pr) in scratch.stress.iter_mut().zip(&p.p) {
+                    *s = V::Matrix::identity() * (-pr);
+                }
+            }
+            StressModel::Newtonian { mu } => {
+                scratch.vgrad.resize(n_all, V::Matrix::zero());
+                // Viscous stress: a no-slip ghost's no-slip image (walls.md §3.6).
+                velocity_gradient::<V, K>(
+                    &nb,
+                    p.viscous_velocities(),
+                    GradientKind::Renormalised,
+                    &scratch.renorm,
+                    &mut scratch.vgrad,
+                );
+                for ((s, g), pr) in scratch.stress.iter_mut().zip(&scratch.vgrad).zip(&p.p) {
+                    let d = strain_rate::<V>(g);
+                    let iso = -(pr + 2.0 * mu / 3.0 * d.trace());
+                    *s = V::Matrix::identity() * iso + d * (2.0 * mu);
+                }
+            }
+        }
     }
 }
 
@@ -1079,122 +879,7 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
     }
 }
 
-/// Mirrors the start state `(x0, v0)` of a predictor–corrector step across every reflecting
-/// plane that the predicted position `x` (not yet reflected) lies below. Without it the
-/// corrector drifted a reflected particle from its unmirrored start with the mirrored
-/// midpoint velocity: it moved away from the plane as far as it had moved towards it, and
-/// kept its incoming velocity (test `predictor_corrector_mirrors_the_start_state_at_a_plane`).
-#[inline]
-fn mirror_start<V: Vector>(dom: &Domain, x: V, x0: &mut V, v0: &mut V) {
-    for a in 0..V::DIM {
-        if let Some(c) = dom.mirror_below[a]
-            && x.get(a) < c
-        {
-            x0.set(a, 2.0 * c - x0.get(a));
-            v0.set(a, -v0.get(a));
-        }
-    }
-}
-
 /// Particles per rayon job of the health check's fast pass.
-const HEALTH_CHUNK: usize = 4096;
-
-/// Whether a particle passes every check of [`Solver::particle_fault`] (the same expressions,
-/// combined without branches so that a loop over particles vectorises).
-#[inline(always)]
-fn particle_ok<V: Vector, E: EquationOfState>(x: V, v: V, rho: f64, p: f64, u: f64, hl: &HealthLimits) -> bool {
-    let mut ok = rho.is_finite() & (rho > 0.0) & p.is_finite();
-    for a in 0..V::DIM {
-        ok &= x.get(a).is_finite() & v.get(a).is_finite();
-    }
-    if E::NEEDS_ENERGY {
-        ok &= u.is_finite();
-    }
-    if let Some((rho_ref, lo, hi)) = hl.density_band {
-        // The band check passes NaN, and the speed check too (a NaN ρ or v is caught above),
-        // so the positive forms below decide as `particle_fault` does.
-        let r = rho / rho_ref;
-        ok &= (r >= lo) & (r <= hi) | r.is_nan();
-    }
-    if let Some(vmax) = hl.max_speed {
-        let speed = v.norm();
-        ok &= (speed <= vmax) | speed.is_nan();
-    }
-    ok
-}
-
-/// The per-particle state an integrator updates: position, velocity, density, energy (the
-/// first `nf` entries, the fluid).
-struct StepState<'a, V> {
-    x: &'a mut [V],
-    v: &'a mut [V],
-    rho: &'a mut [f64],
-    u: &'a mut [f64],
-}
-
-impl<'a, V: Vector> StepState<'a, V> {
-    /// The first `nf` entries of each field; a field shorter than that (a start-of-step copy
-    /// the integrator does not use) is grown to `nf` first, so every field has `nf` entries.
-    fn of(x: &'a mut Vec<V>, v: &'a mut Vec<V>, rho: &'a mut Vec<f64>, u: &'a mut Vec<f64>, nf: usize) -> Self {
-        for f in [&mut *x, &mut *v] {
-            if f.len() < nf {
-                f.resize(nf, V::zero());
-            }
-        }
-        for f in [&mut *rho, &mut *u] {
-            if f.len() < nf {
-                f.resize(nf, 0.0);
-            }
-        }
-        Self { x: &mut x[..nf], v: &mut v[..nf], rho: &mut rho[..nf], u: &mut u[..nf] }
-    }
-}
-
-/// Particles per rayon job of the integrators' loops.
-const STEP_CHUNK: usize = 2048;
-
-/// `f(x, v, ρ, u, (x0, v0, ρ0, u0), rate)` for every fluid particle, in parallel: an
-/// element-wise update (each particle writes only its own entries), so the result does not
-/// depend on the thread count.
-fn par_particles<V: Vector>(
-    state: StepState<'_, V>,
-    start: StepState<'_, V>,
-    rates: &[Rate<V>],
-    f: impl Fn(&mut V, &mut V, &mut f64, &mut f64, (&mut V, &mut V, &mut f64, &mut f64), Rate<V>) + Sync,
-) {
-    let c = STEP_CHUNK;
-    state
-        .x
-        .par_chunks_mut(c)
-        .zip(state.v.par_chunks_mut(c))
-        .zip(state.rho.par_chunks_mut(c).zip(state.u.par_chunks_mut(c)))
-        .zip(start.x.par_chunks_mut(c).zip(start.v.par_chunks_mut(c)))
-        .zip(start.rho.par_chunks_mut(c).zip(start.u.par_chunks_mut(c)))
-        .zip(rates.par_chunks(c))
-        .for_each(|(((((x, v), (rho, u)), (x0, v0)), (rho0, u0)), r)| {
-            let start = x0.iter_mut().zip(v0.iter_mut()).zip(rho0.iter_mut().zip(u0.iter_mut()));
-            let own = x.iter_mut().zip(v.iter_mut()).zip(rho.iter_mut().zip(u.iter_mut()));
-            for ((((x, v), (rho, u)), ((x0, v0), (rho0, u0))), r) in own.zip(start).zip(r) {
-                f(x, v, rho, u, (x0, v0, rho0, u0), *r);
-            }
-        });
-}
-
-/// Per-particle sums of the shifting pass.
-#[derive(Clone, Copy, Debug)]
-struct ShiftAcc<V: Vector> {
-    grad_c: V,
-    l: V::Matrix,
-    grad_v: V::Matrix,
-    grad_rho: V,
-}
-
-impl<V: Vector> ShiftAcc<V> {
-    fn zero() -> Self {
-        Self { grad_c: V::zero(), l: V::Matrix::zero(), grad_v: V::Matrix::zero(), grad_rho: V::zero() }
-    }
-}
-
 /// Sum of `m_i a_i` over the fluid: zero to round-off for momentum-conserving terms
 /// without body force or ghosts.
 ///

@@ -30,6 +30,10 @@ pub trait F64x4:
     + Div<Output = Self>
     + Neg<Output = Self>
 {
+    /// Whether this is the AVX2 copy of a pass, the one that may run the packed fill of
+    /// the neighbour candidates: the other copy leaves that branch out (it could never take
+    /// it, and compiling it there cost build time for nothing).
+    const PACKED: bool;
     /// Every lane `x`.
     fn splat(x: f64) -> Self;
     /// The lanes of `a`.
@@ -105,6 +109,7 @@ fn bit(c: bool) -> f64 {
 }
 
 impl F64x4 for Portable {
+    const PACKED: bool = false;
     #[inline(always)]
     fn splat(x: f64) -> Self {
         Portable([x; LANES])
@@ -216,6 +221,7 @@ mod avx2 {
     }
 
     impl F64x4 for Avx2 {
+        const PACKED: bool = true;
         #[inline(always)]
         fn splat(x: f64) -> Self {
             unsafe { Avx2(_mm256_set1_pd(x)) }

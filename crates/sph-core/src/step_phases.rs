@@ -1,0 +1,490 @@
+//! The phases of a step that depend on neither the scene's terms nor its ghost source:
+//! adaptive smoothing lengths, summation density, the equation of state, the time-step
+//! criteria, the integrators' particle updates and the health check.
+//!
+//! Free functions generic over as little as each phase needs (the dimension, the kernel or
+//! the equation of state), not methods of [`crate::Solver`]: a closure in a generic method
+//! is a new type for every scene, and so is each rayon job built from it, so as methods each
+//! phase was compiled again for every term tuple of a build (a test binary with 26 scenes
+//! held 26 copies of each). Here every scene of a build shares one copy. The flags that were
+//! constants of the scene (`T::INTEGRATES_DENSITY`, `E::NEEDS_ENERGY`) are arguments: a
+//! branch that goes the same way for every particle. Docs page `time-integration.md`.
+
+use crate::error::{Result, SphError};
+use crate::gather::{Neighbourhood, gather};
+use crate::kernel::PairKernel;
+use crate::neighbour::{CellGrid, Domain};
+use crate::particles::Particles;
+use crate::shifting::ParticleShifting;
+use crate::solver::{HealthLimits, TimeStepControl};
+use crate::terms::Rate;
+use crate::vector::Matrix;
+use crate::vector::Vector;
+use rayon::prelude::*;
+
+/// `h = η (m/ρ)^{1/d}` for the first `nf` particles (the fluid).
+pub(crate) fn adapt_smoothing<V: Vector>(p: &mut Particles<V>, nf: usize, eta: f64) {
+    let inv_d = 1.0 / V::DIM as f64;
+    p.h[..nf]
+        .par_iter_mut()
+        .zip(p.m[..nf].par_iter().zip(p.rho[..nf].par_iter()))
+        .for_each(|(h, (m, rho))| *h = eta * (m / rho).powf(inv_d));
+}
+
+/// Summation density `ρ_i = Σ_j m_j W_ij` of the first `rho.len()` particles over the cell
+/// list `grid` (built over `p.x`).
+pub(crate) fn summation_density<V: Vector, K: PairKernel<V>>(grid: &CellGrid<V>, p: &Particles<V>, rho: &mut [f64]) {
+    let nb = Neighbourhood { grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
+    gather(
+        &nb,
+        K::CUTOFF,
+        rho,
+        |_| 0.0,
+        |i, n, acc: &mut f64| {
+            *acc += p.m[n.j] * K::pair_value(p.x[i], n.x_ij, n.r2, n.h);
+        },
+    );
+}
+
+/// Pressure, sound speed and inverse density of every particle (fluid and ghosts) from
+/// their densities and energies.
+pub(crate) fn equation_of_state<E: crate::eos::EquationOfState>(
+    eos: E,
+    (rho, u): (&[f64], &[f64]),
+    (p, c): (&mut [f64], &mut [f64]),
+    inv: &mut Vec<f64>,
+) {
+    inv.resize(rho.len(), 0.0);
+    p.par_iter_mut().zip(c.par_iter_mut()).zip(rho.par_iter().zip(u.par_iter())).zip(inv.par_iter_mut()).for_each(
+        |(((pr, c), (rho, u)), inv)| {
+            *pr = eos.pressure(*rho, *u);
+            *c = eos.sound_speed(*rho, *u);
+            *inv = 1.0 / *rho;
+        },
+    );
+}
+
+/// What the time-step criteria need of the scene: the artificial viscosity's factor
+/// `1 + 1.2 α`, the terms' kinematic viscosity, and the Newtonian stress model's `μ`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Criteria {
+    pub(crate) ts: TimeStepControl,
+    pub(crate) av: f64,
+    pub(crate) nu_terms: f64,
+    pub(crate) mu_stress: f64,
+}
+
+/// The smallest step the CFL, force and viscous criteria allow over the fluid.
+pub(crate) fn stable_dt<V: Vector>(p: &Particles<V>, rates: &[Rate<V>], cr: Criteria, time: f64) -> Result<f64> {
+    let nf = p.n_fluid();
+    let Criteria { ts, av, nu_terms, mu_stress } = cr;
+    let dt = (0..nf)
+        .into_par_iter()
+        .map(|k| {
+            let h = p.h[k];
+            let nu = nu_terms.max(mu_stress / p.rho[k]);
+            let mut dt = ts.cfl * h / (av * p.c[k] + p.v[k].norm());
+            let a = rates[k].dv.norm();
+            if a > 0.0 {
+                dt = dt.min(ts.force * (h / a).sqrt());
+            }
+            if nu > 0.0 {
+                dt = dt.min(ts.viscous * h * h / nu);
+            }
+            dt
+        })
+        .reduce(|| f64::INFINITY, f64::min);
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(SphError::BadTimeStep { dt, time, reason: "no finite positive criterion" });
+    }
+    Ok(dt)
+}
+
+/// The per-particle state an integrator updates: position, velocity, density, energy (the
+/// first `nf` entries, the fluid).
+pub(crate) struct StepState<'a, V> {
+    x: &'a mut [V],
+    v: &'a mut [V],
+    rho: &'a mut [f64],
+    u: &'a mut [f64],
+}
+
+impl<'a, V: Vector> StepState<'a, V> {
+    /// The first `nf` entries of each field; a field shorter than that (a start-of-step copy
+    /// the integrator does not use) is grown to `nf` first, so every field has `nf` entries.
+    pub(crate) fn of(
+        x: &'a mut Vec<V>,
+        v: &'a mut Vec<V>,
+        rho: &'a mut Vec<f64>,
+        u: &'a mut Vec<f64>,
+        nf: usize,
+    ) -> Self {
+        for f in [&mut *x, &mut *v] {
+            if f.len() < nf {
+                f.resize(nf, V::zero());
+            }
+        }
+        for f in [&mut *rho, &mut *u] {
+            if f.len() < nf {
+                f.resize(nf, 0.0);
+            }
+        }
+        Self { x: &mut x[..nf], v: &mut v[..nf], rho: &mut rho[..nf], u: &mut u[..nf] }
+    }
+}
+
+/// Which of the integrated fields a scene carries besides `x` and `v`: density (when a term
+/// integrates it) and energy (when the EOS needs it).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Carried {
+    pub(crate) density: bool,
+    pub(crate) energy: bool,
+}
+
+/// Leapfrog, first half: kick, drift, and the predicted end-of-step velocity, density and
+/// energy at which the step's one evaluation is made; the half-kicked values go to `start`.
+pub(crate) fn leapfrog_predict<V: Vector>(
+    state: StepState<'_, V>,
+    start: StepState<'_, V>,
+    rates: &[Rate<V>],
+    dt: f64,
+    dom: &Domain,
+    carried: Carried,
+) {
+    let half = 0.5 * dt;
+    par_particles(state, start, rates, |x, v, rho, u, (_, vh0, rho0, u0), r| {
+        let mut vh = *v + r.dv * half;
+        let mut xn = dom.wrap(*x + vh * dt);
+        let mut vn = vh + r.dv * half;
+        dom.reflect(&mut xn, &mut [&mut vh, &mut vn]);
+        *vh0 = vh;
+        *x = xn;
+        *v = vn;
+        if carried.density {
+            *rho0 = *rho + r.drho * half;
+            *rho = *rho0 + r.drho * half;
+        }
+        if carried.energy {
+            *u0 = *u + r.du * half;
+            *u = *u0 + r.du * half;
+        }
+    });
+}
+
+/// Leapfrog, second half: the closing half kick from the half-kicked values in `start`.
+pub(crate) fn leapfrog_close<V: Vector>(
+    state: StepState<'_, V>,
+    start: StepState<'_, V>,
+    rates: &[Rate<V>],
+    dt: f64,
+    carried: Carried,
+) {
+    let half = 0.5 * dt;
+    par_particles(state, start, rates, |_, v, rho, u, (_, v0, rho0, u0), r| {
+        *v = *v0 + r.dv * half;
+        if carried.density {
+            *rho = *rho0 + r.drho * half;
+        }
+        if carried.energy {
+            *u = *u0 + r.du * half;
+        }
+    });
+}
+
+/// Predictor–corrector, predictor: the half step to the midpoint (the start state is in
+/// `start`, mirrored with any particle the predictor carries across a reflecting plane).
+pub(crate) fn midpoint_predict<V: Vector>(
+    state: StepState<'_, V>,
+    start: StepState<'_, V>,
+    rates: &[Rate<V>],
+    dt: f64,
+    dom: &Domain,
+    carried: Carried,
+) {
+    let half = 0.5 * dt;
+    par_particles(state, start, rates, |x, v, rho, u, (x0, v0, _, _), r| {
+        let mut xn = dom.wrap(*x + *v * half);
+        let mut vn = *v + r.dv * half;
+        // A particle the predictor carries across a reflecting plane is evaluated at its
+        // mirror image; mirror its start state too, so the corrector drifts it from there
+        // with the (mirrored) midpoint velocity.
+        mirror_start(dom, xn, x0, v0);
+        dom.reflect(&mut xn, &mut [&mut vn]);
+        *x = xn;
+        *v = vn;
+        if carried.density {
+            *rho += r.drho * half;
+        }
+        if carried.energy {
+            *u += r.du * half;
+        }
+    });
+}
+
+/// Predictor–corrector, corrector: the full step from the start state with the midpoint
+/// rates (the drift with the midpoint velocity).
+pub(crate) fn midpoint_correct<V: Vector>(
+    state: StepState<'_, V>,
+    start: StepState<'_, V>,
+    rates: &[Rate<V>],
+    dt: f64,
+    dom: &Domain,
+    carried: Carried,
+) {
+    par_particles(state, start, rates, |x, v, rho, u, (x0, v0, rho0, u0), r| {
+        let mut xn = dom.wrap(*x0 + *v * dt);
+        let mut vn = *v0 + r.dv * dt;
+        dom.reflect(&mut xn, &mut [&mut vn]);
+        *x = xn;
+        *v = vn;
+        if carried.density {
+            *rho = *rho0 + r.drho * dt;
+        }
+        if carried.energy {
+            *u = *u0 + r.du * dt;
+        }
+    });
+}
+
+/// Mirrors the start state `(x0, v0)` of a predictor–corrector step across every reflecting
+/// plane that the predicted position `x` (not yet reflected) lies below. Without it the
+/// corrector drifted a reflected particle from its unmirrored start with the mirrored
+/// midpoint velocity: it moved away from the plane as far as it had moved towards it, and
+/// kept its incoming velocity (test `predictor_corrector_mirrors_the_start_state_at_a_plane`).
+#[inline]
+fn mirror_start<V: Vector>(dom: &Domain, x: V, x0: &mut V, v0: &mut V) {
+    for a in 0..V::DIM {
+        if let Some(c) = dom.mirror_below[a]
+            && x.get(a) < c
+        {
+            x0.set(a, 2.0 * c - x0.get(a));
+            v0.set(a, -v0.get(a));
+        }
+    }
+}
+
+/// Particle shifting (Lind et al. 2012; Sun et al. 2017; docs: shifting.md): one gather pass
+/// accumulates the concentration gradient, the renormalisation matrix and the raw velocity
+/// and density gradients together (into `acc_buf`); the Taylor correction then uses the
+/// renormalised gradients. `(s, dt, u_max)`: the settings, the step and the fastest fluid
+/// speed; `density` when the density is integrated (and so corrected).
+pub(crate) fn shift_particles<V: Vector, K: PairKernel<V>>(
+    grid: &CellGrid<V>,
+    p: &mut Particles<V>,
+    acc_buf: &mut Vec<ShiftAcc<V>>,
+    (s, dt, u_max): (ParticleShifting, f64, f64),
+    dom: &Domain,
+    density: bool,
+) {
+    let nf = p.n_fluid();
+    let need_l = s.free_surface.is_some() || s.correct_fields;
+    let correct = s.correct_fields;
+    let cont = density;
+    {
+        let p = &*p;
+        let nb = Neighbourhood { grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
+        acc_buf.resize(nf, ShiftAcc::zero());
+        gather(
+            &nb,
+            K::CUTOFF,
+            &mut acc_buf[..],
+            |_| ShiftAcc::zero(),
+            |i, n, acc: &mut ShiftAcc<V>| {
+                let xi = p.x[i];
+                let w = K::pair_value(xi, n.x_ij, n.r2, n.h) / K::reference_value(xi, s.dx_over_h * n.h, n.h);
+                let vj = p.m[n.j] / p.rho[n.j];
+                let g = K::pair_gradient(xi, n.x_ij, n.r2, n.h) * vj;
+                acc.grad_c += g * (1.0 + s.r * w.powi(s.n));
+                if need_l {
+                    acc.l += (-n.x_ij).outer(g);
+                }
+                if correct {
+                    acc.grad_v += (p.v[n.j] - p.v[i]).outer(g);
+                    if cont {
+                        acc.grad_rho += g * (p.rho[n.j] - p.rho[i]);
+                    }
+                }
+            },
+        );
+    }
+    for k in 0..nf {
+        let acc = acc_buf[k];
+        let h = p.h[k];
+        let b = if need_l { acc.l.try_inverse().unwrap_or_else(V::Matrix::identity) } else { V::Matrix::identity() };
+        let mut dr = acc.grad_c * (-s.a * h * u_max * dt);
+        if let Some((splash, surface)) = s.free_surface {
+            let lambda = acc.l.min_sym_eigenvalue();
+            if lambda < splash {
+                dr = V::zero();
+            } else if lambda < surface {
+                // Outward normal from the renormalised gradient of the unit field.
+                let nvec = -b.transpose().mul_vec(acc.grad_c);
+                let len = nvec.norm();
+                if len > 0.0 {
+                    let nn = nvec * (1.0 / len);
+                    dr -= nn * dr.dot(nn);
+                }
+            }
+        }
+        let cap = s.max_fraction * h;
+        let len = dr.norm();
+        if len > cap {
+            dr = dr * (cap / len);
+        }
+        let mut x = dom.wrap(p.x[k] + dr);
+        dom.reflect(&mut x, &mut [&mut p.v[k]]);
+        p.x[k] = x;
+        if correct {
+            // Renormalised gradients: G B and Bᵀ g (see gradient.rs).
+            let gv = acc.grad_v * 1.0;
+            let gv = V::Matrix::from_fn(|r, c| (0..V::DIM).map(|m| gv.get(r, m) * b.get(m, c)).sum());
+            p.v[k] += gv.mul_vec(dr);
+            if cont {
+                p.rho[k] += b.transpose().mul_vec(acc.grad_rho).dot(dr);
+            }
+        }
+    }
+}
+
+/// Per-particle sums of the shifting pass.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ShiftAcc<V: Vector> {
+    grad_c: V,
+    l: V::Matrix,
+    grad_v: V::Matrix,
+    grad_rho: V,
+}
+
+impl<V: Vector> ShiftAcc<V> {
+    fn zero() -> Self {
+        Self { grad_c: V::zero(), l: V::Matrix::zero(), grad_v: V::Matrix::zero(), grad_rho: V::zero() }
+    }
+}
+
+/// Particles per rayon job of the integrators' loops.
+const STEP_CHUNK: usize = 2048;
+
+/// `f(x, v, ρ, u, (x0, v0, ρ0, u0), rate)` for every fluid particle, in parallel: an
+/// element-wise update (each particle writes only its own entries), so the result does not
+/// depend on the thread count.
+#[inline(always)]
+fn par_particles<V: Vector>(
+    state: StepState<'_, V>,
+    start: StepState<'_, V>,
+    rates: &[Rate<V>],
+    f: impl Fn(&mut V, &mut V, &mut f64, &mut f64, (&mut V, &mut V, &mut f64, &mut f64), Rate<V>) + Sync,
+) {
+    let c = STEP_CHUNK;
+    state
+        .x
+        .par_chunks_mut(c)
+        .zip(state.v.par_chunks_mut(c))
+        .zip(state.rho.par_chunks_mut(c).zip(state.u.par_chunks_mut(c)))
+        .zip(start.x.par_chunks_mut(c).zip(start.v.par_chunks_mut(c)))
+        .zip(start.rho.par_chunks_mut(c).zip(start.u.par_chunks_mut(c)))
+        .zip(rates.par_chunks(c))
+        .for_each(|(((((x, v), (rho, u)), (x0, v0)), (rho0, u0)), r)| {
+            let start = x0.iter_mut().zip(v0.iter_mut()).zip(rho0.iter_mut().zip(u0.iter_mut()));
+            let own = x.iter_mut().zip(v.iter_mut()).zip(rho.iter_mut().zip(u.iter_mut()));
+            for ((((x, v), (rho, u)), ((x0, v0), (rho0, u0))), r) in own.zip(start).zip(r) {
+                f(x, v, rho, u, (x0, v0, rho0, u0), *r);
+            }
+        });
+}
+
+/// Fluid particles per rayon job of the health check.
+const HEALTH_CHUNK: usize = 4096;
+
+/// The first fluid particle (lowest index, so the report is deterministic) with a
+/// non-finite or runaway value, with the field, its value and the reason; `energy` when the
+/// EOS reads the internal energy.
+pub(crate) fn first_fault<V: Vector>(
+    p: &Particles<V>,
+    hl: &HealthLimits,
+    energy: bool,
+) -> Option<(usize, (&'static str, f64, &'static str))> {
+    let nf = p.n_fluid();
+    // The common case first: one branch-free pass (packed compares, no early exit) that
+    // says whether any particle is at fault; the search for the first one runs only then.
+    // It was 4–5% of a 2D step as a per-particle search with a branch per check.
+    let healthy = p.x[..nf]
+        .par_chunks(HEALTH_CHUNK)
+        .zip(p.v[..nf].par_chunks(HEALTH_CHUNK))
+        .zip(p.rho[..nf].par_chunks(HEALTH_CHUNK))
+        .zip(p.p[..nf].par_chunks(HEALTH_CHUNK).zip(p.u[..nf].par_chunks(HEALTH_CHUNK)))
+        .all(|(((x, v), rho), (pr, u))| {
+            let mut ok = true;
+            for ((((x, v), &rho), &pr), &u) in x.iter().zip(v).zip(rho).zip(pr).zip(u) {
+                ok &= particle_ok(*x, *v, rho, pr, (energy, u), hl);
+            }
+            ok
+        });
+    if healthy {
+        return None;
+    }
+    let k = (0..nf).into_par_iter().find_first(|&k| particle_fault(p, k, hl, energy).is_some())?;
+    particle_fault(p, k, hl, energy).map(|f| (k, f))
+}
+
+/// What is wrong with fluid particle `k`, if anything: the field, its value and the reason.
+fn particle_fault<V: Vector>(
+    p: &Particles<V>,
+    k: usize,
+    hl: &HealthLimits,
+    energy: bool,
+) -> Option<(&'static str, f64, &'static str)> {
+    for a in 0..V::DIM {
+        if !p.x[k].get(a).is_finite() {
+            return Some(("x", p.x[k].get(a), "non-finite"));
+        }
+        if !p.v[k].get(a).is_finite() {
+            return Some(("v", p.v[k].get(a), "non-finite"));
+        }
+    }
+    let rho = p.rho[k];
+    if !(rho.is_finite() && rho > 0.0) {
+        return Some(("rho", rho, "non-finite or non-positive"));
+    }
+    if energy && !p.u[k].is_finite() {
+        return Some(("u", p.u[k], "non-finite"));
+    }
+    if !p.p[k].is_finite() {
+        return Some(("p", p.p[k], "non-finite"));
+    }
+    if let Some((rho_ref, lo, hi)) = hl.density_band {
+        let r = rho / rho_ref;
+        if r < lo || r > hi {
+            return Some(("rho", rho, "outside the allowed density band"));
+        }
+    }
+    if let Some(vmax) = hl.max_speed {
+        let s = p.v[k].norm();
+        if s > vmax {
+            return Some(("v", s, "speed above the allowed maximum"));
+        }
+    }
+    None
+}
+
+/// Whether a particle passes every check of [`particle_fault`] (the same expressions,
+/// combined without branches so that a loop over particles vectorises); the energy `u` is
+/// checked when the flag is set.
+#[inline(always)]
+fn particle_ok<V: Vector>(x: V, v: V, rho: f64, p: f64, (energy, u): (bool, f64), hl: &HealthLimits) -> bool {
+    let mut ok = rho.is_finite() & (rho > 0.0) & p.is_finite();
+    for a in 0..V::DIM {
+        ok &= x.get(a).is_finite() & v.get(a).is_finite();
+    }
+    ok &= !energy | u.is_finite();
+    if let Some((rho_ref, lo, hi)) = hl.density_band {
+        // The band check passes NaN, and the speed check too (a NaN ρ or v is caught above),
+        // so the positive forms below decide as `particle_fault` does.
+        let r = rho / rho_ref;
+        ok &= (r >= lo) & (r <= hi) | r.is_nan();
+    }
+    if let Some(vmax) = hl.max_speed {
+        let speed = v.norm();
+        ok &= (speed <= vmax) | speed.is_nan();
+    }
+    ok
+}
