@@ -22,6 +22,10 @@ use crate::vector::Matrix;
 use crate::vector::Vector;
 use rayon::prelude::*;
 
+/// Particles per rayon job of the EOS pass: a few microseconds of work each. (The same
+/// minimum on the time-step criteria made them slower on 2 threads, 4 runs of 4.)
+const PHASE_CHUNK: usize = 2048;
+
 /// `h = η (m/ρ)^{1/d}` for the first `nf` particles (the fluid).
 pub(crate) fn adapt_smoothing<V: Vector>(p: &mut Particles<V>, nf: usize, eta: f64) {
     let inv_d = 1.0 / V::DIM as f64;
@@ -55,13 +59,20 @@ pub(crate) fn equation_of_state<E: crate::eos::EquationOfState>(
     inv: &mut Vec<f64>,
 ) {
     inv.resize(rho.len(), 0.0);
-    p.par_iter_mut().zip(c.par_iter_mut()).zip(rho.par_iter().zip(u.par_iter())).zip(inv.par_iter_mut()).for_each(
-        |(((pr, c), (rho, u)), inv)| {
-            *pr = eos.pressure(*rho, *u);
-            *c = eos.sound_speed(*rho, *u);
-            *inv = 1.0 / *rho;
-        },
-    );
+    // Whole chunks a job: split particle by particle, rayon's jobs cost more than they do
+    // (2D peer on 2 threads, interleaved runs: density and EOS 0.102–0.124 ms a step
+    // before, 0.088–0.108 after).
+    p.par_chunks_mut(PHASE_CHUNK)
+        .zip(c.par_chunks_mut(PHASE_CHUNK))
+        .zip(rho.par_chunks(PHASE_CHUNK).zip(u.par_chunks(PHASE_CHUNK)))
+        .zip(inv.par_chunks_mut(PHASE_CHUNK))
+        .for_each(|(((p, c), (rho, u)), inv)| {
+            for (((pr, c), (rho, u)), inv) in p.iter_mut().zip(c).zip(rho.iter().zip(u)).zip(inv) {
+                *pr = eos.pressure(*rho, *u);
+                *c = eos.sound_speed(*rho, *u);
+                *inv = 1.0 / *rho;
+            }
+        });
 }
 
 /// What the time-step criteria need of the scene: the artificial viscosity's factor
