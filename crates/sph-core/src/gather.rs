@@ -187,8 +187,9 @@ impl Runs {
     /// Records the candidate runs of the target at `xi`: all of them, or with
     /// `ghosts_before` (a prefix count of ghosts over the cell order) the rows before the
     /// target's own only when they hold a ghost ([`CellGrid::for_each_range_ahead`]).
-    /// Inlined: the packed fills of the AVX2 copies call it (out of line it cost them 1.5%
-    /// more instructions, 2D peer); everything else calls [`Runs::collect_out_of_line`].
+    /// Inlined: the packed fills of the AVX2 copies call it (out of line, the 2D peer's
+    /// steps took 2.5% more instructions); everything else calls
+    /// [`Runs::collect_out_of_line`].
     #[inline(always)]
     pub(crate) fn collect<V: Vector>(&mut self, grid: &CellGrid<V>, xi: V, ghosts_before: Option<&[u32]>) {
         self.n = 0;
