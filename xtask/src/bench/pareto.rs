@@ -80,7 +80,11 @@ fn picks(points: &[Point]) -> Vec<Pick> {
     levels
         .into_iter()
         .filter_map(|level| {
-            points.iter().filter(|p| p.error <= level).min_by(|a, b| a.wall_s.total_cmp(&b.wall_s)).map(|p| Pick {
+            // Equal times (two values from one run) go to the smaller error, so the pick is
+            // always a point of the front: first-found once named the plain ring-kernel value
+            // the fastest while the front marked the Shepard one, same run, lower error.
+            let faster = |a: &&Point, b: &&Point| a.wall_s.total_cmp(&b.wall_s).then(a.error.total_cmp(&b.error));
+            points.iter().filter(|p| p.error <= level).min_by(faster).map(|p| Pick {
                 error_at_most: level,
                 config: p.config.clone(),
                 resolution: p.resolution,
@@ -287,3 +291,30 @@ pub const CASES: [&str; 6] = [
     "pareto/axisym-hydrostatic",
     "pareto/axisym-noh",
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(config: &str, wall_s: f64, error: f64) -> Point {
+        Point { config: config.into(), resolution: 32, wall_s, error, pareto: false }
+    }
+
+    #[test]
+    fn a_tie_in_time_picks_the_smaller_error_which_is_the_front() {
+        // Two values from one run share its wall time (the ring-kernel interpolation study).
+        let mut points = vec![
+            point("coarse", 0.001, 6.8e-3),
+            point("plain", 0.002, 1.4531e-3),
+            point("shepard", 0.002, 1.4529e-3),
+            point("slow", 0.01, 3e-4),
+        ];
+        mark_front(&mut points);
+        assert!(points[0].pareto && !points[1].pareto && points[2].pareto && points[3].pareto);
+        for pick in picks(&points) {
+            let chosen = points.iter().find(|p| p.config == pick.config).unwrap();
+            assert!(chosen.pareto, "pick {} at error ≤ {:e} is off the front", pick.config, pick.error_at_most);
+        }
+        assert_eq!(picks(&points)[0].config, "shepard");
+    }
+}
