@@ -152,6 +152,26 @@ pub(crate) struct Carried {
     pub(crate) energy: bool,
 }
 
+impl Carried {
+    /// `f(s, s0, ds/dt)` on the density `(ρ, ρ0, dρ/dt)` and the energy `(u, u0, du/dt)`
+    /// where the scene carries them: each integrator's update of the two is the same.
+    #[inline(always)]
+    fn update<V: Vector>(
+        self,
+        (rho, u): (&mut f64, &mut f64),
+        (rho0, u0): (&mut f64, &mut f64),
+        r: &Rate<V>,
+        f: impl Fn(&mut f64, &mut f64, f64),
+    ) {
+        if self.density {
+            f(rho, rho0, r.drho);
+        }
+        if self.energy {
+            f(u, u0, r.du);
+        }
+    }
+}
+
 /// Leapfrog, first half: kick, drift, and the predicted end-of-step velocity, density and
 /// energy at which the step's one evaluation is made; the half-kicked values go to `start`.
 pub(crate) fn leapfrog_predict<V: Vector>(
@@ -171,14 +191,10 @@ pub(crate) fn leapfrog_predict<V: Vector>(
         *vh0 = vh;
         *x = xn;
         *v = vn;
-        if carried.density {
-            *rho0 = *rho + r.drho * half;
-            *rho = *rho0 + r.drho * half;
-        }
-        if carried.energy {
-            *u0 = *u + r.du * half;
-            *u = *u0 + r.du * half;
-        }
+        carried.update((rho, u), (rho0, u0), &r, |s, s0, ds| {
+            *s0 = *s + ds * half;
+            *s = *s0 + ds * half;
+        });
     });
 }
 
@@ -193,12 +209,7 @@ pub(crate) fn leapfrog_close<V: Vector>(
     let half = 0.5 * dt;
     par_particles(state, start, rates, |_, v, rho, u, (_, v0, rho0, u0), r| {
         *v = *v0 + r.dv * half;
-        if carried.density {
-            *rho = *rho0 + r.drho * half;
-        }
-        if carried.energy {
-            *u = *u0 + r.du * half;
-        }
+        carried.update((rho, u), (rho0, u0), &r, |s, s0, ds| *s = *s0 + ds * half);
     });
 }
 
@@ -213,7 +224,7 @@ pub(crate) fn midpoint_predict<V: Vector>(
     carried: Carried,
 ) {
     let half = 0.5 * dt;
-    par_particles(state, start, rates, |x, v, rho, u, (x0, v0, _, _), r| {
+    par_particles(state, start, rates, |x, v, rho, u, (x0, v0, rho0, u0), r| {
         let mut xn = dom.wrap(*x + *v * half);
         let mut vn = *v + r.dv * half;
         // A particle the predictor carries across a reflecting plane is evaluated at its
@@ -223,12 +234,8 @@ pub(crate) fn midpoint_predict<V: Vector>(
         dom.reflect(&mut xn, &mut [&mut vn]);
         *x = xn;
         *v = vn;
-        if carried.density {
-            *rho += r.drho * half;
-        }
-        if carried.energy {
-            *u += r.du * half;
-        }
+        // (The start state stays as it is: the corrector steps from it.)
+        carried.update((rho, u), (rho0, u0), &r, |s, _, ds| *s += ds * half);
     });
 }
 
@@ -248,12 +255,7 @@ pub(crate) fn midpoint_correct<V: Vector>(
         dom.reflect(&mut xn, &mut [&mut vn]);
         *x = xn;
         *v = vn;
-        if carried.density {
-            *rho = *rho0 + r.drho * dt;
-        }
-        if carried.energy {
-            *u = *u0 + r.du * dt;
-        }
+        carried.update((rho, u), (rho0, u0), &r, |s, s0, ds| *s = *s0 + ds * dt);
     });
 }
 
