@@ -26,6 +26,7 @@
 use crate::error::WallError;
 use crate::geometry::{Projection, WallGeometry};
 use crate::motion::{Motion, MotionState};
+use rayon::prelude::*;
 use sph_core::{CellGrid, Domain, GhostSource, Matrix, ParticleInit, Particles, Vector};
 
 /// Tangential boundary condition of a body.
@@ -154,6 +155,52 @@ struct Image<V> {
     jac: f64,
 }
 
+/// A wall's box grown by the reach, for the scan.
+#[derive(Clone, Copy, Debug)]
+struct WallBox<V> {
+    body: u16,
+    wall: u16,
+    lo: V,
+    hi: V,
+}
+
+/// A ghost made by a job, appended to the particles afterwards.
+#[derive(Clone, Copy, Debug)]
+struct NewGhost<V> {
+    source: u32,
+    state: ParticleInit<V>,
+    v_visc: V,
+    s: f64,
+}
+
+/// One job's share of the generation: the contacts of [`GHOST_CHUNK`] fluid particles and
+/// their ghosts, kept between steps.
+#[derive(Debug)]
+struct GhostChunk<V: Vector> {
+    contacts: Vec<Contact<V>>,
+    ghosts: Vec<NewGhost<V>>,
+    stats: GhostStats,
+}
+
+impl<V: Vector> Default for GhostChunk<V> {
+    fn default() -> Self {
+        Self { contacts: Vec::new(), ghosts: Vec::new(), stats: GhostStats::default() }
+    }
+}
+
+impl<V: Vector> GhostChunk<V> {
+    fn clear(&mut self) {
+        self.contacts.clear();
+        self.ghosts.clear();
+        self.stats = GhostStats::default();
+    }
+}
+
+/// Fluid particles per job of the ghost generation. Fixed (not a share of the threads), so
+/// the ghosts come out in the same order on any thread count; large enough that a job's
+/// set-up is noise.
+const GHOST_CHUNK: usize = 2048;
+
 /// Per-ghost record kept for [`GhostSource::refresh`].
 #[derive(Clone, Copy, Debug)]
 struct GhostRecord {
@@ -187,6 +234,10 @@ pub struct Walls<V: Vector> {
     states: Vec<MotionState<V>>,
     contacts: Vec<Contact<V>>,
     found: Vec<usize>,
+    /// The scan's grown wall boxes.
+    boxes: Vec<WallBox<V>>,
+    /// Per-chunk contacts and ghosts ([`GHOST_CHUNK`] fluid particles each).
+    chunks: Vec<GhostChunk<V>>,
     records: Vec<GhostRecord>,
     stats: GhostStats,
     /// Some body is no-slip: ghosts then carry a separate viscous velocity.
@@ -245,6 +296,8 @@ impl<V: Vector> Walls<V> {
             states: Vec::new(),
             contacts: Vec::new(),
             found: Vec::new(),
+            boxes: Vec::new(),
+            chunks: Vec::new(),
             records: Vec::new(),
             stats: GhostStats::default(),
             no_slip: false,
@@ -372,7 +425,6 @@ impl<V: Vector> GhostSource<V> for Walls<V> {
             }
             self.states.push(st);
         }
-        self.contacts.clear();
         self.records.clear();
         self.stats = GhostStats::default();
         if self.bodies.iter().all(|b| b.walls.is_empty()) {
@@ -380,58 +432,164 @@ impl<V: Vector> GhostSource<V> for Walls<V> {
             // a scene leaves empty cost nothing (`cargo xtask bench`, unused terms).
             return Ok(());
         }
-        let h_max = particles.h[..nf].iter().fold(0.0f64, |a, &b| a.max(b));
+        // The maximum is exact in any order, so the parallel reduction is deterministic.
+        let h_max = particles.h[..nf].par_iter().with_min_len(GHOST_CHUNK).copied().reduce(|| 0.0, f64::max);
         let reach = self.support * h_max;
         let n_walls: usize = self.bodies.iter().map(|b| b.walls.len()).sum();
         let scan = n_walls <= self.scan_max_walls;
-        if !scan {
-            self.grid.build(&particles.x[..nf], reach, &Domain::OPEN)?;
+        let n_chunks = nf.div_ceil(GHOST_CHUNK);
+        // Taken out (and put back) so the jobs can borrow `self`; capacity is kept, so a warm
+        // step allocates nothing.
+        let mut chunks = core::mem::take(&mut self.chunks);
+        if chunks.len() < n_chunks {
+            chunks.resize_with(n_chunks, GhostChunk::default);
         }
-        // Contacts: for each wall, only the fluid particles in its box grown by the reach
-        // (scanned, or from the cells around the box). Either way a superset of the particles
-        // within `reach` of the wall, which the projection below sorts out, so both searches
-        // find the same contacts (test `the_scan_and_the_cell_list_find_the_same_ghosts`).
-        let mut found = core::mem::take(&mut self.found);
-        for (bi, body) in self.bodies.iter().enumerate() {
-            let st = self.states[bi];
-            for (wi, wall) in body.walls.iter().enumerate() {
-                let (lo, hi) = world_bounds(wall.bounds(), body.motion.reference(), &st);
-                if scan {
-                    // Grown a little more than the reach: a foot point may lie a tolerance
-                    // (1e-12 of the wall's length) past the wall's ends, and the frame change
-                    // rounds; the projection decides exactly.
+        let chunks_used = &mut chunks[..n_chunks];
+        for c in chunks_used.iter_mut() {
+            c.clear();
+        }
+        if scan {
+            // Each wall's box grown by the reach, and a little more: a foot point may lie a
+            // tolerance (1e-12 of the wall's length) past the wall's ends, and the frame change
+            // rounds; the projection decides exactly.
+            self.boxes.clear();
+            for (bi, body) in self.bodies.iter().enumerate() {
+                for (wi, wall) in body.walls.iter().enumerate() {
+                    let (lo, hi) = world_bounds(wall.bounds(), body.motion.reference(), &self.states[bi]);
                     let size = (0..V::DIM).fold(reach, |m, a| m.max(lo.get(a).abs()).max(hi.get(a).abs()));
                     let grow = V::splat(reach + 1e-9 * size);
-                    let (blo, bhi) = (lo - grow, hi + grow);
-                    let inside = |x: &V| (0..V::DIM).all(|a| x.get(a) >= blo.get(a) && x.get(a) <= bhi.get(a));
-                    found.extend(particles.x[..nf].iter().enumerate().filter(|(_, x)| inside(x)).map(|(j, _)| j));
-                } else {
+                    self.boxes.push(WallBox { body: bi as u16, wall: wi as u16, lo: lo - grow, hi: hi + grow });
+                }
+            }
+        } else {
+            // Many walls: the fluid near each from a cell list (a superset of the particles
+            // within `reach` of the wall, as the scan's box), the contacts sorted by particle
+            // and dealt to the chunks. Both searches find the same contacts (test
+            // `the_scan_and_the_cell_list_find_the_same_ghosts`).
+            self.grid.build(&particles.x[..nf], reach, &Domain::OPEN)?;
+            let mut found = core::mem::take(&mut self.found);
+            let mut contacts = core::mem::take(&mut self.contacts);
+            contacts.clear();
+            for (bi, body) in self.bodies.iter().enumerate() {
+                let st = self.states[bi];
+                for (wi, wall) in body.walls.iter().enumerate() {
+                    let (lo, hi) = world_bounds(wall.bounds(), body.motion.reference(), &st);
                     self.grid.for_each_in_box(lo - V::splat(reach), hi + V::splat(reach), |j| found.push(j));
-                }
-                for &j in &found {
-                    let x = particles.x[j];
-                    let Some(proj) = self.project(bi, wi, &st, x, true) else { continue };
-                    // A neighbour with a larger h may need this ghost: reach with (h_j + h_max)/2.
-                    let reach_j = self.support * 0.5 * (particles.h[j] + h_max);
-                    if proj.distance <= 0.0 {
-                        self.stats.penetrations += 1;
-                    } else if proj.curvature * proj.distance <= -0.5 {
-                        // Fluid outside a convex wall farther than R/2: the mirror would pass
-                        // the centre of curvature. Curved obstacles need R ≥ 2 kernel supports.
-                    } else if proj.distance < reach_j {
-                        self.contacts.push(Contact { particle: j as u32, body: bi as u16, wall: wi as u16, proj });
+                    for &j in &found {
+                        let chunk = &mut chunks_used[j / GHOST_CHUNK];
+                        if let Some(c) = self.contact(particles, bi, wi, j, h_max, &mut chunk.stats) {
+                            contacts.push(c);
+                        }
                     }
+                    found.clear();
                 }
-                found.clear();
+            }
+            // Keys are unique (one contact per particle and wall), so the unstable sort gives
+            // the same order as a stable one, and unlike it allocates no merge buffer.
+            contacts.sort_unstable_by_key(|c| (c.particle, c.body, c.wall));
+            for c in &contacts {
+                chunks_used[c.particle as usize / GHOST_CHUNK].contacts.push(*c);
+            }
+            self.found = found;
+            self.contacts = contacts;
+        }
+        // Contacts (scan) and mirrors, a chunk of fluid particles a job: every chunk's ghosts
+        // in particle order, then (body, wall) order, the order of the serial search.
+        let this = &*self;
+        let parts = &*particles;
+        chunks_used.par_iter_mut().enumerate().for_each(|(k, chunk)| {
+            let range = k * GHOST_CHUNK..((k + 1) * GHOST_CHUNK).min(nf);
+            if scan {
+                this.scan_contacts(parts, range, h_max, chunk);
+            }
+            this.mirror_chunk(parts, chunk);
+        });
+        // The ghosts appended in chunk order: the same particles, in the same order, on any
+        // thread count.
+        for chunk in chunks_used.iter() {
+            self.stats.penetrations += chunk.stats.penetrations;
+            self.stats.corner_images += chunk.stats.corner_images;
+            for g in &chunk.ghosts {
+                let id = particles.id[g.source as usize];
+                if self.no_slip {
+                    particles.push_ghost_with_viscous_velocity(id, &g.state, g.v_visc);
+                } else {
+                    // Every body is free-slip: one velocity, nothing extra for the pair pass.
+                    particles.push_ghost(id, &g.state);
+                }
+                self.records.push(GhostRecord { source: g.source, s: g.s });
+            }
+            self.stats.ghosts += chunk.ghosts.len();
+        }
+        self.chunks = chunks;
+        Ok(())
+    }
+
+    fn refresh(&mut self, _time: f64, particles: &mut Particles<V>) -> sph_core::Result<()> {
+        let nf = particles.n_fluid();
+        for (g, r) in self.records.iter().enumerate() {
+            particles.rho[nf + g] = self.density.extrapolate(particles.rho[r.source as usize], r.s);
+        }
+        Ok(())
+    }
+}
+
+impl<V: Vector> Walls<V> {
+    /// The contact of fluid particle `j` with wall `wi` of body `bi`, if its foot point lies
+    /// on the wall within reach (`(h_j + h_max)/2` supports: a neighbour with a larger h may
+    /// need the ghost); a particle on the wrong side counts as a penetration instead.
+    fn contact(
+        &self,
+        particles: &Particles<V>,
+        bi: usize,
+        wi: usize,
+        j: usize,
+        h_max: f64,
+        stats: &mut GhostStats,
+    ) -> Option<Contact<V>> {
+        let proj = self.project(bi, wi, &self.states[bi], particles.x[j], true)?;
+        let reach_j = self.support * 0.5 * (particles.h[j] + h_max);
+        if proj.distance <= 0.0 {
+            stats.penetrations += 1;
+            None
+        } else if proj.curvature * proj.distance <= -0.5 {
+            // Fluid outside a convex wall farther than R/2: the mirror would pass the centre
+            // of curvature. Curved obstacles need R ≥ 2 kernel supports.
+            None
+        } else if proj.distance < reach_j {
+            Some(Contact { particle: j as u32, body: bi as u16, wall: wi as u16, proj })
+        } else {
+            None
+        }
+    }
+
+    /// The scan's contacts of the fluid particles `range`: each particle against every
+    /// wall's grown box ([`Walls::boxes`](Walls)), in (body, wall) order.
+    fn scan_contacts(
+        &self,
+        particles: &Particles<V>,
+        range: core::ops::Range<usize>,
+        h_max: f64,
+        chunk: &mut GhostChunk<V>,
+    ) {
+        for j in range {
+            let x = particles.x[j];
+            for b in &self.boxes {
+                let inside = (0..V::DIM).all(|a| x.get(a) >= b.lo.get(a) && x.get(a) <= b.hi.get(a));
+                if inside
+                    && let Some(c) =
+                        self.contact(particles, b.body as usize, b.wall as usize, j, h_max, &mut chunk.stats)
+                {
+                    chunk.contacts.push(c);
+                }
             }
         }
-        self.found = found;
-        // Keys are unique (one contact per particle and wall), so the unstable sort gives the
-        // same order as a stable one, and unlike it allocates no merge buffer.
-        self.contacts.sort_unstable_by_key(|c| (c.particle, c.body, c.wall));
+    }
 
-        // Taken out (and put back) so the mirrors can borrow `self`; no allocation when warm.
-        let contacts = core::mem::take(&mut self.contacts);
+    /// The ghosts of a chunk's contacts (grouped by particle): one image per contact, and
+    /// the corner images of two (in 3D also three) non-parallel walls.
+    fn mirror_chunk(&self, particles: &Particles<V>, chunk: &mut GhostChunk<V>) {
+        let GhostChunk { contacts, ghosts, stats } = chunk;
         let mut k = 0;
         while k < contacts.len() {
             let i = contacts[k].particle as usize;
@@ -453,7 +611,7 @@ impl<V: Vector> GhostSource<V> for Walls<V> {
                 let b = c.body as usize;
                 let st = self.states[b];
                 let image = self.mirror(self.bodies[b].slip, &st, &c.proj, xi, vi, vi, (xi, vi));
-                self.push(particles, i, &base, &image, false);
+                ghosts.push(self.ghost(i, &base, &image));
             }
             // Corner images: compose the mirrors of two (and in 3D three) non-parallel walls.
             let group = &contacts[k..end];
@@ -462,67 +620,46 @@ impl<V: Vector> GhostSource<V> for Walls<V> {
                     if group[a].proj.normal.dot(group[b].proj.normal).abs() > 1.0 - 1e-9 {
                         continue;
                     }
-                    self.corner(particles, i, &base, &[group[a], group[b]]);
+                    if let Some(g) = self.corner(i, &base, &[group[a], group[b]]) {
+                        ghosts.push(g);
+                        stats.corner_images += 1;
+                    }
                     if V::DIM == 3 {
                         for c in b + 1..group.len() {
                             let (na, nb, nc) = (group[a].proj.normal, group[b].proj.normal, group[c].proj.normal);
                             if na.dot(nc).abs() > 1.0 - 1e-9 || nb.dot(nc).abs() > 1.0 - 1e-9 {
                                 continue;
                             }
-                            self.corner(particles, i, &base, &[group[a], group[b], group[c]]);
+                            if let Some(g) = self.corner(i, &base, &[group[a], group[b], group[c]]) {
+                                ghosts.push(g);
+                                stats.corner_images += 1;
+                            }
                         }
                     }
                 }
             }
             k = end;
         }
-        self.contacts = contacts;
-        Ok(())
     }
 
-    fn refresh(&mut self, _time: f64, particles: &mut Particles<V>) -> sph_core::Result<()> {
-        let nf = particles.n_fluid();
-        for (g, r) in self.records.iter().enumerate() {
-            particles.rho[nf + g] = self.density.extrapolate(particles.rho[r.source as usize], r.s);
-        }
-        Ok(())
-    }
-}
-
-impl<V: Vector> Walls<V> {
-    fn push(&mut self, particles: &mut Particles<V>, i: usize, base: &ParticleInit<V>, image: &Image<V>, corner: bool) {
+    /// The ghost of particle `i` (state `base`) at `image`: its density extrapolated along
+    /// the mirror path, its mass scaled by the mirror's Jacobian.
+    fn ghost(&self, i: usize, base: &ParticleInit<V>, image: &Image<V>) -> NewGhost<V> {
         let rho = self.density.extrapolate(base.rho, image.s);
         let state = ParticleInit { x: image.x, v: image.v, rho, m: base.m * image.jac, ..*base };
-        if self.no_slip {
-            particles.push_ghost_with_viscous_velocity(particles.id[i], &state, image.v_visc);
-        } else {
-            // Every body is free-slip: one velocity, nothing extra for the pair pass to read.
-            particles.push_ghost(particles.id[i], &state);
-        }
-        self.records.push(GhostRecord { source: i as u32, s: image.s });
-        self.stats.ghosts += 1;
-        if corner {
-            self.stats.corner_images += 1;
-        }
+        NewGhost { source: i as u32, state, v_visc: image.v_visc, s: image.s }
     }
 
     /// The image of particle `i` through the walls of `chain`, in order; kept only if it
     /// lies behind every one of them.
-    fn corner(&mut self, particles: &mut Particles<V>, i: usize, base: &ParticleInit<V>, chain: &[Contact<V>]) {
+    fn corner(&self, i: usize, base: &ParticleInit<V>, chain: &[Contact<V>]) -> Option<NewGhost<V>> {
         let mut image = Image { x: base.x, v: base.v, v_visc: base.v, s: 0.0, jac: 1.0 };
         for (n, c) in chain.iter().enumerate() {
             let b = c.body as usize;
             let st = self.states[b];
-            let proj = if n == 0 {
-                c.proj
-            } else {
-                match self.project(b, c.wall as usize, &st, image.x, false) {
-                    Some(p) => p,
-                    None => return,
-                }
-            };
+            let proj = if n == 0 { c.proj } else { self.project(b, c.wall as usize, &st, image.x, false)? };
             if proj.distance <= 0.0 {
-                return;
+                return None;
             }
             let next = self.mirror(self.bodies[b].slip, &st, &proj, image.x, image.v, image.v_visc, (base.x, base.v));
             image = Image { s: image.s + next.s, jac: image.jac * next.jac, ..next };
@@ -532,10 +669,10 @@ impl<V: Vector> Walls<V> {
             let st = self.states[b];
             match self.project(b, c.wall as usize, &st, image.x, false) {
                 Some(p) if p.distance < 0.0 => {}
-                _ => return,
+                _ => return None,
             }
         }
-        self.push(particles, i, base, &image, true);
+        Some(self.ghost(i, base, &image))
     }
 }
 
@@ -580,6 +717,25 @@ mod tests {
     /// a cylinder and a drum, with particles near, on and behind the walls and in corners).
     #[test]
     fn the_scan_and_the_cell_list_find_the_same_ghosts() {
+        // One job's worth of fluid (fewer than GHOST_CHUNK particles).
+        scan_and_cell_list_agree(0.05, 1);
+    }
+
+    /// Many jobs' worth of fluid, on several threads: the chunks' ghosts come out in the order
+    /// of the serial search, the same on any thread count.
+    #[test]
+    fn ghosts_are_the_same_on_any_thread_count_and_either_search() {
+        let one = scan_and_cell_list_agree(0.0125, 1);
+        let three = scan_and_cell_list_agree(0.0125, 3);
+        // (Fluid and ghosts at two times: the fluid alone spans more than three jobs.)
+        assert!(one.len() > 2 * 3 * GHOST_CHUNK, "{}", one.len());
+        assert!(one == three, "the ghosts differ between 1 and 3 threads");
+    }
+
+    /// Runs the scan and the cell-list search on a sheared lattice of spacing `dx` in a tank
+    /// with a spinning cylinder, on `threads` threads; asserts they agree and returns the
+    /// scan's particles (fluid and ghosts) as strings of their bits.
+    fn scan_and_cell_list_agree(dx: f64, threads: usize) -> Vec<String> {
         use crate::geometry::Segment;
         let make = |scan_max_walls: usize| {
             let mut w = Walls::new(2.0, DVec2::new(0.0, -1.0), GhostDensity::Mirror)
@@ -602,30 +758,39 @@ mod tests {
             w
         };
         let mut init = Vec::new();
-        let dx = 0.05;
-        for i in -2..42 {
-            for k in -2..30 {
+        let (ni, nk) = ((2.1 / dx) as i32, (1.5 / dx) as i32);
+        for i in -2..ni {
+            for k in -2..nk {
                 // A slight shear of the lattice, so that rows do not sit exactly on the walls.
                 let x = DVec2::new(i as f64 * dx + 0.013 * k as f64 * dx, k as f64 * dx + 0.007 * i as f64 * dx);
                 init.push(ParticleInit { x, v: DVec2::new(0.1, -0.2), m: 1.0, rho: 1.0, h: 0.04, u: 0.0 });
             }
         }
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         let (mut scan, mut grid) = (make(usize::MAX), make(0));
+        let mut out = Vec::new();
         for t in [0.0, 0.3] {
             let (mut ps, mut pg) = (Particles::from_init(&init).unwrap(), Particles::from_init(&init).unwrap());
-            scan.generate(t, &mut ps).unwrap();
-            grid.generate(t, &mut pg).unwrap();
+            pool.install(|| {
+                scan.generate(t, &mut ps).unwrap();
+                grid.generate(t, &mut pg).unwrap();
+            });
             let (a, b) = (scan.stats(), grid.stats());
             assert!(a.ghosts > 100 && a.corner_images > 0, "{a:?}");
             assert_eq!((a.ghosts, a.corner_images), (b.ghosts, b.corner_images));
             assert!(a.penetrations > 0 && a.penetrations <= b.penetrations, "{a:?} {b:?}");
             assert_eq!(ps.len(), pg.len());
             let bits = |p: &Particles<DVec2>| {
-                (0..p.len()).map(|k| (p.x[k].to_array(), p.v[k].to_array(), p.m[k], p.rho[k])).collect::<Vec<_>>()
+                (0..p.len())
+                    .map(|k| format!("{:?}", (p.id[k], p.x[k].to_array(), p.v[k].to_array(), p.m[k], p.rho[k])))
+                    .collect::<Vec<_>>()
             };
             let (bs, bg) = (bits(&ps), bits(&pg));
-            assert!(bs.iter().zip(&bg).all(|(x, y)| format!("{x:?}") == format!("{y:?}")));
+            assert!(bs == bg, "the scan and the cell list made different ghosts");
+            out.extend(bs);
+            out.extend(scan.ghost_sources().map(|k| k.to_string()));
         }
+        out
     }
 
     /// Fluid turning at ω inside a free-slip drum spinning at Ω ≠ ω: the ghost density must
