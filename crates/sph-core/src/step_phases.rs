@@ -88,27 +88,62 @@ pub(crate) struct Criteria {
 /// The smallest step the CFL, force and viscous criteria allow over the fluid.
 pub(crate) fn stable_dt<V: Vector>(p: &Particles<V>, rates: &[Rate<V>], cr: Criteria, time: f64) -> Result<f64> {
     let nf = p.n_fluid();
-    let Criteria { ts, av, nu_terms, mu_stress } = cr;
-    let dt = (0..nf)
-        .into_par_iter()
-        .map(|k| {
-            let h = p.h[k];
-            let nu = nu_terms.max(mu_stress / p.rho[k]);
-            let mut dt = ts.cfl * h / (av * p.c[k] + p.v[k].norm());
-            let a = rates[k].dv.norm();
-            if a > 0.0 {
-                dt = dt.min(ts.force * (h / a).sqrt());
+    let viscous = cr.nu_terms > 0.0 || cr.mu_stress > 0.0;
+    let dt = p.h[..nf]
+        .par_chunks(PHASE_CHUNK)
+        .enumerate()
+        .map(|(c, h)| {
+            let s = c * PHASE_CHUNK..c * PHASE_CHUNK + h.len();
+            let (v, rho, cs, rates) = (&p.v[s.clone()], &p.rho[s.clone()], &p.c[s.clone()], &rates[s]);
+            if viscous {
+                chunk_dt::<V, true>(h, v, rho, cs, rates, &cr)
+            } else {
+                chunk_dt::<V, false>(h, v, rho, cs, rates, &cr)
             }
-            if nu > 0.0 {
-                dt = dt.min(ts.viscous * h * h / nu);
-            }
-            dt
         })
         .reduce(|| f64::INFINITY, f64::min);
     if !(dt.is_finite() && dt > 0.0) {
         return Err(SphError::BadTimeStep { dt, time, reason: "no finite positive criterion" });
     }
     Ok(dt)
+}
+
+/// The smallest criterion over one chunk of particles, four at a time so that the square
+/// roots and divisions pack. Each particle's step is
+/// `min(cfl h/(α' c + |v|), force √(h/|a|), viscous h²/ν)`, without branches: `|a| = 0` and
+/// `ν = 0` give an infinite criterion (the coefficients are validated finite and positive),
+/// and a NaN criterion loses to any number in `f64::min`, as the skipped criterion did. The
+/// minimum is exact in any order, so the result does not depend on the grouping.
+#[inline(always)]
+fn chunk_dt<V: Vector, const VISCOUS: bool>(
+    h: &[f64],
+    v: &[V],
+    rho: &[f64],
+    c: &[f64],
+    rates: &[Rate<V>],
+    cr: &Criteria,
+) -> f64 {
+    let Criteria { ts, av, nu_terms, mu_stress } = *cr;
+    let one = |k: usize| {
+        let hk = h[k];
+        let mut dt = (ts.cfl * hk / (av * c[k] + v[k].norm())).min(ts.force * (hk / rates[k].dv.norm()).sqrt());
+        if VISCOUS {
+            let nu = nu_terms.max(mu_stress / rho[k]);
+            dt = dt.min(ts.viscous * hk * hk / nu);
+        }
+        dt
+    };
+    let mut m = [f64::INFINITY; 4];
+    let whole = h.len() / 4 * 4;
+    for k in (0..whole).step_by(4) {
+        for (l, m) in m.iter_mut().enumerate() {
+            *m = m.min(one(k + l));
+        }
+    }
+    for k in whole..h.len() {
+        m[0] = m[0].min(one(k));
+    }
+    m[0].min(m[1]).min(m[2].min(m[3]))
 }
 
 /// The per-particle state an integrator updates: position, velocity, density, energy (the
