@@ -16,7 +16,14 @@
 //! slab's targets in cell order: every particle gets its contributions in an order fixed by
 //! the cell order alone. The sums live by position in the cell order (caller-owned
 //! [`PairsOnceScratch`]), so each slab pair is a plain sub-slice; a last parallel pass reads
-//! them back in particle order. Docs page `benchmarks.md`, "Each fluid pair once".
+//! them back in particle order.
+//!
+//! Periodic axes: every pair has one image within the support (a periodic box is at least
+//! three supports long), seen from each side through opposite shifts. Images across an axis
+//! other than the slowest stay within the target's rows of slabs, so the argument above holds
+//! for them. Images across the slowest axis join the first and last slabs, so both particles
+//! of such a pair take their own side one-sided, as from a ghost. Docs page `benchmarks.md`,
+//! "Each fluid pair once".
 
 use crate::gather::{LANE_BLOCK, LANE_SLOTS, LaneBlock, LanePair, MAX_RUNS, NeighbourLanes, Neighbourhood};
 use crate::neighbour::{CellGrid, RUN_PADDING, SUBDIVISION};
@@ -91,9 +98,9 @@ const CLEAR_CHUNK: usize = 8192;
 /// contributions of all its neighbours within `support · h_ij`: the ghosts' through
 /// [`LanePair::pair`], and those of each pair of fluid particles once, through
 /// [`LanePairBoth::both`], from the pair's particle that comes first in the cell order; then
-/// `out[i] = finish(sum)`. Panics when the grid, `h` and the targets do not cover the same
-/// particles (as [`crate::gather::gather_lanes`]); the grid must have no periodic axis
-/// (a periodic image of a later particle may come before it).
+/// `out[i] = finish(sum)`; a pair that is an image across a periodic slowest axis is taken
+/// one-sided from both particles ([`wraps_slowest`]). Panics when the grid, `h` and the
+/// targets do not cover the same particles (as [`crate::gather::gather_lanes`]).
 ///
 /// Explained in [docs: benchmarks.md, Each fluid pair once](sph-docs:benchmarks.html#each-fluid-pair-once).
 pub fn pairs_once<V, P, F>(
@@ -110,8 +117,8 @@ pub fn pairs_once<V, P, F>(
 {
     let grid = nb.grid;
     let n = grid.cell_order().len();
-    if nb.h.len() < n || nb.x.len() < n || out.len() > n || grid.positions().len() != n || grid.has_periodic_axis() {
-        panic!("pairs_once: the cell list (no periodic axis), h and the targets must cover the same particles");
+    if nb.h.len() < n || nb.x.len() < n || out.len() > n || grid.positions().len() != n {
+        panic!("pairs_once: the cell list, h and the targets must cover the same particles");
     }
     let n_fluid = out.len();
     scratch.prepare(grid, n_fluid);
@@ -208,6 +215,18 @@ const BEHIND: u8 = 0;
 const AHEAD_FLUID: u8 = 1;
 /// A segment after the target with ghosts.
 const AHEAD_MIXED: u8 = 2;
+/// A run that wraps the periodic slowest axis: all of it one-sided (see [`wraps_slowest`]).
+const WRAPPED: u8 = 3;
+
+/// Whether run `r` of `runs` is an image across the slowest axis of the cell order, which
+/// is periodic: such a neighbour may lie in a slab far from the target's (the other end of
+/// the axis), where the slab scheme lets no job write. Both particles of such a pair see
+/// each other through the opposite images, so each takes its own side one-sided, as with a
+/// ghost, and no sum is written outside the target's window.
+#[inline(always)]
+fn wraps_slowest(runs: &crate::gather::Runs, slowest: usize, r: usize) -> bool {
+    runs.shift[slowest][r & (MAX_RUNS - 1)] != 0.0
+}
 
 /// The target's runs cut at its position in the cell order, each part kept only if it can
 /// hold something the target needs: the fill's work list.
@@ -238,9 +257,10 @@ impl OnceBlocks {
 
     /// Cuts the runs of the fluid block (`collect_runs`) at the target's position `pos`:
     /// the part up to it only when it holds a ghost (`ghosts_before`, the prefix count),
-    /// the part after it always, marked by whether it holds one.
+    /// the part after it always, marked by whether it holds one; a run across the periodic
+    /// slowest axis (index `slowest`) whole, one-sided ([`wraps_slowest`]).
     #[inline(always)]
-    fn cut_runs(&mut self, pos: usize, ghosts_before: &[u32]) {
+    fn cut_runs(&mut self, pos: usize, ghosts_before: &[u32], slowest: usize) {
         let runs = &self.fluid.runs;
         let seg = &mut self.segments;
         let ghosts = |a: usize, b: usize| ghosts_before.get(b).zip(ghosts_before.get(a)).is_some_and(|(b, a)| b > a);
@@ -254,6 +274,10 @@ impl OnceBlocks {
                 (seg.start[at], seg.end[at], seg.run[at], seg.kind[at]) = (a as u32, b as u32, r as u8, kind);
                 k += 1;
             };
+            if wraps_slowest(runs, slowest, r) {
+                push(s, e, WRAPPED);
+                continue;
+            }
             if ghosts(s, cut) {
                 push(s, cut, BEHIND);
             }
@@ -275,7 +299,9 @@ impl OnceBlocks {
 
     /// The scalar fill: appends the candidates `xs` (indices `js`, cell-order positions from
     /// `q0`, image shift `shift`) within `r2max` of `xi`: later fluid particles to the fluid
-    /// block, ghosts to the ghost block; neither may overflow (the caller's bound).
+    /// block, ghosts to the ghost block, and every candidate to the ghost block when
+    /// `one_sided` (a run across the periodic slowest axis); neither may overflow (the
+    /// caller's bound).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn fill<V: Vector>(
@@ -287,6 +313,7 @@ impl OnceBlocks {
         shift: V,
         r2max: f64,
         target: (usize, usize),
+        one_sided: bool,
     ) {
         let (pos, n_fluid) = target;
         let (mut nf, mut ng) = (self.fluid.n, self.ghost.n);
@@ -307,8 +334,8 @@ impl OnceBlocks {
             }
             self.fluid.r2[sf] = r2;
             self.ghost.r2[sg] = r2;
-            nf += usize::from(inside & fluid & (q > pos));
-            ng += usize::from(inside & !fluid);
+            nf += usize::from(inside & fluid & (q > pos) & !one_sided);
+            ng += usize::from(inside & (!fluid | one_sided));
         }
         (self.fluid.n, self.ghost.n) = (nf, ng);
     }
@@ -377,7 +404,7 @@ impl<V: Vector, P: LanePairBoth> OncePass<'_, '_, V, P> {
         {
             // The rows before the target's own hold nothing it needs unless they hold ghosts.
             b.fluid.runs.collect(grid, xi, Some(self.ghosts_before));
-            b.cut_runs(pos, self.ghosts_before);
+            b.cut_runs(pos, self.ghosts_before, V::DIM - 1);
             let mut at = (0, b.segments.start[0] as usize);
             loop {
                 // SAFETY: `packed_fill` implies `simd::avx2()` (AVX2, FMA and POPCNT), the
@@ -422,9 +449,10 @@ impl<V: Vector, P: LanePairBoth> OncePass<'_, '_, V, P> {
         b.fluid.runs.collect_out_of_line(grid, xi);
         for r in 0..b.fluid.runs.len() {
             let (mut s, e, shift) = b.fluid.runs.get::<V>(r);
+            let one_sided = wraps_slowest(&b.fluid.runs, V::DIM - 1, r);
             while s < e {
                 let take = (e - s).min(LANE_BLOCK - b.fluid.n.max(b.ghost.n));
-                b.fill(xi, &xs[s..s + take], &js[s..s + take], s, shift, r2grid, (pos, self.n_fluid));
+                b.fill(xi, &xs[s..s + take], &js[s..s + take], s, shift, r2grid, (pos, self.n_fluid), one_sided);
                 s += take;
                 if b.fluid.n == LANE_BLOCK {
                     self.flush_fluid::<Portable>(b, i, hi, &mut acc, buf, base);
@@ -561,9 +589,10 @@ mod avx2_copy {
             // SAFETY: the caller's contract, passed on.
             let done = unsafe {
                 match kind {
-                    super::BEHIND => segment::<V, false, true>(b, &c, &sh, &mut s, e),
-                    super::AHEAD_FLUID => segment::<V, true, false>(b, &c, &sh, &mut s, e),
-                    _ => segment::<V, true, true>(b, &c, &sh, &mut s, e),
+                    super::BEHIND => segment::<V, false, true, false>(b, &c, &sh, &mut s, e),
+                    super::AHEAD_FLUID => segment::<V, true, false, false>(b, &c, &sh, &mut s, e),
+                    super::WRAPPED => segment::<V, false, true, true>(b, &c, &sh, &mut s, e),
+                    _ => segment::<V, true, true, false>(b, &c, &sh, &mut s, e),
                 }
             };
             if !done {
@@ -588,14 +617,15 @@ mod avx2_copy {
 
     /// The chunks of one segment from entry `s` to `e`: the fluid to the fluid block when
     /// `FLUID`, the ghosts to the ghost block when `GHOSTS` (with both, each candidate's kind
-    /// decides; with `FLUID` alone every candidate is fluid). False when it stopped on a
-    /// full block (`s` then says where).
+    /// decides; with `FLUID` alone every candidate is fluid; with `GHOSTS` and `ALL` every
+    /// candidate goes to the ghost block, one-sided). False when it stopped on a full block
+    /// (`s` then says where).
     ///
     /// # Safety
     /// As [`fill_avx2`].
     #[target_feature(enable = "avx2,fma,popcnt")]
     #[inline]
-    unsafe fn segment<V: Vector, const FLUID: bool, const GHOSTS: bool>(
+    unsafe fn segment<V: Vector, const FLUID: bool, const GHOSTS: bool, const ALL: bool>(
         b: &mut OnceBlocks,
         c: &Consts,
         sh: &[core::arch::x86_64::__m256d; 3],
@@ -630,8 +660,13 @@ mod avx2_copy {
                 let in_run = _mm256_cmpgt_epi64(_mm256_set1_epi64x((e - at) as i64), lane);
                 let live = _mm256_movemask_pd(_mm256_and_pd(inside, _mm256_castsi256_pd(in_run))) as usize & 15;
                 let j = _mm_loadu_si128(c.js.add(at).cast());
-                let fluid =
-                    if GHOSTS { _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(c.n_fluid, j))) as usize } else { 15 };
+                let fluid = if ALL {
+                    0
+                } else if GHOSTS {
+                    _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(c.n_fluid, j))) as usize
+                } else {
+                    15
+                };
                 let jf = _mm_castsi128_ps(j);
                 let v2 = _mm256_castpd_ps(r2);
                 if FLUID {

@@ -179,7 +179,7 @@ pub struct SolverConfig<V: Vector> {
 pub enum PairPass {
     /// Each pair of fluid particles once ([`crate::pairs_once`]) when every term has a
     /// two-sided form ([`PairTerm::TWO_SIDED`]), the kernel's gradient is antisymmetric
-    /// ([`PairKernel::ANTISYMMETRIC`]) and no axis is periodic; otherwise from both sides.
+    /// ([`PairKernel::ANTISYMMETRIC`]), periodic axes included; otherwise from both sides.
     #[default]
     Auto,
     /// Every pair from both sides ([`crate::gather::gather_lanes`]), whatever the terms.
@@ -479,10 +479,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         let g = self.config.body_force;
         self.rates.resize(nf, Rate::default());
         // The body force is added as each target's sum is stored (no second pass over the rates).
-        let once = T::TWO_SIDED
-            && K::ANTISYMMETRIC
-            && self.config.pair_pass == PairPass::Auto
-            && !self.grid.has_periodic_axis();
+        let once = T::TWO_SIDED && K::ANTISYMMETRIC && self.config.pair_pass == PairPass::Auto;
         let scratch = if once { Some(&mut self.scratch.once) } else { None };
         pair_pass::<V, K, T>(&nb, &fields, self.terms, g, scratch, &mut self.rates);
         self.rates_valid = true;

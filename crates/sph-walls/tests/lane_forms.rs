@@ -16,8 +16,8 @@ use sph_core::glam::DVec2;
 use sph_core::kernel::{Kernel, WendlandC2};
 use sph_core::lattice;
 use sph_core::terms::{
-    Continuity, FourtakasDiffusion, MonaghanViscosity, MorrisViscosity, Pair, PairTerm, Pressure, Rate, SigmaOne,
-    SigmaTwo,
+    Continuity, FourtakasDiffusion, MolteniColagrossiDiffusion, MonaghanViscosity, MorrisViscosity, Pair, PairTerm,
+    Pressure, Rate, SigmaOne, SigmaTwo,
 };
 use sph_core::{Domain, PairPass, ParticleInit, Particles, Solver, SolverConfig, Vector};
 use sph_walls::{GhostDensity, Motion, NoWallTension, Segment, Slip, WallBody, Walls};
@@ -51,9 +51,33 @@ fn rates_with<T: PairTerm<DVec2>>(terms: T, pass: PairPass, dx: f64) -> Vec<Rate
     rates_in_box(terms, pass, dx, 1.4, true)
 }
 
+/// Which axes of the scene are periodic.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Periodic {
+    /// Neither: a no-slip box open at the top.
+    None,
+    /// x, the fastest axis of the cell order: a channel with a no-slip floor and ceiling.
+    X,
+    /// Both, the slowest (y) among them: no walls.
+    Both,
+}
+
 /// [`rates_with`] with `h = h_over_dx · dx`, and the AVX2 copies of the passes allowed or not.
 fn rates_in_box<T: PairTerm<DVec2>>(terms: T, pass: PairPass, dx: f64, h_over_dx: f64, simd: bool) -> Vec<Rate<DVec2>> {
-    let mut x = lattice::regular(DVec2::ZERO, DVec2::new(1.0, 0.75), dx).unwrap();
+    rates_in(terms, pass, dx, h_over_dx, simd, Periodic::None)
+}
+
+/// [`rates_in_box`] with the periodic axes `periodic` (the box is 1 × 0.75).
+fn rates_in<T: PairTerm<DVec2>>(
+    terms: T,
+    pass: PairPass,
+    dx: f64,
+    h_over_dx: f64,
+    simd: bool,
+    periodic: Periodic,
+) -> Vec<Rate<DVec2>> {
+    let top = DVec2::new(1.0, 0.75);
+    let mut x = lattice::regular(DVec2::ZERO, top, dx).unwrap();
     lattice::perturb(&mut x, dx, 0.2, 5);
     let init: Vec<_> = x
         .iter()
@@ -66,15 +90,26 @@ fn rates_in_box<T: PairTerm<DVec2>>(terms: T, pass: PairPass, dx: f64, h_over_dx
             u: 0.0,
         })
         .collect();
-    let walls = Walls::new(WendlandC2::SUPPORT, DVec2::new(0.0, -1.0), GhostDensity::Mirror).unwrap().with_body(
-        WallBody::new("box", Motion::sliding(DVec2::new(0.3, 0.0)), Slip::NoSlip)
-            .with_wall(Segment::new("floor", DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::Y).unwrap())
-            .with_wall(Segment::new("left", DVec2::ZERO, DVec2::new(0.0, 1.0), DVec2::X).unwrap())
-            .with_wall(Segment::new("right", DVec2::new(1.0, 0.0), DVec2::new(1.0, 1.0), -DVec2::X).unwrap()),
-    );
+    let walls = Walls::new(WendlandC2::SUPPORT, DVec2::new(0.0, -1.0), GhostDensity::Mirror).unwrap();
+    let floor = Segment::new("floor", DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::Y).unwrap();
+    let body = WallBody::new("box", Motion::sliding(DVec2::new(0.3, 0.0)), Slip::NoSlip).with_wall(floor);
+    let (walls, domain) = match periodic {
+        Periodic::None => (
+            walls.with_body(
+                body.with_wall(Segment::new("left", DVec2::ZERO, DVec2::new(0.0, 1.0), DVec2::X).unwrap())
+                    .with_wall(Segment::new("right", DVec2::new(1.0, 0.0), DVec2::new(1.0, 1.0), -DVec2::X).unwrap()),
+            ),
+            Domain::OPEN,
+        ),
+        Periodic::X => (
+            walls.with_body(body.with_wall(Segment::new("ceiling", top, DVec2::new(0.0, top.y), -DVec2::Y).unwrap())),
+            Domain::OPEN.with_periodic_axis(0, 0.0, 1.0).unwrap(),
+        ),
+        Periodic::Both => (walls, Domain::periodic_box(DVec2::ZERO, top).unwrap()),
+    };
     let eos = Tait::new(1.0, 10.0, 7.0, 0.0).unwrap();
     let p = Particles::from_init(&init).unwrap();
-    let config = SolverConfig { pair_pass: pass, ..SolverConfig::default() };
+    let config = SolverConfig { pair_pass: pass, domain, ..SolverConfig::default() };
     let mut s = Solver::<DVec2, WendlandC2, _, _, _>::new(p, config, eos, terms, walls).unwrap();
     // Only the AVX2 test turns the process-wide switch off (and back on), so no other test
     // of this binary races it.
@@ -85,7 +120,11 @@ fn rates_in_box<T: PairTerm<DVec2>>(terms: T, pass: PairPass, dx: f64, h_over_dx
     if !simd {
         allow_simd(true);
     }
-    assert!(s.particles().has_viscous_velocities(), "no-slip ghosts must carry a viscous velocity");
+    assert_eq!(
+        s.particles().has_viscous_velocities(),
+        periodic != Periodic::Both,
+        "no-slip ghosts must carry a viscous velocity"
+    );
     s.rates().to_vec()
 }
 
@@ -131,11 +170,13 @@ fn explicit_vector_forms_match_their_scalar_pairs() {
     }
     let nu = MorrisViscosity::new(0.02).unwrap();
     assert_same_bits(&rates((nu,)), &rates((ScalarOnly(nu),)), "Morris");
+    let mc = MolteniColagrossiDiffusion::new(0.1, 10.0).unwrap();
+    assert_same_bits(&rates((mc,)), &rates((ScalarOnly(mc),)), "Molteni–Colagrossi");
     let guard = sph_walls::WallRepulsion::new(0.05, 0.01).unwrap();
     assert_same_bits(&rates((guard,)), &rates((ScalarOnly(guard),)), "wall repulsion");
 }
 
-/// Each fluid pair once (`PairPass::Auto` with two-sided terms and no periodic axis) gives
+/// Each fluid pair once (`PairPass::Auto` with two-sided terms) gives
 /// the rates of both sides up to the summation order: within a few ulps of the largest rate,
 /// for each two-sided term and for the dam-break set, with fluid and ghost neighbours; and
 /// it is a different pass (some bits differ), not the same one twice.
@@ -170,6 +211,7 @@ fn pairs_once_matches_both_sides() {
     check((Pressure::<SigmaOne, true>(SigmaOne),), "pressure σ = 1 with energy");
     check((MonaghanViscosity::<true>::new(0.5, 1.0).unwrap(),), "Monaghan with heating");
     check((MorrisViscosity::new(0.02).unwrap(),), "Morris");
+    check((MolteniColagrossiDiffusion::new(0.1, 10.0).unwrap(),), "Molteni–Colagrossi");
     // The second g puts some pairs beyond the series (the exact roots of both sides).
     for g in [1.0, 40.0] {
         check((FourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, DVec2::new(0.0, -g)).unwrap(),), "Fourtakas");
@@ -207,27 +249,70 @@ fn pairs_once_is_the_same_on_any_thread_count() {
     }
 }
 
-/// With a periodic axis the pass runs from both sides whatever the setting (a periodic image
-/// may put a later particle before its partner): `Auto` gives the bits of `BothSides`.
+/// With periodic axes the pass that visits each fluid pair once agrees with both sides to
+/// rounding, and differs in bits (so it ran): across the fastest axis (x) the pairs are
+/// two-sided, across the slowest (y) each particle takes its own side one-sided. A pair
+/// dropped or counted twice (an image across y written outside the window, say) would be
+/// off by a whole pair, far beyond rounding. Also the same bits on any thread count.
 #[test]
-fn a_periodic_axis_keeps_both_sides() {
-    let dx = 1.0 / 24.0;
-    let x = lattice::regular(DVec2::ZERO, DVec2::ONE, dx).unwrap();
-    let init: Vec<_> = x
-        .iter()
-        .map(|&x| ParticleInit { x, v: DVec2::new((6.0 * x.y).sin(), 0.0), m: dx * dx, rho: 1.0, h: 1.4 * dx, u: 0.0 })
-        .collect();
-    let run = |pass: PairPass| {
-        let domain = Domain::periodic_box(DVec2::ZERO, DVec2::ONE).unwrap();
-        let config = SolverConfig { pair_pass: pass, domain, ..SolverConfig::default() };
-        let eos = Tait::new(1.0, 10.0, 7.0, 0.0).unwrap();
-        let terms = (Continuity(SigmaTwo), MonaghanViscosity::<false>::new(0.5, 1.0).unwrap());
-        let p = Particles::from_init(&init).unwrap();
-        let mut s = Solver::<DVec2, WendlandC2, _, _, _>::new(p, config, eos, terms, sph_core::NoGhosts).unwrap();
-        s.evaluate().unwrap();
-        s.rates().to_vec()
-    };
-    assert_same_bits(&run(PairPass::Auto), &run(PairPass::BothSides), "periodic");
+fn pairs_once_matches_both_sides_with_periodic_axes() {
+    periodic_once_against_both(
+        (
+            Continuity(SigmaTwo),
+            Pressure::<SigmaTwo, true>(SigmaTwo),
+            MonaghanViscosity::<true>::new(0.5, 1.0).unwrap(),
+            FourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, DVec2::new(0.0, -1.0)).unwrap(),
+        ),
+        "dam-break terms",
+    );
+    // The Taylor–Green study's terms.
+    periodic_once_against_both(
+        (
+            Continuity(SigmaOne),
+            Pressure::<SigmaOne, false>(SigmaOne),
+            MorrisViscosity::new(0.01).unwrap(),
+            MolteniColagrossiDiffusion::new(0.1, 10.0).unwrap(),
+        ),
+        "Taylor–Green terms",
+    );
+}
+
+/// The body of [`pairs_once_matches_both_sides_with_periodic_axes`] for one term tuple.
+fn periodic_once_against_both<T: PairTerm<DVec2>>(terms: T, what: &str) {
+    assert!(T::TWO_SIDED, "{what} must have a two-sided form");
+    let dx = 1.0 / 40.0;
+    for periodic in [Periodic::X, Periodic::Both] {
+        let run = |pass: PairPass, threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| rates_in(terms, pass, dx, 1.4, true, periodic))
+        };
+        let (once, both) = (run(PairPass::Auto, 1), run(PairPass::BothSides, 1));
+        let comps = |r: &Rate<DVec2>| [r.drho, r.dv.x, r.dv.y, r.du];
+        let mut scale = [0.0f64; 4];
+        for r in &both {
+            for (s, c) in scale.iter_mut().zip(comps(r)) {
+                *s = s.max(c.abs());
+            }
+        }
+        let mut differ = false;
+        for (k, (a, b)) in once.iter().zip(&both).enumerate() {
+            for (c, ((x, y), s)) in comps(a).into_iter().zip(comps(b)).zip(scale).enumerate() {
+                assert!(
+                    (x - y).abs() <= 1e-13 * s,
+                    "{what}, {periodic:?}: particle {k}, component {c}: once {x} vs {y}"
+                );
+                differ |= x.to_bits() != y.to_bits();
+            }
+        }
+        assert!(differ, "{what}, {periodic:?}: the pass that visits each pair once gave the bits of both sides");
+        for threads in [2, 3] {
+            assert_same_bits(
+                &run(PairPass::Auto, threads),
+                &once,
+                &format!("{what}, {periodic:?}, {threads} threads against one"),
+            );
+        }
+    }
 }
 
 /// The AVX2 copy of the pass that visits each fluid pair once gives the same bits as its
@@ -250,5 +335,11 @@ fn avx2_and_baseline_pairs_once_agree_bit_for_bit() {
     for h_over_dx in [1.41, 7.0] {
         let run = |simd: bool| rates_in_box(terms, PairPass::Auto, 1.0 / 48.0, h_over_dx, simd);
         assert_same_bits(&run(true), &run(false), &format!("h = {h_over_dx} dx: AVX2 against baseline"));
+    }
+    // Periodic axes: runs across the slowest one go one-sided in both copies. (h = 3 dx: a
+    // periodic box is at least three supports long.)
+    for (periodic, h_over_dx) in [(Periodic::X, 1.41), (Periodic::Both, 1.41), (Periodic::Both, 3.0)] {
+        let run = |simd: bool| rates_in(terms, PairPass::Auto, 1.0 / 48.0, h_over_dx, simd, periodic);
+        assert_same_bits(&run(true), &run(false), &format!("{periodic:?}, h = {h_over_dx} dx: AVX2 against baseline"));
     }
 }

@@ -36,12 +36,37 @@ impl MolteniColagrossiDiffusion {
 }
 
 impl<V: Vector> PairTerm<V> for MolteniColagrossiDiffusion {
+    const TWO_SIDED: bool = true;
     #[inline(always)]
     fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
         let f = p.f;
         let vj = f.m[p.j] * f.inv_rho[p.j];
         let lap = -p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
         acc.drho += self.delta_c0 * p.h * 2.0 * (f.rho[p.j] - f.rho[p.i]) * lap * vj;
+    }
+    /// [`PairTerm::pair`] on four lanes, the same operations in the same order.
+    #[inline(always)]
+    fn pair_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc: &mut RateSimd<S>) {
+        let rho_i = p.f.rho[p.i];
+        let vj = p.m_j * p.inv_rho_j;
+        let h = p.h;
+        // No mask: x_ij·∇W = 0 on the invalid lanes.
+        let lap = -PairSimd::<V, S>::dot(&p.x_ij, &p.grad) / p.r2.max_of(S::splat(0.01) * h * h);
+        acc.drho = acc.drho + S::splat(self.delta_c0) * h * S::splat(2.0) * (p.rho_j - S::splat(rho_i)) * lap * vj;
+    }
+    /// The Laplacian weight is symmetric (`x_ji·∇_j W_ji = x_ij·∇_i W_ij`) and the density
+    /// difference flips: j gets `δ h c0 · 2 (ρ_i − ρ_j) (lap) V_i`.
+    #[inline(always)]
+    fn pair_both_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc_i: &mut RateSimd<S>, acc_j: &mut RateSimd<S>) {
+        let f = p.f;
+        let (rho_i, vi) = (f.rho[p.i], f.m[p.i] * f.inv_rho[p.i]);
+        let h = p.h;
+        // No mask: x_ij·∇W = 0 on the invalid lanes.
+        let lap = -PairSimd::<V, S>::dot(&p.x_ij, &p.grad) / p.r2.max_of(S::splat(0.01) * h * h);
+        let k = S::splat(self.delta_c0) * h * S::splat(2.0) * lap;
+        let diff = p.rho_j - S::splat(rho_i);
+        acc_i.drho = acc_i.drho + k * diff * (p.m_j * p.inv_rho_j);
+        acc_j.drho = acc_j.drho + k * -diff * S::splat(vi);
     }
 }
 
