@@ -495,12 +495,24 @@ where
 /// Whether [`gather_lanes`] may use its AVX2 copy (read once per pass).
 static SIMD_ALLOWED: core::sync::atomic::AtomicBool = core::sync::atomic::AtomicBool::new(true);
 
-/// Allows (the default) or forbids the AVX2 copy of [`gather_lanes`] for the whole process.
-/// Both copies give the same bits; this exists so that a test can check that they do.
+/// Allows (the default) or forbids the AVX2 copies of [`gather_lanes`] and
+/// [`crate::pairs_once::pairs_once`] (and so their AVX-512 copy) for the whole process. All
+/// copies give the same bits; this exists so that a test can check that they do.
 ///
 /// Explained in [docs: benchmarks.md, The hot path](sph-docs:benchmarks.html#the-hot-path).
 pub fn allow_simd(allowed: bool) {
     SIMD_ALLOWED.store(allowed, core::sync::atomic::Ordering::Relaxed);
+}
+
+static AVX512_ALLOWED: core::sync::atomic::AtomicBool = core::sync::atomic::AtomicBool::new(true);
+
+/// Allows (the default) or forbids the AVX-512 copy of [`crate::pairs_once::pairs_once`]
+/// for the whole process (the AVX2 copy runs instead). All copies give the same bits; this
+/// exists so that a test can check that they do.
+///
+/// Explained in [docs: benchmarks.md, The hot path](sph-docs:benchmarks.html#the-hot-path).
+pub fn allow_avx512(allowed: bool) {
+    AVX512_ALLOWED.store(allowed, core::sync::atomic::Ordering::Relaxed);
 }
 
 /// Run-time selection of the AVX2 copy of the lane pass.
@@ -515,6 +527,32 @@ pub(crate) mod simd {
                 && std::arch::is_x86_feature_detected!("avx2")
                 && std::arch::is_x86_feature_detected!("fma")
                 && std::arch::is_x86_feature_detected!("popcnt")
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            false
+        }
+    }
+
+    /// True when [`avx2`] holds and the CPU also has AVX-512 F, VL, DQ and BW with BMI1, BMI2
+    /// and LZCNT (checked once, cached), and [`super::allow_avx512`] has not turned the copy
+    /// off. The AVX-512 copy of a pass does the same 256-bit operations as the AVX2 one; what
+    /// it gains is the encoding: 32 vector registers instead of 16 (fewer spills in the pair
+    /// arithmetic), mask registers for the selects, and the BMI forms of the index
+    /// arithmetic.
+    #[inline]
+    pub(crate) fn avx512() -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            avx2()
+                && super::AVX512_ALLOWED.load(core::sync::atomic::Ordering::Relaxed)
+                && std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+                && std::arch::is_x86_feature_detected!("avx512dq")
+                && std::arch::is_x86_feature_detected!("avx512bw")
+                && std::arch::is_x86_feature_detected!("bmi1")
+                && std::arch::is_x86_feature_detected!("bmi2")
+                && std::arch::is_x86_feature_detected!("lzcnt")
         }
         #[cfg(not(target_arch = "x86_64"))]
         {

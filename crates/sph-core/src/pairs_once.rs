@@ -128,6 +128,7 @@ pub fn pairs_once<V, P, F>(
     let padded = grid.cell_order_padded().len() == n + RUN_PADDING
         && (0..V::DIM).all(|a| grid.sorted_component(a).len() == n + RUN_PADDING);
     let avx2 = crate::gather::simd::avx2();
+    let avx512 = crate::gather::simd::avx512();
     let pass = OncePass {
         nb,
         support,
@@ -153,7 +154,14 @@ pub fn pairs_once<V, P, F>(
         let first = pass.window_start(phase, 0);
         let job = |buf: &mut [Rate<V>], base: usize, w: core::ops::Range<usize>| {
             let mut blocks = OnceBlocks::new();
-            if avx2 {
+            if avx512 {
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: `simd::avx512()` checked at run time that the CPU has every feature
+                // the copy is compiled for.
+                unsafe {
+                    avx2_copy::run_avx512(&pass, &mut blocks, phase, w, buf, base)
+                };
+            } else if avx2 {
                 #[cfg(target_arch = "x86_64")]
                 // SAFETY: `simd::avx2()` checked at run time that the CPU has AVX2 and FMA.
                 unsafe {
@@ -540,6 +548,25 @@ mod avx2_copy {
     /// The CPU must support AVX2 and FMA (`gather::simd::avx2`).
     #[target_feature(enable = "avx2,fma")]
     pub(super) unsafe fn run_avx2<V: Vector, P: LanePairBoth>(
+        pass: &OncePass<'_, '_, V, P>,
+        blocks: &mut OnceBlocks,
+        phase: usize,
+        w: core::ops::Range<usize>,
+        buf: &mut [Rate<V>],
+        base: usize,
+    ) {
+        pass.run::<crate::terms::simd::Avx2>(blocks, phase, w, buf, base);
+    }
+
+    /// [`OncePass::run`] compiled for AVX-512 (VL, DQ, BW) with BMI: the same 256-bit
+    /// operations as [`run_avx2`], so the same bits, in the encoding that has 32 vector
+    /// registers and mask registers. About 6% off the pair pass of the 2D peer
+    /// (`benchmarks.md`). The packed fill stays the AVX2 one (no gain measured there).
+    ///
+    /// # Safety
+    /// The CPU must support what `gather::simd::avx512` checks.
+    #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt,avx512f,avx512vl,avx512dq,avx512bw")]
+    pub(super) unsafe fn run_avx512<V: Vector, P: LanePairBoth>(
         pass: &OncePass<'_, '_, V, P>,
         blocks: &mut OnceBlocks,
         phase: usize,

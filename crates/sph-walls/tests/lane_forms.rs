@@ -11,7 +11,7 @@
 //! copy against its baseline copy.
 
 use sph_core::eos::Tait;
-use sph_core::gather::allow_simd;
+use sph_core::gather::{allow_avx512, allow_simd};
 use sph_core::glam::DVec2;
 use sph_core::kernel::{Kernel, WendlandC2};
 use sph_core::lattice;
@@ -48,7 +48,16 @@ fn rates<T: PairTerm<DVec2>>(terms: T) -> Vec<Rate<DVec2>> {
 
 /// The rates of one evaluation of the scene with `terms`, the pass `pass` and spacing `dx`.
 fn rates_with<T: PairTerm<DVec2>>(terms: T, pass: PairPass, dx: f64) -> Vec<Rate<DVec2>> {
-    rates_in_box(terms, pass, dx, 1.4, true)
+    rates_in_box(terms, pass, dx, 1.4, PassCopy::Best)
+}
+
+/// Which copies of the passes may run: the best the CPU has, at most the AVX2 one, or the
+/// baseline one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum PassCopy {
+    Best,
+    Avx2,
+    Baseline,
 }
 
 /// Which axes of the scene are periodic.
@@ -63,7 +72,13 @@ enum Periodic {
 }
 
 /// [`rates_with`] with `h = h_over_dx · dx`, and the AVX2 copies of the passes allowed or not.
-fn rates_in_box<T: PairTerm<DVec2>>(terms: T, pass: PairPass, dx: f64, h_over_dx: f64, simd: bool) -> Vec<Rate<DVec2>> {
+fn rates_in_box<T: PairTerm<DVec2>>(
+    terms: T,
+    pass: PairPass,
+    dx: f64,
+    h_over_dx: f64,
+    simd: PassCopy,
+) -> Vec<Rate<DVec2>> {
     rates_in(terms, pass, dx, h_over_dx, simd, Periodic::None)
 }
 
@@ -73,7 +88,7 @@ fn rates_in<T: PairTerm<DVec2>>(
     pass: PairPass,
     dx: f64,
     h_over_dx: f64,
-    simd: bool,
+    simd: PassCopy,
     periodic: Periodic,
 ) -> Vec<Rate<DVec2>> {
     let top = DVec2::new(1.0, 0.75);
@@ -113,13 +128,14 @@ fn rates_in<T: PairTerm<DVec2>>(
     let mut s = Solver::<DVec2, WendlandC2, _, _, _>::new(p, config, eos, terms, walls).unwrap();
     // Only the AVX2 test turns the process-wide switch off (and back on), so no other test
     // of this binary races it.
-    if !simd {
-        allow_simd(false);
+    match simd {
+        PassCopy::Best => {}
+        PassCopy::Avx2 => allow_avx512(false),
+        PassCopy::Baseline => allow_simd(false),
     }
     s.evaluate().unwrap();
-    if !simd {
-        allow_simd(true);
-    }
+    allow_avx512(true);
+    allow_simd(true);
     assert_eq!(
         s.particles().has_viscous_velocities(),
         periodic != Periodic::Both,
@@ -284,7 +300,7 @@ fn periodic_once_against_both<T: PairTerm<DVec2>>(terms: T, what: &str) {
     for periodic in [Periodic::X, Periodic::Both] {
         let run = |pass: PairPass, threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-            pool.install(|| rates_in(terms, pass, dx, 1.4, true, periodic))
+            pool.install(|| rates_in(terms, pass, dx, 1.4, PassCopy::Best, periodic))
         };
         let (once, both) = (run(PairPass::Auto, 1), run(PairPass::BothSides, 1));
         let comps = |r: &Rate<DVec2>| [r.drho, r.dv.x, r.dv.y, r.du];
@@ -315,16 +331,16 @@ fn periodic_once_against_both<T: PairTerm<DVec2>>(terms: T, what: &str) {
     }
 }
 
-/// The AVX2 copy of the pass that visits each fluid pair once gives the same bits as its
-/// baseline copy: both must put the same candidates in the same order into the two blocks
-/// (later fluid neighbours, ghosts) and do the same IEEE operations. With h = 7 dx a target
-/// has more than a block (256) of later fluid neighbours, and near the walls more than a
-/// block of ghosts, so both blocks overrun and carry over. On a machine without AVX2 both
-/// evaluations take the baseline copy and the test is trivially true. The switch is
-/// process-wide, but both copies give the same bits, so the other tests of this binary are
-/// unaffected while it is off.
+/// The AVX-512 and AVX2 copies of the pass that visits each fluid pair once give the same bits
+/// as its baseline copy: all must put the same candidates in the same order into the two
+/// blocks (later fluid neighbours, ghosts) and do the same IEEE operations. With h = 7 dx a
+/// target has more than a block (256) of later fluid neighbours, and near the walls more than
+/// a block of ghosts, so both blocks overrun and carry over. On a machine without AVX-512 (or
+/// AVX2) the copies it lacks are the next one down and the comparison is trivially true there.
+/// The switches are process-wide, but all copies give the same bits, so the other tests of
+/// this binary are unaffected while they are off.
 #[test]
-fn avx2_and_baseline_pairs_once_agree_bit_for_bit() {
+fn avx512_avx2_and_baseline_pairs_once_agree_bit_for_bit() {
     let terms = (
         Continuity(SigmaTwo),
         Pressure::<SigmaTwo, true>(SigmaTwo),
@@ -333,13 +349,18 @@ fn avx2_and_baseline_pairs_once_agree_bit_for_bit() {
         FourtakasDiffusion::new(0.1, 20.0, 1.0, 7.0, DVec2::new(0.0, -1.0)).unwrap(),
     );
     for h_over_dx in [1.41, 7.0] {
-        let run = |simd: bool| rates_in_box(terms, PairPass::Auto, 1.0 / 48.0, h_over_dx, simd);
-        assert_same_bits(&run(true), &run(false), &format!("h = {h_over_dx} dx: AVX2 against baseline"));
+        let run = |simd: PassCopy| rates_in_box(terms, PairPass::Auto, 1.0 / 48.0, h_over_dx, simd);
+        let base = run(PassCopy::Baseline);
+        assert_same_bits(&run(PassCopy::Avx2), &base, &format!("h = {h_over_dx} dx: AVX2 against baseline"));
+        assert_same_bits(&run(PassCopy::Best), &base, &format!("h = {h_over_dx} dx: AVX-512 against baseline"));
     }
     // Periodic axes: runs across the slowest one go one-sided in both copies. (h = 3 dx: a
     // periodic box is at least three supports long.)
     for (periodic, h_over_dx) in [(Periodic::X, 1.41), (Periodic::Both, 1.41), (Periodic::Both, 3.0)] {
-        let run = |simd: bool| rates_in(terms, PairPass::Auto, 1.0 / 48.0, h_over_dx, simd, periodic);
-        assert_same_bits(&run(true), &run(false), &format!("{periodic:?}, h = {h_over_dx} dx: AVX2 against baseline"));
+        let run = |simd: PassCopy| rates_in(terms, PairPass::Auto, 1.0 / 48.0, h_over_dx, simd, periodic);
+        let base = run(PassCopy::Baseline);
+        for (copy, name) in [(PassCopy::Avx2, "AVX2"), (PassCopy::Best, "AVX-512")] {
+            assert_same_bits(&run(copy), &base, &format!("{periodic:?}, h = {h_over_dx} dx: {name} against baseline"));
+        }
     }
 }
