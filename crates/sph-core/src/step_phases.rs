@@ -452,21 +452,17 @@ pub(crate) fn first_fault<V: Vector>(
     energy: bool,
 ) -> Option<(usize, (&'static str, f64, &'static str))> {
     let nf = p.n_fluid();
-    // The common case first: one branch-free pass (packed compares, no early exit) that
-    // says whether any particle is at fault; the search for the first one runs only then.
-    // It was 4–5% of a 2D step as a per-particle search with a branch per check.
+    // The common case first: one branch-free pass that says whether any particle is at
+    // fault; the search for the first one runs only then. The pass reduces each chunk to a
+    // few numbers (`ChunkHealth`), four particles at a time so that the lanes pack: it was
+    // 86 instructions a particle as a conjunction of per-particle checks (2D peer), and
+    // 4–5% of a 2D step before that as a search with a branch per check.
     let healthy = p.x[..nf]
         .par_chunks(HEALTH_CHUNK)
         .zip(p.v[..nf].par_chunks(HEALTH_CHUNK))
         .zip(p.rho[..nf].par_chunks(HEALTH_CHUNK))
         .zip(p.p[..nf].par_chunks(HEALTH_CHUNK).zip(p.u[..nf].par_chunks(HEALTH_CHUNK)))
-        .all(|(((x, v), rho), (pr, u))| {
-            let mut ok = true;
-            for ((((x, v), &rho), &pr), &u) in x.iter().zip(v).zip(rho).zip(pr).zip(u) {
-                ok &= particle_ok(*x, *v, rho, pr, (energy, u), hl);
-            }
-            ok
-        });
+        .all(|(((x, v), rho), (pr, u))| ChunkHealth::of(x, v, rho, pr, energy.then_some(u), hl).passes(hl));
     if healthy {
         return None;
     }
@@ -514,25 +510,68 @@ fn particle_fault<V: Vector>(
     None
 }
 
-/// Whether a particle passes every check of [`particle_fault`] (the same expressions,
-/// combined without branches so that a loop over particles vectorises); the energy `u` is
-/// checked when the flag is set.
-#[inline(always)]
-fn particle_ok<V: Vector>(x: V, v: V, rho: f64, p: f64, (energy, u): (bool, f64), hl: &HealthLimits) -> bool {
-    let mut ok = rho.is_finite() & (rho > 0.0) & p.is_finite();
-    for a in 0..V::DIM {
-        ok &= x.get(a).is_finite() & v.get(a).is_finite();
+/// What the health check needs of a chunk of particles, per lane of four: the sum of
+/// every checked value times zero (NaN when some value is not finite), the smallest
+/// density, the range of `ρ/ρ_ref` and the largest `|v|²`. When a particle fails a check
+/// of [`particle_fault`] the chunk fails [`ChunkHealth::passes`], and conversely but for a
+/// vector beyond 1e154 whose squared norm overflows (the search then finds no fault): the maximum of
+/// `√(|v|²)` is `√` of the maximum (the root is monotone and correctly rounded), and the
+/// minima and maxima need no NaN rule, a NaN being caught by the sum.
+#[derive(Clone, Copy, Debug)]
+struct ChunkHealth {
+    zero: [f64; 4],
+    rho_min: [f64; 4],
+    r_min: [f64; 4],
+    r_max: [f64; 4],
+    v2_max: [f64; 4],
+}
+
+impl ChunkHealth {
+    #[inline(always)]
+    fn of<V: Vector>(x: &[V], v: &[V], rho: &[f64], p: &[f64], u: Option<&[f64]>, hl: &HealthLimits) -> Self {
+        let rho_ref = hl.density_band.map_or(1.0, |b| b.0);
+        let mut h = ChunkHealth {
+            zero: [0.0; 4],
+            rho_min: [f64::INFINITY; 4],
+            r_min: [f64::INFINITY; 4],
+            r_max: [f64::NEG_INFINITY; 4],
+            v2_max: [0.0; 4],
+        };
+        let mut one = |l: usize, k: usize| {
+            // |x|² and |v|² are NaN or infinite when a component is (or when they overflow,
+            // past 1e154, which the search below then clears).
+            let v2 = v[k].norm2();
+            let mut z = (p[k] * 0.0 + rho[k] * 0.0) + (x[k].norm2() * 0.0 + v2 * 0.0);
+            if let Some(u) = u {
+                z += u[k] * 0.0;
+            }
+            h.zero[l] += z;
+            let r = rho[k] / rho_ref;
+            h.rho_min[l] = if rho[k] < h.rho_min[l] { rho[k] } else { h.rho_min[l] };
+            h.r_min[l] = if r < h.r_min[l] { r } else { h.r_min[l] };
+            h.r_max[l] = if r > h.r_max[l] { r } else { h.r_max[l] };
+            h.v2_max[l] = if v2 > h.v2_max[l] { v2 } else { h.v2_max[l] };
+        };
+        let whole = rho.len() / 4 * 4;
+        for k in (0..whole).step_by(4) {
+            for l in 0..4 {
+                one(l, k + l);
+            }
+        }
+        for k in whole..rho.len() {
+            one(0, k);
+        }
+        h
     }
-    ok &= !energy | u.is_finite();
-    if let Some((rho_ref, lo, hi)) = hl.density_band {
-        // The band check passes NaN, and the speed check too (a NaN ρ or v is caught above),
-        // so the positive forms below decide as `particle_fault` does.
-        let r = rho / rho_ref;
-        ok &= (r >= lo) & (r <= hi) | r.is_nan();
+
+    /// Whether every particle of the chunk passes every check.
+    #[inline(always)]
+    fn passes(&self, hl: &HealthLimits) -> bool {
+        let min = |a: &[f64; 4]| a.iter().fold(f64::INFINITY, |m, &x| if x < m { x } else { m });
+        let max = |a: &[f64; 4]| a.iter().fold(f64::NEG_INFINITY, |m, &x| if x > m { x } else { m });
+        let finite = self.zero.iter().all(|z| !z.is_nan());
+        let band = hl.density_band.is_none_or(|(_, lo, hi)| min(&self.r_min) >= lo && max(&self.r_max) <= hi);
+        let speed = hl.max_speed.is_none_or(|vmax| max(&self.v2_max).sqrt() <= vmax);
+        finite && min(&self.rho_min) > 0.0 && band && speed
     }
-    if let Some(vmax) = hl.max_speed {
-        let speed = v.norm();
-        ok &= (speed <= vmax) | speed.is_nan();
-    }
-    ok
 }

@@ -351,6 +351,41 @@ fn unusable_time_step() {
     assert_display(&err, &["time step"]);
 }
 
+/// The fast pass of the health check reduces its chunks four particles at a time, with the
+/// last few of a chunk on their own: a fault there, or in the internal energy of a scene
+/// whose EOS reads it, is caught too (4099 particles: the second chunk is three particles,
+/// all past the last whole group of four).
+#[test]
+fn health_check_catches_faults_in_a_chunk_tail_and_in_the_energy() {
+    let init: Vec<_> = (0..4099)
+        .map(|k| {
+            let x = DVec2::new((k % 64) as f64 * 0.01, (k / 64) as f64 * 0.01);
+            ParticleInit { x, m: 0.1, rho: 1.0, h: 0.013, u: 1.0, ..good2() }
+        })
+        .collect();
+    let fresh = || {
+        let eos = IdealGas::new(1.4).unwrap();
+        let p = Particles::from_init(&init).unwrap();
+        let cfg = SolverConfig { resort_interval: 0, ..SolverConfig::default() };
+        Solver::<DVec2, CubicSpline, _, _>::new(p, cfg, eos, (Pressure::<_, true>(SigmaTwo),), NoGhosts).unwrap()
+    };
+    assert!(fresh().check_health().is_ok());
+    type Corrupt = fn(&mut Particles<DVec2>, usize);
+    let cases: [(&str, Corrupt); 3] =
+        [("u", |p, k| p.u[k] = f64::NAN), ("x", |p, k| p.x[k].x = f64::NEG_INFINITY), ("rho", |p, k| p.rho[k] = 0.0)];
+    for (field, corrupt) in cases {
+        for k in [4096, 4098] {
+            let mut s = fresh();
+            let id = s.particles().id[k];
+            corrupt(s.particles_mut(), k);
+            match s.check_health().unwrap_err() {
+                SphError::Diverged { id: i, field: f, .. } => assert_eq!((i, f), (id, field), "particle {k}"),
+                other => panic!("{other:?}"),
+            }
+        }
+    }
+}
+
 /// Regression for the branch-free fast pass of `check_health`: every check it combines
 /// still reports the offending particle and field, in any chunk of the pass (the set spans
 /// several of its 4096-particle chunks), and the lowest index wins when two are at fault.
