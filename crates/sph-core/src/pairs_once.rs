@@ -542,40 +542,45 @@ mod avx2_copy {
     use crate::gather::simd::{PACK32, PACK64};
     use crate::terms::lanes::LANES;
 
-    /// [`OncePass::run`] compiled for AVX2 (its whole body is inlined here).
-    ///
-    /// # Safety
-    /// The CPU must support AVX2 and FMA (`gather::simd::avx2`).
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) unsafe fn run_avx2<V: Vector, P: LanePairBoth>(
-        pass: &OncePass<'_, '_, V, P>,
-        blocks: &mut OnceBlocks,
-        phase: usize,
-        w: core::ops::Range<usize>,
-        buf: &mut [Rate<V>],
-        base: usize,
-    ) {
-        pass.run::<crate::terms::simd::Avx2>(blocks, phase, w, buf, base);
+    /// A copy of [`OncePass::run`] (its whole body inlined) compiled with the target
+    /// features `$features`; both copies run the AVX2 vector type, so the same bits.
+    macro_rules! run_copy {
+        ($(#[$doc:meta])* $name:ident, $features:literal) => {
+            $(#[$doc])*
+            #[target_feature(enable = $features)]
+            pub(super) unsafe fn $name<V: Vector, P: LanePairBoth>(
+                pass: &OncePass<'_, '_, V, P>,
+                blocks: &mut OnceBlocks,
+                phase: usize,
+                w: core::ops::Range<usize>,
+                buf: &mut [Rate<V>],
+                base: usize,
+            ) {
+                pass.run::<crate::terms::simd::Avx2>(blocks, phase, w, buf, base);
+            }
+        };
     }
 
-    /// [`OncePass::run`] compiled for AVX-512 (VL, DQ, BW) with BMI: the same 256-bit
-    /// operations as [`run_avx2`], so the same bits, in the encoding that has 32 vector
-    /// registers and mask registers. About 6% off the pair pass of the 2D peer
-    /// (`benchmarks.md`). The packed fill stays the AVX2 one (no gain measured there).
-    ///
-    /// # Safety
-    /// The CPU must support what `gather::simd::avx512` checks.
-    #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt,avx512f,avx512vl,avx512dq,avx512bw")]
-    pub(super) unsafe fn run_avx512<V: Vector, P: LanePairBoth>(
-        pass: &OncePass<'_, '_, V, P>,
-        blocks: &mut OnceBlocks,
-        phase: usize,
-        w: core::ops::Range<usize>,
-        buf: &mut [Rate<V>],
-        base: usize,
-    ) {
-        pass.run::<crate::terms::simd::Avx2>(blocks, phase, w, buf, base);
-    }
+    run_copy!(
+        /// [`OncePass::run`] compiled for AVX2.
+        ///
+        /// # Safety
+        /// The CPU must support AVX2 and FMA (`gather::simd::avx2`).
+        run_avx2,
+        "avx2,fma"
+    );
+
+    run_copy!(
+        /// [`OncePass::run`] compiled for AVX-512 (VL, DQ, BW) with BMI: the same 256-bit
+        /// operations as [`run_avx2`], so the same bits, in the encoding that has 32 vector
+        /// registers and mask registers. About 6% off the pair pass of the 2D peer
+        /// (`benchmarks.md`). The packed fill stays the AVX2 one (no gain measured there).
+        ///
+        /// # Safety
+        /// The CPU must support what `gather::simd::avx512` checks.
+        run_avx512,
+        "avx2,fma,popcnt,bmi1,bmi2,lzcnt,avx512f,avx512vl,avx512dq,avx512bw"
+    );
 
     /// The packed fill of [`OnceBlocks`]: as `gather::simd::fill_runs_avx2` (the same
     /// distance test, four candidates at a time, left-packed in stream order), over the

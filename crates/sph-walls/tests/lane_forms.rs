@@ -144,6 +144,31 @@ fn rates_in<T: PairTerm<DVec2>>(
     s.rates().to_vec()
 }
 
+/// The pass that visits each pair once (`once`) against both sides (`both`): every
+/// component within 1e-13 of the largest of its kind, and some bits different (so the pass
+/// ran, and is not the same one twice).
+fn assert_once_matches_both(once: &[Rate<DVec2>], both: &[Rate<DVec2>], what: &str) {
+    assert_eq!(once.len(), both.len());
+    let comps = |r: &Rate<DVec2>| [r.drho, r.dv.x, r.dv.y, r.du];
+    let mut scale = [0.0f64; 4];
+    for r in both {
+        for (s, c) in scale.iter_mut().zip(comps(r)) {
+            *s = s.max(c.abs());
+        }
+    }
+    let mut differ = false;
+    for (k, (a, b)) in once.iter().zip(both).enumerate() {
+        for (c, ((x, y), s)) in comps(a).into_iter().zip(comps(b)).zip(scale).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-13 * s,
+                "{what}: particle {k}, component {c}: once {x} vs both sides {y} (scale {s})"
+            );
+            differ |= x.to_bits() != y.to_bits();
+        }
+    }
+    assert!(differ, "{what}: the pass that visits each pair once gave the bits of both sides");
+}
+
 fn assert_same_bits(a: &[Rate<DVec2>], b: &[Rate<DVec2>], what: &str) {
     assert_eq!(a.len(), b.len());
     for (k, (x, y)) in a.iter().zip(b).enumerate() {
@@ -202,24 +227,7 @@ fn pairs_once_matches_both_sides() {
         assert!(T::TWO_SIDED, "{what} must have a two-sided form");
         let dx = 1.0 / 32.0;
         let (once, both) = (rates_with(terms, PairPass::Auto, dx), rates_with(terms, PairPass::BothSides, dx));
-        let comps = |r: &Rate<DVec2>| [r.drho, r.dv.x, r.dv.y, r.du];
-        let mut scale = [0.0f64; 4];
-        for r in &both {
-            for (s, c) in scale.iter_mut().zip(comps(r)) {
-                *s = s.max(c.abs());
-            }
-        }
-        let mut differ = false;
-        for (k, (a, b)) in once.iter().zip(&both).enumerate() {
-            for (c, ((x, y), s)) in comps(a).into_iter().zip(comps(b)).zip(scale).enumerate() {
-                assert!(
-                    (x - y).abs() <= 1e-13 * s,
-                    "{what}: particle {k}, component {c}: once {x} vs both sides {y} (scale {s})"
-                );
-                differ |= x.to_bits() != y.to_bits();
-            }
-        }
-        assert!(differ, "{what}: the pass that visits each pair once gave the bits of both sides");
+        assert_once_matches_both(&once, &both, what);
     }
     check((Continuity(SigmaTwo),), "continuity σ = 2");
     check((Continuity(SigmaOne),), "continuity σ = 1");
@@ -303,24 +311,7 @@ fn periodic_once_against_both<T: PairTerm<DVec2>>(terms: T, what: &str) {
             pool.install(|| rates_in(terms, pass, dx, 1.4, PassCopy::Best, periodic))
         };
         let (once, both) = (run(PairPass::Auto, 1), run(PairPass::BothSides, 1));
-        let comps = |r: &Rate<DVec2>| [r.drho, r.dv.x, r.dv.y, r.du];
-        let mut scale = [0.0f64; 4];
-        for r in &both {
-            for (s, c) in scale.iter_mut().zip(comps(r)) {
-                *s = s.max(c.abs());
-            }
-        }
-        let mut differ = false;
-        for (k, (a, b)) in once.iter().zip(&both).enumerate() {
-            for (c, ((x, y), s)) in comps(a).into_iter().zip(comps(b)).zip(scale).enumerate() {
-                assert!(
-                    (x - y).abs() <= 1e-13 * s,
-                    "{what}, {periodic:?}: particle {k}, component {c}: once {x} vs {y}"
-                );
-                differ |= x.to_bits() != y.to_bits();
-            }
-        }
-        assert!(differ, "{what}, {periodic:?}: the pass that visits each pair once gave the bits of both sides");
+        assert_once_matches_both(&once, &both, &format!("{what}, {periodic:?}"));
         for threads in [2, 3] {
             assert_same_bits(
                 &run(PairPass::Auto, threads),
