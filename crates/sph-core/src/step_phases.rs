@@ -512,11 +512,11 @@ fn particle_fault<V: Vector>(
 
 /// What the health check needs of a chunk of particles, per lane of four: the sum of
 /// every checked value times zero (NaN when some value is not finite), the smallest
-/// density, the range of `ρ/ρ_ref` and the largest `|v|²`. When a particle fails a check
-/// of [`particle_fault`] the chunk fails [`ChunkHealth::passes`], and conversely but for a
-/// vector beyond 1e154 whose squared norm overflows (the search then finds no fault): the maximum of
-/// `√(|v|²)` is `√` of the maximum (the root is monotone and correctly rounded), and the
-/// minima and maxima need no NaN rule, a NaN being caught by the sum.
+/// density, the range of `ρ/ρ_ref` and the largest `|v|²`. When a particle fails a check of
+/// [`particle_fault`] the chunk fails [`ChunkHealth::passes`], and conversely but for a
+/// vector beyond 1e154, whose squared norm overflows (the search then finds no fault). The
+/// maximum of `√(|v|²)` is `√` of the maximum (the root is monotone and correctly rounded),
+/// and the minima and maxima need no NaN rule, a NaN being caught by the sum.
 #[derive(Clone, Copy, Debug)]
 struct ChunkHealth {
     zero: [f64; 4],
