@@ -139,6 +139,13 @@ pub trait LanePair<A>: Sync {
     /// Adds the lanes' contributions to `acc`; `S` is the vector type of the copy of the
     /// pass that runs ([`crate::terms::simd`]).
     fn pair<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc: &mut A);
+
+    /// `Some(h)` when every particle of the pass has smoothing length `h` (bit for bit):
+    /// the pass then gives every lane `h_ij = h` without reading the neighbours' lengths,
+    /// the same bits as reading them. The default, `None`, reads them.
+    fn uniform_h(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// Candidates per block of the lane pass. Larger than [`BLOCK`]: the flush of a full block
@@ -264,25 +271,31 @@ impl LaneBlock {
 
     /// The chunk of [`LANES`] candidates from slot `k0` (a multiple of [`LANES`] below
     /// [`LANE_BLOCK`]) of target `i` (smoothing length `hi`) as lanes: the lanes past the
-    /// block's end or outside `support · h_ij` (`h` the smoothing lengths) are padding
+    /// block's end or outside `support · h_ij` (`h` the smoothing lengths, every one equal
+    /// to `uniform` when that is given, [`LanePair::uniform_h`]) are padding
     /// ([`NeighbourLanes`]). Branch-free (selects), in explicit vectors.
     #[inline(always)]
     pub(crate) fn lanes<V: Vector, S: F64x4>(
         &self,
         k0: usize,
         i: usize,
-        hi: f64,
-        h: &[f64],
+        (hi, h, uniform): (f64, &[f64], Option<f64>),
         support: f64,
     ) -> NeighbourLanes<S> {
         let k0 = k0 & (LANE_BLOCK - LANES);
         let jj: [usize; LANES] = core::array::from_fn(|l| self.j[k0 + l] as usize);
         let r2 = S::from_array(core::array::from_fn(|l| self.r2[k0 + l]));
-        // SAFETY: every j is an entry of the cell order (slots past n hold earlier entries
-        // or zeros), a permutation of 0..n with n ≤ h.len() (checked once per pass by the
-        // callers).
-        let hj = S::from_array(core::array::from_fn(|l| unsafe { *h.get_unchecked(jj[l]) }));
-        let hij = S::splat(0.5) * (S::splat(hi) + hj);
+        let hij = match uniform {
+            // ½(h + h) = h exactly: the same bits as the reads below, without them.
+            Some(h0) => S::splat(h0),
+            None => {
+                // SAFETY: every j is an entry of the cell order (slots past n hold earlier
+                // entries or zeros), a permutation of 0..n with n ≤ h.len() (checked once
+                // per pass by the callers).
+                let hj = S::from_array(core::array::from_fn(|l| unsafe { *h.get_unchecked(jj[l]) }));
+                S::splat(0.5) * (S::splat(hi) + hj)
+            }
+        };
         let rmax = S::splat(support) * hij;
         let valid = S::from_bits(VALID_LANES[self.n.saturating_sub(k0).min(LANES)]);
         let mask = valid.and(r2.le(rmax * rmax));
@@ -484,7 +497,7 @@ where
         while k < block.n {
             // k is a multiple of LANES below LANE_BLOCK (a multiple of LANES); `lanes` masks
             // it so, which keeps that visible to the compiler (no bounds checks).
-            let n = block.lanes::<V, S>(k, i, hi, self.nb.h, self.support);
+            let n = block.lanes::<V, S>(k, i, (hi, self.nb.h, self.pair.uniform_h()), self.support);
             self.pair.pair::<S>(i, &n, acc);
             k += LANES;
         }

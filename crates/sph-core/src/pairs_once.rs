@@ -491,7 +491,7 @@ impl<V: Vector, P: LanePairBoth> OncePass<'_, '_, V, P> {
     ) {
         let mut k = 0;
         while k < b.fluid.n {
-            let n = b.fluid.lanes::<V, S>(k, i, hi, self.nb.h, self.support);
+            let n = b.fluid.lanes::<V, S>(k, i, (hi, self.nb.h, self.pair.uniform_h()), self.support);
             let mut acc_j = RateLanes::default();
             self.pair.both::<S>(i, &n, acc, &mut acc_j);
             let bits = n.mask.to_bits();
@@ -519,7 +519,7 @@ impl<V: Vector, P: LanePairBoth> OncePass<'_, '_, V, P> {
     fn flush_ghost<S: F64x4>(&self, block: &mut LaneBlock, i: usize, hi: f64, acc: &mut RateLanes) {
         let mut k = 0;
         while k < block.n {
-            let n = block.lanes::<V, S>(k, i, hi, self.nb.h, self.support);
+            let n = block.lanes::<V, S>(k, i, (hi, self.nb.h, self.pair.uniform_h()), self.support);
             self.pair.pair::<S>(i, &n, acc);
             k += LANES;
         }

@@ -8,7 +8,7 @@ use crate::eos::EquationOfState;
 use crate::error::{Result, SphError};
 use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather_lanes};
 use crate::gradient::{GradientKind, gradient, renormalisation, strain_rate, velocity_gradient};
-use crate::kernel::PairKernel;
+use crate::kernel::{PairKernel, UniformScale};
 use crate::neighbour::{CellGrid, Domain};
 use crate::pairs_once::{LanePairBoth, PairsOnceScratch, pairs_once};
 use crate::particles::{ParticleKind, Particles, PermuteScratch};
@@ -773,7 +773,12 @@ fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
         .chain([fields.p.len(), fields.c.len(), fields.kind.len(), nb.h.len(), nb.x.len()])
         .all(|len| len >= n);
     assert!(sized && rates.len() <= n, "pair pass: the fields must cover the cell list's {n} particles");
-    let pass = TermPass::<V, K, T> { fields, terms, _kernel: core::marker::PhantomData };
+    let uniform = UNIFORM_ALLOWED
+        .load(core::sync::atomic::Ordering::Relaxed)
+        .then(|| uniform_smoothing(&nb.h[..n]))
+        .flatten()
+        .map(K::uniform_scale);
+    let pass = TermPass::<V, K, T> { fields, terms, uniform, _kernel: core::marker::PhantomData };
     let add_body_force = |mut r: Rate<V>| {
         if let Some(g) = body_force {
             r.dv += g;
@@ -794,7 +799,40 @@ fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
 struct TermPass<'a, V: Vector, K, T> {
     fields: &'a Fields<'a, V>,
     terms: T,
+    /// The kernel's factors of `h` when every particle has the same one.
+    uniform: Option<UniformScale>,
     _kernel: core::marker::PhantomData<K>,
+}
+
+static UNIFORM_ALLOWED: core::sync::atomic::AtomicBool = core::sync::atomic::AtomicBool::new(true);
+
+/// Allows (the default) or forbids, for the whole process, the pair pass's shortcut for a
+/// scene whose particles all have one smoothing length (the kernel's factors of `h` computed
+/// once a pass, [`PairKernel::uniform_scale`]). Both ways give the same bits; this exists so
+/// that a test can check that they do.
+///
+/// Explained in [docs: benchmarks.md, One smoothing length](sph-docs:benchmarks.html#one-smoothing-length).
+pub fn allow_uniform_smoothing(allowed: bool) {
+    UNIFORM_ALLOWED.store(allowed, core::sync::atomic::Ordering::Relaxed);
+}
+
+/// The smoothing length of every particle in `h` when they are all the same one (bit for
+/// bit, positive and finite; so that `½(h + h) = h`), the common case of a fixed smoothing
+/// length: the pair pass then computes the kernel's factors of `h` once
+/// ([`PairKernel::uniform_scale`]). Four at a time with no branch, so that it packs.
+fn uniform_smoothing(h: &[f64]) -> Option<f64> {
+    let h0 = *h.first()?;
+    let (chunks, tail) = h.as_chunks::<4>();
+    let mut differ = [0u64; 4];
+    for c in chunks {
+        for l in 0..4 {
+            differ[l] |= c[l].to_bits() ^ h0.to_bits();
+        }
+    }
+    for (l, t) in tail.iter().enumerate() {
+        differ[l] |= t.to_bits() ^ h0.to_bits();
+    }
+    (differ == [0; 4] && h0 > 0.0 && (2.0 * h0).is_finite()).then_some(h0)
 }
 
 impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPass<'_, V, K, T> {
@@ -804,6 +842,10 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPa
         let mut r = RateSimd::<S>::from_lanes(acc);
         self.terms.pair_simd(&lanes, &mut r);
         *acc = r.to_lanes();
+    }
+    #[inline(always)]
+    fn uniform_h(&self) -> Option<f64> {
+        self.uniform.map(|s| s.h)
     }
 }
 
@@ -852,7 +894,10 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
         let (mask, x_ij, r2, h) = (n.mask, n.x_ij, n.r2, n.h);
         // Zero on the invalid lanes (a non-radial kernel need not vanish at x_ij = 0), so
         // the terms need no masks there (see `PairLanes`).
-        let mut grad = K::pair_gradient_simd::<S>(f.x[i], &x_ij, r2, h);
+        let mut grad = match &self.uniform {
+            Some(scale) => K::pair_gradient_simd_uniform::<S>(f.x[i], &x_ij, r2, scale),
+            None => K::pair_gradient_simd::<S>(f.x[i], &x_ij, r2, h),
+        };
         for g in grad.iter_mut().take(V::DIM) {
             *g = mask.select(*g, S::splat(0.0));
         }
@@ -888,4 +933,29 @@ pub fn total_force<V: Vector>(particles: &Particles<V>, rates: &[Rate<V>]) -> V 
         s += rates[k].dv * particles.m[k];
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::uniform_smoothing;
+
+    /// Regression guard for the four-at-a-time scan: a length that differs anywhere, the
+    /// ragged tail included, or one that is not a positive finite number, turns the
+    /// shortcut off.
+    #[test]
+    fn uniform_smoothing_sees_any_difference_and_bad_values() {
+        assert_eq!(uniform_smoothing(&[]), None);
+        for n in 1..11 {
+            let h = vec![0.25; n];
+            assert_eq!(uniform_smoothing(&h), Some(0.25), "{n} equal lengths");
+            for k in (0..n).filter(|_| n > 1) {
+                let mut d = h.clone();
+                d[k] = 0.25 + f64::EPSILON;
+                assert_eq!(uniform_smoothing(&d), None, "length {k} of {n} differs");
+            }
+        }
+        for bad in [0.0, -0.25, f64::NAN, f64::INFINITY, f64::MAX] {
+            assert_eq!(uniform_smoothing(&[bad; 6]), None, "h = {bad}");
+        }
+    }
 }

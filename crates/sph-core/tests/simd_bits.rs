@@ -15,6 +15,7 @@ use sph_core::eos::Tait;
 use sph_core::gather::allow_simd;
 use sph_core::kernel::{CubicSpline, Kernel, WendlandC2};
 use sph_core::lattice;
+use sph_core::solver::{PairPass, allow_uniform_smoothing};
 use sph_core::terms::{Continuity, FourtakasDiffusion, MonaghanViscosity, MorrisViscosity, Pressure, SigmaTwo};
 use sph_core::{Domain, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, Vector};
 
@@ -46,6 +47,10 @@ fn particles<V: Vector>(dx: f64, h_over_dx: f64) -> Particles<V> {
 }
 
 fn rates_bits<V: Vector, K: Kernel>(dx: f64, h_over_dx: f64, simd: bool) -> Vec<u64> {
+    rates_bits_with::<V, K>(dx, h_over_dx, simd, PairPass::Auto)
+}
+
+fn rates_bits_with<V: Vector, K: Kernel>(dx: f64, h_over_dx: f64, simd: bool, pass: PairPass) -> Vec<u64> {
     let mut g = V::zero();
     g.set(V::DIM - 1, -1.0);
     let terms = (
@@ -55,7 +60,7 @@ fn rates_bits<V: Vector, K: Kernel>(dx: f64, h_over_dx: f64, simd: bool) -> Vec<
         FourtakasDiffusion::new(0.1, 20.0, 1.0, 7.0, g).unwrap(),
         MorrisViscosity::new(1e-3).unwrap(),
     );
-    let cfg = SolverConfig::<V> { domain: Domain::OPEN, body_force: Some(g), ..Default::default() };
+    let cfg = SolverConfig::<V> { domain: Domain::OPEN, body_force: Some(g), pair_pass: pass, ..Default::default() };
     let eos = Tait::new(1.0, 20.0, 7.0, 0.0).unwrap();
     let mut s = Solver::<V, K, _, _, _>::new(particles::<V>(dx, h_over_dx), cfg, eos, terms, NoGhosts).unwrap();
     allow_simd(simd);
@@ -91,4 +96,27 @@ fn avx2_pass_with_more_neighbours_than_a_block_agrees_bit_for_bit() {
     let (a, b) = (rates_bits::<DVec3, CubicSpline>(0.1, 2.6, true), rates_bits::<DVec3, CubicSpline>(0.1, 2.6, false));
     assert_eq!(a.len(), b.len());
     assert!(a == b, "3D, h = 2.6 dx: the AVX2 pass differs from the baseline pass");
+}
+
+/// Every particle here has one smoothing length, so the pair pass takes the kernel's factors
+/// of `h` once (`PairKernel::uniform_scale`) instead of for each chunk: the same bits as the
+/// general path, in both passes (each fluid pair once, and both sides), with and without
+/// the AVX2 copy. Fails when the uniform factor is computed by another route than the
+/// chunk's (`σ / h^(d+2)` instead of `σ · (1/h)^(d+2)` does).
+#[test]
+fn one_smoothing_length_shortcut_agrees_bit_for_bit() {
+    for pass in [PairPass::Auto, PairPass::BothSides] {
+        for simd in [true, false] {
+            let bits = |uniform: bool| {
+                allow_uniform_smoothing(uniform);
+                let r = (
+                    rates_bits_with::<DVec2, WendlandC2>(0.02, 1.41, simd, pass),
+                    rates_bits_with::<DVec3, CubicSpline>(0.1, 1.73, simd, pass),
+                );
+                allow_uniform_smoothing(true);
+                r
+            };
+            assert!(bits(true) == bits(false), "{pass:?}, simd {simd}: the shortcut changed the bits");
+        }
+    }
 }

@@ -173,6 +173,25 @@ pub trait PairKernel<V: Vector>: Copy + Default + Send + Sync + core::fmt::Debug
         let g = Self::pair_gradient_lanes(xi, &x, &r2.to_array(), &h.to_array());
         [S::from_array(g[0]), S::from_array(g[1]), S::from_array(g[2])]
     }
+    /// The factors of the gradient that depend on the smoothing length alone, for a pass
+    /// in which every pair has the same `h` ([`PairKernel::pair_gradient_simd_uniform`]
+    /// reads them instead of computing them for every chunk). The default keeps `h` only.
+    ///
+    /// Explained in [docs: benchmarks.md, One smoothing length](sph-docs:benchmarks.html#one-smoothing-length).
+    #[inline]
+    fn uniform_scale(h: f64) -> UniformScale {
+        UniformScale { h, inv_h: 1.0 / h, factor: 1.0 }
+    }
+    /// [`PairKernel::pair_gradient_simd`] with every lane's smoothing length `scale.h`, from
+    /// [`PairKernel::uniform_scale`]: the same bits. The radial kernels skip the division
+    /// and the power of `1/h` that each chunk computed (the default calls
+    /// `pair_gradient_simd`).
+    ///
+    /// Explained in [docs: benchmarks.md, One smoothing length](sph-docs:benchmarks.html#one-smoothing-length).
+    #[inline(always)]
+    fn pair_gradient_simd_uniform<S: F64x4>(xi: V, x_ij: &[S; 3], r2: S, scale: &UniformScale) -> [S; 3] {
+        Self::pair_gradient_simd(xi, x_ij, r2, S::splat(scale.h))
+    }
     /// Weight at separation `r` in the bulk around `x_i` (the `W(Δx)` of the shifting
     /// anti-clustering term).
     fn reference_value(xi: V, r: f64, h: f64) -> f64;
@@ -202,32 +221,72 @@ impl<V: Vector, K: Kernel> PairKernel<V> for K {
     }
     #[inline(always)]
     fn pair_gradient_simd<S: F64x4>(_xi: V, x_ij: &[S; 3], r2: S, h: S) -> [S; 3] {
-        // `gradient_factor` on four lanes: σ_d · h^-(d+2) · f'(q)/q, the same operations in
-        // the same order.
-        let inv_h = S::splat(1.0) / h;
-        let mut p = S::splat(1.0);
-        let (mut x, mut n) = (inv_h, V::DIM + 2);
-        loop {
-            if n & 1 == 1 {
-                p = p * x;
-            }
-            n >>= 1;
-            if n == 0 {
-                break;
-            }
-            x = x * x;
-        }
-        let f = S::splat(K::normalisation(V::DIM)) * p * K::shape_derivative_over_q_simd(r2.sqrt() * inv_h, V::DIM);
-        let mut g = [S::splat(0.0); 3];
-        for a in 0..V::DIM {
-            g[a] = x_ij[a] * f;
-        }
-        g
+        let (inv_h, factor) = radial_scale::<V, K, S>(h);
+        radial_gradient::<V, K, S>(x_ij, r2, inv_h, factor)
+    }
+    #[inline]
+    fn uniform_scale(h: f64) -> UniformScale {
+        // The lanes' own arithmetic on one value, so the factors have the bits each chunk
+        // computed.
+        let (inv_h, factor) =
+            radial_scale::<V, K, crate::terms::simd::Portable>(crate::terms::simd::Portable::splat(h));
+        UniformScale { h, inv_h: inv_h.to_array()[0], factor: factor.to_array()[0] }
+    }
+    #[inline(always)]
+    fn pair_gradient_simd_uniform<S: F64x4>(_xi: V, x_ij: &[S; 3], r2: S, scale: &UniformScale) -> [S; 3] {
+        radial_gradient::<V, K, S>(x_ij, r2, S::splat(scale.inv_h), S::splat(scale.factor))
     }
     #[inline(always)]
     fn reference_value(_xi: V, r: f64, h: f64) -> f64 {
         K::value::<V>(r, h)
     }
+}
+
+/// `1/h` and `σ_d h^-(d+2)` of a radial kernel on four lanes: the factors of `gradient_factor`
+/// that depend on `h` alone.
+#[inline(always)]
+fn radial_scale<V: Vector, K: Kernel, S: F64x4>(h: S) -> (S, S) {
+    let inv_h = S::splat(1.0) / h;
+    let mut p = S::splat(1.0);
+    let (mut x, mut n) = (inv_h, V::DIM + 2);
+    loop {
+        if n & 1 == 1 {
+            p = p * x;
+        }
+        n >>= 1;
+        if n == 0 {
+            break;
+        }
+        x = x * x;
+    }
+    (inv_h, S::splat(K::normalisation(V::DIM)) * p)
+}
+
+/// `gradient_factor` on four lanes, `σ_d h^-(d+2) · f'(q)/q` (the same operations in the same
+/// order), times `x_ij`; `factor = σ_d h^-(d+2)` from [`radial_scale`].
+#[inline(always)]
+fn radial_gradient<V: Vector, K: Kernel, S: F64x4>(x_ij: &[S; 3], r2: S, inv_h: S, factor: S) -> [S; 3] {
+    let f = factor * K::shape_derivative_over_q_simd(r2.sqrt() * inv_h, V::DIM);
+    let mut g = [S::splat(0.0); 3];
+    for a in 0..V::DIM {
+        g[a] = x_ij[a] * f;
+    }
+    g
+}
+
+/// The factors of a kernel gradient that depend on the smoothing length alone
+/// ([`PairKernel::uniform_scale`]): a pass over particles that all have one `h` computes
+/// them once.
+///
+/// Explained in [docs: benchmarks.md, One smoothing length](sph-docs:benchmarks.html#one-smoothing-length).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UniformScale {
+    /// The smoothing length.
+    pub h: f64,
+    /// `1/h`.
+    pub inv_h: f64,
+    /// The kernel's factor of `h` (`σ_d h^-(d+2)` for a radial kernel; 1 by default).
+    pub factor: f64,
 }
 
 /// The kernels shipped with the crate, for runtime selection in runners and reports.
