@@ -131,19 +131,6 @@ pub const RUN_PADDING: usize = 4;
 /// geometry can only add a cell (whose candidates the distance test rejects), never drop one.
 const TRIM_SLACK: f64 = 1e-9;
 
-/// `⌊x⌋` clamped to `[lo, hi]` (`|lo|, |hi| < 2^52`), as an integer: without the `floor`
-/// library call (baseline x86-64 has no rounding instruction, so `f64::floor` is a function
-/// call) and without the range checks of a saturating `as` cast (the value is clamped
-/// first, so the unchecked conversion is in range; NaN clamps to `lo`).
-#[inline(always)]
-fn floor_clamped(x: f64, lo: isize, hi: isize) -> isize {
-    let x = x.max(lo as f64).min(hi as f64);
-    // SAFETY: x is finite and within [lo, hi] (max/min return the non-NaN operand), which
-    // isize represents.
-    let t = unsafe { x.to_int_unchecked::<isize>() };
-    t - isize::from((t as f64) > x)
-}
-
 /// Particles per rayon job of the cell list's per-particle passes (bounding box, cells).
 /// Below it the build runs on one thread: at the 2D peer's 22,000 particles (fluid and
 /// ghosts) a build split over two threads took 0.34–0.44 ms against 0.25–0.37 ms on one
@@ -537,6 +524,11 @@ impl<V: Vector> CellGrid<V> {
             // trim's slack (TRIM_SLACK) absorbs, so no run with a candidate is dropped.
             cells * self.cell_size[a]
         };
+        // Squared gaps to the columns ox = −S..=S of a row (index ox + S).
+        let gx2: [f64; 2 * SUBDIVISION + 1] = core::array::from_fn(|k| {
+            let g = gap(0, k as isize - S);
+            g * g
+        });
         let span = |a: usize| -> (isize, isize) { if a < V::DIM { (-S, S) } else { (0, 0) } };
         let (z0, z1) = span(2);
         let (y0, y1) = span(1);
@@ -567,10 +559,15 @@ impl<V: Vector> CellGrid<V> {
                 if (oz < 0 || oz == 0 && oy < 0) && !wanted(cz, cy) {
                     continue;
                 }
-                // The chord of the sphere at this row, in x cells around xi's own.
-                let w = rest.sqrt() * self.inv_cell[0];
-                let ox0 = floor_clamped(t[0] - w, -S, S);
-                let ox1 = floor_clamped(t[0] + w, -S, S);
+                // The columns of this row within the sphere: those whose gap along x is
+                // within the chord, `gx² ≤ rest`. The gaps grow away from xi's own column,
+                // so each side's count is its reach (branch-free; no square root).
+                let (mut left, mut right) = (0, 0);
+                for o in 0..SUBDIVISION {
+                    left += isize::from(gx2[SUBDIVISION - 1 - o] <= rest);
+                    right += isize::from(gx2[SUBDIVISION + 1 + o] <= rest);
+                }
+                let (ox0, ox1) = (-left, right);
                 let row = (cz * self.dims[1] + cy) * nx;
                 let mut shift = V::zero();
                 if V::DIM > 1 {
