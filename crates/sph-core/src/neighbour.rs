@@ -127,6 +127,16 @@ pub const SUBDIVISION: usize = 2;
 /// Explained in [docs: neighbours.md §3](sph-docs:neighbours.html#3-storage-and-speed).
 pub const RUN_PADDING: usize = 4;
 
+/// One target's view of the stencil: its cell, its position within the cell (cell units),
+/// the squared gaps to the columns of a row, and the trim radius.
+struct Stencil {
+    c: [usize; 3],
+    t: [f64; 3],
+    gx2: [f64; 2 * SUBDIVISION + 1],
+    r: f64,
+    r2: f64,
+}
+
 /// Relative slack on the radius when trimming the stencil, so that rounding in the cell
 /// geometry can only add a cell (whose candidates the distance test rejects), never drop one.
 const TRIM_SLACK: f64 = 1e-9;
@@ -501,10 +511,9 @@ impl<V: Vector> CellGrid<V> {
     }
 
     #[inline(always)]
-    fn walk_stencil(&self, xi: V, behind: impl Fn(usize, usize) -> bool, mut f: impl FnMut(usize, usize, V)) {
+    fn walk_stencil(&self, xi: V, behind: impl Fn(usize, usize) -> bool, f: impl FnMut(usize, usize, V)) {
         const S: isize = SUBDIVISION as isize;
         let r = self.radius * (1.0 + TRIM_SLACK);
-        let r2 = r * r;
         // Own cell and the position within it (in cell units, clamped to the cell so that a
         // point outside the grid sees gaps no larger than the true ones).
         let mut c = [0usize; 3];
@@ -514,27 +523,58 @@ impl<V: Vector> CellGrid<V> {
             let u = (xi.get(a) - self.origin[a]) * self.inv_cell[a];
             t[a] = (u - c[a] as f64).clamp(0.0, 1.0);
         }
-        // Distance from xi to the cells at offset `o` along axis `a` (0 for its own).
-        let gap = |a: usize, o: isize| -> f64 {
-            if o == 0 {
-                return 0.0; // (also the axes beyond V::DIM, whose inv_cell is 0)
-            }
-            let cells = if o > 0 { o as f64 - t[a] } else { (-o - 1) as f64 + t[a] };
-            // A product, not a division: the gap may be an ulp off the quotient, which the
-            // trim's slack (TRIM_SLACK) absorbs, so no run with a candidate is dropped.
-            cells * self.cell_size[a]
-        };
+        let mut st = Stencil { c, t, gx2: [0.0; 2 * SUBDIVISION + 1], r, r2: r * r };
         // Squared gaps to the columns ox = −S..=S of a row (index ox + S).
-        let gx2: [f64; 2 * SUBDIVISION + 1] = core::array::from_fn(|k| {
-            let g = gap(0, k as isize - S);
+        st.gx2 = core::array::from_fn(|k| {
+            let g = self.gap(&st, 0, k as isize - S);
             g * g
         });
+        // Most targets lie at least the stencil's reach inside a grid with no periodic axis:
+        // their rows need no wrap or bounds logic (the same runs, with less work).
+        let interior = !self.periodic.iter().any(|&p| p)
+            && (0..V::DIM).all(|a| c[a] >= SUBDIVISION && c[a] + SUBDIVISION < self.dims[a]);
+        if interior {
+            self.walk_rows::<true>(&st, behind, f);
+        } else {
+            self.walk_rows::<false>(&st, behind, f);
+        }
+    }
+
+    /// Distance from the stencil's point to the cells at offset `o` along axis `a` (0 for
+    /// its own).
+    #[inline(always)]
+    fn gap(&self, st: &Stencil, a: usize, o: isize) -> f64 {
+        if o == 0 {
+            return 0.0; // (also the axes beyond V::DIM, whose inv_cell is 0)
+        }
+        let t = st.t[a];
+        let cells = if o > 0 { o as f64 - t } else { (-o - 1) as f64 + t };
+        // A product, not a division: the gap may be an ulp off the quotient, which the
+        // trim's slack (TRIM_SLACK) absorbs, so no run with a candidate is dropped.
+        cells * self.cell_size[a]
+    }
+
+    /// The rows of [`CellGrid::walk_stencil`]; `INTERIOR`: every cell of the stencil is in
+    /// the grid and no axis is periodic (checked by the caller), so no row wraps or is cut
+    /// by the grid's edge.
+    #[inline(always)]
+    fn walk_rows<const INTERIOR: bool>(
+        &self,
+        st: &Stencil,
+        behind: impl Fn(usize, usize) -> bool,
+        mut f: impl FnMut(usize, usize, V),
+    ) {
+        const S: isize = SUBDIVISION as isize;
+        let (c, r, r2) = (st.c, st.r, st.r2);
+        let cell = |a: usize, o: isize| -> Option<(usize, f64)> {
+            if INTERIOR { Some(((c[a] as isize + o) as usize, 0.0)) } else { self.neighbour_cell(a, c[a], o) }
+        };
         let span = |a: usize| -> (isize, isize) { if a < V::DIM { (-S, S) } else { (0, 0) } };
         let (z0, z1) = span(2);
         let (y0, y1) = span(1);
         let nx = self.dims[0];
         let cx = c[0];
-        let periodic = self.periodic.iter().any(|&p| p);
+        let periodic = !INTERIOR && self.periodic.iter().any(|&p| p);
         // Whether the row of cells (cz, cy) before xi's own is wanted, from its untrimmed
         // cells' entries (`get`, not indexing: for `for_each_range` the test is dead code).
         let wanted = |cz: usize, cy: usize| {
@@ -544,18 +584,18 @@ impl<V: Vector> CellGrid<V> {
             periodic || behind(entry(a), entry(b))
         };
         for oz in z0..=z1 {
-            let gz = gap(2, oz);
+            let gz = self.gap(st, 2, oz);
             if gz > r {
                 continue;
             }
-            let Some((cz, sz)) = self.neighbour_cell(2, c[2], oz) else { continue };
+            let Some((cz, sz)) = cell(2, oz) else { continue };
             for oy in y0..=y1 {
-                let gy = gap(1, oy);
+                let gy = self.gap(st, 1, oy);
                 let rest = r2 - gz * gz - gy * gy;
                 if rest < 0.0 {
                     continue;
                 }
-                let Some((cy, sy)) = self.neighbour_cell(1, c[1], oy) else { continue };
+                let Some((cy, sy)) = cell(1, oy) else { continue };
                 if (oz < 0 || oz == 0 && oy < 0) && !wanted(cz, cy) {
                     continue;
                 }
@@ -564,8 +604,8 @@ impl<V: Vector> CellGrid<V> {
                 // so each side's count is its reach (branch-free; no square root).
                 let (mut left, mut right) = (0, 0);
                 for o in 0..SUBDIVISION {
-                    left += isize::from(gx2[SUBDIVISION - 1 - o] <= rest);
-                    right += isize::from(gx2[SUBDIVISION + 1 + o] <= rest);
+                    left += isize::from(st.gx2[SUBDIVISION - 1 - o] <= rest);
+                    right += isize::from(st.gx2[SUBDIVISION + 1 + o] <= rest);
                 }
                 let (ox0, ox1) = (-left, right);
                 let row = (cz * self.dims[1] + cy) * nx;
@@ -577,7 +617,11 @@ impl<V: Vector> CellGrid<V> {
                     shift.set(2, sz);
                 }
                 let (a, b) = (cx as isize + ox0, cx as isize + ox1);
-                if a >= 0 && b < nx as isize || !self.periodic[0] {
+                if INTERIOR {
+                    // Within the grid: a ≥ 0 and b < nx.
+                    let (a, b) = (row + a as usize, row + b as usize + 1);
+                    f(self.cell_start[a] as usize, self.cell_start[b] as usize, shift);
+                } else if a >= 0 && b < nx as isize || !self.periodic[0] {
                     // Contiguous along x: one range (clamped to the grid when not periodic).
                     let a = a.max(0) as usize;
                     let b = b.min(nx as isize - 1);
