@@ -148,10 +148,18 @@ const TRIM_SLACK: f64 = 1e-9;
 /// --threads 2`, the neighbours phase, with 8192 here and below).
 const BUILD_CHUNK: usize = 1 << 16;
 
+/// Particles per job of the build's per-particle passes over `n`: all of them below
+/// [`BUILD_CHUNK`], else an equal share per thread (chunks of `BUILD_CHUNK` left 10^5
+/// particles split 65:35 on two threads). Each pass is exact in any split (a minimum and a
+/// maximum, a cell per particle), so the share may follow the thread count.
+fn build_chunk(n: usize) -> usize {
+    if n <= BUILD_CHUNK { n.max(1) } else { n.div_ceil(rayon::current_num_threads().max(1)) }
+}
+
 /// Bounding box of `x` (NaN components are ignored, as `f64::min` would; an infinite one
 /// makes the box infinite). A compare-and-select per component, which packs, where
-/// `f64::min`'s NaN rule costs a compare and a blend more; chunks of [`BUILD_CHUNK`] in
-/// parallel, combined in order.
+/// `f64::min`'s NaN rule costs a compare and a blend more; in parallel above [`BUILD_CHUNK`]
+/// ([`build_chunk`]).
 fn bounding_box<V: Vector>(x: &[V]) -> ([f64; 3], [f64; 3]) {
     let chunk_box = |xs: &[V]| {
         // Four running boxes, one per lane: a single one is a chain of dependent selects
@@ -184,7 +192,7 @@ fn bounding_box<V: Vector>(x: &[V]) -> ([f64; 3], [f64; 3]) {
     if x.len() <= BUILD_CHUNK {
         return chunk_box(x);
     }
-    x.par_chunks(BUILD_CHUNK).map(chunk_box).reduce(|| ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]), merge)
+    x.par_chunks(build_chunk(x.len())).map(chunk_box).reduce(|| ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]), merge)
 }
 
 /// Below this many particles the counting sort runs as one part (thread start-up and the
@@ -371,7 +379,8 @@ impl<V: Vector> CellGrid<V> {
         self.cell_of.resize(n, 0);
         let mut cell_of = core::mem::take(&mut self.cell_of);
         let grid = &*self;
-        cell_of.par_chunks_mut(BUILD_CHUNK).zip(x.par_chunks(BUILD_CHUNK)).for_each(|(cs, ps)| {
+        let chunk = build_chunk(n);
+        cell_of.par_chunks_mut(chunk).zip(x.par_chunks(chunk)).for_each(|(cs, ps)| {
             for (c, p) in cs.iter_mut().zip(ps) {
                 *c = grid.cell_index(*p) as u32;
             }
