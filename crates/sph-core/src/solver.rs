@@ -429,8 +429,23 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         self.ghosts.generate(self.time, &mut self.particles)?;
         self.times.ghosts += lap(&mut clock);
         let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
-        self.grid.build(&self.particles.x, K::CUTOFF * h_max, &self.config.domain)?;
-        self.times.neighbours += lap(&mut clock);
+        if T::INTEGRATES_DENSITY {
+            // The densities are the integrated ones (the ghosts carry theirs), so the
+            // equation of state needs no cell list: it runs beside the build, on another
+            // worker when there is one (2D peer on 2 threads: it took 0.08 ms a step after
+            // the build). Element-wise, so the same bits.
+            let (grid, p, inv) = (&mut self.grid, &mut self.particles, &mut self.scratch.inv_rho);
+            let (domain, eos) = (&self.config.domain, self.eos);
+            let (built, ()) = rayon::join(
+                || grid.build(&p.x, K::CUTOFF * h_max, domain),
+                || step_phases::equation_of_state(eos, (&p.rho, &p.u), (&mut p.p, &mut p.c), inv),
+            );
+            built?;
+            self.times.neighbours += lap(&mut clock);
+        } else {
+            self.grid.build(&self.particles.x, K::CUTOFF * h_max, &self.config.domain)?;
+            self.times.neighbours += lap(&mut clock);
+        }
 
         if !T::INTEGRATES_DENSITY {
             let mut rho = core::mem::take(&mut self.scratch.rho_tmp);
@@ -443,8 +458,9 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
             self.times.ghosts += lap(&mut clock);
         }
 
-        // Equation of state for fluid and ghosts, and the inverse densities of the pair pass.
-        {
+        // Equation of state for fluid and ghosts, and the inverse densities of the pair pass
+        // (beside the cell-list build above when the density is integrated).
+        if !T::INTEGRATES_DENSITY {
             let p = &mut self.particles;
             let fields = ((&p.rho[..], &p.u[..]), (&mut p.p[..], &mut p.c[..]));
             step_phases::equation_of_state(self.eos, fields.0, fields.1, &mut self.scratch.inv_rho);
