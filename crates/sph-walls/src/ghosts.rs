@@ -575,7 +575,9 @@ impl<V: Vector> Walls<V> {
         for j in range {
             let x = particles.x[j];
             for b in &self.boxes {
-                let inside = (0..V::DIM).all(|a| x.get(a) >= b.lo.get(a) && x.get(a) <= b.hi.get(a));
+                // Every comparison, not the first that fails: which one fails depends on where
+                // the particle is, so a short-circuit is a branch the predictor misses.
+                let inside = (0..V::DIM).fold(true, |ok, a| ok & (x.get(a) >= b.lo.get(a)) & (x.get(a) <= b.hi.get(a)));
                 if inside
                     && let Some(c) =
                         self.contact(particles, b.body as usize, b.wall as usize, j, h_max, &mut chunk.stats)
