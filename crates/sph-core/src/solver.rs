@@ -428,7 +428,9 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         self.times.other += lap(&mut clock);
         self.ghosts.generate(self.time, &mut self.particles)?;
         self.times.ghosts += lap(&mut clock);
-        let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
+        // One scan of the lengths gives both the pair pass's shortcut and the search radius.
+        let uniform_h = uniform_smoothing(&self.particles.h);
+        let h_max = uniform_h.unwrap_or_else(|| largest(&self.particles.h));
         if T::INTEGRATES_DENSITY {
             // The densities are the integrated ones (the ghosts carry theirs), so the
             // equation of state needs no cell list: it runs beside the build, on another
@@ -497,7 +499,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         // The body force is added as each target's sum is stored (no second pass over the rates).
         let once = T::TWO_SIDED && K::ANTISYMMETRIC && self.config.pair_pass == PairPass::Auto;
         let scratch = if once { Some(&mut self.scratch.once) } else { None };
-        pair_pass::<V, K, T>(&nb, &fields, self.terms, g, scratch, &mut self.rates);
+        pair_pass::<V, K, T>(&nb, &fields, self.terms, g, (scratch, uniform_h), &mut self.rates);
         self.rates_valid = true;
         self.times.pairs += lap(&mut clock);
         self.times.evaluations += 1;
@@ -626,7 +628,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
     fn resort(&mut self) -> Result<()> {
         let nf = self.particles.n_fluid();
         self.particles.clear_ghosts();
-        let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
+        let h_max = uniform_smoothing(&self.particles.h).unwrap_or_else(|| largest(&self.particles.h));
         self.grid.build(&self.particles.x, K::CUTOFF * h_max, &self.config.domain)?;
         let s = &mut self.scratch;
         s.perm.clear();
@@ -673,7 +675,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         if self.config.integrator != Integrator::Leapfrog {
             self.particles.clear_ghosts();
             self.ghosts.generate(self.time, &mut self.particles)?;
-            let h_max = self.particles.h.iter().fold(0.0f64, |a, &b| a.max(b));
+            let h_max = uniform_smoothing(&self.particles.h).unwrap_or_else(|| largest(&self.particles.h));
             self.grid.build(&self.particles.x, K::CUTOFF * h_max, &self.config.domain)?;
         }
         let dom = self.config.domain;
@@ -777,7 +779,7 @@ fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
     fields: &Fields<'_, V>,
     terms: T,
     body_force: Option<V>,
-    once: Option<&mut PairsOnceScratch<V>>,
+    (once, uniform_h): (Option<&mut PairsOnceScratch<V>>, Option<f64>),
     rates: &mut [Rate<V>],
 ) {
     // The lanes read the neighbours' fields unchecked (`TermPass::pair`): every neighbour
@@ -789,11 +791,9 @@ fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
         .chain([fields.p.len(), fields.c.len(), fields.kind.len(), nb.h.len(), nb.x.len()])
         .all(|len| len >= n);
     assert!(sized && rates.len() <= n, "pair pass: the fields must cover the cell list's {n} particles");
-    let uniform = UNIFORM_ALLOWED
-        .load(core::sync::atomic::Ordering::Relaxed)
-        .then(|| uniform_smoothing(&nb.h[..n]))
-        .flatten()
-        .map(K::uniform_scale);
+    // `uniform_h`: `uniform_smoothing` of every particle's length (the caller's scan).
+    let uniform =
+        uniform_h.filter(|_| UNIFORM_ALLOWED.load(core::sync::atomic::Ordering::Relaxed)).map(K::uniform_scale);
     let pass = TermPass::<V, K, T> { fields, terms, uniform, _kernel: core::marker::PhantomData };
     let add_body_force = |mut r: Rate<V>| {
         if let Some(g) = body_force {
@@ -830,6 +830,22 @@ static UNIFORM_ALLOWED: core::sync::atomic::AtomicBool = core::sync::atomic::Ato
 /// Explained in [docs: benchmarks.md, One smoothing length](sph-docs:benchmarks.html#one-smoothing-length).
 pub fn allow_uniform_smoothing(allowed: bool) {
     UNIFORM_ALLOWED.store(allowed, core::sync::atomic::Ordering::Relaxed);
+}
+
+/// The largest of `h` (0 for none), four running maxima: one is a chain of dependent
+/// compares.
+fn largest(h: &[f64]) -> f64 {
+    let (chunks, tail) = h.as_chunks::<4>();
+    let mut m = [0.0f64; 4];
+    for c in chunks {
+        for l in 0..4 {
+            m[l] = m[l].max(c[l]);
+        }
+    }
+    for (l, t) in tail.iter().enumerate() {
+        m[l] = m[l].max(*t);
+    }
+    m[0].max(m[1]).max(m[2].max(m[3]))
 }
 
 /// The smoothing length of every particle in `h` when they are all the same one (bit for
@@ -953,7 +969,23 @@ pub fn total_force<V: Vector>(particles: &Particles<V>, rates: &[Rate<V>]) -> V 
 
 #[cfg(test)]
 mod tests {
-    use super::uniform_smoothing;
+    use super::{largest, uniform_smoothing};
+
+    /// The four running maxima give the fold's maximum (ragged tail, NaN ignored, 0 for none).
+    #[test]
+    fn largest_is_the_folded_maximum() {
+        assert_eq!(largest(&[]), 0.0);
+        for n in 1..11 {
+            for k in 0..n {
+                let mut h: Vec<f64> = (0..n).map(|j| 0.1 + 0.01 * j as f64 % 0.03).collect();
+                h[k] = 7.0;
+                if n > 2 {
+                    h[(k + 1) % n] = f64::NAN;
+                }
+                assert_eq!(largest(&h), 7.0, "the largest at {k} of {n}");
+            }
+        }
+    }
 
     /// Regression guard for the four-at-a-time scan: a length that differs anywhere, the
     /// ragged tail included, or one that is not a positive finite number, turns the
