@@ -519,7 +519,7 @@ impl<V: Vector> CellGrid<V> {
     /// filters it by distance in blocks without branches.
     #[inline(always)]
     pub fn for_each_range(&self, xi: V, f: impl FnMut(usize, usize, V)) {
-        self.walk_stencil(xi, |_, _| true, f);
+        self.walk_stencil::<false>(xi, |_, _| true, f);
     }
 
     /// As [`CellGrid::for_each_range`], but each row before `xi`'s own (lower z, or the same
@@ -530,11 +530,21 @@ impl<V: Vector> CellGrid<V> {
     /// row is trimmed. With a periodic axis every row is visited.
     #[inline(always)]
     pub fn for_each_range_ahead(&self, xi: V, behind: impl Fn(usize, usize) -> bool, f: impl FnMut(usize, usize, V)) {
-        self.walk_stencil(xi, behind, f);
+        self.walk_stencil::<true>(xi, behind, f);
     }
 
     #[inline(always)]
-    fn walk_stencil(&self, xi: V, behind: impl Fn(usize, usize) -> bool, f: impl FnMut(usize, usize, V)) {
+    /// `INTERIOR_COPY`: whether to walk interior targets with the copy that has no wrap or
+    /// bounds logic. Only the lane passes' candidate runs (`for_each_range_ahead`, through
+    /// `Runs::collect`) ask for it: the walk is inlined into each of its callers, and a
+    /// second copy in every scalar gather as well made the test binaries' build 26% longer
+    /// (sph-core's, 130 → 162 s) for passes whose stencil walk is not their cost.
+    fn walk_stencil<const INTERIOR_COPY: bool>(
+        &self,
+        xi: V,
+        behind: impl Fn(usize, usize) -> bool,
+        f: impl FnMut(usize, usize, V),
+    ) {
         const S: isize = SUBDIVISION as isize;
         let r = self.radius * (1.0 + TRIM_SLACK);
         // Own cell and the position within it (in cell units, clamped to the cell so that a
@@ -556,7 +566,7 @@ impl<V: Vector> CellGrid<V> {
         // their rows need no wrap or bounds logic (the same runs, with less work).
         let interior = !self.periodic.iter().any(|&p| p)
             && (0..V::DIM).all(|a| c[a] >= SUBDIVISION && c[a] + SUBDIVISION < self.dims[a]);
-        if interior {
+        if INTERIOR_COPY && interior {
             self.walk_rows::<true>(&st, behind, f);
         } else {
             self.walk_rows::<false>(&st, behind, f);
