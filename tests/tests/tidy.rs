@@ -202,3 +202,21 @@ fn no_control_characters_or_swallowed_tex_escapes() {
     }
     assert!(bad.is_empty(), "{bad:#?}");
 }
+
+/// Regression guard for the 9-minute test build (2026-12-18): the pair pass chose the
+/// once-pass by a run-time `match`, so every scene compiled it, two AVX copies of it, even
+/// where the kernel (the ring kernel) or the terms (one-sided) rule it out; the sph-axisym
+/// conservation test binary took 533 s to build, and 3 s once the choice was a constant.
+/// The call must stay under the constant condition that codegen folds.
+#[test]
+fn the_once_pass_is_compiled_only_where_it_can_run() {
+    let solver = std::fs::read_to_string(workspace_root().join("crates/sph-core/src/solver.rs")).unwrap();
+    let guard = "if const { K::ANTISYMMETRIC && T::TWO_SIDED }\n        && let Some(scratch) = once\n    {";
+    let call = "pairs_once(nb,";
+    let (at_guard, at_call) = (solver.find(guard), solver.find(call));
+    assert!(
+        matches!((at_guard, at_call), (Some(g), Some(c)) if g < c && !solver[g..c].contains("\n    }\n")),
+        "solver.rs: the call `{call}` must sit inside `{guard}` (found the guard at {at_guard:?}, the call at {at_call:?})"
+    );
+    assert_eq!(solver.matches(call).count(), 1, "solver.rs: one call of the once-pass");
+}

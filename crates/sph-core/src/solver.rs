@@ -801,13 +801,16 @@ fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
         }
         r
     };
-    match once {
-        Some(scratch) => pairs_once(nb, K::CUTOFF, scratch, &pass, rates, add_body_force),
-        None => {
-            let finish = |acc: RateLanes| add_body_force(acc.sum::<V>());
-            gather_lanes(nb, K::CUTOFF, rates, |_| RateLanes::default(), &pass, finish);
-        }
+    // A constant condition, so that a scene whose kernel or terms rule out the once-pass
+    // does not compile it: codegen skips the dead arm and everything only it calls (the two
+    // copies of the once-pass in a ring-kernel test binary had made it a 9-minute build).
+    if const { K::ANTISYMMETRIC && T::TWO_SIDED }
+        && let Some(scratch) = once
+    {
+        return pairs_once(nb, K::CUTOFF, scratch, &pass, rates, add_body_force);
     }
+    let finish = |acc: RateLanes| add_body_force(acc.sum::<V>());
+    gather_lanes(nb, K::CUTOFF, rates, |_| RateLanes::default(), &pass, finish);
 }
 
 /// The pair of the pair pass: kernel gradients and velocity differences of the lanes, then
