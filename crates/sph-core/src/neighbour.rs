@@ -533,12 +533,12 @@ impl<V: Vector> CellGrid<V> {
         self.walk_stencil::<true>(xi, behind, f);
     }
 
-    #[inline(always)]
     /// `INTERIOR_COPY`: whether to walk interior targets with the copy that has no wrap or
     /// bounds logic. Only the lane passes' candidate runs (`for_each_range_ahead`, through
     /// `Runs::collect`) ask for it: the walk is inlined into each of its callers, and a
     /// second copy in every scalar gather as well made the test binaries' build 26% longer
     /// (sph-core's, 130 → 162 s) for passes whose stencil walk is not their cost.
+    #[inline(always)]
     fn walk_stencil<const INTERIOR_COPY: bool>(
         &self,
         xi: V,

@@ -497,8 +497,9 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         let g = self.config.body_force;
         self.rates.resize(nf, Rate::default());
         // The body force is added as each target's sum is stored (no second pass over the rates).
-        let once = T::TWO_SIDED && K::ANTISYMMETRIC && self.config.pair_pass == PairPass::Auto;
-        let scratch = if once { Some(&mut self.scratch.once) } else { None };
+        // The once-pass where the configuration allows it (`pair_pass` takes it only where
+        // the kernel and the terms allow it too).
+        let scratch = (self.config.pair_pass == PairPass::Auto).then_some(&mut self.scratch.once);
         pair_pass::<V, K, T>(&nb, &fields, self.terms, g, (scratch, uniform_h), &mut self.rates);
         self.rates_valid = true;
         self.times.pairs += lap(&mut clock);
@@ -768,8 +769,9 @@ fn gradients_and_stress<V: Vector, K: PairKernel<V>>(
 }
 
 /// The pair pass of the terms: `rates[i] = Σ_j terms(i, j)` (plus the body force on `dv`)
-/// over the fluid targets; with `once` scratch, each pair of fluid particles once
-/// ([`crate::pairs_once`]), else from both sides.
+/// over the fluid targets; with `once` scratch, an antisymmetric kernel gradient and
+/// two-sided terms, each pair of fluid particles once ([`crate::pairs_once`]), else from
+/// both sides.
 ///
 /// Not inlined into [`Solver::evaluate`], so that profiles (callgrind) show it as one
 /// function: the cost of one call per evaluation is nothing next to the pass.
@@ -801,9 +803,10 @@ fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
         }
         r
     };
-    // A constant condition, so that a scene whose kernel or terms rule out the once-pass
-    // does not compile it: codegen skips the dead arm and everything only it calls (the two
-    // copies of the once-pass in a ring-kernel test binary had made it a 9-minute build).
+    // The once-pass needs an antisymmetric kernel gradient and two-sided terms. That is a
+    // constant condition, so a scene whose kernel or terms rule it out does not compile it:
+    // codegen skips the dead arm and everything only it calls (the two copies of the
+    // once-pass in a ring-kernel test binary had made it a 9-minute build).
     if const { K::ANTISYMMETRIC && T::TWO_SIDED }
         && let Some(scratch) = once
     {
