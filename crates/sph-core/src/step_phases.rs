@@ -327,7 +327,7 @@ fn mirror_start<V: Vector>(dom: &Domain, x: V, x0: &mut V, v0: &mut V) {
 pub(crate) fn shift_particles<V: Vector, K: PairKernel<V>>(
     grid: &CellGrid<V>,
     p: &mut Particles<V>,
-    acc_buf: &mut Vec<ShiftAcc<V>>,
+    scratch: &mut ShiftScratch<V>,
     (s, dt, u_max): (ParticleShifting, f64, f64),
     dom: &Domain,
     density: bool,
@@ -336,21 +336,33 @@ pub(crate) fn shift_particles<V: Vector, K: PairKernel<V>>(
     let need_l = s.free_surface.is_some() || s.correct_fields;
     let correct = s.correct_fields;
     let cont = density;
+    let ShiftScratch { acc: acc_buf, volume } = scratch;
     {
         let p = &*p;
+        // The neighbours' volumes m/ρ once a particle (fluid and ghosts), not a division a
+        // pair: the same quotients, so the same bits.
+        volume.clear();
+        volume.extend(p.m.iter().zip(&p.rho).map(|(m, rho)| m / rho));
+        let volume = &volume[..];
         let nb = Neighbourhood { grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
         acc_buf.resize(nf, ShiftAcc::zero());
+        // W(Δx) at target i's own smoothing length, once a target: a pair whose h_ij is h_i
+        // (every pair of a scene with one smoothing length, where ½(h + h) = h exactly) reads
+        // it instead of evaluating the kernel again (same arguments, same bits).
+        let reference = |i: usize, h: f64| K::reference_value(p.x[i], s.dx_over_h * h, h);
         gather(
             &nb,
             K::CUTOFF,
             &mut acc_buf[..],
-            |_| ShiftAcc::zero(),
+            |i| ShiftAcc { w_ref: reference(i, p.h[i]), ..ShiftAcc::zero() },
             |i, n, acc: &mut ShiftAcc<V>| {
                 let xi = p.x[i];
-                let w = K::pair_value(xi, n.x_ij, n.r2, n.h) / K::reference_value(xi, s.dx_over_h * n.h, n.h);
-                let vj = p.m[n.j] / p.rho[n.j];
+                let w_ref = if n.h == p.h[i] { acc.w_ref } else { reference(i, n.h) };
+                let w = K::pair_value(xi, n.x_ij, n.r2, n.h) / w_ref;
+                // (`j` is a particle of the cell list, which covers the set `volume` does.)
+                let vj = volume[n.j];
                 let g = K::pair_gradient(xi, n.x_ij, n.r2, n.h) * vj;
-                acc.grad_c += g * (1.0 + s.r * w.powi(s.n));
+                acc.grad_c += g * (1.0 + s.r * powi(w, s.n));
                 if need_l {
                     acc.l += (-n.x_ij).outer(g);
                 }
@@ -402,18 +414,35 @@ pub(crate) fn shift_particles<V: Vector, K: PairKernel<V>>(
     }
 }
 
-/// Per-particle sums of the shifting pass.
+/// `x^n` by repeated squaring, the steps of the runtime library's `powi` (`__powidf2`, which
+/// `f64::powi` calls for an exponent known only at run time), so the same bits, inlined: the
+/// call was 3% of a Taylor–Green step (the anti-clustering power of every shifting pair).
+#[inline(always)]
+fn powi(x: f64, n: i32) -> f64 {
+    let r = crate::kernel::powi_by_squaring(x, n.unsigned_abs() as usize);
+    if n < 0 { 1.0 / r } else { r }
+}
+
+/// Caller-owned scratch of the shifting pass: the per-particle sums and the volumes.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ShiftScratch<V: Vector> {
+    acc: Vec<ShiftAcc<V>>,
+    volume: Vec<f64>,
+}
+
+/// Per-particle sums of the shifting pass (and the target's `W(Δx)`).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct ShiftAcc<V: Vector> {
     grad_c: V,
     l: V::Matrix,
     grad_v: V::Matrix,
     grad_rho: V,
+    w_ref: f64,
 }
 
 impl<V: Vector> ShiftAcc<V> {
     fn zero() -> Self {
-        Self { grad_c: V::zero(), l: V::Matrix::zero(), grad_v: V::Matrix::zero(), grad_rho: V::zero() }
+        Self { grad_c: V::zero(), l: V::Matrix::zero(), grad_v: V::Matrix::zero(), grad_rho: V::zero(), w_ref: 0.0 }
     }
 }
 
@@ -586,11 +615,24 @@ impl ChunkHealth {
 
 #[cfg(test)]
 mod tests {
-    use super::{Criteria, stable_dt};
+    use super::{Criteria, powi, stable_dt};
     use crate::particles::{ParticleInit, Particles};
     use crate::solver::TimeStepControl;
     use crate::terms::Rate;
     use glam::DVec2;
+
+    /// The shifting pass's inlined power is the library's `powi` bit for bit, for negative
+    /// exponents as well (the anti-clustering exponent is a public field).
+    #[test]
+    fn inlined_powi_is_the_library_powi() {
+        let mut x = 1.0e-3_f64;
+        while x < 1.0e3 {
+            for n in -9..=9 {
+                assert_eq!(powi(x, n).to_bits(), x.powi(n).to_bits(), "{x}^{n}");
+            }
+            x *= 1.37;
+        }
+    }
 
     /// Regression guard for the packed criteria (four lanes, and one square root a chunk for
     /// the force criterion): the step is bit for bit the smallest of every particle's
