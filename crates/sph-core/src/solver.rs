@@ -681,13 +681,14 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         }
         let dom = self.config.domain;
         let density = T::INTEGRATES_DENSITY;
+        let uniform_h = uniform_smoothing(&self.particles.h);
         step_phases::shift_particles::<V, K>(
             &self.grid,
             &mut self.particles,
             &mut self.scratch.shift,
             (s, dt, u_max),
             &dom,
-            density,
+            (density, uniform_h),
         );
         self.particles.clear_ghosts();
         self.rates_valid = false;

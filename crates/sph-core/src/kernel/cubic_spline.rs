@@ -46,6 +46,15 @@ impl Kernel for CubicSpline {
     }
 
     #[inline(always)]
+    fn shape_simd<S: F64x4>(q: S, _dim: usize) -> S {
+        // `shape`'s pieces in its operations, both computed and selected.
+        let inner = S::splat(1.0) - S::splat(1.5) * q * q + S::splat(0.75) * q * q * q;
+        let t = S::splat(2.0) - q;
+        let outer = S::splat(0.25) * t * t * t;
+        q.lt(S::splat(1.0)).select(inner, q.lt(S::splat(2.0)).select(outer, S::splat(0.0)))
+    }
+
+    #[inline(always)]
     fn shape_derivative_over_q_simd<S: F64x4>(q: S, _dim: usize) -> S {
         // `shape_derivative(q)/q` for q > 0 (the default `shape_derivative_over_q`), both
         // pieces computed and selected.

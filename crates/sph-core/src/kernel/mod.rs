@@ -90,6 +90,14 @@ pub trait Kernel: Copy + Default + Send + Sync + core::fmt::Debug + 'static {
         S::from_array(q.to_array().map(|q| Self::shape_derivative_over_q(q, dim)))
     }
 
+    /// [`Kernel::shape`] on four lanes ([`F64x4`]), for the packed shifting pass. The default
+    /// runs it lane by lane; the polynomial kernels override it with packed operations that
+    /// give each lane the same bits (test `packed_shapes_are_the_scalar_ones`).
+    #[inline(always)]
+    fn shape_simd<S: F64x4>(q: S, dim: usize) -> S {
+        S::from_array(q.to_array().map(|q| Self::shape(q, dim)))
+    }
+
     /// Kernel gradient with respect to particle i: `∇_i W(|x_ij|, h)`, `x_ij = x_i − x_j`.
     #[inline(always)]
     fn gradient<V: Vector>(x_ij: V, h: f64) -> V {
@@ -195,6 +203,22 @@ pub trait PairKernel<V: Vector>: Copy + Default + Send + Sync + core::fmt::Debug
     /// Weight at separation `r` in the bulk around `x_i` (the `W(Δx)` of the shifting
     /// anti-clustering term).
     fn reference_value(xi: V, r: f64, h: f64) -> f64;
+    /// [`PairKernel::pair_value`] on [`F64x4`] lanes, for the packed shifting pass. The
+    /// default calls it lane by lane; the radial kernels use packed operations (same bits,
+    /// test `packed_pair_values_are_the_scalar_ones`).
+    ///
+    /// Derivation: [docs: shifting.md](sph-docs:shifting.html).
+    #[inline(always)]
+    fn pair_value_simd<S: F64x4>(xi: V, x_ij: &[S; 3], r2: S, h: S) -> S {
+        let (x, r2, h) = ([x_ij[0].to_array(), x_ij[1].to_array(), x_ij[2].to_array()], r2.to_array(), h.to_array());
+        S::from_array(core::array::from_fn(|l| {
+            let mut d = V::zero();
+            for a in 0..V::DIM {
+                d.set(a, x[a][l]);
+            }
+            Self::pair_value(xi, d, r2[l], h[l])
+        }))
+    }
 }
 
 impl<V: Vector, K: Kernel> PairKernel<V> for K {
@@ -239,6 +263,24 @@ impl<V: Vector, K: Kernel> PairKernel<V> for K {
     #[inline(always)]
     fn reference_value(_xi: V, r: f64, h: f64) -> f64 {
         K::value::<V>(r, h)
+    }
+    #[inline(always)]
+    fn pair_value_simd<S: F64x4>(_xi: V, _x_ij: &[S; 3], r2: S, h: S) -> S {
+        // `Kernel::value`'s operations in its order: σ_d h^-d f(r/h).
+        let inv_h = S::splat(1.0) / h;
+        let mut p = S::splat(1.0);
+        let (mut x, mut n) = (inv_h, V::DIM);
+        loop {
+            if n & 1 == 1 {
+                p = p * x;
+            }
+            n >>= 1;
+            if n == 0 {
+                break;
+            }
+            x = x * x;
+        }
+        S::splat(K::normalisation(V::DIM)) * p * K::shape_simd(r2.sqrt() * inv_h, V::DIM)
     }
 }
 
@@ -420,6 +462,65 @@ mod tests {
             }
             x *= 1.37;
         }
+    }
+
+    /// The packed shape of every kernel gives each lane the bits of the scalar one, in every
+    /// dimension, on both sides of every piece boundary and past the support.
+    #[test]
+    fn packed_shapes_are_the_scalar_ones() {
+        use crate::terms::simd::{F64x4, Portable};
+        fn check<K: Kernel>() {
+            for dim in 1..=3 {
+                let mut q = 0.0f64;
+                while q < 3.6 {
+                    let qs = [q, q + 1e-9, (q - 1e-9).max(0.0), q * 0.999];
+                    let packed = K::shape_simd(Portable::from_array(qs), dim).to_array();
+                    for l in 0..4 {
+                        let scalar = K::shape(qs[l], dim);
+                        assert_eq!(packed[l].to_bits(), scalar.to_bits(), "{} {dim}D q = {}", K::NAME, qs[l]);
+                    }
+                    q += 0.125;
+                }
+            }
+        }
+        check::<CubicSpline>();
+        check::<QuinticSpline>();
+        check::<WendlandC2>();
+        check::<WendlandC4>();
+        check::<TruncatedGaussian>();
+    }
+
+    /// The packed pair value of a radial kernel is `Kernel::value` lane by lane, bit for bit,
+    /// in 1D, 2D and 3D, with a different h on every lane and one pair past the support.
+    #[test]
+    fn packed_pair_values_are_the_scalar_ones() {
+        use crate::terms::simd::{F64x4, Portable};
+        fn check<V: Vector, K: Kernel>() {
+            let h = [0.1, 0.13, 0.07, 0.2];
+            let mut r = 0.0f64;
+            while r < 0.7 {
+                let rs = [r, 0.5 * r, 1.5 * r, 0.9 * r];
+                let r2 = Portable::from_array(rs.map(|r| r * r));
+                let zero = Portable::splat(0.0);
+                let packed = <K as PairKernel<V>>::pair_value_simd(V::zero(), &[zero; 3], r2, Portable::from_array(h))
+                    .to_array();
+                for l in 0..4 {
+                    let scalar = <K as PairKernel<V>>::pair_value(V::zero(), V::zero(), rs[l] * rs[l], h[l]);
+                    assert_eq!(packed[l].to_bits(), scalar.to_bits(), "{} {}D r = {}", K::NAME, V::DIM, rs[l]);
+                }
+                r += 0.01;
+            }
+        }
+        fn all<V: Vector>() {
+            check::<V, CubicSpline>();
+            check::<V, QuinticSpline>();
+            check::<V, WendlandC2>();
+            check::<V, WendlandC4>();
+            check::<V, TruncatedGaussian>();
+        }
+        all::<f64>();
+        all::<DVec2>();
+        all::<DVec3>();
     }
 
     /// The packed `f'(q)/q` of every kernel gives each lane the bits of the scalar one, in

@@ -41,6 +41,19 @@ impl Kernel for QuinticSpline {
     }
 
     #[inline(always)]
+    fn shape_simd<S: F64x4>(q: S, _dim: usize) -> S {
+        // `shape` in its operations (`p5` with the `maxpd` rule, which agrees with `max`
+        // for every t here: no NaN, no −0).
+        let zero = S::splat(0.0);
+        let p5 = |t: S| {
+            let t = t.max_of(zero);
+            let t2 = t * t;
+            t2 * t2 * t
+        };
+        p5(S::splat(3.0) - q) - S::splat(6.0) * p5(S::splat(2.0) - q) + S::splat(15.0) * p5(S::splat(1.0) - q)
+    }
+
+    #[inline(always)]
     fn shape_derivative_over_q_simd<S: F64x4>(q: S, _dim: usize) -> S {
         // `shape_derivative(q)/q` for q > 0 (the default `shape_derivative_over_q`).
         let zero = S::splat(0.0);

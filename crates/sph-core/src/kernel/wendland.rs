@@ -47,6 +47,16 @@ impl Kernel for WendlandC2 {
     }
 
     #[inline(always)]
+    fn shape_simd<S: F64x4>(q: S, dim: usize) -> S {
+        let t = (S::splat(1.0) - S::splat(0.5) * q).max_of(S::splat(0.0));
+        if dim == 1 {
+            t * t * t * (S::splat(1.5) * q + S::splat(1.0))
+        } else {
+            (t * t) * (t * t) * (S::splat(2.0) * q + S::splat(1.0))
+        }
+    }
+
+    #[inline(always)]
     fn shape_derivative_over_q_simd<S: F64x4>(q: S, dim: usize) -> S {
         let t = (S::splat(1.0) - S::splat(0.5) * q).max_of(S::splat(0.0));
         if dim == 1 { S::splat(-3.0) * t * t } else { S::splat(-5.0) * t * t * t }
@@ -95,6 +105,17 @@ impl Kernel for WendlandC4 {
         let t = (1.0 - 0.5 * q).max(0.0);
         let t2 = t * t;
         if dim == 1 { -3.5 * (2.0 * q + 1.0) * t2 * t2 } else { -(7.0 / 3.0) * (5.0 * q + 2.0) * t2 * t2 * t }
+    }
+
+    #[inline(always)]
+    fn shape_simd<S: F64x4>(q: S, dim: usize) -> S {
+        let t = (S::splat(1.0) - S::splat(0.5) * q).max_of(S::splat(0.0));
+        let t2 = t * t;
+        if dim == 1 {
+            t2 * t2 * t * ((S::splat(2.0) * q + S::splat(2.5)) * q + S::splat(1.0))
+        } else {
+            t2 * t2 * t2 * ((S::splat(35.0 / 12.0) * q + S::splat(3.0)) * q + S::splat(1.0))
+        }
     }
 
     #[inline(always)]
