@@ -14,7 +14,7 @@ use crate::kernel::RingPair;
 use crate::strain::continuity_pair;
 use glam::DVec2;
 use sph_core::Result;
-use sph_core::terms::{MonaghanViscosity, Pair, PairTerm, Rate};
+use sph_core::terms::{MonaghanViscosity, Pair, PairTerm, Rate, TaitRoot};
 
 /// The ring pair from the neighbour as the solver found it (`r_j = r_i − x_ij.x`, `r2`): the
 /// same arithmetic as `RingKernel::pair_gradient`, so the compiler can share the two.
@@ -123,7 +123,8 @@ impl<const ENERGY: bool> PairTerm<DVec2> for RingMonaghanViscosity<ENERGY> {
 pub struct RingFourtakasDiffusion {
     delta_c0: f64,
     rho0: f64,
-    gamma: f64,
+    /// `(1 + u)^{1/γ} − 1` without a `powf` a pair (sph-core's series).
+    root: TaitRoot,
     /// `γ g / c0²`.
     g_scaled: f64,
 }
@@ -146,7 +147,7 @@ impl RingFourtakasDiffusion {
         if !g_z.is_finite() {
             return Err(AxisymError::InvalidParameter { field: "g_z", value: g_z, reason: "must be finite" });
         }
-        Ok(Self { delta_c0: delta * c0, rho0, gamma, g_scaled: g_z * gamma / (c0 * c0) })
+        Ok(Self { delta_c0: delta * c0, rho0, root: TaitRoot::new(gamma), g_scaled: g_z * gamma / (c0 * c0) })
     }
 }
 
@@ -158,8 +159,7 @@ impl PairTerm<DVec2> for RingFourtakasDiffusion {
         let (ri, rj) = (f.x[p.i].x, f.x[p.j].x);
         let w = crate::kernel::ring_value(ri, rj, p.r2, p.h);
         // g·x_ji = g_z (z_j − z_i) = −g_z x_ij.y.
-        let arg = 1.0 - self.g_scaled * p.x_ij.y;
-        let rho_h = self.rho0 * (arg.max(1e-12).powf(1.0 / self.gamma) - 1.0);
+        let rho_h = self.rho0 * self.root.root_minus_one(-self.g_scaled * p.x_ij.y);
         let dyn_diff = (f.rho[p.j] - f.rho[p.i]) - rho_h;
         acc.drho += self.delta_c0 * p.h * 4.0 * dyn_diff * w / (p.h * p.h) * vj;
     }

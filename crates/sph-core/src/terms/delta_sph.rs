@@ -130,6 +130,27 @@ impl<V: Vector> FourtakasDiffusion<V> {
         check(delta, c0)?;
         positive("rho0", rho0)?;
         positive("gamma", gamma)?;
+        let TaitRoot { inv_gamma, series } = TaitRoot::new(gamma);
+        Ok(Self { delta_c0: delta * c0, rho0, inv_gamma, series, g_scaled: g * (gamma / (c0 * c0)) })
+    }
+}
+
+/// `(1 + u)^{1/γ} − 1`, the Tait law inverted about the reference state: the hydrostatic
+/// density ratio `ρ^H/ρ0` of the Fourtakas term at `u = γ g·x_ji/c0²`, for the pair terms
+/// of other geometries (the r–z ring term). By the binomial series for `|u| < 0.02` (exact
+/// to round-off, no `powf` and no cancellation), else `expm1(ln1p(u)/γ)`.
+///
+/// Derivation: [docs: density-diffusion.md §4](sph-docs:density-diffusion.html#4-fourtakas-et-al-2019--fourtakasdiffusion).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaitRoot {
+    inv_gamma: f64,
+    /// `c_k = C(1/γ, k + 1)`, the series' coefficients.
+    series: [f64; SERIES_TERMS],
+}
+
+impl TaitRoot {
+    /// The root for the Tait exponent `γ` (> 0, checked by the caller's constructor).
+    pub fn new(gamma: f64) -> Self {
         let inv_gamma = 1.0 / gamma;
         // c_k = C(1/γ, k) = Π_{m<k} (1/γ − m) / k!.
         let mut series = [0.0; SERIES_TERMS];
@@ -138,7 +159,13 @@ impl<V: Vector> FourtakasDiffusion<V> {
             c *= (inv_gamma - k as f64) / (k + 1) as f64;
             *s = c;
         }
-        Ok(Self { delta_c0: delta * c0, rho0, inv_gamma, series, g_scaled: g * (gamma / (c0 * c0)) })
+        Self { inv_gamma, series }
+    }
+
+    /// `(1 + u)^{1/γ} − 1`.
+    #[inline(always)]
+    pub fn root_minus_one(&self, u: f64) -> f64 {
+        root_minus_one(u, self.inv_gamma, &self.series)
     }
 }
 

@@ -18,7 +18,7 @@ pub mod simd;
 mod stress_divergence;
 
 pub use continuity::Continuity;
-pub use delta_sph::{AntuonoDiffusion, FourtakasDiffusion, MolteniColagrossiDiffusion};
+pub use delta_sph::{AntuonoDiffusion, FourtakasDiffusion, MolteniColagrossiDiffusion, TaitRoot};
 pub use lanes::{LANES, PairLanes, RateLanes};
 pub use momentum::{Pressure, Sigma, SigmaForm, SigmaOne, SigmaTwo};
 pub use monaghan1992_viscosity::MonaghanViscosity;
