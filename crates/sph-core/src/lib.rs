@@ -35,6 +35,7 @@ pub mod gradient;
 pub mod kernel;
 pub mod lattice;
 pub mod neighbour;
+mod neighbour_sums;
 pub mod pairs_once;
 pub mod particles;
 pub mod shifting;

@@ -7,9 +7,10 @@
 use crate::eos::EquationOfState;
 use crate::error::{Result, SphError};
 use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather_lanes};
-use crate::gradient::{GradientKind, gradient, renormalisation, strain_rate, velocity_gradient};
+use crate::gradient::strain_rate;
 use crate::kernel::{PairKernel, UniformScale};
 use crate::neighbour::{CellGrid, Domain};
+use crate::neighbour_sums::{SumsScratch, Wanted, neighbour_sums};
 use crate::pairs_once::{LanePairBoth, PairsOnceScratch, pairs_once};
 use crate::particles::{ParticleKind, Particles, PermuteScratch};
 use crate::shifting::ParticleShifting;
@@ -211,10 +212,9 @@ struct Scratch<V: Vector> {
     rho0: Vec<f64>,
     u0: Vec<f64>,
     grad_rho: Vec<V>,
-    renorm: Vec<V::Matrix>,
     stress: Vec<V::Matrix>,
-    vgrad: Vec<V::Matrix>,
-    shift: step_phases::ShiftScratch<V>,
+    /// The neighbour sums of shifting and of the renormalised pre-passes.
+    sums: SumsScratch<V>,
     perm: Vec<u32>,
     permute: PermuteScratch<V>,
     rate_tmp: Vec<Rate<V>>,
@@ -231,10 +231,8 @@ impl<V: Vector> Default for Scratch<V> {
             rho0: Vec::new(),
             u0: Vec::new(),
             grad_rho: Vec::new(),
-            renorm: Vec::new(),
             stress: Vec::new(),
-            vgrad: Vec::new(),
-            shift: step_phases::ShiftScratch::default(),
+            sums: SumsScratch::default(),
             perm: Vec::new(),
             permute: PermuteScratch::default(),
             rate_tmp: Vec::new(),
@@ -685,7 +683,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         step_phases::shift_particles::<V, K>(
             &self.grid,
             &mut self.particles,
-            &mut self.scratch.shift,
+            &mut self.scratch.sums,
             (s, dt, u_max),
             &dom,
             (density, uniform_h),
@@ -734,33 +732,38 @@ fn gradients_and_stress<V: Vector, K: PairKernel<V>>(
     scratch: &mut Scratch<V>,
 ) {
     let n_all = p.len();
-    let nb = Neighbourhood { grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
-    scratch.renorm.resize(n_all, V::Matrix::zero());
-    renormalisation::<V, K>(&nb, &mut scratch.renorm);
+    let newtonian = match stress {
+        StressModel::Newtonian { mu } if needs_stress => Some(mu),
+        _ => None,
+    };
+    // One lane pass for the renormalisation matrices and the raw gradients they apply to
+    // (each gradient was a pass of its own, one neighbour at a time: 61% of the spin-up
+    // study's time in the two of them). Viscous stress reads a no-slip ghost's no-slip image
+    // (walls.md §3.6).
+    if needs_gradient || newtonian.is_some() {
+        let wanted = Wanted {
+            concentration: None,
+            matrix: true,
+            velocity: newtonian.map(|_| p.viscous_velocities()),
+            density: needs_gradient,
+        };
+        neighbour_sums::<V, K>(grid, p, n_all, wanted, uniform_smoothing(&p.h), &mut scratch.sums);
+    }
     if needs_gradient {
-        scratch.grad_rho.resize(n_all, V::zero());
-        gradient::<V, K>(&nb, &p.rho, GradientKind::Renormalised, &scratch.renorm, &mut scratch.grad_rho);
+        scratch.grad_rho.clear();
+        scratch.grad_rho.extend(scratch.sums.sums.iter().map(|s| s.density_gradient(&s.renormalisation())));
     }
     if needs_stress {
         scratch.stress.resize(n_all, V::Matrix::zero());
-        match stress {
-            StressModel::Pressure => {
+        match newtonian {
+            None => {
                 for (s, pr) in scratch.stress.iter_mut().zip(&p.p) {
                     *s = V::Matrix::identity() * (-pr);
                 }
             }
-            StressModel::Newtonian { mu } => {
-                scratch.vgrad.resize(n_all, V::Matrix::zero());
-                // Viscous stress: a no-slip ghost's no-slip image (walls.md §3.6).
-                velocity_gradient::<V, K>(
-                    &nb,
-                    p.viscous_velocities(),
-                    GradientKind::Renormalised,
-                    &scratch.renorm,
-                    &mut scratch.vgrad,
-                );
-                for ((s, g), pr) in scratch.stress.iter_mut().zip(&scratch.vgrad).zip(&p.p) {
-                    let d = strain_rate::<V>(g);
+            Some(mu) => {
+                for ((s, sums), pr) in scratch.stress.iter_mut().zip(&scratch.sums.sums).zip(&p.p) {
+                    let d = strain_rate::<V>(&sums.velocity_gradient(&sums.renormalisation()));
                     let iso = -(pr + 2.0 * mu / 3.0 * d.trace());
                     *s = V::Matrix::identity() * iso + d * (2.0 * mu);
                 }

@@ -11,15 +11,14 @@
 //! branch that goes the same way for every particle. Docs page `time-integration.md`.
 
 use crate::error::{Result, SphError};
-use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather, gather_lanes};
-use crate::kernel::{PairKernel, UniformScale};
+use crate::gather::{Neighbourhood, gather};
+use crate::kernel::PairKernel;
 use crate::neighbour::{CellGrid, Domain};
+use crate::neighbour_sums::{SumsScratch, Wanted, neighbour_sums};
 use crate::particles::Particles;
 use crate::shifting::ParticleShifting;
 use crate::solver::{HealthLimits, TimeStepControl};
 use crate::terms::Rate;
-use crate::terms::lanes::{LANES, Lane, LaneVector};
-use crate::terms::simd::F64x4;
 use crate::vector::Matrix;
 use crate::vector::Vector;
 use rayon::prelude::*;
@@ -321,17 +320,16 @@ fn mirror_start<V: Vector>(dom: &Domain, x: V, x0: &mut V, v0: &mut V) {
     }
 }
 
-/// Particle shifting (Lind et al. 2012; Sun et al. 2017; docs: shifting.md): one gather pass
-/// accumulates the concentration gradient, the renormalisation matrix and the raw velocity
-/// and density gradients together (into `acc_buf`); the Taylor correction then uses the
+/// Particle shifting (Lind et al. 2012; Sun et al. 2017; docs: shifting.md): one lane pass
+/// ([`neighbour_sums`]) accumulates the concentration gradient, the renormalisation matrix
+/// and the raw velocity and density gradients together; the Taylor correction then uses the
 /// renormalised gradients. `(s, dt, u_max)`: the settings, the step and the fastest fluid
 /// speed; `density` when the density is integrated (and so corrected); `uniform_h` the one
-/// smoothing length of every particle, if there is one. The pass runs four neighbours at a
-/// time ([`gather_lanes`], [`ShiftPair`]).
+/// smoothing length of every particle, if there is one.
 pub(crate) fn shift_particles<V: Vector, K: PairKernel<V>>(
     grid: &CellGrid<V>,
     p: &mut Particles<V>,
-    scratch: &mut ShiftScratch<V>,
+    scratch: &mut SumsScratch<V>,
     (s, dt, u_max): (ParticleShifting, f64, f64),
     dom: &Domain,
     (density, uniform_h): (bool, Option<f64>),
@@ -339,12 +337,18 @@ pub(crate) fn shift_particles<V: Vector, K: PairKernel<V>>(
     let nf = p.n_fluid();
     let need_l = s.free_surface.is_some() || s.correct_fields;
     let correct = s.correct_fields;
-    shift_sums::<V, K>(grid, p, scratch, s, density, uniform_h);
-    let acc_buf = &scratch.acc;
+    let wanted = Wanted {
+        concentration: Some(s),
+        matrix: need_l,
+        velocity: correct.then_some(&p.v[..]),
+        density: correct && density,
+    };
+    neighbour_sums::<V, K>(grid, p, nf, wanted, uniform_h, scratch);
+    let acc_buf = &scratch.sums;
     for k in 0..nf {
         let acc = acc_buf[k];
         let h = p.h[k];
-        let b = if need_l { acc.l.try_inverse().unwrap_or_else(V::Matrix::identity) } else { V::Matrix::identity() };
+        let b = if need_l { acc.renormalisation() } else { V::Matrix::identity() };
         let mut dr = acc.grad_c * (-s.a * h * u_max * dt);
         if let Some((splash, surface)) = s.free_surface {
             let lambda = acc.l.min_sym_eigenvalue();
@@ -370,204 +374,11 @@ pub(crate) fn shift_particles<V: Vector, K: PairKernel<V>>(
         p.x[k] = x;
         if correct {
             // Renormalised gradients: G B and Bᵀ g (see gradient.rs).
-            let gv = acc.grad_v * 1.0;
-            let gv = V::Matrix::from_fn(|r, c| (0..V::DIM).map(|m| gv.get(r, m) * b.get(m, c)).sum());
-            p.v[k] += gv.mul_vec(dr);
+            p.v[k] += acc.velocity_gradient(&b).mul_vec(dr);
             if density {
-                p.rho[k] += b.transpose().mul_vec(acc.grad_rho).dot(dr);
+                p.rho[k] += acc.density_gradient(&b).dot(dr);
             }
         }
-    }
-}
-
-/// The sums of the shifting pass into `scratch.acc` (one per fluid particle): the
-/// concentration gradient with the anti-clustering term, and as `s` asks, the
-/// renormalisation matrix and the raw velocity (and, with `density`, density) gradients.
-fn shift_sums<V: Vector, K: PairKernel<V>>(
-    grid: &CellGrid<V>,
-    p: &Particles<V>,
-    scratch: &mut ShiftScratch<V>,
-    s: ParticleShifting,
-    density: bool,
-    uniform_h: Option<f64>,
-) {
-    let ShiftScratch { acc, volume } = scratch;
-    // The neighbours' volumes m/ρ once a particle (fluid and ghosts), not a division a pair.
-    volume.clear();
-    volume.extend(p.m.iter().zip(&p.rho).map(|(m, rho)| m / rho));
-    let nb = Neighbourhood { grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
-    acc.resize(p.n_fluid(), ShiftAcc::zero());
-    let pair = ShiftPair::<V, K> {
-        p,
-        volume,
-        s,
-        need_l: s.free_surface.is_some() || s.correct_fields,
-        correct: s.correct_fields,
-        cont: density,
-        uniform: uniform_h.map(|h| (h, K::uniform_scale(h))),
-        _kernel: core::marker::PhantomData,
-    };
-    let init = |i: usize| ShiftLanes::new(pair.reference(i, p.h[i]));
-    gather_lanes(&nb, K::CUTOFF, &mut acc[..], init, &pair, |a| a.sum::<V>());
-}
-
-/// `x^n` lane by lane by repeated squaring, the steps of the runtime library's `powi`
-/// (`__powidf2`, which `f64::powi` calls for an exponent known only at run time), so the
-/// same bits, inlined: the call was 3% of a Taylor–Green step (the anti-clustering power of
-/// every shifting pair).
-#[inline(always)]
-fn powi<S: F64x4>(x: S, n: i32) -> S {
-    let (mut r, mut x, mut e) = (S::splat(1.0), x, n.unsigned_abs());
-    loop {
-        if e & 1 == 1 {
-            r = r * x;
-        }
-        e >>= 1;
-        if e == 0 {
-            break;
-        }
-        x = x * x;
-    }
-    if n < 0 { S::splat(1.0) / r } else { r }
-}
-
-/// Caller-owned scratch of the shifting pass: the per-particle sums and the volumes.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct ShiftScratch<V: Vector> {
-    acc: Vec<ShiftAcc<V>>,
-    volume: Vec<f64>,
-}
-
-/// Per-particle sums of the shifting pass.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct ShiftAcc<V: Vector> {
-    grad_c: V,
-    l: V::Matrix,
-    grad_v: V::Matrix,
-    grad_rho: V,
-}
-
-impl<V: Vector> ShiftAcc<V> {
-    fn zero() -> Self {
-        Self { grad_c: V::zero(), l: V::Matrix::zero(), grad_v: V::Matrix::zero(), grad_rho: V::zero() }
-    }
-}
-
-/// The shifting pass's sums in lanes (lane `l` sums the target's pairs `4c + l`), and the
-/// target's `W(Δx)`.
-struct ShiftLanes {
-    grad_c: LaneVector,
-    l: [LaneVector; 3],
-    grad_v: [LaneVector; 3],
-    grad_rho: LaneVector,
-    w_ref: f64,
-}
-
-impl ShiftLanes {
-    #[inline(always)]
-    fn new(w_ref: f64) -> Self {
-        let z = [[0.0; LANES]; 3];
-        Self { grad_c: z, l: [z; 3], grad_v: [z; 3], grad_rho: z, w_ref }
-    }
-
-    /// The totals, `((l0 + l1) + (l2 + l3))` for every entry (as `RateLanes::sum`).
-    #[inline(always)]
-    fn sum<V: Vector>(&self) -> ShiftAcc<V> {
-        let s = |x: &Lane| (x[0] + x[1]) + (x[2] + x[3]);
-        ShiftAcc {
-            grad_c: V::from_fn(|a| s(&self.grad_c[a])),
-            l: V::Matrix::from_fn(|r, c| s(&self.l[r][c])),
-            grad_v: V::Matrix::from_fn(|r, c| s(&self.grad_v[r][c])),
-            grad_rho: V::from_fn(|a| s(&self.grad_rho[a])),
-        }
-    }
-}
-
-/// `acc += x`, lane by lane.
-#[inline(always)]
-fn add_lanes<S: F64x4>(acc: &mut Lane, x: S) {
-    *acc = (S::from_array(*acc) + x).to_array();
-}
-
-/// The pair of the shifting pass: `∇C_i = Σ_j [1 + R (W_ij/W(Δx))^n] ∇_i W_ij V_j`, with the
-/// renormalisation matrix `Σ_j −x_ij ⊗ ∇_i W_ij V_j` and the raw gradients of v (and ρ) for
-/// the Taylor correction, four neighbours at a time. Every lane does the operations the
-/// one-pair-at-a-time pass did; the sums are four partial sums added at the end.
-///
-/// Derivation: [docs: shifting.md](sph-docs:shifting.html).
-struct ShiftPair<'a, V: Vector, K> {
-    p: &'a Particles<V>,
-    volume: &'a [f64],
-    s: ParticleShifting,
-    need_l: bool,
-    correct: bool,
-    cont: bool,
-    /// The one smoothing length of every particle, and the kernel's factors of it.
-    uniform: Option<(f64, UniformScale)>,
-    _kernel: core::marker::PhantomData<K>,
-}
-
-impl<V: Vector, K: PairKernel<V>> ShiftPair<'_, V, K> {
-    /// `W(Δx)` of target `i` at smoothing length `h`.
-    #[inline(always)]
-    fn reference(&self, i: usize, h: f64) -> f64 {
-        K::reference_value(self.p.x[i], self.s.dx_over_h * h, h)
-    }
-}
-
-impl<V: Vector, K: PairKernel<V>> LanePair<ShiftLanes> for ShiftPair<'_, V, K> {
-    #[inline(always)]
-    fn pair<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc: &mut ShiftLanes) {
-        let p = self.p;
-        let xi = p.x[i];
-        // W(Δx) at target i's own length for every lane whose h_ij is h_i (all of them with
-        // one smoothing length, where ½(h + h) = h exactly): the same arguments, the same bits.
-        let w_ref = if self.uniform.is_some() {
-            S::splat(acc.w_ref)
-        } else {
-            let (hi, h) = (p.h[i], n.h.to_array());
-            S::from_array(h.map(|h| if h == hi { acc.w_ref } else { self.reference(i, h) }))
-        };
-        let w = K::pair_value_simd(xi, &n.x_ij, n.r2, n.h) / w_ref;
-        let grad = match &self.uniform {
-            Some((_, scale)) => K::pair_gradient_simd_uniform(xi, &n.x_ij, n.r2, scale),
-            None => K::pair_gradient_simd(xi, &n.x_ij, n.r2, n.h),
-        };
-        // (The padding lanes are the target itself at x_ij = 0: ∇W = 0 there, so every
-        // sum below gets zeros from them.)
-        let vj = S::gather(self.volume, &n.j);
-        let g: [S; 3] = core::array::from_fn(|a| grad[a] * vj);
-        let f = S::splat(1.0) + S::splat(self.s.r) * powi(w, self.s.n);
-        for a in 0..V::DIM {
-            add_lanes(&mut acc.grad_c[a], g[a] * f);
-        }
-        if self.need_l {
-            for r in 0..V::DIM {
-                let x = -n.x_ij[r];
-                for c in 0..V::DIM {
-                    add_lanes(&mut acc.l[r][c], x * g[c]);
-                }
-            }
-        }
-        if self.correct {
-            for r in 0..V::DIM {
-                let vj = S::from_array(n.j.map(|j| p.v[j].get(r)));
-                let dv = vj - S::splat(p.v[i].get(r));
-                for c in 0..V::DIM {
-                    add_lanes(&mut acc.grad_v[r][c], dv * g[c]);
-                }
-            }
-            if self.cont {
-                let drho = S::gather(&p.rho, &n.j) - S::splat(p.rho[i]);
-                for a in 0..V::DIM {
-                    add_lanes(&mut acc.grad_rho[a], g[a] * drho);
-                }
-            }
-        }
-    }
-
-    fn uniform_h(&self) -> Option<f64> {
-        self.uniform.map(|(h, _)| h)
     }
 }
 
@@ -740,108 +551,11 @@ impl ChunkHealth {
 
 #[cfg(test)]
 mod tests {
-    use super::{Criteria, powi, stable_dt};
+    use super::{Criteria, stable_dt};
     use crate::particles::{ParticleInit, Particles};
     use crate::solver::TimeStepControl;
     use crate::terms::Rate;
-    use crate::terms::simd::{F64x4, Portable};
     use glam::DVec2;
-
-    /// The packed shifting pass (four neighbours at a time, four partial sums) gives the sums
-    /// of the formula taken one pair at a time over every pair (no cell list), to round-off:
-    /// 2D and 3D, one smoothing length and several (where W(Δx) is evaluated per lane), with
-    /// the renormalisation matrix and the velocity and density gradients.
-    #[test]
-    fn packed_shifting_sums_match_the_pairwise_formula() {
-        use super::{ShiftScratch, shift_sums};
-        use crate::kernel::{CubicSpline, Kernel, PairKernel, QuinticSpline};
-        use crate::lattice::SplitMix64;
-        use crate::neighbour::{CellGrid, Domain};
-        use crate::shifting::ParticleShifting;
-        use crate::vector::{Matrix, Vector};
-        use glam::DVec3;
-
-        fn check<V: Vector, K: Kernel>(varied_h: bool) {
-            let mut rng = SplitMix64(11 + V::DIM as u64 + u64::from(varied_h));
-            let n = 700;
-            let h0 = 0.12;
-            let init: Vec<_> = (0..n)
-                .map(|_| ParticleInit {
-                    x: V::from_fn(|_| rng.next_f64()),
-                    v: V::from_fn(|_| rng.next_f64() - 0.5),
-                    m: 1.0 + rng.next_f64(),
-                    rho: 1000.0 * (1.0 + 0.1 * rng.next_f64()),
-                    h: if varied_h { h0 * (1.0 + 0.5 * rng.next_f64()) } else { h0 },
-                    u: 0.0,
-                })
-                .collect();
-            let p = Particles::from_init(&init).unwrap();
-            let h_max = p.h.iter().copied().fold(0.0, f64::max);
-            let mut grid = CellGrid::new();
-            grid.build(&p.x, K::SUPPORT * h_max, &Domain::OPEN).unwrap();
-            let mut s = ParticleShifting::new(2.0, 1.0 / 1.3).unwrap();
-            s.n = 3;
-            let mut scratch = ShiftScratch::default();
-            shift_sums::<V, K>(&grid, &p, &mut scratch, s, true, (!varied_h).then_some(h0));
-            for i in 0..n {
-                let (mut gc, mut l, mut gv, mut gr) = (V::zero(), V::Matrix::zero(), V::Matrix::zero(), V::zero());
-                let mut scale = 0.0;
-                for j in 0..n {
-                    let x_ij = p.x[i] - p.x[j];
-                    let (r2, h) = (x_ij.norm2(), 0.5 * (p.h[i] + p.h[j]));
-                    if r2 > (K::SUPPORT * h).powi(2) {
-                        continue;
-                    }
-                    let w = <K as PairKernel<V>>::pair_value(p.x[i], x_ij, r2, h)
-                        / <K as PairKernel<V>>::reference_value(p.x[i], s.dx_over_h * h, h);
-                    let g = <K as PairKernel<V>>::pair_gradient(p.x[i], x_ij, r2, h) * (p.m[j] / p.rho[j]);
-                    gc += g * (1.0 + s.r * w.powi(s.n));
-                    l += (-x_ij).outer(g);
-                    gv += (p.v[j] - p.v[i]).outer(g);
-                    gr += g * (p.rho[j] - p.rho[i]);
-                    scale += g.norm() * (1.0 + s.r * w.powi(s.n) + x_ij.norm() + (p.v[j] - p.v[i]).norm())
-                        + g.norm() * (p.rho[j] - p.rho[i]).abs();
-                }
-                let a = scratch.acc[i];
-                let tol = 1e-13 * scale.max(1e-300);
-                let close = |x: f64, y: f64, what: &str| {
-                    assert!(
-                        (x - y).abs() <= tol,
-                        "{}D varied h {varied_h}, particle {i}, {what}: {x:e} vs {y:e}",
-                        V::DIM
-                    )
-                };
-                for r in 0..V::DIM {
-                    close(a.grad_c.get(r), gc.get(r), "∇C");
-                    close(a.grad_rho.get(r), gr.get(r), "∇ρ");
-                    for c in 0..V::DIM {
-                        close(a.l.get(r, c), l.get(r, c), "L");
-                        close(a.grad_v.get(r, c), gv.get(r, c), "∇v");
-                    }
-                }
-            }
-        }
-        for varied in [false, true] {
-            check::<DVec2, QuinticSpline>(varied);
-            check::<DVec3, CubicSpline>(varied);
-        }
-    }
-
-    /// The shifting pass's inlined power is the library's `powi` bit for bit, for negative
-    /// exponents as well (the anti-clustering exponent is a public field).
-    #[test]
-    fn inlined_powi_is_the_library_powi() {
-        let mut x = 1.0e-3_f64;
-        while x < 1.0e3 {
-            for n in -9..=9 {
-                let lanes = powi(Portable::from_array([x, 1.0 / x, -x, 0.5 * x]), n).to_array();
-                for (l, y) in [x, 1.0 / x, -x, 0.5 * x].into_iter().enumerate() {
-                    assert_eq!(lanes[l].to_bits(), y.powi(n).to_bits(), "{y}^{n}");
-                }
-            }
-            x *= 1.37;
-        }
-    }
 
     /// Regression guard for the packed criteria (four lanes, and one square root a chunk for
     /// the force criterion): the step is bit for bit the smallest of every particle's

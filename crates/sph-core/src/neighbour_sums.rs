@@ -1,0 +1,392 @@
+//! The sums over neighbours that the shifting pass and the renormalised pre-passes read, in
+//! one lane pass (four neighbours at a time, [`gather_lanes`]): the concentration gradient
+//! of particle shifting with its anti-clustering term, the renormalisation matrix, and the
+//! raw (not yet renormalised) gradients of the velocity and the density. A scene asks for
+//! the sums it reads; each one it does not ask for costs a branch a chunk.
+//!
+//! Derivations: docs `shifting.md` (the concentration gradient) and `gradients.md` §4–5 (the
+//! renormalised gradients: `Bᵀ Σ_j V_j (f_j − f_i) ∇_i W_ij` and `[Σ_j V_j (v_j − v_i) ⊗
+//! ∇_i W_ij] B` with `B = [Σ_j V_j (x_j − x_i) ⊗ ∇_i W_ij]⁻¹`).
+
+use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather_lanes};
+use crate::kernel::{PairKernel, UniformScale};
+use crate::neighbour::CellGrid;
+use crate::particles::Particles;
+use crate::shifting::ParticleShifting;
+use crate::terms::lanes::{LANES, Lane, LaneVector};
+use crate::terms::simd::F64x4;
+use crate::vector::{Matrix, Vector};
+
+/// Which sums a pass wants.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Wanted<'a, V> {
+    /// The shifting concentration gradient `Σ_j [1 + R (W_ij/W(Δx))^n] ∇_i W_ij V_j`.
+    pub concentration: Option<ParticleShifting>,
+    /// The matrix `Σ_j V_j (x_j − x_i) ⊗ ∇_i W_ij`, whose inverse is `B_i`.
+    pub matrix: bool,
+    /// `Σ_j V_j (v_j − v_i) ⊗ ∇_i W_ij` of this velocity field.
+    pub velocity: Option<&'a [V]>,
+    /// `Σ_j V_j (ρ_j − ρ_i) ∇_i W_ij`.
+    pub density: bool,
+}
+
+/// The sums of one target (zero where not wanted).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Sums<V: Vector> {
+    pub grad_c: V,
+    pub l: V::Matrix,
+    pub grad_v: V::Matrix,
+    pub grad_rho: V,
+}
+
+impl<V: Vector> Sums<V> {
+    fn zero() -> Self {
+        Self { grad_c: V::zero(), l: V::Matrix::zero(), grad_v: V::Matrix::zero(), grad_rho: V::zero() }
+    }
+
+    /// `B_i`: the inverse of the matrix sum, or the identity where it is singular (an
+    /// isolated particle), which falls back to the difference form.
+    pub fn renormalisation(&self) -> V::Matrix {
+        self.l.try_inverse().unwrap_or_else(V::Matrix::identity)
+    }
+
+    /// The renormalised velocity gradient `[Σ_j V_j (v_j − v_i) ⊗ ∇_i W_ij] B` (the sum of
+    /// `(v_j − v_i) ⊗ Bᵀ V_j ∇_i W_ij`, with `B` applied once).
+    pub fn velocity_gradient(&self, b: &V::Matrix) -> V::Matrix {
+        V::Matrix::from_fn(|r, c| (0..V::DIM).map(|m| self.grad_v.get(r, m) * b.get(m, c)).sum())
+    }
+
+    /// The renormalised density gradient `Bᵀ Σ_j V_j (ρ_j − ρ_i) ∇_i W_ij`.
+    pub fn density_gradient(&self, b: &V::Matrix) -> V {
+        b.transpose().mul_vec(self.grad_rho)
+    }
+}
+
+/// Caller-owned scratch: the sums of every target and the volumes `m/ρ`.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SumsScratch<V: Vector> {
+    pub sums: Vec<Sums<V>>,
+    volume: Vec<f64>,
+}
+
+/// The wanted sums of targets `0..targets` into `scratch.sums`, over the neighbours the cell
+/// list `grid` (built over all of `p`) gives; `uniform_h` the one smoothing length of every
+/// particle, if there is one.
+pub(crate) fn neighbour_sums<V: Vector, K: PairKernel<V>>(
+    grid: &CellGrid<V>,
+    p: &Particles<V>,
+    targets: usize,
+    wanted: Wanted<'_, V>,
+    uniform_h: Option<f64>,
+    scratch: &mut SumsScratch<V>,
+) {
+    let SumsScratch { sums, volume } = scratch;
+    // The neighbours' volumes m/ρ once a particle (fluid and ghosts), not a division a pair:
+    // the same quotients, so the same bits.
+    volume.clear();
+    volume.extend(p.m.iter().zip(&p.rho).map(|(m, rho)| m / rho));
+    let nb = Neighbourhood { grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
+    sums.resize(targets.min(p.len()), Sums::zero());
+    let pair = SumsPair::<V, K> {
+        p,
+        volume,
+        wanted,
+        uniform: uniform_h.map(|h| (h, K::uniform_scale(h))),
+        _kernel: core::marker::PhantomData,
+    };
+    let init = |i: usize| SumLanes::new(wanted.concentration.map_or(0.0, |s| pair.reference(&s, i, p.h[i])));
+    gather_lanes(&nb, K::CUTOFF, &mut sums[..], init, &pair, |a| a.sum::<V>());
+}
+
+/// `x^n` lane by lane by repeated squaring, the steps of the runtime library's `powi`
+/// (`__powidf2`, which `f64::powi` calls for an exponent known only at run time), so the
+/// same bits, inlined: the call was 3% of a Taylor–Green step (the anti-clustering power of
+/// every shifting pair).
+#[inline(always)]
+fn powi<S: F64x4>(x: S, n: i32) -> S {
+    let (mut r, mut x, mut e) = (S::splat(1.0), x, n.unsigned_abs());
+    loop {
+        if e & 1 == 1 {
+            r = r * x;
+        }
+        e >>= 1;
+        if e == 0 {
+            break;
+        }
+        x = x * x;
+    }
+    if n < 0 { S::splat(1.0) / r } else { r }
+}
+
+/// The sums in lanes (lane `l` sums the target's pairs `4c + l`), and the target's `W(Δx)`.
+struct SumLanes {
+    grad_c: LaneVector,
+    l: [LaneVector; 3],
+    grad_v: [LaneVector; 3],
+    grad_rho: LaneVector,
+    w_ref: f64,
+}
+
+impl SumLanes {
+    #[inline(always)]
+    fn new(w_ref: f64) -> Self {
+        let z = [[0.0; LANES]; 3];
+        Self { grad_c: z, l: [z; 3], grad_v: [z; 3], grad_rho: z, w_ref }
+    }
+
+    /// The totals, `((l0 + l1) + (l2 + l3))` for every entry (as `RateLanes::sum`).
+    #[inline(always)]
+    fn sum<V: Vector>(&self) -> Sums<V> {
+        let s = |x: &Lane| (x[0] + x[1]) + (x[2] + x[3]);
+        Sums {
+            grad_c: V::from_fn(|a| s(&self.grad_c[a])),
+            l: V::Matrix::from_fn(|r, c| s(&self.l[r][c])),
+            grad_v: V::Matrix::from_fn(|r, c| s(&self.grad_v[r][c])),
+            grad_rho: V::from_fn(|a| s(&self.grad_rho[a])),
+        }
+    }
+}
+
+/// `acc += x`, lane by lane.
+#[inline(always)]
+fn add_lanes<S: F64x4>(acc: &mut Lane, x: S) {
+    *acc = (S::from_array(*acc) + x).to_array();
+}
+
+/// The pair of the pass, four neighbours at a time. Every lane does the operations of one
+/// pair; the sums are four partial sums added at the end.
+struct SumsPair<'a, V: Vector, K> {
+    p: &'a Particles<V>,
+    volume: &'a [f64],
+    wanted: Wanted<'a, V>,
+    /// The one smoothing length of every particle, and the kernel's factors of it.
+    uniform: Option<(f64, UniformScale)>,
+    _kernel: core::marker::PhantomData<K>,
+}
+
+impl<V: Vector, K: PairKernel<V>> SumsPair<'_, V, K> {
+    /// `W(Δx)` of target `i` at smoothing length `h`.
+    #[inline(always)]
+    fn reference(&self, s: &ParticleShifting, i: usize, h: f64) -> f64 {
+        K::reference_value(self.p.x[i], s.dx_over_h * h, h)
+    }
+}
+
+impl<V: Vector, K: PairKernel<V>> LanePair<SumLanes> for SumsPair<'_, V, K> {
+    #[inline(always)]
+    fn pair<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc: &mut SumLanes) {
+        let p = self.p;
+        let xi = p.x[i];
+        let grad = match &self.uniform {
+            Some((_, scale)) => K::pair_gradient_simd_uniform(xi, &n.x_ij, n.r2, scale),
+            None => K::pair_gradient_simd(xi, &n.x_ij, n.r2, n.h),
+        };
+        // (The padding lanes are the target itself at x_ij = 0: ∇W = 0 there, so every
+        // sum below gets zeros from them.)
+        let vj = S::gather(self.volume, &n.j);
+        let g: [S; 3] = core::array::from_fn(|a| grad[a] * vj);
+        if let Some(s) = &self.wanted.concentration {
+            // W(Δx) at target i's own length for every lane whose h_ij is h_i (all of them
+            // with one smoothing length, where ½(h + h) = h exactly): the same arguments,
+            // the same bits.
+            let w_ref = if self.uniform.is_some() {
+                S::splat(acc.w_ref)
+            } else {
+                let (hi, h) = (p.h[i], n.h.to_array());
+                S::from_array(h.map(|h| if h == hi { acc.w_ref } else { self.reference(s, i, h) }))
+            };
+            let w = K::pair_value_simd(xi, &n.x_ij, n.r2, n.h) / w_ref;
+            let f = S::splat(1.0) + S::splat(s.r) * powi(w, s.n);
+            for a in 0..V::DIM {
+                add_lanes(&mut acc.grad_c[a], g[a] * f);
+            }
+        }
+        if self.wanted.matrix {
+            for r in 0..V::DIM {
+                let x = -n.x_ij[r];
+                for c in 0..V::DIM {
+                    add_lanes(&mut acc.l[r][c], x * g[c]);
+                }
+            }
+        }
+        if let Some(v) = self.wanted.velocity {
+            for r in 0..V::DIM {
+                let vj = S::from_array(n.j.map(|j| v[j].get(r)));
+                let dv = vj - S::splat(v[i].get(r));
+                for c in 0..V::DIM {
+                    add_lanes(&mut acc.grad_v[r][c], dv * g[c]);
+                }
+            }
+        }
+        if self.wanted.density {
+            let drho = S::gather(&p.rho, &n.j) - S::splat(p.rho[i]);
+            for a in 0..V::DIM {
+                add_lanes(&mut acc.grad_rho[a], g[a] * drho);
+            }
+        }
+    }
+
+    fn uniform_h(&self) -> Option<f64> {
+        self.uniform.map(|(h, _)| h)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{SumsScratch, Wanted, neighbour_sums, powi};
+    use crate::particles::{ParticleInit, Particles};
+    use crate::terms::simd::{F64x4, Portable};
+    use glam::DVec2;
+
+    /// The lane pass (four neighbours at a time, four partial sums) gives the sums
+    /// of the formula taken one pair at a time over every pair (no cell list), to round-off:
+    /// 2D and 3D, one smoothing length and several (where W(Δx) is evaluated per lane), with
+    /// the renormalisation matrix and the velocity and density gradients.
+    #[test]
+    fn packed_sums_match_the_pairwise_formula() {
+        use crate::kernel::{CubicSpline, Kernel, PairKernel, QuinticSpline};
+        use crate::lattice::SplitMix64;
+        use crate::neighbour::{CellGrid, Domain};
+        use crate::shifting::ParticleShifting;
+        use crate::vector::{Matrix, Vector};
+        use glam::DVec3;
+
+        fn check<V: Vector, K: Kernel>(varied_h: bool) {
+            let mut rng = SplitMix64(11 + V::DIM as u64 + u64::from(varied_h));
+            let n = 700;
+            let h0 = 0.12;
+            let init: Vec<_> = (0..n)
+                .map(|_| ParticleInit {
+                    x: V::from_fn(|_| rng.next_f64()),
+                    v: V::from_fn(|_| rng.next_f64() - 0.5),
+                    m: 1.0 + rng.next_f64(),
+                    rho: 1000.0 * (1.0 + 0.1 * rng.next_f64()),
+                    h: if varied_h { h0 * (1.0 + 0.5 * rng.next_f64()) } else { h0 },
+                    u: 0.0,
+                })
+                .collect();
+            let p = Particles::from_init(&init).unwrap();
+            let h_max = p.h.iter().copied().fold(0.0, f64::max);
+            let mut grid = CellGrid::new();
+            grid.build(&p.x, K::SUPPORT * h_max, &Domain::OPEN).unwrap();
+            let mut s = ParticleShifting::new(2.0, 1.0 / 1.3).unwrap();
+            s.n = 3;
+            let mut scratch = SumsScratch::default();
+            let wanted = Wanted { concentration: Some(s), matrix: true, velocity: Some(&p.v), density: true };
+            neighbour_sums::<V, K>(&grid, &p, n, wanted, (!varied_h).then_some(h0), &mut scratch);
+            for i in 0..n {
+                let (mut gc, mut l, mut gv, mut gr) = (V::zero(), V::Matrix::zero(), V::Matrix::zero(), V::zero());
+                let mut scale = 0.0;
+                for j in 0..n {
+                    let x_ij = p.x[i] - p.x[j];
+                    let (r2, h) = (x_ij.norm2(), 0.5 * (p.h[i] + p.h[j]));
+                    if r2 > (K::SUPPORT * h).powi(2) {
+                        continue;
+                    }
+                    let w = <K as PairKernel<V>>::pair_value(p.x[i], x_ij, r2, h)
+                        / <K as PairKernel<V>>::reference_value(p.x[i], s.dx_over_h * h, h);
+                    let g = <K as PairKernel<V>>::pair_gradient(p.x[i], x_ij, r2, h) * (p.m[j] / p.rho[j]);
+                    gc += g * (1.0 + s.r * w.powi(s.n));
+                    l += (-x_ij).outer(g);
+                    gv += (p.v[j] - p.v[i]).outer(g);
+                    gr += g * (p.rho[j] - p.rho[i]);
+                    scale += g.norm() * (1.0 + s.r * w.powi(s.n) + x_ij.norm() + (p.v[j] - p.v[i]).norm())
+                        + g.norm() * (p.rho[j] - p.rho[i]).abs();
+                }
+                let a = scratch.sums[i];
+                let tol = 1e-13 * scale.max(1e-300);
+                let close = |x: f64, y: f64, what: &str| {
+                    assert!(
+                        (x - y).abs() <= tol,
+                        "{}D varied h {varied_h}, particle {i}, {what}: {x:e} vs {y:e}",
+                        V::DIM
+                    )
+                };
+                for r in 0..V::DIM {
+                    close(a.grad_c.get(r), gc.get(r), "∇C");
+                    close(a.grad_rho.get(r), gr.get(r), "∇ρ");
+                    for c in 0..V::DIM {
+                        close(a.l.get(r, c), l.get(r, c), "L");
+                        close(a.grad_v.get(r, c), gv.get(r, c), "∇v");
+                    }
+                }
+            }
+        }
+        for varied in [false, true] {
+            check::<DVec2, QuinticSpline>(varied);
+            check::<DVec3, CubicSpline>(varied);
+        }
+    }
+
+    /// The shifting pass's inlined power is the library's `powi` bit for bit, for negative
+    /// exponents as well (the anti-clustering exponent is a public field).
+    #[test]
+    fn inlined_powi_is_the_library_powi() {
+        let mut x = 1.0e-3_f64;
+        while x < 1.0e3 {
+            for n in -9..=9 {
+                let lanes = powi(Portable::from_array([x, 1.0 / x, -x, 0.5 * x]), n).to_array();
+                for (l, y) in [x, 1.0 / x, -x, 0.5 * x].into_iter().enumerate() {
+                    assert_eq!(lanes[l].to_bits(), y.powi(n).to_bits(), "{y}^{n}");
+                }
+            }
+            x *= 1.37;
+        }
+    }
+
+    /// The renormalised gradients from the sums (`Bᵀ Σ…` and `[Σ…] B`) are those of the public
+    /// one-estimate-a-pass functions of `gradient.rs`, which apply `Bᵀ` to every pair, to
+    /// round-off.
+    #[test]
+    fn renormalised_gradients_from_the_sums_match_the_gradient_functions() {
+        use crate::gather::Neighbourhood;
+        use crate::gradient::{GradientKind, gradient, renormalisation, velocity_gradient};
+        use crate::kernel::WendlandC2;
+        use crate::lattice::SplitMix64;
+        use crate::neighbour::{CellGrid, Domain};
+        use glam::DMat2;
+        let mut rng = SplitMix64(5);
+        let init: Vec<_> = (0..600)
+            .map(|_| ParticleInit {
+                x: DVec2::new(rng.next_f64(), rng.next_f64()),
+                v: DVec2::new(rng.next_f64(), rng.next_f64() - 0.5),
+                m: 0.5 + rng.next_f64(),
+                rho: 1.0 + 0.2 * rng.next_f64(),
+                h: 0.05 * (1.0 + rng.next_f64()),
+                u: 0.0,
+            })
+            .collect();
+        let p = Particles::from_init(&init).unwrap();
+        let mut grid = CellGrid::new();
+        grid.build(&p.x, 2.0 * 0.1, &Domain::OPEN).unwrap();
+        let n = p.len();
+        let nb = Neighbourhood { grid: &grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
+        let mut b = vec![DMat2::ZERO; n];
+        renormalisation::<DVec2, WendlandC2>(&nb, &mut b);
+        let mut gv = vec![DMat2::ZERO; n];
+        velocity_gradient::<DVec2, WendlandC2>(&nb, &p.v, GradientKind::Renormalised, &b, &mut gv);
+        let mut gr = vec![DVec2::ZERO; n];
+        gradient::<DVec2, WendlandC2>(&nb, &p.rho, GradientKind::Renormalised, &b, &mut gr);
+        let mut scratch = SumsScratch::default();
+        let wanted = Wanted { concentration: None, matrix: true, velocity: Some(&p.v), density: true };
+        neighbour_sums::<DVec2, WendlandC2>(&grid, &p, n, wanted, None, &mut scratch);
+        for i in 0..n {
+            let s = &scratch.sums[i];
+            let bi = s.renormalisation();
+            let (g, r) = (s.velocity_gradient(&bi), s.density_gradient(&bi));
+            let scale_v = gv[i].abs().to_cols_array().iter().fold(1e-300f64, |m, x| m.max(*x));
+            for (x, y) in g.to_cols_array().iter().zip(gv[i].to_cols_array()) {
+                assert!((x - y).abs() <= 1e-12 * scale_v, "particle {i}: ∇v {g:?} vs {:?}", gv[i]);
+            }
+            let scale_r = gr[i].abs().max_element().max(1e-300);
+            assert!((r - gr[i]).abs().max_element() <= 1e-12 * scale_r, "particle {i}: ∇ρ {r} vs {}", gr[i]);
+            assert!(
+                (bi - b[i])
+                    .abs()
+                    .to_cols_array()
+                    .iter()
+                    .all(|d| *d <= 1e-12 * b[i].abs().to_cols_array().iter().fold(0.0f64, |m, x| m.max(*x)))
+            );
+        }
+    }
+}
