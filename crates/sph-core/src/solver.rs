@@ -450,7 +450,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         if !T::INTEGRATES_DENSITY {
             let mut rho = core::mem::take(&mut self.scratch.rho_tmp);
             rho.resize(nf, 0.0);
-            step_phases::summation_density::<V, K>(&self.grid, &self.particles, &mut rho);
+            step_phases::summation_density::<V, K>(&self.grid, &self.particles, &mut rho, uniform_h);
             self.particles.rho[..nf].copy_from_slice(&rho);
             self.scratch.rho_tmp = rho;
             self.times.density += lap(&mut clock);

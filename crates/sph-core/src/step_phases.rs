@@ -11,7 +11,7 @@
 //! branch that goes the same way for every particle. Docs page `time-integration.md`.
 
 use crate::error::{Result, SphError};
-use crate::gather::{Neighbourhood, gather};
+use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather_lanes};
 use crate::kernel::PairKernel;
 use crate::neighbour::{CellGrid, Domain};
 use crate::neighbour_sums::{SumsScratch, Wanted, neighbour_sums};
@@ -19,6 +19,8 @@ use crate::particles::Particles;
 use crate::shifting::ParticleShifting;
 use crate::solver::{HealthLimits, TimeStepControl};
 use crate::terms::Rate;
+use crate::terms::lanes::{LANES, Lane};
+use crate::terms::simd::F64x4;
 use crate::vector::Matrix;
 use crate::vector::Vector;
 use rayon::prelude::*;
@@ -37,18 +39,39 @@ pub(crate) fn adapt_smoothing<V: Vector>(p: &mut Particles<V>, nf: usize, eta: f
 }
 
 /// Summation density `ρ_i = Σ_j m_j W_ij` of the first `rho.len()` particles over the cell
-/// list `grid` (built over `p.x`).
-pub(crate) fn summation_density<V: Vector, K: PairKernel<V>>(grid: &CellGrid<V>, p: &Particles<V>, rho: &mut [f64]) {
+/// list `grid` (built over `p.x`), four neighbours at a time ([`gather_lanes`]); `uniform_h`
+/// the one smoothing length of every particle, if there is one.
+pub(crate) fn summation_density<V: Vector, K: PairKernel<V>>(
+    grid: &CellGrid<V>,
+    p: &Particles<V>,
+    rho: &mut [f64],
+    uniform_h: Option<f64>,
+) {
     let nb = Neighbourhood { grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
-    gather(
-        &nb,
-        K::CUTOFF,
-        rho,
-        |_| 0.0,
-        |i, n, acc: &mut f64| {
-            *acc += p.m[n.j] * K::pair_value(p.x[i], n.x_ij, n.r2, n.h);
-        },
-    );
+    let pair = DensityPair::<V, K> { p, uniform_h, _kernel: core::marker::PhantomData };
+    gather_lanes(&nb, K::CUTOFF, rho, |_| [0.0; LANES], &pair, |a: Lane| (a[0] + a[1]) + (a[2] + a[3]));
+}
+
+/// The pair of [`summation_density`]: `m_j W_ij` on four lanes (each lane the operations of
+/// the pair one at a time; four partial sums).
+struct DensityPair<'a, V: Vector, K> {
+    p: &'a Particles<V>,
+    uniform_h: Option<f64>,
+    _kernel: core::marker::PhantomData<K>,
+}
+
+impl<V: Vector, K: PairKernel<V>> LanePair<Lane> for DensityPair<'_, V, K> {
+    #[inline(always)]
+    fn pair<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc: &mut Lane) {
+        let w = K::pair_value_simd(self.p.x[i], &n.x_ij, n.r2, n.h);
+        // The padding lanes sit at r = 0, where W ≠ 0: masked out.
+        let mw = n.mask.and(S::gather(&self.p.m, &n.j) * w);
+        *acc = (S::from_array(*acc) + mw).to_array();
+    }
+
+    fn uniform_h(&self) -> Option<f64> {
+        self.uniform_h
+    }
 }
 
 /// Pressure, sound speed and inverse density of every particle (fluid and ghosts) from
@@ -556,6 +579,57 @@ mod tests {
     use crate::solver::TimeStepControl;
     use crate::terms::Rate;
     use glam::DVec2;
+
+    /// The lane summation density (four neighbours at a time, padding lanes masked) is
+    /// `Σ_j m_j W_ij` over every pair (no cell list) to round-off: 2D and 3D, one smoothing
+    /// length and several.
+    #[test]
+    fn lane_summation_density_is_the_pairwise_sum() {
+        use super::summation_density;
+        use crate::kernel::{CubicSpline, Kernel, PairKernel, WendlandC2};
+        use crate::lattice::SplitMix64;
+        use crate::neighbour::{CellGrid, Domain};
+        use crate::vector::Vector;
+        use glam::DVec3;
+        fn check<V: Vector, K: Kernel>(varied_h: bool) {
+            let mut rng = SplitMix64(3 + V::DIM as u64 + u64::from(varied_h));
+            let h0 = 0.1;
+            let init: Vec<_> = (0..800)
+                .map(|_| ParticleInit {
+                    x: V::from_fn(|_| rng.next_f64()),
+                    v: V::zero(),
+                    m: 0.5 + rng.next_f64(),
+                    rho: 1.0,
+                    h: if varied_h { h0 * (1.0 + 0.5 * rng.next_f64()) } else { h0 },
+                    u: 0.0,
+                })
+                .collect();
+            let p = Particles::from_init(&init).unwrap();
+            let h_max = p.h.iter().copied().fold(0.0, f64::max);
+            let mut grid = CellGrid::new();
+            grid.build(&p.x, K::SUPPORT * h_max, &Domain::OPEN).unwrap();
+            let mut rho = vec![0.0; p.len()];
+            summation_density::<V, K>(&grid, &p, &mut rho, (!varied_h).then_some(h0));
+            for i in 0..p.len() {
+                let want: f64 = (0..p.len())
+                    .map(|j| {
+                        let (x_ij, h) = (p.x[i] - p.x[j], 0.5 * (p.h[i] + p.h[j]));
+                        let r2 = x_ij.norm2();
+                        if r2 > (K::SUPPORT * h).powi(2) {
+                            0.0
+                        } else {
+                            p.m[j] * <K as PairKernel<V>>::pair_value(p.x[i], x_ij, r2, h)
+                        }
+                    })
+                    .sum();
+                assert!((rho[i] - want).abs() <= 1e-13 * want, "{}D, particle {i}: {} vs {want}", V::DIM, rho[i]);
+            }
+        }
+        for varied in [false, true] {
+            check::<DVec2, WendlandC2>(varied);
+            check::<DVec3, CubicSpline>(varied);
+        }
+    }
 
     /// Regression guard for the packed criteria (four lanes, and one square root a chunk for
     /// the force criterion): the step is bit for bit the smallest of every particle's
