@@ -9,7 +9,7 @@
 //! ∇_i W_ij] B` with `B = [Σ_j V_j (x_j − x_i) ⊗ ∇_i W_ij]⁻¹`).
 
 use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather_lanes};
-use crate::kernel::{PairKernel, UniformScale};
+use crate::kernel::{PairKernel, UniformScale, powi_lanes};
 use crate::neighbour::CellGrid;
 use crate::particles::Particles;
 use crate::shifting::ParticleShifting;
@@ -104,17 +104,7 @@ pub(crate) fn neighbour_sums<V: Vector, K: PairKernel<V>>(
 /// every shifting pair).
 #[inline(always)]
 fn powi<S: F64x4>(x: S, n: i32) -> S {
-    let (mut r, mut x, mut e) = (S::splat(1.0), x, n.unsigned_abs());
-    loop {
-        if e & 1 == 1 {
-            r = r * x;
-        }
-        e >>= 1;
-        if e == 0 {
-            break;
-        }
-        x = x * x;
-    }
+    let r = powi_lanes(x, n.unsigned_abs() as usize);
     if n < 0 { S::splat(1.0) / r } else { r }
 }
 

@@ -268,19 +268,7 @@ impl<V: Vector, K: Kernel> PairKernel<V> for K {
     fn pair_value_simd<S: F64x4>(_xi: V, _x_ij: &[S; 3], r2: S, h: S) -> S {
         // `Kernel::value`'s operations in its order: σ_d h^-d f(r/h).
         let inv_h = S::splat(1.0) / h;
-        let mut p = S::splat(1.0);
-        let (mut x, mut n) = (inv_h, V::DIM);
-        loop {
-            if n & 1 == 1 {
-                p = p * x;
-            }
-            n >>= 1;
-            if n == 0 {
-                break;
-            }
-            x = x * x;
-        }
-        S::splat(K::normalisation(V::DIM)) * p * K::shape_simd(r2.sqrt() * inv_h, V::DIM)
+        S::splat(K::normalisation(V::DIM)) * powi_lanes(inv_h, V::DIM) * K::shape_simd(r2.sqrt() * inv_h, V::DIM)
     }
 }
 
@@ -289,19 +277,23 @@ impl<V: Vector, K: Kernel> PairKernel<V> for K {
 #[inline(always)]
 fn radial_scale<V: Vector, K: Kernel, S: F64x4>(h: S) -> (S, S) {
     let inv_h = S::splat(1.0) / h;
-    let mut p = S::splat(1.0);
-    let (mut x, mut n) = (inv_h, V::DIM + 2);
+    (inv_h, S::splat(K::normalisation(V::DIM)) * powi_lanes(inv_h, V::DIM + 2))
+}
+
+/// [`powi_by_squaring`] lane by lane: the same multiplications, so each lane has its bits.
+#[inline(always)]
+pub(crate) fn powi_lanes<S: F64x4>(mut x: S, mut n: usize) -> S {
+    let mut r = S::splat(1.0);
     loop {
         if n & 1 == 1 {
-            p = p * x;
+            r = r * x;
         }
         n >>= 1;
         if n == 0 {
-            break;
+            return r;
         }
         x = x * x;
     }
-    (inv_h, S::splat(K::normalisation(V::DIM)) * p)
 }
 
 /// `gradient_factor` on four lanes, `σ_d h^-(d+2) · f'(q)/q` (the same operations in the same
