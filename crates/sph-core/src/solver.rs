@@ -468,7 +468,8 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
 
         if T::NEEDS_DENSITY_GRADIENT || T::NEEDS_STRESS {
             let needs = (T::NEEDS_DENSITY_GRADIENT, T::NEEDS_STRESS);
-            gradients_and_stress::<V, K>(&self.grid, &self.particles, self.config.stress, needs, &mut self.scratch);
+            let (grid, p, stress) = (&self.grid, &self.particles, self.config.stress);
+            gradients_and_stress::<V, K>(grid, p, (stress, uniform_h), needs, &mut self.scratch);
         }
 
         self.times.density += lap(&mut clock);
@@ -722,12 +723,13 @@ fn validate<V: Vector>(particles: &mut Particles<V>, config: &SolverConfig<V>) -
 }
 
 /// The renormalised density gradients and the stress tensors, for the terms that read them
-/// (`needs`: the density gradient, the stress). Generic over the dimension and kernel
-/// alone, so every scene of a build shares one copy.
+/// (`needs`: the density gradient, the stress; `uniform_h`: the one smoothing length of
+/// every particle, if there is one). Generic over the dimension and kernel alone, so every
+/// scene of a build shares one copy.
 fn gradients_and_stress<V: Vector, K: PairKernel<V>>(
     grid: &CellGrid<V>,
     p: &Particles<V>,
-    stress: StressModel,
+    (stress, uniform_h): (StressModel, Option<f64>),
     (needs_gradient, needs_stress): (bool, bool),
     scratch: &mut Scratch<V>,
 ) {
@@ -747,7 +749,7 @@ fn gradients_and_stress<V: Vector, K: PairKernel<V>>(
             velocity: newtonian.map(|_| p.viscous_velocities()),
             density: needs_gradient,
         };
-        neighbour_sums::<V, K>(grid, p, n_all, wanted, uniform_smoothing(&p.h), &mut scratch.sums);
+        neighbour_sums::<V, K>(grid, p, n_all, wanted, uniform_h, &mut scratch.sums);
     }
     if needs_gradient {
         scratch.grad_rho.clear();
