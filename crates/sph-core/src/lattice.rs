@@ -79,6 +79,36 @@ pub fn perturb<V: Vector>(points: &mut [V], dx: f64, fraction: f64, seed: u64) {
     }
 }
 
+/// A random cloud for the passes' tests: `n` particles uniform in the unit box, velocities
+/// in `[-1/2, 1/2)` per axis, masses in `[1/2, 3/2)`, densities in `[1, 1.2)`, and smoothing
+/// lengths `h0 (1 + spread u)`, `u` uniform in `[0, 1)` (one length when `spread` is 0); with
+/// its cell list for a kernel of support `support` (in units of h).
+#[cfg(test)]
+pub(crate) fn random_cloud<V: Vector>(
+    seed: u64,
+    n: usize,
+    (h0, spread): (f64, f64),
+    support: f64,
+) -> (crate::particles::Particles<V>, crate::neighbour::CellGrid<V>) {
+    use crate::particles::{ParticleInit, Particles};
+    let mut rng = SplitMix64(seed);
+    let init: Vec<_> = (0..n)
+        .map(|_| ParticleInit {
+            x: V::from_fn(|_| rng.next_f64()),
+            v: V::from_fn(|_| rng.next_f64() - 0.5),
+            m: 0.5 + rng.next_f64(),
+            rho: 1.0 + 0.2 * rng.next_f64(),
+            h: h0 * (1.0 + spread * rng.next_f64()),
+            u: 0.0,
+        })
+        .collect();
+    let p = Particles::from_init(&init).expect("a valid cloud");
+    let h_max = p.h.iter().copied().fold(0.0, f64::max);
+    let mut grid = crate::neighbour::CellGrid::new();
+    grid.build(&p.x, support * h_max, &crate::neighbour::Domain::OPEN).expect("a grid for the cloud");
+    (p, grid)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -224,7 +224,6 @@ impl<V: Vector, K: PairKernel<V>> LanePair<SumLanes> for SumsPair<'_, V, K> {
 #[cfg(test)]
 mod tests {
     use super::{SumsScratch, Wanted, neighbour_sums, powi};
-    use crate::particles::{ParticleInit, Particles};
     use crate::terms::simd::{F64x4, Portable};
     use glam::DVec2;
 
@@ -235,30 +234,15 @@ mod tests {
     #[test]
     fn packed_sums_match_the_pairwise_formula() {
         use crate::kernel::{CubicSpline, Kernel, PairKernel, QuinticSpline};
-        use crate::lattice::SplitMix64;
-        use crate::neighbour::{CellGrid, Domain};
+        use crate::lattice::random_cloud;
         use crate::shifting::ParticleShifting;
         use crate::vector::{Matrix, Vector};
         use glam::DVec3;
 
         fn check<V: Vector, K: Kernel>(varied_h: bool) {
-            let mut rng = SplitMix64(11 + V::DIM as u64 + u64::from(varied_h));
-            let n = 700;
-            let h0 = 0.12;
-            let init: Vec<_> = (0..n)
-                .map(|_| ParticleInit {
-                    x: V::from_fn(|_| rng.next_f64()),
-                    v: V::from_fn(|_| rng.next_f64() - 0.5),
-                    m: 1.0 + rng.next_f64(),
-                    rho: 1000.0 * (1.0 + 0.1 * rng.next_f64()),
-                    h: if varied_h { h0 * (1.0 + 0.5 * rng.next_f64()) } else { h0 },
-                    u: 0.0,
-                })
-                .collect();
-            let p = Particles::from_init(&init).unwrap();
-            let h_max = p.h.iter().copied().fold(0.0, f64::max);
-            let mut grid = CellGrid::new();
-            grid.build(&p.x, K::SUPPORT * h_max, &Domain::OPEN).unwrap();
+            let (n, h0) = (700, 0.12);
+            let seed = 11 + V::DIM as u64 + u64::from(varied_h);
+            let (p, grid) = random_cloud::<V>(seed, n, (h0, if varied_h { 0.5 } else { 0.0 }), K::SUPPORT);
             let mut s = ParticleShifting::new(2.0, 1.0 / 1.3).unwrap();
             s.n = 3;
             let mut scratch = SumsScratch::default();
@@ -331,24 +315,10 @@ mod tests {
     fn renormalised_gradients_from_the_sums_match_the_gradient_functions() {
         use crate::gather::Neighbourhood;
         use crate::gradient::{GradientKind, gradient, renormalisation, velocity_gradient};
-        use crate::kernel::WendlandC2;
-        use crate::lattice::SplitMix64;
-        use crate::neighbour::{CellGrid, Domain};
+        use crate::kernel::{Kernel, WendlandC2};
+        use crate::lattice::random_cloud;
         use glam::DMat2;
-        let mut rng = SplitMix64(5);
-        let init: Vec<_> = (0..600)
-            .map(|_| ParticleInit {
-                x: DVec2::new(rng.next_f64(), rng.next_f64()),
-                v: DVec2::new(rng.next_f64(), rng.next_f64() - 0.5),
-                m: 0.5 + rng.next_f64(),
-                rho: 1.0 + 0.2 * rng.next_f64(),
-                h: 0.05 * (1.0 + rng.next_f64()),
-                u: 0.0,
-            })
-            .collect();
-        let p = Particles::from_init(&init).unwrap();
-        let mut grid = CellGrid::new();
-        grid.build(&p.x, 2.0 * 0.1, &Domain::OPEN).unwrap();
+        let (p, grid) = random_cloud::<DVec2>(5, 600, (0.05, 1.0), WendlandC2::SUPPORT);
         let n = p.len();
         let nb = Neighbourhood { grid: &grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
         let mut b = vec![DMat2::ZERO; n];

@@ -587,27 +587,12 @@ mod tests {
     fn lane_summation_density_is_the_pairwise_sum() {
         use super::summation_density;
         use crate::kernel::{CubicSpline, Kernel, PairKernel, WendlandC2};
-        use crate::lattice::SplitMix64;
-        use crate::neighbour::{CellGrid, Domain};
+        use crate::lattice::random_cloud;
         use crate::vector::Vector;
         use glam::DVec3;
         fn check<V: Vector, K: Kernel>(varied_h: bool) {
-            let mut rng = SplitMix64(3 + V::DIM as u64 + u64::from(varied_h));
-            let h0 = 0.1;
-            let init: Vec<_> = (0..800)
-                .map(|_| ParticleInit {
-                    x: V::from_fn(|_| rng.next_f64()),
-                    v: V::zero(),
-                    m: 0.5 + rng.next_f64(),
-                    rho: 1.0,
-                    h: if varied_h { h0 * (1.0 + 0.5 * rng.next_f64()) } else { h0 },
-                    u: 0.0,
-                })
-                .collect();
-            let p = Particles::from_init(&init).unwrap();
-            let h_max = p.h.iter().copied().fold(0.0, f64::max);
-            let mut grid = CellGrid::new();
-            grid.build(&p.x, K::SUPPORT * h_max, &Domain::OPEN).unwrap();
+            let (h0, seed) = (0.1, 3 + V::DIM as u64 + u64::from(varied_h));
+            let (p, grid) = random_cloud::<V>(seed, 800, (h0, if varied_h { 0.5 } else { 0.0 }), K::SUPPORT);
             let mut rho = vec![0.0; p.len()];
             summation_density::<V, K>(&grid, &p, &mut rho, (!varied_h).then_some(h0));
             for i in 0..p.len() {
