@@ -139,39 +139,55 @@ pub fn pairs_once<V, P, F>(
         slabs,
     };
     let threads = if n < PARALLEL_MIN { 1 } else { rayon::current_num_threads() };
-    for phase in 0..2 {
-        if ns <= phase {
-            break;
+    let run = |blocks: &mut OnceBlocks, phase: usize, buf: &mut [Rate<V>], base: usize, w: core::ops::Range<usize>| {
+        if avx512 {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `simd::avx512()` checked at run time that the CPU has every feature
+            // the copy is compiled for.
+            unsafe {
+                avx2_copy::run_avx512(&pass, blocks, phase, w, buf, base)
+            };
+        } else if avx2 {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `simd::avx2()` checked at run time that the CPU has AVX2 and FMA.
+            unsafe {
+                avx2_copy::run_avx2(&pass, blocks, phase, w, buf, base)
+            };
+        } else {
+            pass.run::<Portable>(blocks, phase, w, buf, base);
         }
-        // Window w holds slabs phase + 2w and the next: the targets of the first and the
-        // particles they write to.
-        let windows = (ns - phase).div_ceil(2);
-        // One job on one thread; else one window a job: the windows' work is uneven (a
-        // free surface, the walls), and finer jobs balance better than the set-up of each
-        // job's blocks costs (measured: 2D peer pairs on 2 threads 2.7 ms with four jobs a
-        // thread, 2.3–2.45 ms with one window a job).
-        let grain = if threads <= 1 { windows } else { 1 };
-        let first = pass.window_start(phase, 0);
-        let job = |buf: &mut [Rate<V>], base: usize, w: core::ops::Range<usize>| {
-            let mut blocks = OnceBlocks::new();
-            if avx512 {
-                #[cfg(target_arch = "x86_64")]
-                // SAFETY: `simd::avx512()` checked at run time that the CPU has every feature
-                // the copy is compiled for.
-                unsafe {
-                    avx2_copy::run_avx512(&pass, &mut blocks, phase, w, buf, base)
-                };
-            } else if avx2 {
-                #[cfg(target_arch = "x86_64")]
-                // SAFETY: `simd::avx2()` checked at run time that the CPU has AVX2 and FMA.
-                unsafe {
-                    avx2_copy::run_avx2(&pass, &mut blocks, phase, w, buf, base)
-                };
-            } else {
-                pass.run::<Portable>(&mut blocks, phase, w, buf, base);
+    };
+    // Windows of each phase: phase p's window w holds slabs p + 2w (its targets) and the next.
+    let windows = [ns.div_ceil(2), ns.saturating_sub(1).div_ceil(2)];
+    if threads <= 1 {
+        // One sweep, slabs in the order 0, 2, 1, 4, 3, 6, 5, …: each odd slab right after
+        // the even slab ahead of it. Every particle gets its sums in the order of the two
+        // phases below (an even slab's from its own targets, then from the odd slab
+        // behind it; an odd slab's from the even slab behind it, then its own), so the
+        // bits are the same, but the data a slab's second visit reads is a slab old, not a
+        // whole sweep (docs page `benchmarks.md`, "Each fluid pair once").
+        let mut blocks = OnceBlocks::new();
+        for w in 0..=windows[0] {
+            for (phase, w) in [(0, Some(w)), (1, w.checked_sub(1))] {
+                if let Some(w) = w.filter(|&w| w < windows[phase]) {
+                    let start = pass.window_start(phase, w);
+                    run(&mut blocks, phase, &mut sums[start..], start, w..w + 1);
+                }
             }
-        };
-        split_windows(&mut sums[first..], first, 0..windows, grain, &|w| pass.window_start(phase, w), &job);
+        }
+    } else {
+        for (phase, &windows) in windows.iter().enumerate().filter(|(_, w)| **w > 0) {
+            // Window w holds slabs phase + 2w and the next: the targets of the first and
+            // the particles they write to. One window a job: the windows' work is uneven (a
+            // free surface, the walls), and finer jobs balance better than the set-up of
+            // each job's blocks costs (measured: 2D peer pairs on 2 threads 2.7 ms with four
+            // jobs a thread, 2.3–2.45 ms with one window a job).
+            let first = pass.window_start(phase, 0);
+            let job = |buf: &mut [Rate<V>], base: usize, w: core::ops::Range<usize>| {
+                run(&mut OnceBlocks::new(), phase, buf, base, w);
+            };
+            split_windows(&mut sums[first..], first, 0..windows, 1, &|w| pass.window_start(phase, w), &job);
+        }
     }
     let (sums, positions) = (&*sums, grid.positions());
     out.par_iter_mut().enumerate().with_min_len(CLEAR_CHUNK).for_each(|(i, o)| {
