@@ -160,13 +160,12 @@ fn markdown(r: &Report) -> String {
                     );
                 }
             }
-            for t1 in r.throughput.iter().filter(|t| t.dim == dim && t.threads == 1) {
-                if let Some(t2) = r.throughput.iter().find(|t| t.case == t1.case && t.threads == 2) {
+            for t2 in r.throughput.iter().filter(|t| t.dim == dim && t.threads == 2) {
+                if let Some(sp) = t2.speed_up {
                     let _ = writeln!(
                         s,
-                        "- {}: speed-up 1 → 2 threads {:.2}× (target ≥ 1.8×).",
-                        t1.case,
-                        t2.particle_steps_per_s.median / t1.particle_steps_per_s.median
+                        "- {}: speed-up 1 → 2 threads {:.2}× ({:.2}–{:.2}; the ratios of adjacent repetitions) (target ≥ 1.8×).",
+                        t2.case, sp.median, sp.min, sp.max
                     );
                 }
             }

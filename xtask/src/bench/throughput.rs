@@ -42,6 +42,10 @@ pub struct ThroughputRow {
     /// Fractions of the step (median repetition): neighbour search, ghosts, density/EOS,
     /// pair pass, integration and the rest.
     pub split: Split,
+    /// On the 2-thread row: the speed-up over one thread, from the ratio of each pair of
+    /// adjacent repetitions (1 thread, then 2), so that a change in the machine's load
+    /// between repetitions cancels; `None` on the 1-thread row.
+    pub speed_up: Option<Stats>,
 }
 
 /// Fractions of a step's wall time.
@@ -174,6 +178,8 @@ where
     }
     let nbrs = neighbours_per_particle(s);
     let ghosts = s.particles().len() - n;
+    // Repetition k of one thread and repetition k of two ran back to back.
+    let paired: Vec<f64> = reps_by_pool[0].iter().zip(&reps_by_pool[1]).map(|(a, b)| a.wall_s / b.wall_s).collect();
     let mut rows = Vec::new();
     for (k, r) in reps_by_pool.iter().enumerate() {
         let rates: Vec<f64> = r.iter().map(|r| n as f64 * steps as f64 / r.wall_s).collect();
@@ -202,6 +208,7 @@ where
             ns_per_particle_step: 1e9 / st.median,
             pairs_per_s: pairs,
             split: Split::of(&med),
+            speed_up: (k == 1).then(|| Stats::of(&paired)),
         });
         eprintln!(
             "  {dim} {kernel} h/dx = {h_over_dx}: N = {n}, {} thread(s): {:.2} M particle-steps/s (min {:.2}, max {:.2}), {:.0} neighbours, pair pass {:.0}%",
