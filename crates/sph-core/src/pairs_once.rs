@@ -14,7 +14,8 @@
 //! so slab `k` writes only to slabs `k` and `k + 1`, and the slabs `k` and `k + 2` never
 //! touch the same particle. The pass runs the even slabs in parallel, then the odd ones, each
 //! slab's targets in cell order: every particle gets its contributions in an order fixed by
-//! the cell order alone. The sums live by position in the cell order (caller-owned
+//! the cell order alone. On one thread the slabs run in one sweep, 0, 2, 1, 4, 3, …, which
+//! adds every sum in that same order and reads each slab's data again while it is in cache. The sums live by position in the cell order (caller-owned
 //! [`PairsOnceScratch`]), so each slab pair is a plain sub-slice; a last parallel pass reads
 //! them back in particle order.
 //!

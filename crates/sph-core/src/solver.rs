@@ -750,26 +750,29 @@ fn gradients_and_stress<V: Vector, K: PairKernel<V>>(
             density: needs_gradient,
         };
         neighbour_sums::<V, K>(grid, p, n_all, wanted, uniform_h, &mut scratch.sums);
+        // B_i = M_i⁻¹ once a particle, for whichever of the two reads it.
+        if needs_gradient {
+            scratch.grad_rho.clear();
+        }
+        if newtonian.is_some() {
+            scratch.stress.resize(n_all, V::Matrix::zero());
+        }
+        for (k, (sums, pr)) in scratch.sums.sums.iter().zip(&p.p).enumerate() {
+            let b = sums.renormalisation();
+            if needs_gradient {
+                scratch.grad_rho.push(sums.density_gradient(&b));
+            }
+            if let (Some(mu), Some(s)) = (newtonian, scratch.stress.get_mut(k)) {
+                let d = strain_rate::<V>(&sums.velocity_gradient(&b));
+                let iso = -(pr + 2.0 * mu / 3.0 * d.trace());
+                *s = V::Matrix::identity() * iso + d * (2.0 * mu);
+            }
+        }
     }
-    if needs_gradient {
-        scratch.grad_rho.clear();
-        scratch.grad_rho.extend(scratch.sums.sums.iter().map(|s| s.density_gradient(&s.renormalisation())));
-    }
-    if needs_stress {
+    if needs_stress && newtonian.is_none() {
         scratch.stress.resize(n_all, V::Matrix::zero());
-        match newtonian {
-            None => {
-                for (s, pr) in scratch.stress.iter_mut().zip(&p.p) {
-                    *s = V::Matrix::identity() * (-pr);
-                }
-            }
-            Some(mu) => {
-                for ((s, sums), pr) in scratch.stress.iter_mut().zip(&scratch.sums.sums).zip(&p.p) {
-                    let d = strain_rate::<V>(&sums.velocity_gradient(&sums.renormalisation()));
-                    let iso = -(pr + 2.0 * mu / 3.0 * d.trace());
-                    *s = V::Matrix::identity() * iso + d * (2.0 * mu);
-                }
-            }
+        for (s, pr) in scratch.stress.iter_mut().zip(&p.p) {
+            *s = V::Matrix::identity() * (-pr);
         }
     }
 }
