@@ -456,24 +456,34 @@ mod tests {
         }
     }
 
+    /// `packed(q, dim)` gives each lane the bits of `scalar(q, dim)`, in every dimension, for
+    /// q from 0 past the support in steps of `dq`, on both sides of every piece boundary.
+    fn packed_matches_scalar(
+        name: &str,
+        dq: f64,
+        packed: fn(crate::terms::simd::Portable, usize) -> crate::terms::simd::Portable,
+        scalar: fn(f64, usize) -> f64,
+    ) {
+        use crate::terms::simd::{F64x4, Portable};
+        for dim in 1..=3 {
+            let mut q = 0.0f64;
+            while q < 3.6 {
+                let qs = [q, q + 1e-9, (q - 1e-9).max(0.0), q * 0.999];
+                let lanes = packed(Portable::from_array(qs), dim).to_array();
+                for l in 0..4 {
+                    assert_eq!(lanes[l].to_bits(), scalar(qs[l], dim).to_bits(), "{name} {dim}D q = {}", qs[l]);
+                }
+                q += dq;
+            }
+        }
+    }
+
     /// The packed shape of every kernel gives each lane the bits of the scalar one, in every
     /// dimension, on both sides of every piece boundary and past the support.
     #[test]
     fn packed_shapes_are_the_scalar_ones() {
-        use crate::terms::simd::{F64x4, Portable};
         fn check<K: Kernel>() {
-            for dim in 1..=3 {
-                let mut q = 0.0f64;
-                while q < 3.6 {
-                    let qs = [q, q + 1e-9, (q - 1e-9).max(0.0), q * 0.999];
-                    let packed = K::shape_simd(Portable::from_array(qs), dim).to_array();
-                    for l in 0..4 {
-                        let scalar = K::shape(qs[l], dim);
-                        assert_eq!(packed[l].to_bits(), scalar.to_bits(), "{} {dim}D q = {}", K::NAME, qs[l]);
-                    }
-                    q += 0.125;
-                }
-            }
+            packed_matches_scalar(K::NAME, 0.125, K::shape_simd, K::shape);
         }
         check::<CubicSpline>();
         check::<QuinticSpline>();
@@ -519,20 +529,8 @@ mod tests {
     /// every dimension, on both sides of every piece boundary and past the support.
     #[test]
     fn packed_shape_derivatives_are_the_scalar_ones() {
-        use crate::terms::simd::{F64x4, Portable};
         fn check<K: Kernel>() {
-            for dim in 1..=3 {
-                let mut q = 0.0f64;
-                while q < 3.6 {
-                    let qs = [q, q + 1e-9, (q - 1e-9).max(0.0), q * 0.999];
-                    let packed = K::shape_derivative_over_q_simd(Portable::from_array(qs), dim).to_array();
-                    for l in 0..4 {
-                        let scalar = K::shape_derivative_over_q(qs[l], dim);
-                        assert_eq!(packed[l].to_bits(), scalar.to_bits(), "{} dim {dim} q = {}", K::NAME, qs[l]);
-                    }
-                    q += 0.0625;
-                }
-            }
+            packed_matches_scalar(K::NAME, 0.0625, K::shape_derivative_over_q_simd, K::shape_derivative_over_q);
         }
         check::<CubicSpline>();
         check::<QuinticSpline>();
