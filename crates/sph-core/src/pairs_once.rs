@@ -15,9 +15,9 @@
 //! touch the same particle. The pass runs the even slabs in parallel, then the odd ones, each
 //! slab's targets in cell order: every particle gets its contributions in an order fixed by
 //! the cell order alone. On one thread the slabs run in one sweep, 0, 2, 1, 4, 3, …, which
-//! adds every sum in that same order and reads each slab's data again while it is in cache. The sums live by position in the cell order (caller-owned
-//! [`PairsOnceScratch`]), so each slab pair is a plain sub-slice; a last parallel pass reads
-//! them back in particle order.
+//! adds every sum in that same order and reads each slab's data again while it is in cache.
+//! The sums live by position in the cell order (caller-owned [`PairsOnceScratch`]), so each
+//! slab pair is a plain sub-slice; a last parallel pass reads them back in particle order.
 //!
 //! Periodic axes: every pair has one image within the support (a periodic box is at least
 //! three supports long), seen from each side through opposite shifts. Images across an axis
@@ -177,7 +177,7 @@ pub fn pairs_once<V, P, F>(
             }
         }
     } else {
-        for (phase, &windows) in windows.iter().enumerate().filter(|(_, w)| **w > 0) {
+        for (phase, &count) in windows.iter().enumerate().filter(|(_, w)| **w > 0) {
             // Window w holds slabs phase + 2w and the next: the targets of the first and
             // the particles they write to. One window a job: the windows' work is uneven (a
             // free surface, the walls), and finer jobs balance better than the set-up of
@@ -187,7 +187,7 @@ pub fn pairs_once<V, P, F>(
             let job = |buf: &mut [Rate<V>], base: usize, w: core::ops::Range<usize>| {
                 run(&mut OnceBlocks::new(), phase, buf, base, w);
             };
-            split_windows(&mut sums[first..], first, 0..windows, 1, &|w| pass.window_start(phase, w), &job);
+            split_windows(&mut sums[first..], first, 0..count, 1, &|w| pass.window_start(phase, w), &job);
         }
     }
     let (sums, positions) = (&*sums, grid.positions());
