@@ -77,7 +77,30 @@ where
         ms(t.density),
         ms(t.other)
     );
+    // The state's bits, so that two builds can be compared for bit-identical results.
+    eprintln!("{name}: state fingerprint {:016x}", fingerprint(s.particles()));
     Ok(())
+}
+
+/// FNV-1a over the bits of every fluid particle's id, position, velocity, density and
+/// energy, in storage order: equal fingerprints mean bitwise equal states (to a hash).
+fn fingerprint<V: Vector>(p: &sph_core::Particles<V>) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let mut eat = |x: u64| {
+        for b in x.to_le_bytes() {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    for k in 0..p.n_fluid() {
+        eat(p.id[k]);
+        for a in 0..V::DIM {
+            eat(p.x[k].get(a).to_bits());
+            eat(p.v[k].get(a).to_bits());
+        }
+        eat(p.rho[k].to_bits());
+        eat(p.u[k].to_bits());
+    }
+    h
 }
 
 /// The measured steps, in a function of their own so that
