@@ -35,3 +35,8 @@ pub fn files_with_ext(dir: &Path, ext: &str) -> Vec<PathBuf> {
 #[doc = include_str!("../docs/src/usage.md")]
 #[cfg(doctest)]
 pub struct UsagePageDoctests;
+
+/// The docs' page on writing a pair term: its example is compiled and run as a doc test.
+#[doc = include_str!("../docs/src/adding-a-term.md")]
+#[cfg(doctest)]
+pub struct AddingATermDoctests;

@@ -84,8 +84,8 @@ fn cubic_pass(pairs: &[PairRec]) -> f64 {
     let mut s = 0.0;
     let mut v = DVec2::ZERO;
     for &(xi, x_ij, r2, h) in pairs {
-        s += <CubicSpline as PairKernel<DVec2>>::pair_value(xi, x_ij, r2, h);
-        v += <CubicSpline as PairKernel<DVec2>>::pair_gradient(xi, x_ij, r2, h);
+        s += <CubicSpline as PairKernel<DVec2>>::pair_value_at(xi, x_ij, r2, h);
+        v += <CubicSpline as PairKernel<DVec2>>::pair_gradient_at(xi, x_ij, r2, h);
     }
     s + v.x + v.y
 }
@@ -95,7 +95,7 @@ fn cubic_pass(pairs: &[PairRec]) -> f64 {
 fn cubic_value_pass(pairs: &[PairRec]) -> f64 {
     let mut s = 0.0;
     for &(xi, x_ij, r2, h) in pairs {
-        s += <CubicSpline as PairKernel<DVec2>>::pair_value(xi, x_ij, r2, h);
+        s += <CubicSpline as PairKernel<DVec2>>::pair_value_at(xi, x_ij, r2, h);
     }
     s
 }
@@ -105,7 +105,7 @@ fn cubic_value_pass(pairs: &[PairRec]) -> f64 {
 fn cubic_gradient_pass(pairs: &[PairRec]) -> f64 {
     let mut v = DVec2::ZERO;
     for &(xi, x_ij, r2, h) in pairs {
-        v += <CubicSpline as PairKernel<DVec2>>::pair_gradient(xi, x_ij, r2, h);
+        v += <CubicSpline as PairKernel<DVec2>>::pair_gradient_at(xi, x_ij, r2, h);
     }
     v.x + v.y
 }
@@ -131,8 +131,8 @@ fn ring_trait_pass(pairs: &[PairRec]) -> f64 {
     let mut s = 0.0;
     let mut v = DVec2::ZERO;
     for &(xi, x_ij, r2, h) in pairs {
-        s += RingKernel::pair_value(xi, x_ij, r2, h);
-        v += RingKernel::pair_gradient(xi, x_ij, r2, h);
+        s += RingKernel::pair_value_at(xi, x_ij, r2, h);
+        v += RingKernel::pair_gradient_at(xi, x_ij, r2, h);
     }
     s + v.x + v.y
 }
@@ -142,7 +142,7 @@ fn ring_trait_pass(pairs: &[PairRec]) -> f64 {
 fn ring_value_pass(pairs: &[PairRec]) -> f64 {
     let mut s = 0.0;
     for &(xi, x_ij, r2, h) in pairs {
-        s += RingKernel::pair_value(xi, x_ij, r2, h);
+        s += RingKernel::pair_value_at(xi, x_ij, r2, h);
     }
     s
 }
@@ -152,7 +152,7 @@ fn ring_value_pass(pairs: &[PairRec]) -> f64 {
 fn ring_gradient_pass(pairs: &[PairRec]) -> f64 {
     let mut v = DVec2::ZERO;
     for &(xi, x_ij, r2, h) in pairs {
-        v += RingKernel::pair_gradient(xi, x_ij, r2, h);
+        v += RingKernel::pair_gradient_at(xi, x_ij, r2, h);
     }
     v.x + v.y
 }

@@ -28,6 +28,7 @@ use crate::error::{AxisymError, Result, positive, radius};
 use crate::fastexp::exp_neg;
 use glam::DVec2;
 use sph_core::kernel::PairKernel;
+use sph_core::lanes::{LANES, Real};
 
 /// Cut-off of the meridional distance in units of h (docs page `axisymmetric.md`, §1).
 ///
@@ -219,7 +220,7 @@ fn gradient(ri: f64, rj: f64, dr: f64, dz: f64, d2: f64, h: f64) -> DVec2 {
 
 impl RingKernel {
     /// `Wc` and `∇_i Wc` of one pair from one evaluation, with the arguments of
-    /// [`PairKernel::pair_value`] (docs page `axisymmetric.md`, §2, "Cost").
+    /// [`PairKernel::pair_value_at`] (docs page `axisymmetric.md`, §2, "Cost").
     #[inline(always)]
     pub fn value_gradient(xi: DVec2, x_ij: DVec2, r2: f64, h: f64) -> (f64, DVec2) {
         let rj = xi.x - x_ij.x;
@@ -231,13 +232,22 @@ impl RingKernel {
 
 impl PairKernel<DVec2> for RingKernel {
     const CUTOFF: f64 = KAPPA;
+    /// One pair at a time (the Bessel tables do not pack).
     #[inline(always)]
-    fn pair_value(xi: DVec2, x_ij: DVec2, r2: f64, h: f64) -> f64 {
-        ring_value(xi.x, xi.x - x_ij.x, r2, h)
+    fn pair_value<S: Real>(xi: DVec2, x_ij: &[S; 3], r2: S, h: S) -> S {
+        let (dr, r2, h) = (x_ij[0].to_lanes(), r2.to_lanes(), h.to_lanes());
+        S::from_fn(|l| ring_value(xi.x, xi.x - dr[l], r2[l], h[l]))
     }
+    /// One pair at a time (the Bessel tables do not pack).
     #[inline(always)]
-    fn pair_gradient(xi: DVec2, x_ij: DVec2, r2: f64, h: f64) -> DVec2 {
-        gradient(xi.x, xi.x - x_ij.x, x_ij.x, x_ij.y, r2, h)
+    fn pair_gradient<S: Real>(xi: DVec2, x_ij: &[S; 3], r2: S, h: S) -> [S; 3] {
+        let (dr, dz, r2, h) = (x_ij[0].to_lanes(), x_ij[1].to_lanes(), r2.to_lanes(), h.to_lanes());
+        let mut g = [[0.0; LANES]; 2];
+        for l in 0..S::WIDTH {
+            let v = gradient(xi.x, xi.x - dr[l], dr[l], dz[l], r2[l], h[l]);
+            (g[0][l], g[1][l]) = (v.x, v.y);
+        }
+        [S::from_lanes(&g[0]), S::from_lanes(&g[1]), S::splat(0.0)]
     }
     /// A neighbour at the same radius, displaced axially by `r`.
     #[inline(always)]

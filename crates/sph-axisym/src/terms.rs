@@ -14,7 +14,8 @@ use crate::kernel::RingPair;
 use crate::strain::continuity_pair;
 use glam::DVec2;
 use sph_core::Result;
-use sph_core::terms::{MonaghanViscosity, Pair, PairTerm, Rate, TaitRoot};
+use sph_core::lanes::Real;
+use sph_core::terms::{MonaghanViscosity, OnePair, Pair, PairTerm, Pairs, Rate, Rates, TaitRoot, each_lane};
 
 /// The ring pair from the neighbour as the solver found it (`r_j = r_i − x_ij.x`, `r2`): the
 /// same arithmetic as `RingKernel::pair_gradient`, so the compiler can share the two.
@@ -35,8 +36,17 @@ pub struct RingContinuity;
 
 impl PairTerm<DVec2> for RingContinuity {
     const INTEGRATES_DENSITY: bool = true;
+    const TWO_SIDED: bool = false;
     #[inline(always)]
-    fn pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
+    fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
+        // The ring arithmetic does not pack: one pair at a time.
+        each_lane(self, p, acc);
+    }
+}
+
+impl OnePair<DVec2> for RingContinuity {
+    #[inline(always)]
+    fn one_pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
         let (rp, vi, vj) = ring_pair(p);
         acc.drho += continuity_pair(&rp, vi, vj, p.f.m[p.j]);
     }
@@ -52,8 +62,16 @@ impl PairTerm<DVec2> for RingContinuity {
 pub struct RingPressure<const ENERGY: bool>;
 
 impl<const ENERGY: bool> PairTerm<DVec2> for RingPressure<ENERGY> {
+    const TWO_SIDED: bool = false;
     #[inline(always)]
-    fn pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
+    fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
+        each_lane(self, p, acc);
+    }
+}
+
+impl<const ENERGY: bool> OnePair<DVec2> for RingPressure<ENERGY> {
+    #[inline(always)]
+    fn one_pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
         let f = p.f;
         let (ri, rj) = (f.rho[p.i], f.rho[p.j]);
         let ai = f.p[p.i] / (ri * ri);
@@ -88,23 +106,33 @@ impl<const ENERGY: bool> RingMonaghanViscosity<ENERGY> {
 }
 
 impl<const ENERGY: bool> PairTerm<DVec2> for RingMonaghanViscosity<ENERGY> {
+    const TWO_SIDED: bool = false;
     #[inline(always)]
-    fn pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
+    fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
+        each_lane(self, p, acc);
+    }
+    fn artificial_viscosity(&self) -> (f64, f64) {
+        self.cartesian.coefficients()
+    }
+}
+
+impl<const ENERGY: bool> OnePair<DVec2> for RingMonaghanViscosity<ENERGY> {
+    #[inline(always)]
+    fn one_pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
         // The neighbour's viscous velocity (a no-slip ghost's no-slip image), as in `pi_ij`.
-        let vr = p.v_ij_viscous().dot(p.x_ij);
+        let v_ij = p.v_ij_viscous();
+        let vr = v_ij.dot(p.x_ij);
         if vr >= 0.0 {
             return;
         }
-        let pi_ij = self.cartesian.pi_ij(p);
+        let one = Pairs::one(p);
+        let pi_ij = self.cartesian.pi_ij(&one, &[v_ij.x, v_ij.y, 0.0]);
         let mj = p.f.m[p.j];
         acc.dv -= p.grad * (mj * pi_ij);
         if ENERGY {
             let (rp, vi, _) = ring_pair(p);
             acc.du += 0.5 * pi_ij * continuity_pair(&rp, vi, p.f.v_viscous[p.j], mj);
         }
-    }
-    fn artificial_viscosity(&self) -> (f64, f64) {
-        self.cartesian.coefficients()
     }
 }
 
@@ -152,14 +180,22 @@ impl RingFourtakasDiffusion {
 }
 
 impl PairTerm<DVec2> for RingFourtakasDiffusion {
+    const TWO_SIDED: bool = false;
     #[inline(always)]
-    fn pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
+    fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
+        each_lane(self, p, acc);
+    }
+}
+
+impl OnePair<DVec2> for RingFourtakasDiffusion {
+    #[inline(always)]
+    fn one_pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
         let f = p.f;
         let vj = f.m[p.j] / f.rho[p.j];
         let (ri, rj) = (f.x[p.i].x, f.x[p.j].x);
         let w = crate::kernel::ring_value(ri, rj, p.r2, p.h);
         // g·x_ji = g_z (z_j − z_i) = −g_z x_ij.y.
-        let rho_h = self.rho0 * self.root.root_minus_one(-self.g_scaled * p.x_ij.y);
+        let rho_h = self.rho0 * self.root.root_minus_one::<f64>(-self.g_scaled * p.x_ij.y);
         let dyn_diff = (f.rho[p.j] - f.rho[p.i]) - rho_h;
         acc.drho += self.delta_c0 * p.h * 4.0 * dyn_diff * w / (p.h * p.h) * vj;
     }

@@ -17,7 +17,7 @@ use crate::vector::{Matrix, Vector};
 /// `V_j ∇_i W_ij`, the volume-weighted kernel gradient every estimator below sums.
 #[inline(always)]
 fn volume_gradient<V: Vector, K: PairKernel<V>>(nb: &Neighbourhood<'_, V>, i: usize, n: &Neighbour<V>) -> V {
-    K::pair_gradient(nb.x[i], n.x_ij, n.r2, n.h) * (nb.m[n.j] / nb.rho[n.j])
+    K::pair_gradient_at(nb.x[i], n.x_ij, n.r2, n.h) * (nb.m[n.j] / nb.rho[n.j])
 }
 
 /// Which gradient estimator to use.
@@ -56,7 +56,7 @@ pub fn interpolate<V: Vector, K: PairKernel<V>>(nb: &Neighbourhood<'_, V>, f: &[
         &mut tmp,
         |_| (0.0, 0.0),
         |i, n, acc: &mut (f64, f64)| {
-            let w = K::pair_value(nb.x[i], n.x_ij, n.r2, n.h) * nb.m[n.j] / nb.rho[n.j];
+            let w = K::pair_value_at(nb.x[i], n.x_ij, n.r2, n.h) * nb.m[n.j] / nb.rho[n.j];
             acc.0 += w * f[n.j];
             acc.1 += w;
         },

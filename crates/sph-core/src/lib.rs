@@ -15,7 +15,7 @@
 //! use sph_core::{kernel::{CubicSpline, Kernel}, lattice};
 //! let pts = lattice::regular(DVec2::ZERO, DVec2::ONE, 0.1).unwrap();
 //! assert_eq!(pts.len(), 100);
-//! assert!(CubicSpline::value::<DVec2>(0.0, 0.1) > 0.0);
+//! assert!(CubicSpline::value::<DVec2, f64>(0.0, 0.1) > 0.0);
 //! ```
 //!
 //! ## Links to the derivations
@@ -28,11 +28,14 @@
 //! absent (docs.rs) the link text names the page and section of `docs/src/`, and the KaTeX
 //! header points the link at that page's source in the repository.
 
+pub mod cpu;
 pub mod eos;
 pub mod error;
+mod fill;
 pub mod gather;
 pub mod gradient;
 pub mod kernel;
+pub mod lanes;
 pub mod lattice;
 pub mod neighbour;
 mod neighbour_sums;

@@ -8,13 +8,13 @@
 //! renormalised gradients: `Bᵀ Σ_j V_j (f_j − f_i) ∇_i W_ij` and `[Σ_j V_j (v_j − v_i) ⊗
 //! ∇_i W_ij] B` with `B = [Σ_j V_j (x_j − x_i) ⊗ ∇_i W_ij]⁻¹`).
 
+use crate::cpu::Simd;
 use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather_lanes};
-use crate::kernel::{PairKernel, UniformScale, powi_lanes};
+use crate::kernel::{PairKernel, UniformScale};
+use crate::lanes::{F64x4, LANES, Lane, LaneVector, powi};
 use crate::neighbour::CellGrid;
 use crate::particles::Particles;
 use crate::shifting::ParticleShifting;
-use crate::terms::lanes::{LANES, Lane, LaneVector};
-use crate::terms::simd::F64x4;
 use crate::vector::{Matrix, Vector};
 
 /// Which sums a pass wants.
@@ -77,7 +77,7 @@ pub(crate) fn neighbour_sums<V: Vector, K: PairKernel<V>>(
     p: &Particles<V>,
     targets: usize,
     wanted: Wanted<'_, V>,
-    uniform_h: Option<f64>,
+    (uniform_h, simd): (Option<f64>, Simd),
     scratch: &mut SumsScratch<V>,
 ) {
     let SumsScratch { sums, volume } = scratch;
@@ -95,7 +95,7 @@ pub(crate) fn neighbour_sums<V: Vector, K: PairKernel<V>>(
         _kernel: core::marker::PhantomData,
     };
     let init = |i: usize| SumLanes::new(wanted.concentration.map_or(0.0, |s| pair.reference(&s, i, p.h[i])));
-    gather_lanes(&nb, K::CUTOFF, &mut sums[..], init, &pair, |a| a.sum::<V>());
+    gather_lanes(&nb, K::CUTOFF, simd, &mut sums[..], init, &pair, |a| a.sum::<V>());
 }
 
 /// `x^n` lane by lane by repeated squaring, the steps of the runtime library's `powi`
@@ -103,8 +103,8 @@ pub(crate) fn neighbour_sums<V: Vector, K: PairKernel<V>>(
 /// same bits, inlined: the call was 3% of a Taylor–Green step (the anti-clustering power of
 /// every shifting pair).
 #[inline(always)]
-fn powi<S: F64x4>(x: S, n: i32) -> S {
-    let r = powi_lanes(x, n.unsigned_abs() as usize);
+fn powi_signed<S: F64x4>(x: S, n: i32) -> S {
+    let r = powi(x, n.unsigned_abs() as usize);
     if n < 0 { S::splat(1.0) / r } else { r }
 }
 
@@ -168,8 +168,8 @@ impl<V: Vector, K: PairKernel<V>> LanePair<SumLanes> for SumsPair<'_, V, K> {
         let p = self.p;
         let xi = p.x[i];
         let grad = match &self.uniform {
-            Some((_, scale)) => K::pair_gradient_simd_uniform(xi, &n.x_ij, n.r2, scale),
-            None => K::pair_gradient_simd(xi, &n.x_ij, n.r2, n.h),
+            Some((_, scale)) => K::pair_gradient_uniform(xi, &n.x_ij, n.r2, scale),
+            None => K::pair_gradient(xi, &n.x_ij, n.r2, n.h),
         };
         // (The padding lanes are the target itself at x_ij = 0: ∇W = 0 there, so every
         // sum below gets zeros from them.)
@@ -185,8 +185,8 @@ impl<V: Vector, K: PairKernel<V>> LanePair<SumLanes> for SumsPair<'_, V, K> {
                 let (hi, h) = (p.h[i], n.h.to_array());
                 S::from_array(h.map(|h| if h == hi { acc.w_ref } else { self.reference(s, i, h) }))
             };
-            let w = K::pair_value_simd(xi, &n.x_ij, n.r2, n.h) / w_ref;
-            let f = S::splat(1.0) + S::splat(s.r) * powi(w, s.n);
+            let w = K::pair_value(xi, &n.x_ij, n.r2, n.h) / w_ref;
+            let f = S::splat(1.0) + S::splat(s.r) * powi_signed(w, s.n);
             for a in 0..V::DIM {
                 add_lanes(&mut acc.grad_c[a], g[a] * f);
             }
@@ -223,8 +223,9 @@ impl<V: Vector, K: PairKernel<V>> LanePair<SumLanes> for SumsPair<'_, V, K> {
 
 #[cfg(test)]
 mod tests {
-    use super::{SumsScratch, Wanted, neighbour_sums, powi};
-    use crate::terms::simd::{F64x4, Portable};
+    use super::{SumsScratch, Wanted, neighbour_sums, powi_signed};
+    use crate::cpu::Simd;
+    use crate::lanes::{F64x4, Portable};
     use glam::DVec2;
 
     /// The lane pass (four neighbours at a time, four partial sums) gives the sums
@@ -247,7 +248,7 @@ mod tests {
             s.n = 3;
             let mut scratch = SumsScratch::default();
             let wanted = Wanted { concentration: Some(s), matrix: true, velocity: Some(&p.v), density: true };
-            neighbour_sums::<V, K>(&grid, &p, n, wanted, (!varied_h).then_some(h0), &mut scratch);
+            neighbour_sums::<V, K>(&grid, &p, n, wanted, ((!varied_h).then_some(h0), Simd::Auto), &mut scratch);
             for i in 0..n {
                 let (mut gc, mut l, mut gv, mut gr) = (V::zero(), V::Matrix::zero(), V::Matrix::zero(), V::zero());
                 let mut scale = 0.0;
@@ -257,9 +258,9 @@ mod tests {
                     if r2 > (K::SUPPORT * h).powi(2) {
                         continue;
                     }
-                    let w = <K as PairKernel<V>>::pair_value(p.x[i], x_ij, r2, h)
+                    let w = <K as PairKernel<V>>::pair_value_at(p.x[i], x_ij, r2, h)
                         / <K as PairKernel<V>>::reference_value(p.x[i], s.dx_over_h * h, h);
-                    let g = <K as PairKernel<V>>::pair_gradient(p.x[i], x_ij, r2, h) * (p.m[j] / p.rho[j]);
+                    let g = <K as PairKernel<V>>::pair_gradient_at(p.x[i], x_ij, r2, h) * (p.m[j] / p.rho[j]);
                     gc += g * (1.0 + s.r * w.powi(s.n));
                     l += (-x_ij).outer(g);
                     gv += (p.v[j] - p.v[i]).outer(g);
@@ -299,7 +300,7 @@ mod tests {
         let mut x = 1.0e-3_f64;
         while x < 1.0e3 {
             for n in -9..=9 {
-                let lanes = powi(Portable::from_array([x, 1.0 / x, -x, 0.5 * x]), n).to_array();
+                let lanes = powi_signed(Portable::from_array([x, 1.0 / x, -x, 0.5 * x]), n).to_array();
                 for (l, y) in [x, 1.0 / x, -x, 0.5 * x].into_iter().enumerate() {
                     assert_eq!(lanes[l].to_bits(), y.powi(n).to_bits(), "{y}^{n}");
                 }
@@ -329,7 +330,7 @@ mod tests {
         gradient::<DVec2, WendlandC2>(&nb, &p.rho, GradientKind::Renormalised, &b, &mut gr);
         let mut scratch = SumsScratch::default();
         let wanted = Wanted { concentration: None, matrix: true, velocity: Some(&p.v), density: true };
-        neighbour_sums::<DVec2, WendlandC2>(&grid, &p, n, wanted, None, &mut scratch);
+        neighbour_sums::<DVec2, WendlandC2>(&grid, &p, n, wanted, (None, Simd::Auto), &mut scratch);
         for i in 0..n {
             let s = &scratch.sums[i];
             let bi = s.renormalisation();

@@ -4,20 +4,20 @@
 //! `E`, the tuple of pair terms `T` and the ghost source `G`; choosing them is the one
 //! dispatch per scene. Docs pages `time-integration.md` and `conservation.md`.
 
+use crate::cpu::Simd;
 use crate::eos::EquationOfState;
 use crate::error::{Result, SphError};
 use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather_lanes};
 use crate::gradient::strain_rate;
 use crate::kernel::{PairKernel, UniformScale};
+use crate::lanes::{F64x4, LANES, lane_mask};
 use crate::neighbour::{CellGrid, Domain};
 use crate::neighbour_sums::{SumsScratch, Wanted, neighbour_sums};
 use crate::pairs_once::{LanePairBoth, PairsOnceScratch, pairs_once};
 use crate::particles::{ParticleKind, Particles, PermuteScratch};
 use crate::shifting::ParticleShifting;
 use crate::step_phases::{self, StepState};
-use crate::terms::lanes::lane_mask;
-use crate::terms::simd::{F64x4, PairSimd, RateSimd};
-use crate::terms::{Fields, LANES, PairTerm, Rate, RateLanes};
+use crate::terms::{Fields, PairTerm, Pairs, Rate, RateLanes};
 use crate::vector::{Matrix, Vector};
 use std::time::{Duration, Instant};
 
@@ -171,6 +171,12 @@ pub struct SolverConfig<V: Vector> {
     pub stress: StressModel,
     /// How the pair pass visits the pairs of fluid particles.
     pub pair_pass: PairPass,
+    /// Which copies of the lane passes may run (all give the same bits).
+    pub simd: Simd,
+    /// Whether the passes may take the shortcut for a scene whose particles all have one
+    /// smoothing length (the kernel's factors of `h` once a pass, `PairKernel::uniform_scale`).
+    /// Both ways give the same bits; the switch exists so that a test can check that they do.
+    pub uniform_h_shortcut: bool,
 }
 
 /// How the solver's pair pass visits the pairs of fluid particles.
@@ -200,6 +206,8 @@ impl<V: Vector> Default for SolverConfig<V> {
             shifting: None,
             stress: StressModel::Pressure,
             pair_pass: PairPass::Auto,
+            simd: Simd::Auto,
+            uniform_h_shortcut: true,
         }
     }
 }
@@ -220,7 +228,7 @@ struct Scratch<V: Vector> {
     rate_tmp: Vec<Rate<V>>,
     rho_tmp: Vec<f64>,
     inv_rho: Vec<f64>,
-    once: PairsOnceScratch<V>,
+    once: PairsOnceScratch<Rate<V>>,
 }
 
 impl<V: Vector> Default for Scratch<V> {
@@ -429,6 +437,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         // One scan of the lengths gives both the pair pass's shortcut and the search radius.
         let uniform_h = uniform_smoothing(&self.particles.h);
         let h_max = uniform_h.unwrap_or_else(|| largest(&self.particles.h));
+        let (simd, uniform_h) = (self.config.simd, uniform_h.filter(|_| self.config.uniform_h_shortcut));
         if T::INTEGRATES_DENSITY {
             // The densities are the integrated ones (the ghosts carry theirs), so the
             // equation of state needs no cell list: it runs beside the build, on another
@@ -450,7 +459,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         if !T::INTEGRATES_DENSITY {
             let mut rho = core::mem::take(&mut self.scratch.rho_tmp);
             rho.resize(nf, 0.0);
-            step_phases::summation_density::<V, K>(&self.grid, &self.particles, &mut rho, uniform_h);
+            step_phases::summation_density::<V, K>(&self.grid, &self.particles, &mut rho, (uniform_h, simd));
             self.particles.rho[..nf].copy_from_slice(&rho);
             self.scratch.rho_tmp = rho;
             self.times.density += lap(&mut clock);
@@ -469,7 +478,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         if T::NEEDS_DENSITY_GRADIENT || T::NEEDS_STRESS {
             let needs = (T::NEEDS_DENSITY_GRADIENT, T::NEEDS_STRESS);
             let (grid, p, stress) = (&self.grid, &self.particles, self.config.stress);
-            gradients_and_stress::<V, K>(grid, p, (stress, uniform_h), needs, &mut self.scratch);
+            gradients_and_stress::<V, K>(grid, p, (stress, uniform_h, simd), needs, &mut self.scratch);
         }
 
         self.times.density += lap(&mut clock);
@@ -499,7 +508,7 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         // The once-pass where the configuration allows it (`pair_pass` takes it only where
         // the kernel and the terms allow it too).
         let scratch = (self.config.pair_pass == PairPass::Auto).then_some(&mut self.scratch.once);
-        pair_pass::<V, K, T>(&nb, &fields, self.terms, g, (scratch, uniform_h), &mut self.rates);
+        pair_pass::<V, K, T>(&nb, &fields, self.terms, g, (scratch, uniform_h, simd), &mut self.rates);
         self.rates_valid = true;
         self.times.pairs += lap(&mut clock);
         self.times.evaluations += 1;
@@ -680,14 +689,15 @@ impl<V: Vector, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: GhostSo
         }
         let dom = self.config.domain;
         let density = T::INTEGRATES_DENSITY;
-        let uniform_h = uniform_smoothing(&self.particles.h);
+        let uniform_h = uniform_smoothing(&self.particles.h).filter(|_| self.config.uniform_h_shortcut);
+        let simd = self.config.simd;
         step_phases::shift_particles::<V, K>(
             &self.grid,
             &mut self.particles,
             &mut self.scratch.sums,
             (s, dt, u_max),
             &dom,
-            (density, uniform_h),
+            (density, uniform_h, simd),
         );
         self.particles.clear_ghosts();
         self.rates_valid = false;
@@ -729,7 +739,7 @@ fn validate<V: Vector>(particles: &mut Particles<V>, config: &SolverConfig<V>) -
 fn gradients_and_stress<V: Vector, K: PairKernel<V>>(
     grid: &CellGrid<V>,
     p: &Particles<V>,
-    (stress, uniform_h): (StressModel, Option<f64>),
+    (stress, uniform_h, simd): (StressModel, Option<f64>, Simd),
     (needs_gradient, needs_stress): (bool, bool),
     scratch: &mut Scratch<V>,
 ) {
@@ -749,7 +759,7 @@ fn gradients_and_stress<V: Vector, K: PairKernel<V>>(
             velocity: newtonian.map(|_| p.viscous_velocities()),
             density: needs_gradient,
         };
-        neighbour_sums::<V, K>(grid, p, n_all, wanted, uniform_h, &mut scratch.sums);
+        neighbour_sums::<V, K>(grid, p, n_all, wanted, (uniform_h, simd), &mut scratch.sums);
         // B_i = M_i⁻¹ once a particle, for whichever of the two reads it.
         if needs_gradient {
             scratch.grad_rho.clear();
@@ -790,7 +800,7 @@ fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
     fields: &Fields<'_, V>,
     terms: T,
     body_force: Option<V>,
-    (once, uniform_h): (Option<&mut PairsOnceScratch<V>>, Option<f64>),
+    (once, uniform_h, simd): (Option<&mut PairsOnceScratch<Rate<V>>>, Option<f64>, Simd),
     rates: &mut [Rate<V>],
 ) {
     // The lanes read the neighbours' fields unchecked (`TermPass::pair`): every neighbour
@@ -803,8 +813,7 @@ fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
         .all(|len| len >= n);
     assert!(sized && rates.len() <= n, "pair pass: the fields must cover the cell list's {n} particles");
     // `uniform_h`: `uniform_smoothing` of every particle's length (the caller's scan).
-    let uniform =
-        uniform_h.filter(|_| UNIFORM_ALLOWED.load(core::sync::atomic::Ordering::Relaxed)).map(K::uniform_scale);
+    let uniform = uniform_h.map(K::uniform_scale);
     let pass = TermPass::<V, K, T> { fields, terms, uniform, _kernel: core::marker::PhantomData };
     let add_body_force = |mut r: Rate<V>| {
         if let Some(g) = body_force {
@@ -819,10 +828,10 @@ fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
     if const { K::ANTISYMMETRIC && T::TWO_SIDED }
         && let Some(scratch) = once
     {
-        return pairs_once(nb, K::CUTOFF, scratch, &pass, rates, add_body_force);
+        return pairs_once(nb, (K::CUTOFF, simd), scratch, &pass, rates, add_body_force);
     }
-    let finish = |acc: RateLanes| add_body_force(acc.sum::<V>());
-    gather_lanes(nb, K::CUTOFF, rates, |_| RateLanes::default(), &pass, finish);
+    let finish = |acc: RateLanes<V>| add_body_force(acc.sum());
+    gather_lanes(nb, K::CUTOFF, simd, rates, |_| RateLanes::default(), &pass, finish);
 }
 
 /// The pair of the pair pass: kernel gradients and velocity differences of the lanes, then
@@ -833,18 +842,6 @@ struct TermPass<'a, V: Vector, K, T> {
     /// The kernel's factors of `h` when every particle has the same one.
     uniform: Option<UniformScale>,
     _kernel: core::marker::PhantomData<K>,
-}
-
-static UNIFORM_ALLOWED: core::sync::atomic::AtomicBool = core::sync::atomic::AtomicBool::new(true);
-
-/// Allows (the default) or forbids, for the whole process, the pair pass's shortcut for a
-/// scene whose particles all have one smoothing length (the kernel's factors of `h` computed
-/// once a pass, [`PairKernel::uniform_scale`]). Both ways give the same bits; this exists so
-/// that a test can check that they do.
-///
-/// Explained in [docs: benchmarks.md, One smoothing length](sph-docs:benchmarks.html#one-smoothing-length).
-pub fn allow_uniform_smoothing(allowed: bool) {
-    UNIFORM_ALLOWED.store(allowed, core::sync::atomic::Ordering::Relaxed);
 }
 
 /// The largest of `h` (0 for none), four running maxima: one is a chain of dependent
@@ -882,13 +879,13 @@ fn uniform_smoothing(h: &[f64]) -> Option<f64> {
     (differ == [0; 4] && h0 > 0.0 && (2.0 * h0).is_finite()).then_some(h0)
 }
 
-impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPass<'_, V, K, T> {
+impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes<V>> for TermPass<'_, V, K, T> {
     #[inline(always)]
-    fn pair<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc: &mut RateLanes) {
+    fn pair<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc: &mut RateLanes<V>) {
         let lanes = self.lanes::<S, true>(i, n);
-        let mut r = RateSimd::<S>::from_lanes(acc);
-        self.terms.pair_simd(&lanes, &mut r);
-        *acc = r.to_lanes();
+        let mut r = acc.load::<S>();
+        self.terms.pair(&lanes, &mut r);
+        acc.store(&r);
     }
     #[inline(always)]
     fn uniform_h(&self) -> Option<f64> {
@@ -896,14 +893,15 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes> for TermPa
     }
 }
 
-impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePairBoth for TermPass<'_, V, K, T> {
+impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePairBoth<RateLanes<V>> for TermPass<'_, V, K, T> {
     #[inline(always)]
-    fn both<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc_i: &mut RateLanes, acc_j: &mut RateLanes) {
+    fn both<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc_i: &mut RateLanes<V>, acc_j: &mut RateLanes<V>) {
         // Fluid neighbours only: no kinds to read.
         let lanes = self.lanes::<S, false>(i, n);
-        let (mut ri, mut rj) = (RateSimd::<S>::from_lanes(acc_i), RateSimd::<S>::from_lanes(acc_j));
-        self.terms.pair_both_simd(&lanes, &mut ri, &mut rj);
-        (*acc_i, *acc_j) = (ri.to_lanes(), rj.to_lanes());
+        let (mut ri, mut rj) = (acc_i.load::<S>(), acc_j.load::<S>());
+        self.terms.pair_both(&lanes, &mut ri, &mut rj);
+        acc_i.store(&ri);
+        acc_j.store(&rj);
     }
 }
 
@@ -911,7 +909,7 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
     /// The lanes' fields, kernel gradients and velocity differences; the ghost mask only
     /// when `GHOSTS` (else no lane is a ghost).
     #[inline(always)]
-    fn lanes<S: F64x4, const GHOSTS: bool>(&self, i: usize, n: &NeighbourLanes<S>) -> PairSimd<'_, V, S> {
+    fn lanes<S: F64x4, const GHOSTS: bool>(&self, i: usize, n: &NeighbourLanes<S>) -> Pairs<'_, V, S> {
         let f = self.fields;
         let vi = f.v[i];
         let mut v_ij = [[0.0; LANES]; 3];
@@ -940,15 +938,15 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
         let vec = |c: &[[f64; LANES]; 3]| [S::from_array(c[0]), S::from_array(c[1]), S::from_array(c[2])];
         let (mask, x_ij, r2, h) = (n.mask, n.x_ij, n.r2, n.h);
         // Zero on the invalid lanes (a non-radial kernel need not vanish at x_ij = 0), so
-        // the terms need no masks there (see `PairLanes`).
+        // the terms need no masks there (see `Pairs`).
         let mut grad = match &self.uniform {
-            Some(scale) => K::pair_gradient_simd_uniform::<S>(f.x[i], &x_ij, r2, scale),
-            None => K::pair_gradient_simd::<S>(f.x[i], &x_ij, r2, h),
+            Some(scale) => K::pair_gradient_uniform::<S>(f.x[i], &x_ij, r2, scale),
+            None => K::pair_gradient::<S>(f.x[i], &x_ij, r2, h),
         };
         for g in grad.iter_mut().take(V::DIM) {
             *g = mask.select(*g, S::splat(0.0));
         }
-        PairSimd {
+        Pairs {
             i,
             j: n.j,
             mask,

@@ -10,17 +10,17 @@
 //! constants of the scene (`T::INTEGRATES_DENSITY`, `E::NEEDS_ENERGY`) are arguments: a
 //! branch that goes the same way for every particle. Docs page `time-integration.md`.
 
+use crate::cpu::Simd;
 use crate::error::{Result, SphError};
 use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather_lanes};
 use crate::kernel::PairKernel;
+use crate::lanes::{F64x4, LANES, Lane};
 use crate::neighbour::{CellGrid, Domain};
 use crate::neighbour_sums::{SumsScratch, Wanted, neighbour_sums};
 use crate::particles::Particles;
 use crate::shifting::ParticleShifting;
 use crate::solver::{HealthLimits, TimeStepControl};
 use crate::terms::Rate;
-use crate::terms::lanes::{LANES, Lane};
-use crate::terms::simd::F64x4;
 use crate::vector::Matrix;
 use crate::vector::Vector;
 use rayon::prelude::*;
@@ -45,11 +45,11 @@ pub(crate) fn summation_density<V: Vector, K: PairKernel<V>>(
     grid: &CellGrid<V>,
     p: &Particles<V>,
     rho: &mut [f64],
-    uniform_h: Option<f64>,
+    (uniform_h, simd): (Option<f64>, Simd),
 ) {
     let nb = Neighbourhood { grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
     let pair = DensityPair::<V, K> { p, uniform_h, _kernel: core::marker::PhantomData };
-    gather_lanes(&nb, K::CUTOFF, rho, |_| [0.0; LANES], &pair, |a: Lane| (a[0] + a[1]) + (a[2] + a[3]));
+    gather_lanes(&nb, K::CUTOFF, simd, rho, |_| [0.0; LANES], &pair, |a: Lane| (a[0] + a[1]) + (a[2] + a[3]));
 }
 
 /// The pair of [`summation_density`]: `m_j W_ij` on four lanes (each lane the operations of
@@ -63,7 +63,7 @@ struct DensityPair<'a, V: Vector, K> {
 impl<V: Vector, K: PairKernel<V>> LanePair<Lane> for DensityPair<'_, V, K> {
     #[inline(always)]
     fn pair<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc: &mut Lane) {
-        let w = K::pair_value_simd(self.p.x[i], &n.x_ij, n.r2, n.h);
+        let w = K::pair_value(self.p.x[i], &n.x_ij, n.r2, n.h);
         // The padding lanes sit at r = 0, where W ≠ 0: masked out.
         let mw = n.mask.and(S::gather(&self.p.m, &n.j) * w);
         *acc = (S::from_array(*acc) + mw).to_array();
@@ -355,7 +355,7 @@ pub(crate) fn shift_particles<V: Vector, K: PairKernel<V>>(
     scratch: &mut SumsScratch<V>,
     (s, dt, u_max): (ParticleShifting, f64, f64),
     dom: &Domain,
-    (density, uniform_h): (bool, Option<f64>),
+    (density, uniform_h, simd): (bool, Option<f64>, Simd),
 ) {
     let nf = p.n_fluid();
     let need_l = s.free_surface.is_some() || s.correct_fields;
@@ -366,7 +366,7 @@ pub(crate) fn shift_particles<V: Vector, K: PairKernel<V>>(
         velocity: correct.then_some(&p.v[..]),
         density: correct && density,
     };
-    neighbour_sums::<V, K>(grid, p, nf, wanted, uniform_h, scratch);
+    neighbour_sums::<V, K>(grid, p, nf, wanted, (uniform_h, simd), scratch);
     let acc_buf = &scratch.sums;
     for k in 0..nf {
         let acc = acc_buf[k];
@@ -586,6 +586,7 @@ mod tests {
     #[test]
     fn lane_summation_density_is_the_pairwise_sum() {
         use super::summation_density;
+        use crate::cpu::Simd;
         use crate::kernel::{CubicSpline, Kernel, PairKernel, WendlandC2};
         use crate::lattice::random_cloud;
         use crate::vector::Vector;
@@ -594,7 +595,7 @@ mod tests {
             let (h0, seed) = (0.1, 3 + V::DIM as u64 + u64::from(varied_h));
             let (p, grid) = random_cloud::<V>(seed, 800, (h0, if varied_h { 0.5 } else { 0.0 }), K::SUPPORT);
             let mut rho = vec![0.0; p.len()];
-            summation_density::<V, K>(&grid, &p, &mut rho, (!varied_h).then_some(h0));
+            summation_density::<V, K>(&grid, &p, &mut rho, ((!varied_h).then_some(h0), Simd::Auto));
             for i in 0..p.len() {
                 let want: f64 = (0..p.len())
                     .map(|j| {
@@ -603,7 +604,7 @@ mod tests {
                         if r2 > (K::SUPPORT * h).powi(2) {
                             0.0
                         } else {
-                            p.m[j] * <K as PairKernel<V>>::pair_value(p.x[i], x_ij, r2, h)
+                            p.m[j] * <K as PairKernel<V>>::pair_value_at(p.x[i], x_ij, r2, h)
                         }
                     })
                     .sum();

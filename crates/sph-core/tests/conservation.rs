@@ -177,19 +177,21 @@ proptest! {
     /// `(ρ_i/ρ_j)^{2−σ}` and `(1/(ρ_i^σ ρ_j^{2−σ}), 1/(ρ_i^{2−σ} ρ_j^σ))`.
     #[test]
     fn prop_sigma_weights_follow_eq_46(ri in 500.0f64..2000.0, rj in 500.0f64..2000.0, sigma in 0.0f64..3.0) {
-        let (wi, wj) = Sigma(sigma).pressure_weights(ri, rj);
+        let (inv_i, inv_j) = (1.0 / ri, 1.0 / rj);
+        let (wi, wj) = Sigma(sigma).pressure_weights(ri, rj, inv_i, inv_j);
         let ei = 1.0 / (ri.powf(sigma) * rj.powf(2.0 - sigma));
         let ej = 1.0 / (ri.powf(2.0 - sigma) * rj.powf(sigma));
         prop_assert!((wi - ei).abs() <= 1e-12 * ei, "σ={}: weight of P_i {} vs {}", sigma, wi, ei);
         prop_assert!((wj - ej).abs() <= 1e-12 * ej, "σ={}: weight of P_j {} vs {}", sigma, wj, ej);
-        let c = Sigma(sigma).continuity_weight(ri, rj);
+        let c = Sigma(sigma).continuity_weight(ri, rj, inv_j);
         let ec = (ri / rj).powf(2.0 - sigma);
         prop_assert!((c - ec).abs() <= 1e-12 * ec);
-        let (ti, tj) = SigmaTwo.pressure_weights(ri, rj);
-        prop_assert_eq!((ti, tj), (1.0 / (ri * ri), 1.0 / (rj * rj)));
-        let (oi, oj) = SigmaOne.pressure_weights(ri, rj);
+        let (ti, tj) = SigmaTwo.pressure_weights(ri, rj, inv_i, inv_j);
+        prop_assert!((ti - 1.0 / (ri * ri)).abs() <= 1e-15 * ti && (tj - 1.0 / (rj * rj)).abs() <= 1e-15 * tj);
+        let (oi, oj) = SigmaOne.pressure_weights(ri, rj, inv_i, inv_j);
         prop_assert_eq!(oi, oj);
         prop_assert!((oi - 1.0 / (ri * rj)).abs() <= 1e-15 * oi);
+        prop_assert!((SigmaOne.continuity_weight(ri, rj, inv_j) - ri / rj).abs() <= 1e-15 * ri / rj);
     }
 
     /// Ideal gas with `Pressure<_, true>` and `MonaghanViscosity<true>`: the kinetic power

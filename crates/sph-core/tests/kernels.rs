@@ -28,8 +28,8 @@ fn check_symmetry<K: Kernel, V: Vector>(dir: [f64; 3], q: f64, hi: f64, hj: f64)
     let h = 0.5 * (hi + hj);
     let x_ij = separation::<V>(dir, q, h);
     let x_ji = -x_ij;
-    let w_ij = K::value::<V>(x_ij.norm(), 0.5 * (hi + hj));
-    let w_ji = K::value::<V>(x_ji.norm(), 0.5 * (hj + hi));
+    let w_ij = K::value::<V, f64>(x_ij.norm(), 0.5 * (hi + hj));
+    let w_ji = K::value::<V, f64>(x_ji.norm(), 0.5 * (hj + hi));
     assert_eq!(w_ij.to_bits(), w_ji.to_bits(), "{}: W_ij ≠ W_ji", K::NAME);
     assert!(w_ij >= 0.0);
     let g_ij = K::gradient::<V>(x_ij, h);
@@ -40,7 +40,7 @@ fn check_symmetry<K: Kernel, V: Vector>(dir: [f64; 3], q: f64, hi: f64, hj: f64)
     // Inward (the shapes are non-increasing) and consistent with dW/dr.
     assert!(g_ij.dot(x_ij) <= 0.0, "{}: gradient points outward at q={q}", K::NAME);
     let r = x_ij.norm();
-    let expect = K::dw_dr::<V>(r, h).abs();
+    let expect = K::dw_dr::<V, f64>(r, h).abs();
     assert!((g_ij.norm() - expect).abs() <= 1e-12 * (expect + K::normalisation(V::DIM) / h.powi(V::DIM as i32 + 1)));
     if q > K::SUPPORT {
         assert_eq!(w_ij, 0.0, "{}: W ≠ 0 beyond the support", K::NAME);
@@ -60,7 +60,7 @@ fn check_finite_difference<K: Kernel, V: Vector>(dir: [f64; 3], q: f64, h: f64) 
         xp.set(a, x.get(a) + e);
         let mut xm = x;
         xm.set(a, x.get(a) - e);
-        let fd = (K::value::<V>(xp.norm(), h) - K::value::<V>(xm.norm(), h)) / (2.0 * e);
+        let fd = (K::value::<V, f64>(xp.norm(), h) - K::value::<V, f64>(xm.norm(), h)) / (2.0 * e);
         assert!(
             (fd - g.get(a)).abs() <= 1e-6 * scale,
             "{} dim {} q={q} h={h} axis {a}: finite difference {fd} vs gradient {}",
@@ -139,7 +139,7 @@ fn gradient_is_zero_at_the_origin_and_finite_near_it() {
             assert!(g.is_finite() && g.x <= 0.0, "{} r={r}: {g:?}", K::NAME);
         }
         // The peak is at the origin.
-        assert!(K::value::<DVec2>(0.0, 1.0) >= K::value::<DVec2>(0.1, 1.0));
+        assert!(K::value::<DVec2, f64>(0.0, 1.0) >= K::value::<DVec2, f64>(0.1, 1.0));
     }
     check::<CubicSpline>();
     check::<QuinticSpline>();

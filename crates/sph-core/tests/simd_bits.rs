@@ -6,16 +6,16 @@
 //! an add into an FMA by itself), so the rates must agree bit for bit; this test evaluates
 //! one right-hand side each way, in 2D (Wendland C2) and 3D (cubic spline), with the terms of
 //! the dam break that have lane forms (continuity, σ = 2 pressure, Monaghan viscosity,
-//! Fourtakas δ-SPH) and one that runs through the default lane-by-lane form (Morris). On a
-//! machine without AVX2 both evaluations take the baseline copy and the test is trivially
-//! true. It lives in its own test binary because the switch is process-wide.
+//! Fourtakas δ-SPH, Morris). On a machine without AVX2 both evaluations take the baseline copy
+//! and the test is trivially true. The copy is the solver's configuration
+//! (`SolverConfig::simd`), not a process-wide switch.
 
 use glam::{DVec2, DVec3};
+use sph_core::cpu::Simd;
 use sph_core::eos::Tait;
-use sph_core::gather::allow_simd;
 use sph_core::kernel::{CubicSpline, Kernel, WendlandC2};
 use sph_core::lattice;
-use sph_core::solver::{PairPass, allow_uniform_smoothing};
+use sph_core::solver::PairPass;
 use sph_core::terms::{Continuity, FourtakasDiffusion, MonaghanViscosity, MorrisViscosity, Pressure, SigmaTwo};
 use sph_core::{Domain, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, Vector};
 
@@ -47,10 +47,17 @@ fn particles<V: Vector>(dx: f64, h_over_dx: f64) -> Particles<V> {
 }
 
 fn rates_bits<V: Vector, K: Kernel>(dx: f64, h_over_dx: f64, simd: bool) -> Vec<u64> {
-    rates_bits_with::<V, K>(dx, h_over_dx, simd, PairPass::Auto)
+    rates_bits_with::<V, K>(dx, h_over_dx, (simd, true), PairPass::Auto)
 }
 
-fn rates_bits_with<V: Vector, K: Kernel>(dx: f64, h_over_dx: f64, simd: bool, pass: PairPass) -> Vec<u64> {
+/// The rates' bits with the AVX2 copies allowed or not and the one-smoothing-length shortcut
+/// allowed or not (`(simd, uniform)`).
+fn rates_bits_with<V: Vector, K: Kernel>(
+    dx: f64,
+    h_over_dx: f64,
+    (simd, uniform): (bool, bool),
+    pass: PairPass,
+) -> Vec<u64> {
     let mut g = V::zero();
     g.set(V::DIM - 1, -1.0);
     let terms = (
@@ -60,12 +67,17 @@ fn rates_bits_with<V: Vector, K: Kernel>(dx: f64, h_over_dx: f64, simd: bool, pa
         FourtakasDiffusion::new(0.1, 20.0, 1.0, 7.0, g).unwrap(),
         MorrisViscosity::new(1e-3).unwrap(),
     );
-    let cfg = SolverConfig::<V> { domain: Domain::OPEN, body_force: Some(g), pair_pass: pass, ..Default::default() };
+    let cfg = SolverConfig::<V> {
+        domain: Domain::OPEN,
+        body_force: Some(g),
+        pair_pass: pass,
+        simd: if simd { Simd::Auto } else { Simd::Baseline },
+        uniform_h_shortcut: uniform,
+        ..Default::default()
+    };
     let eos = Tait::new(1.0, 20.0, 7.0, 0.0).unwrap();
     let mut s = Solver::<V, K, _, _, _>::new(particles::<V>(dx, h_over_dx), cfg, eos, terms, NoGhosts).unwrap();
-    allow_simd(simd);
     s.evaluate().unwrap();
-    allow_simd(true);
     s.rates()
         .iter()
         .flat_map(|r| {
@@ -108,13 +120,10 @@ fn one_smoothing_length_shortcut_agrees_bit_for_bit() {
     for pass in [PairPass::Auto, PairPass::BothSides] {
         for simd in [true, false] {
             let bits = |uniform: bool| {
-                allow_uniform_smoothing(uniform);
-                let r = (
-                    rates_bits_with::<DVec2, WendlandC2>(0.02, 1.41, simd, pass),
-                    rates_bits_with::<DVec3, CubicSpline>(0.1, 1.73, simd, pass),
-                );
-                allow_uniform_smoothing(true);
-                r
+                (
+                    rates_bits_with::<DVec2, WendlandC2>(0.02, 1.41, (simd, uniform), pass),
+                    rates_bits_with::<DVec3, CubicSpline>(0.1, 1.73, (simd, uniform), pass),
+                )
             };
             assert!(bits(true) == bits(false), "{pass:?}, simd {simd}: the shortcut changed the bits");
         }

@@ -4,9 +4,9 @@
 //! Docs page `walls.md`, §9.
 
 use crate::error::WallError;
-use sph_core::terms::lanes::{LANES, Lane, lane_mask};
-use sph_core::terms::{F64x4, Pair, PairLanes, PairSimd, PairTerm, Rate, RateLanes, RateSimd};
-use sph_core::{ParticleKind, Vector};
+use sph_core::Vector;
+use sph_core::lanes::Real;
+use sph_core::terms::{PairTerm, Pairs, Rates};
 
 /// A short-range repulsion from ghost particles: for a ghost `j` closer than `r0`,
 /// `dv_i/dt += D [(r0/r)^12 − (r0/r)^4] x_ij/r²`. A fluid particle's own image sits at twice
@@ -42,38 +42,8 @@ impl WallRepulsion {
 
 impl<V: Vector> PairTerm<V> for WallRepulsion {
     const TWO_SIDED: bool = true;
-    /// A ghost-pair term: nothing between fluid particles.
     #[inline(always)]
-    fn pair_both_simd<S: F64x4>(&self, _p: &PairSimd<'_, V, S>, _i: &mut RateSimd<S>, _j: &mut RateSimd<S>) {}
-    #[inline(always)]
-    fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
-        if p.f.kind[p.j] == ParticleKind::Ghost && p.r2 < self.r0 * self.r0 && p.r2 > 0.0 {
-            let q2 = self.r0 * self.r0 / p.r2;
-            let q4 = q2 * q2;
-            let q12 = q4 * q4 * q4;
-            acc.dv += p.x_ij * (self.strength * (q12 - q4) / p.r2);
-        }
-    }
-    #[inline(always)]
-    fn pair_lanes(&self, p: &PairLanes<'_, V>, acc: &mut RateLanes) {
-        let r02 = self.r0 * self.r0;
-        // Bit masks, not bools: they pack (see `PairLanes::mask`).
-        let on: [u64; LANES] = core::array::from_fn(|l| p.ghost_mask[l] & lane_mask((p.r2[l] < r02) & (p.r2[l] > 0.0)));
-        // Almost every chunk is out of range: one branch each.
-        if on.iter().fold(0, |a, &o| a | o) == 0 {
-            return;
-        }
-        let s: Lane = core::array::from_fn(|l| {
-            // Lanes that are off may divide by 0 here; their value is masked out.
-            let q2 = r02 / p.r2[l];
-            let q4 = q2 * q2;
-            let q12 = q4 * q4 * q4;
-            self.strength * (q12 - q4) / p.r2[l]
-        });
-        acc.add_dv_where::<V>(&on, &p.x_ij, &s);
-    }
-    #[inline(always)]
-    fn pair_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc: &mut RateSimd<S>) {
+    fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
         let r02 = S::splat(self.r0 * self.r0);
         let on = p.ghost_mask.and(p.r2.lt(r02)).and(p.r2.gt(S::splat(0.0)));
         // Almost every chunk is out of range: one branch each.
@@ -89,6 +59,9 @@ impl<V: Vector> PairTerm<V> for WallRepulsion {
             acc.dv[a] = acc.dv[a] + on.select(p.x_ij[a] * s, S::splat(0.0));
         }
     }
+    /// A ghost-pair term: nothing between fluid particles.
+    #[inline(always)]
+    fn pair_both<S: Real>(&self, _p: &Pairs<'_, V, S>, _i: &mut Rates<S>, _j: &mut Rates<S>) {}
 }
 
 /// A soft-core wall cushion: for a ghost `j` closer than `r0`,
@@ -122,17 +95,24 @@ impl WallCushion {
 
 impl<V: Vector> PairTerm<V> for WallCushion {
     const TWO_SIDED: bool = true;
-    /// A ghost-pair term: nothing between fluid particles.
     #[inline(always)]
-    fn pair_both_simd<S: F64x4>(&self, _p: &PairSimd<'_, V, S>, _i: &mut RateSimd<S>, _j: &mut RateSimd<S>) {}
-    #[inline(always)]
-    fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
-        if p.f.kind[p.j] == ParticleKind::Ghost && p.r2 < self.r0 * self.r0 && p.r2 > 0.0 {
-            let r = p.r2.sqrt();
-            let s = self.r0 / r - 1.0;
-            acc.dv += p.x_ij * (self.scale * s * s / r);
+    fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
+        let zero = S::splat(0.0);
+        let on = p.ghost_mask.and(p.r2.lt(S::splat(self.r0 * self.r0))).and(p.r2.gt(zero));
+        if !on.any() {
+            return;
+        }
+        // Lanes that are off may divide by 0 here; they keep their sums as they are.
+        let r = p.r2.sqrt();
+        let s = S::splat(self.r0) / r - S::splat(1.0);
+        let k = S::splat(self.scale) * s * s / r;
+        for a in 0..V::DIM {
+            acc.dv[a] = on.select(acc.dv[a] + p.x_ij[a] * k, acc.dv[a]);
         }
     }
+    /// A ghost-pair term: nothing between fluid particles.
+    #[inline(always)]
+    fn pair_both<S: Real>(&self, _p: &Pairs<'_, V, S>, _i: &mut Rates<S>, _j: &mut Rates<S>) {}
 }
 
 #[cfg(test)]

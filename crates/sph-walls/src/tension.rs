@@ -12,9 +12,9 @@
 //! tension inside the fluid is physical). Compose it after [`sph_core::terms::Pressure`]
 //! with the same σ-form; it is off unless a scene adds it. Docs page `walls.md`.
 
-use sph_core::terms::lanes::{LANES, Lane, lane_mask};
-use sph_core::terms::{F64x4, Pair, PairLanes, PairSimd, PairTerm, Rate, RateLanes, RateSimd, SigmaForm};
-use sph_core::{ParticleKind, Vector};
+use sph_core::Vector;
+use sph_core::lanes::Real;
+use sph_core::terms::{PairTerm, Pairs, Rates, SigmaForm};
 
 /// Removes the attraction of ghost walls (see the module docs); `S` must be the σ-form of
 /// the scene's pressure term.
@@ -23,54 +23,29 @@ use sph_core::{ParticleKind, Vector};
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct NoWallTension<S: SigmaForm>(pub S);
 
-impl<V: Vector, S: SigmaForm> PairTerm<V> for NoWallTension<S> {
+impl<V: Vector, F: SigmaForm> PairTerm<V> for NoWallTension<F> {
     const TWO_SIDED: bool = true;
-    /// A ghost-pair term: nothing between fluid particles.
     #[inline(always)]
-    fn pair_both_simd<X: F64x4>(&self, _p: &PairSimd<'_, V, X>, _i: &mut RateSimd<X>, _j: &mut RateSimd<X>) {}
-    #[inline(always)]
-    fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
-        let f = p.f;
-        if f.kind[p.j] != ParticleKind::Ghost {
-            return;
-        }
-        let (pi, pj) = (f.p[p.i].min(0.0), f.p[p.j].min(0.0));
-        if pi == 0.0 && pj == 0.0 {
-            return;
-        }
-        let (wi, wj) = self.0.pressure_weights_inv(f.rho[p.i], f.rho[p.j], f.inv_rho[p.i], f.inv_rho[p.j]);
-        acc.dv += p.grad * (f.m[p.j] * (pi * wi + pj * wj));
-    }
-    #[inline(always)]
-    fn pair_lanes(&self, p: &PairLanes<'_, V>, acc: &mut RateLanes) {
-        let ghost = p.ghost_mask;
+    fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
         // Most chunks have no ghost at all (the fluid away from the walls): one branch each.
-        if ghost.iter().fold(0, |a, &g| a | g) == 0 {
-            return;
-        }
-        let f = p.f;
-        let (rho_i, inv_i, p_i) = (f.rho[p.i], f.inv_rho[p.i], f.p[p.i].min(0.0));
-        let (rho_j, inv_j, p_j, m_j) = (p.rho_j, p.inv_rho_j, p.p_j, p.m_j);
-        let mut on = [0u64; LANES];
-        let mut s: Lane = [0.0; LANES];
-        for l in 0..LANES {
-            let pj = p_j[l].min(0.0);
-            let (wi, wj) = self.0.pressure_weights_inv(rho_i, rho_j[l], inv_i, inv_j[l]);
-            s[l] = m_j[l] * (p_i * wi + pj * wj);
-            on[l] = ghost[l] & lane_mask(!((p_i == 0.0) & (pj == 0.0)));
-        }
-        acc.add_dv_where::<V>(&on, &p.grad, &s);
-    }
-    #[inline(always)]
-    fn pair_simd<X: F64x4>(&self, p: &PairSimd<'_, V, X>, acc: &mut RateSimd<X>) {
-        // The ghost test first, on the vector; the chunks with a ghost go through the lanes.
         if !p.ghost_mask.any() {
             return;
         }
-        let mut r = acc.to_lanes();
-        self.pair_lanes(&p.to_lanes(), &mut r);
-        *acc = RateSimd::from_lanes(&r);
+        let f = p.f;
+        let zero = S::splat(0.0);
+        let (rho_i, inv_i) = (S::splat(f.rho[p.i]), S::splat(f.inv_rho[p.i]));
+        let (pi, pj) = (S::splat(f.p[p.i]).min_of(zero), p.p_j.min_of(zero));
+        let (wi, wj) = self.0.pressure_weights(rho_i, p.rho_j, inv_i, p.inv_rho_j);
+        let s = p.m_j * (pi * wi + pj * wj);
+        // Ghost lanes with some tension (P⁻ ≠ 0) only.
+        let on = p.ghost_mask.and(pi.ne(zero).or(pj.ne(zero)));
+        for a in 0..V::DIM {
+            acc.dv[a] = acc.dv[a] + on.select(p.grad[a] * s, zero);
+        }
     }
+    /// A ghost-pair term: nothing between fluid particles.
+    #[inline(always)]
+    fn pair_both<S: Real>(&self, _p: &Pairs<'_, V, S>, _i: &mut Rates<S>, _j: &mut Rates<S>) {}
 }
 
 #[cfg(test)]

@@ -1,28 +1,31 @@
-//! The lane forms of the viscous terms give each pair the bits of their scalar `pair`, with
-//! no-slip ghosts (whose viscous velocity differs from the inviscid one) among the neighbours.
+//! The four-lane chunks of the pair pass give each pair the bits of the same term body run on
+//! one lane, pair by pair, with no-slip ghosts (whose viscous velocity differs from the
+//! inviscid one) among the neighbours.
 //!
-//! The solver's pair pass calls `PairTerm::pair_lanes`; a term without its own lane form runs
-//! `pair` lane by lane. Wrapping a term so that only its `pair` is visible gives that
-//! reference, and the rates of one evaluation must agree bit for bit. The scene is a jittered
-//! 2D block of fluid in a no-slip box with a swirling velocity, so every lane sees fluid and
-//! ghost neighbours and `Pair::v_ij_viscous` differs from `v_ij` at the walls. Those
-//! comparisons run the pass from both sides (`PairPass::BothSides`); the last tests check the
-//! pass that visits each fluid pair once against it, across thread counts, and its AVX2
-//! copy against its baseline copy.
+//! Every term has one body, generic over the lane type; the pass runs it on chunks of four
+//! lanes. Wrapping a term so that it runs one pair at a time (`each_lane` with the one-lane
+//! form) gives the reference, and the rates of one evaluation must agree bit for bit: the
+//! chunks' assembly (gathered fields, kernel gradients, viscous velocities, masks) must be
+//! what each pair alone sees. The scene is a jittered 2D block of fluid in a no-slip box with
+//! a swirling velocity, so every lane sees fluid and ghost neighbours and
+//! `Pairs::v_ij_viscous` differs from `v_ij` at the walls. Those comparisons run the pass from
+//! both sides (`PairPass::BothSides`); the last tests check the pass that visits each fluid
+//! pair once against it, across thread counts, and its AVX2 copy against its baseline copy.
 
+use sph_core::cpu::Simd;
 use sph_core::eos::Tait;
-use sph_core::gather::{allow_avx512, allow_simd};
 use sph_core::glam::DVec2;
 use sph_core::kernel::{Kernel, WendlandC2};
+use sph_core::lanes::Real;
 use sph_core::lattice;
 use sph_core::terms::{
-    Continuity, FourtakasDiffusion, MolteniColagrossiDiffusion, MonaghanViscosity, MorrisViscosity, Pair, PairTerm,
-    Pressure, Rate, SigmaOne, SigmaTwo,
+    Continuity, FourtakasDiffusion, MolteniColagrossiDiffusion, MonaghanViscosity, MorrisViscosity, OnePair, Pair,
+    PairTerm, Pairs, Pressure, Rate, Rates, SigmaOne, SigmaTwo, add_pair, each_lane,
 };
 use sph_core::{Domain, PairPass, ParticleInit, Particles, Solver, SolverConfig, Vector};
 use sph_walls::{GhostDensity, Motion, NoWallTension, Segment, Slip, WallBody, Walls};
 
-/// A term seen only through its scalar `pair` (so the pass uses the default lane form).
+/// A term run one pair at a time, on one lane (its one-lane form), in the four-lane pass.
 #[derive(Clone, Copy, Debug)]
 struct ScalarOnly<T>(T);
 
@@ -31,14 +34,21 @@ impl<V: Vector, T: PairTerm<V>> PairTerm<V> for ScalarOnly<T> {
     const INTEGRATES_DENSITY: bool = T::INTEGRATES_DENSITY;
     const NEEDS_DENSITY_GRADIENT: bool = T::NEEDS_DENSITY_GRADIENT;
     const NEEDS_STRESS: bool = T::NEEDS_STRESS;
-    fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
-        self.0.pair(p, acc);
+    const TWO_SIDED: bool = false;
+    fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
+        each_lane(self, p, acc);
     }
     fn kinematic_viscosity(&self) -> f64 {
         self.0.kinematic_viscosity()
     }
     fn artificial_viscosity(&self) -> (f64, f64) {
         self.0.artificial_viscosity()
+    }
+}
+
+impl<V: Vector, T: PairTerm<V>> OnePair<V> for ScalarOnly<T> {
+    fn one_pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
+        add_pair(&self.0, p, acc);
     }
 }
 
@@ -124,18 +134,14 @@ fn rates_in<T: PairTerm<DVec2>>(
     };
     let eos = Tait::new(1.0, 10.0, 7.0, 0.0).unwrap();
     let p = Particles::from_init(&init).unwrap();
-    let config = SolverConfig { pair_pass: pass, domain, ..SolverConfig::default() };
+    let simd = match simd {
+        PassCopy::Best => Simd::Auto,
+        PassCopy::Avx2 => Simd::Avx2,
+        PassCopy::Baseline => Simd::Baseline,
+    };
+    let config = SolverConfig { pair_pass: pass, domain, simd, ..SolverConfig::default() };
     let mut s = Solver::<DVec2, WendlandC2, _, _, _>::new(p, config, eos, terms, walls).unwrap();
-    // Only the AVX2 test turns the process-wide switch off (and back on), so no other test
-    // of this binary races it.
-    match simd {
-        PassCopy::Best => {}
-        PassCopy::Avx2 => allow_avx512(false),
-        PassCopy::Baseline => allow_simd(false),
-    }
     s.evaluate().unwrap();
-    allow_avx512(true);
-    allow_simd(true);
     assert_eq!(
         s.particles().has_viscous_velocities(),
         periodic != Periodic::Both,
@@ -173,7 +179,7 @@ fn assert_same_bits(a: &[Rate<DVec2>], b: &[Rate<DVec2>], what: &str) {
     assert_eq!(a.len(), b.len());
     for (k, (x, y)) in a.iter().zip(b).enumerate() {
         let bits = |r: &Rate<DVec2>| [r.drho.to_bits(), r.dv.x.to_bits(), r.dv.y.to_bits(), r.du.to_bits()];
-        assert_eq!(bits(x), bits(y), "{what}: particle {k}: lane form {x:?} vs scalar {y:?}");
+        assert_eq!(bits(x), bits(y), "{what}: particle {k}: {x:?} vs {y:?}");
     }
 }
 
@@ -189,11 +195,11 @@ fn monaghan_lane_form_matches_its_scalar_pair() {
     assert_same_bits(&rates((av,)), &rates((ScalarOnly(av),)), "Monaghan");
 }
 
-/// The explicit-vector forms (`PairTerm::pair_simd`) of the terms of the benchmarks' scenes,
-/// each against its scalar `pair`, with energy where the term has it, both σ forms, and the
-/// wall guard with ghosts within its range.
+/// The four-lane chunks of the terms of the benchmarks' scenes, each against the term run one
+/// pair at a time, with energy where the term has it, both σ forms, the wall guards with
+/// ghosts within their range, and the one-sided terms.
 #[test]
-fn explicit_vector_forms_match_their_scalar_pairs() {
+fn four_lane_chunks_match_the_one_lane_form() {
     let c2 = Continuity(SigmaTwo);
     assert_same_bits(&rates((c2,)), &rates((ScalarOnly(c2),)), "continuity σ = 2");
     let c1 = Continuity(SigmaOne);
@@ -215,6 +221,12 @@ fn explicit_vector_forms_match_their_scalar_pairs() {
     assert_same_bits(&rates((mc,)), &rates((ScalarOnly(mc),)), "Molteni–Colagrossi");
     let guard = sph_walls::WallRepulsion::new(0.05, 0.01).unwrap();
     assert_same_bits(&rates((guard,)), &rates((ScalarOnly(guard),)), "wall repulsion");
+    let cushion = sph_walls::WallCushion::new(0.05, 0.01).unwrap();
+    assert_same_bits(&rates((cushion,)), &rates((ScalarOnly(cushion),)), "wall cushion");
+    let tension = (Pressure::<SigmaTwo, false>(SigmaTwo), NoWallTension(SigmaTwo));
+    assert_same_bits(&rates(tension), &rates((ScalarOnly(tension),)), "no wall tension");
+    let antuono = sph_core::terms::AntuonoDiffusion::new(0.1, 10.0).unwrap();
+    assert_same_bits(&rates((antuono,)), &rates((ScalarOnly(antuono),)), "Antuono");
 }
 
 /// Each fluid pair once (`PairPass::Auto` with two-sided terms) gives
@@ -328,8 +340,6 @@ fn periodic_once_against_both<T: PairTerm<DVec2>>(terms: T, what: &str) {
 /// target has more than a block (256) of later fluid neighbours, and near the walls more than
 /// a block of ghosts, so both blocks overrun and carry over. On a machine without AVX-512 (or
 /// AVX2) the copies it lacks are the next one down and the comparison is trivially true there.
-/// The switches are process-wide, but all copies give the same bits, so the other tests of
-/// this binary are unaffected while they are off.
 #[test]
 fn avx512_avx2_and_baseline_pairs_once_agree_bit_for_bit() {
     let terms = (

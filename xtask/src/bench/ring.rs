@@ -47,8 +47,8 @@ fn pass<K: PairKernel<DVec2>>(
         out,
         |_| (0.0, DVec2::ZERO, 0u32),
         |i, n, acc: &mut (f64, DVec2, u32)| {
-            acc.0 += K::pair_value(x[i], n.x_ij, n.r2, n.h);
-            acc.1 += K::pair_gradient(x[i], n.x_ij, n.r2, n.h);
+            acc.0 += K::pair_value_at(x[i], n.x_ij, n.r2, n.h);
+            acc.1 += K::pair_gradient_at(x[i], n.x_ij, n.r2, n.h);
             acc.2 += 1;
         },
     );

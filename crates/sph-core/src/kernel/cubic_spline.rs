@@ -1,7 +1,7 @@
 //! The cubic B-spline M4 (Monaghan & Lattanzio 1985), seed eq. 16 and eqs. 80–88.
 
 use super::Kernel;
-use crate::terms::simd::F64x4;
+use crate::lanes::Real;
 
 /// Cubic spline M4, support 2h.
 ///
@@ -21,49 +21,21 @@ impl Kernel for CubicSpline {
     const SUPPORT: f64 = 2.0;
 
     #[inline(always)]
-    fn shape(q: f64, _dim: usize) -> f64 {
-        if q < 1.0 {
-            1.0 - 1.5 * q * q + 0.75 * q * q * q
-        } else if q < 2.0 {
-            let t = 2.0 - q;
-            0.25 * t * t * t
-        } else {
-            0.0
-        }
-    }
-
-    /// Seed eqs. 80–81: $\tfrac94 q^2 - 3q$ and $3(-q^2/4 + q - 1) = -\tfrac34 (2 - q)^2$.
-    #[inline(always)]
-    fn shape_derivative(q: f64, _dim: usize) -> f64 {
-        if q < 1.0 {
-            (2.25 * q - 3.0) * q
-        } else if q < 2.0 {
-            let t = 2.0 - q;
-            -0.75 * t * t
-        } else {
-            0.0
-        }
-    }
-
-    #[inline(always)]
-    fn shape_simd<S: F64x4>(q: S, _dim: usize) -> S {
-        // `shape`'s pieces in its operations, both computed and selected.
+    fn shape<S: Real>(q: S, _dim: usize) -> S {
+        // Both pieces computed and selected (branch-free, so the lanes pack).
         let inner = S::splat(1.0) - S::splat(1.5) * q * q + S::splat(0.75) * q * q * q;
         let t = S::splat(2.0) - q;
         let outer = S::splat(0.25) * t * t * t;
         q.lt(S::splat(1.0)).select(inner, q.lt(S::splat(2.0)).select(outer, S::splat(0.0)))
     }
 
+    /// Seed eqs. 80–81: $\tfrac94 q^2 - 3q$ and $3(-q^2/4 + q - 1) = -\tfrac34 (2 - q)^2$.
     #[inline(always)]
-    fn shape_derivative_over_q_simd<S: F64x4>(q: S, _dim: usize) -> S {
-        // `shape_derivative(q)/q` for q > 0 (the default `shape_derivative_over_q`), both
-        // pieces computed and selected.
+    fn shape_derivative<S: Real>(q: S, _dim: usize) -> S {
         let inner = (S::splat(2.25) * q - S::splat(3.0)) * q;
         let t = S::splat(2.0) - q;
         let outer = S::splat(-0.75) * t * t;
-        let zero = S::splat(0.0);
-        let d = q.lt(S::splat(1.0)).select(inner, q.lt(S::splat(2.0)).select(outer, zero));
-        q.gt(zero).select(d / q, zero)
+        q.lt(S::splat(1.0)).select(inner, q.lt(S::splat(2.0)).select(outer, S::splat(0.0)))
     }
 
     #[inline(always)]

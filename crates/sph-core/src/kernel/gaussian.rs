@@ -1,6 +1,7 @@
 //! The Gaussian kernel truncated at 3h, with its normalisation renormalised for the cut.
 
 use super::Kernel;
+use crate::lanes::Real;
 
 /// Gaussian $f(q) = e^{-q^2}$ for $q < 3$, zero beyond.
 ///
@@ -19,18 +20,18 @@ impl Kernel for TruncatedGaussian {
     const SUPPORT: f64 = 3.0;
 
     #[inline(always)]
-    fn shape(q: f64, _dim: usize) -> f64 {
-        if q < 3.0 { (-q * q).exp() } else { 0.0 }
+    fn shape<S: Real>(q: S, _dim: usize) -> S {
+        q.lt(S::splat(3.0)).select((-q * q).map(f64::exp), S::splat(0.0))
     }
 
     #[inline(always)]
-    fn shape_derivative(q: f64, _dim: usize) -> f64 {
-        if q < 3.0 { -2.0 * q * (-q * q).exp() } else { 0.0 }
+    fn shape_derivative<S: Real>(q: S, _dim: usize) -> S {
+        q.lt(S::splat(3.0)).select(S::splat(-2.0) * q * (-q * q).map(f64::exp), S::splat(0.0))
     }
 
     #[inline(always)]
-    fn shape_derivative_over_q(q: f64, _dim: usize) -> f64 {
-        if q < 3.0 { -2.0 * (-q * q).exp() } else { 0.0 }
+    fn shape_derivative_over_q<S: Real>(q: S, _dim: usize) -> S {
+        q.lt(S::splat(3.0)).select(S::splat(-2.0) * (-q * q).map(f64::exp), S::splat(0.0))
     }
 
     #[inline(always)]

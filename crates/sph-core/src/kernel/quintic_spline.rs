@@ -1,7 +1,7 @@
 //! The quintic B-spline M6 (Schoenberg 1946; Morris 1996).
 
 use super::Kernel;
-use crate::terms::simd::F64x4;
+use crate::lanes::Real;
 
 /// Quintic spline M6, support 3h.
 ///
@@ -12,16 +12,18 @@ use crate::terms::simd::F64x4;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct QuinticSpline;
 
+/// `max(t, 0)^5` (the `maxpd` rule, which agrees with `max` for every t here: no NaN, no −0).
 #[inline(always)]
-fn p5(t: f64) -> f64 {
-    let t = t.max(0.0);
+fn p5<S: Real>(t: S) -> S {
+    let t = t.max_of(S::splat(0.0));
     let t2 = t * t;
     t2 * t2 * t
 }
 
+/// `max(t, 0)^4`.
 #[inline(always)]
-fn p4(t: f64) -> f64 {
-    let t = t.max(0.0);
+fn p4<S: Real>(t: S) -> S {
+    let t = t.max_of(S::splat(0.0));
     let t2 = t * t;
     t2 * t2
 }
@@ -31,40 +33,14 @@ impl Kernel for QuinticSpline {
     const SUPPORT: f64 = 3.0;
 
     #[inline(always)]
-    fn shape(q: f64, _dim: usize) -> f64 {
-        p5(3.0 - q) - 6.0 * p5(2.0 - q) + 15.0 * p5(1.0 - q)
-    }
-
-    #[inline(always)]
-    fn shape_derivative(q: f64, _dim: usize) -> f64 {
-        -5.0 * (p4(3.0 - q) - 6.0 * p4(2.0 - q) + 15.0 * p4(1.0 - q))
-    }
-
-    #[inline(always)]
-    fn shape_simd<S: F64x4>(q: S, _dim: usize) -> S {
-        // `shape` in its operations (`p5` with the `maxpd` rule, which agrees with `max`
-        // for every t here: no NaN, no −0).
-        let zero = S::splat(0.0);
-        let p5 = |t: S| {
-            let t = t.max_of(zero);
-            let t2 = t * t;
-            t2 * t2 * t
-        };
+    fn shape<S: Real>(q: S, _dim: usize) -> S {
         p5(S::splat(3.0) - q) - S::splat(6.0) * p5(S::splat(2.0) - q) + S::splat(15.0) * p5(S::splat(1.0) - q)
     }
 
     #[inline(always)]
-    fn shape_derivative_over_q_simd<S: F64x4>(q: S, _dim: usize) -> S {
-        // `shape_derivative(q)/q` for q > 0 (the default `shape_derivative_over_q`).
-        let zero = S::splat(0.0);
-        let p4 = |t: S| {
-            let t = t.max_of(zero);
-            let t2 = t * t;
-            t2 * t2
-        };
-        let d = S::splat(-5.0)
-            * (p4(S::splat(3.0) - q) - S::splat(6.0) * p4(S::splat(2.0) - q) + S::splat(15.0) * p4(S::splat(1.0) - q));
-        q.gt(zero).select(d / q, zero)
+    fn shape_derivative<S: Real>(q: S, _dim: usize) -> S {
+        S::splat(-5.0)
+            * (p4(S::splat(3.0) - q) - S::splat(6.0) * p4(S::splat(2.0) - q) + S::splat(15.0) * p4(S::splat(1.0) - q))
     }
 
     #[inline(always)]

@@ -1,7 +1,7 @@
 //! Wendland (1995) compactly supported kernels, in the support-2h scaling of Dehnen & Aly (2012).
 
 use super::Kernel;
-use crate::terms::simd::F64x4;
+use crate::lanes::Real;
 
 /// Wendland C2, support 2h.
 ///
@@ -28,26 +28,7 @@ impl Kernel for WendlandC2 {
     const SUPPORT: f64 = 2.0;
 
     #[inline(always)]
-    fn shape(q: f64, dim: usize) -> f64 {
-        let t = (1.0 - 0.5 * q).max(0.0);
-        if dim == 1 { t * t * t * (1.5 * q + 1.0) } else { (t * t) * (t * t) * (2.0 * q + 1.0) }
-    }
-
-    #[inline(always)]
-    fn shape_derivative(q: f64, dim: usize) -> f64 {
-        let t = (1.0 - 0.5 * q).max(0.0);
-        // d/dq[t³ (3q/2 + 1)] = −3 q t² (1D);  d/dq[t⁴ (2q + 1)] = −5 q t³ (2D/3D)
-        if dim == 1 { -3.0 * q * t * t } else { -5.0 * q * t * t * t }
-    }
-
-    #[inline(always)]
-    fn shape_derivative_over_q(q: f64, dim: usize) -> f64 {
-        let t = (1.0 - 0.5 * q).max(0.0);
-        if dim == 1 { -3.0 * t * t } else { -5.0 * t * t * t }
-    }
-
-    #[inline(always)]
-    fn shape_simd<S: F64x4>(q: S, dim: usize) -> S {
+    fn shape<S: Real>(q: S, dim: usize) -> S {
         let t = (S::splat(1.0) - S::splat(0.5) * q).max_of(S::splat(0.0));
         if dim == 1 {
             t * t * t * (S::splat(1.5) * q + S::splat(1.0))
@@ -57,7 +38,14 @@ impl Kernel for WendlandC2 {
     }
 
     #[inline(always)]
-    fn shape_derivative_over_q_simd<S: F64x4>(q: S, dim: usize) -> S {
+    fn shape_derivative<S: Real>(q: S, dim: usize) -> S {
+        let t = (S::splat(1.0) - S::splat(0.5) * q).max_of(S::splat(0.0));
+        // d/dq[t³ (3q/2 + 1)] = −3 q t² (1D);  d/dq[t⁴ (2q + 1)] = −5 q t³ (2D/3D)
+        if dim == 1 { S::splat(-3.0) * q * t * t } else { S::splat(-5.0) * q * t * t * t }
+    }
+
+    #[inline(always)]
+    fn shape_derivative_over_q<S: Real>(q: S, dim: usize) -> S {
         let t = (S::splat(1.0) - S::splat(0.5) * q).max_of(S::splat(0.0));
         if dim == 1 { S::splat(-3.0) * t * t } else { S::splat(-5.0) * t * t * t }
     }
@@ -77,38 +65,7 @@ impl Kernel for WendlandC4 {
     const SUPPORT: f64 = 2.0;
 
     #[inline(always)]
-    fn shape(q: f64, dim: usize) -> f64 {
-        let t = (1.0 - 0.5 * q).max(0.0);
-        let t2 = t * t;
-        if dim == 1 {
-            t2 * t2 * t * ((2.0 * q + 2.5) * q + 1.0)
-        } else {
-            t2 * t2 * t2 * ((35.0 / 12.0 * q + 3.0) * q + 1.0)
-        }
-    }
-
-    #[inline(always)]
-    fn shape_derivative(q: f64, dim: usize) -> f64 {
-        let t = (1.0 - 0.5 * q).max(0.0);
-        let t2 = t * t;
-        if dim == 1 {
-            // d/dq[t⁵ (2q² + 5q/2 + 1)] = −(7/2) q (2q + 1) t⁴
-            -3.5 * q * (2.0 * q + 1.0) * t2 * t2
-        } else {
-            // d/dq[t⁶ (35q²/12 + 3q + 1)] = −(7/3) q (5q + 2) t⁵
-            -(7.0 / 3.0) * q * (5.0 * q + 2.0) * t2 * t2 * t
-        }
-    }
-
-    #[inline(always)]
-    fn shape_derivative_over_q(q: f64, dim: usize) -> f64 {
-        let t = (1.0 - 0.5 * q).max(0.0);
-        let t2 = t * t;
-        if dim == 1 { -3.5 * (2.0 * q + 1.0) * t2 * t2 } else { -(7.0 / 3.0) * (5.0 * q + 2.0) * t2 * t2 * t }
-    }
-
-    #[inline(always)]
-    fn shape_simd<S: F64x4>(q: S, dim: usize) -> S {
+    fn shape<S: Real>(q: S, dim: usize) -> S {
         let t = (S::splat(1.0) - S::splat(0.5) * q).max_of(S::splat(0.0));
         let t2 = t * t;
         if dim == 1 {
@@ -119,7 +76,20 @@ impl Kernel for WendlandC4 {
     }
 
     #[inline(always)]
-    fn shape_derivative_over_q_simd<S: F64x4>(q: S, dim: usize) -> S {
+    fn shape_derivative<S: Real>(q: S, dim: usize) -> S {
+        let t = (S::splat(1.0) - S::splat(0.5) * q).max_of(S::splat(0.0));
+        let t2 = t * t;
+        if dim == 1 {
+            // d/dq[t⁵ (2q² + 5q/2 + 1)] = −(7/2) q (2q + 1) t⁴
+            S::splat(-3.5) * q * (S::splat(2.0) * q + S::splat(1.0)) * t2 * t2
+        } else {
+            // d/dq[t⁶ (35q²/12 + 3q + 1)] = −(7/3) q (5q + 2) t⁵
+            S::splat(-(7.0 / 3.0)) * q * (S::splat(5.0) * q + S::splat(2.0)) * t2 * t2 * t
+        }
+    }
+
+    #[inline(always)]
+    fn shape_derivative_over_q<S: Real>(q: S, dim: usize) -> S {
         let t = (S::splat(1.0) - S::splat(0.5) * q).max_of(S::splat(0.0));
         let t2 = t * t;
         if dim == 1 {

@@ -5,16 +5,23 @@
 //! $d\rho_i/dt$, $V_j = m_j/\rho_j$, with $\mathbf x_{ji} \cdot \nabla_i W_{ij} \ge 0$ so that the plain term is a Laplacian of ρ (it smooths the density
 //! noise of weakly compressible runs and leaves a constant field alone).
 
-use super::lanes::{LANES, Lane, LaneVector, lane_dot};
-use super::simd::{F64x4, PairSimd, RateSimd};
-use super::{Pair, PairLanes, PairTerm, Rate, RateLanes};
+use super::{PairTerm, Pairs, Rates};
 use crate::error::{Result, non_negative, positive};
+use crate::lanes::Real;
 use crate::vector::Vector;
 
 fn check(delta: f64, c0: f64) -> Result<()> {
     non_negative("delta", delta)?;
     positive("c0", c0)?;
     Ok(())
+}
+
+/// The Laplacian weight `−x_ij·∇_i W_ij / max(r², 0.01 h²)` of the diffusion terms (symmetric
+/// in i ↔ j; the floor guards the singularity as in the Morris term).
+#[inline(always)]
+fn laplacian_weight<V: Vector, S: Real>(p: &Pairs<'_, V, S>) -> S {
+    let h = p.h;
+    -Pairs::<V, S>::dot(&p.x_ij, &p.grad) / p.r2.max_of(S::splat(0.01) * h * h)
 }
 
 /// Molteni & Colagrossi (2009): $\boldsymbol\psi_{ij} = 2 (\rho_j - \rho_i) \mathbf x_{ji} / r^2$
@@ -38,32 +45,21 @@ impl MolteniColagrossiDiffusion {
 impl<V: Vector> PairTerm<V> for MolteniColagrossiDiffusion {
     const TWO_SIDED: bool = true;
     #[inline(always)]
-    fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
-        let f = p.f;
-        let vj = f.m[p.j] * f.inv_rho[p.j];
-        let lap = -p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
-        acc.drho += self.delta_c0 * p.h * 2.0 * (f.rho[p.j] - f.rho[p.i]) * lap * vj;
-    }
-    /// [`PairTerm::pair`] on four lanes, the same operations in the same order.
-    #[inline(always)]
-    fn pair_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc: &mut RateSimd<S>) {
-        let rho_i = p.f.rho[p.i];
+    fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
+        let rho_i = S::splat(p.f.rho[p.i]);
         let vj = p.m_j * p.inv_rho_j;
-        let h = p.h;
         // No mask: x_ij·∇W = 0 on the invalid lanes.
-        let lap = -PairSimd::<V, S>::dot(&p.x_ij, &p.grad) / p.r2.max_of(S::splat(0.01) * h * h);
-        acc.drho = acc.drho + S::splat(self.delta_c0) * h * S::splat(2.0) * (p.rho_j - S::splat(rho_i)) * lap * vj;
+        let lap = laplacian_weight(p);
+        acc.drho = acc.drho + S::splat(self.delta_c0) * p.h * S::splat(2.0) * (p.rho_j - rho_i) * lap * vj;
     }
     /// The Laplacian weight is symmetric (`x_ji·∇_j W_ji = x_ij·∇_i W_ij`) and the density
     /// difference flips: j gets `δ h c0 · 2 (ρ_i − ρ_j) (lap) V_i`.
     #[inline(always)]
-    fn pair_both_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc_i: &mut RateSimd<S>, acc_j: &mut RateSimd<S>) {
+    fn pair_both<S: Real>(&self, p: &Pairs<'_, V, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
         let f = p.f;
         let (rho_i, vi) = (f.rho[p.i], f.m[p.i] * f.inv_rho[p.i]);
-        let h = p.h;
         // No mask: x_ij·∇W = 0 on the invalid lanes.
-        let lap = -PairSimd::<V, S>::dot(&p.x_ij, &p.grad) / p.r2.max_of(S::splat(0.01) * h * h);
-        let k = S::splat(self.delta_c0) * h * S::splat(2.0) * lap;
+        let k = S::splat(self.delta_c0) * p.h * S::splat(2.0) * laplacian_weight(p);
         let diff = p.rho_j - S::splat(rho_i);
         acc_i.drho = acc_i.drho + k * diff * (p.m_j * p.inv_rho_j);
         acc_j.drho = acc_j.drho + k * -diff * S::splat(vi);
@@ -92,13 +88,21 @@ impl AntuonoDiffusion {
 
 impl<V: Vector> PairTerm<V> for AntuonoDiffusion {
     const NEEDS_DENSITY_GRADIENT: bool = true;
+    const TWO_SIDED: bool = false;
     #[inline(always)]
-    fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
+    fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
         let f = p.f;
-        let vj = f.m[p.j] * f.inv_rho[p.j];
-        let lap = -p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
-        let corr = (f.grad_rho[p.i] + f.grad_rho[p.j]).dot(p.grad);
-        acc.drho += self.delta_c0 * p.h * (2.0 * (f.rho[p.j] - f.rho[p.i]) * lap - corr) * vj;
+        let (rho_i, gi, j) = (S::splat(f.rho[p.i]), f.grad_rho[p.i], p.j.as_ref());
+        let vj = p.m_j * p.inv_rho_j;
+        let lap = laplacian_weight(p);
+        // (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·∇_i W_ij; no mask: ∇W = 0 on the invalid lanes.
+        let mut sum = [S::splat(0.0); 3];
+        for (a, s) in sum.iter_mut().enumerate().take(V::DIM) {
+            *s = S::splat(gi.get(a)) + S::from_fn(|l| f.grad_rho[j[l]].get(a));
+        }
+        let corr = Pairs::<V, S>::dot(&sum, &p.grad);
+        let diff = S::splat(2.0) * (p.rho_j - rho_i) * lap - corr;
+        acc.drho = acc.drho + S::splat(self.delta_c0) * p.h * diff * vj;
     }
 }
 
@@ -117,9 +121,8 @@ impl<V: Vector> PairTerm<V> for AntuonoDiffusion {
 pub struct FourtakasDiffusion<V> {
     delta_c0: f64,
     rho0: f64,
-    inv_gamma: f64,
-    /// Binomial-series coefficients of `(1 + u)^{1/γ} − 1` (see [`root_minus_one`]).
-    series: [f64; SERIES_TERMS],
+    /// `(1 + u)^{1/γ} − 1` by its binomial series.
+    root: TaitRoot,
     /// `γ g / c0²`.
     g_scaled: V,
 }
@@ -130,8 +133,7 @@ impl<V: Vector> FourtakasDiffusion<V> {
         check(delta, c0)?;
         positive("rho0", rho0)?;
         positive("gamma", gamma)?;
-        let TaitRoot { inv_gamma, series } = TaitRoot::new(gamma);
-        Ok(Self { delta_c0: delta * c0, rho0, inv_gamma, series, g_scaled: g * (gamma / (c0 * c0)) })
+        Ok(Self { delta_c0: delta * c0, rho0, root: TaitRoot::new(gamma), g_scaled: g * (gamma / (c0 * c0)) })
     }
 }
 
@@ -162,143 +164,24 @@ impl TaitRoot {
         Self { inv_gamma, series }
     }
 
-    /// `(1 + u)^{1/γ} − 1`.
+    /// `(1 + u)^{1/γ} − 1` on every lane: within a kernel support `|u| = γ |g·x_ji|/c0²` is of
+    /// order `γ Ma² h/H ≪ 0.02`, where the binomial series `Σ_k C(1/γ, k) u^k` (Horner, ten
+    /// terms, no `powf`) is exact to round-off and also free of the cancellation of
+    /// `powf(1 + u) − 1`; it runs on every lane (branch-free, packed), and the rare lanes
+    /// beyond its range are redone by [`TaitRoot::far`].
     #[inline(always)]
-    pub fn root_minus_one(&self, u: f64) -> f64 {
-        root_minus_one(u, self.inv_gamma, &self.series)
-    }
-}
-
-/// Terms of the binomial series used for small arguments.
-const SERIES_TERMS: usize = 10;
-/// Below this |u| the series is exact to round-off: the first term left out is
-/// `|C(1/γ, 11) u¹¹| ≤ 0.02¹⁰ |u| ≈ 1e-17 |u|`.
-const SERIES_LIMIT: f64 = 0.02;
-
-/// `(1 + u)^{1/γ} − 1` without `powf` in the common case: within a kernel support
-/// `|u| = γ |g·x_ji|/c0²` is of order `γ Ma² h/H ≪ 0.02`, where the binomial series
-/// `Σ_k C(1/γ, k) u^k` (Horner, ten terms) is exact to round-off and also free of the
-/// cancellation of `powf(1 + u) − 1`. Larger `u` (a coarse, slow-sound scene) takes
-/// `expm1(ln1p(u)/γ)`, also free of that cancellation.
-#[inline(always)]
-fn root_minus_one(u: f64, inv_gamma: f64, series: &[f64; SERIES_TERMS]) -> f64 {
-    if u.abs() < SERIES_LIMIT {
-        let mut acc = series[SERIES_TERMS - 1];
-        for &c in series[..SERIES_TERMS - 1].iter().rev() {
-            acc = acc * u + c;
-        }
-        acc * u
-    } else {
-        (u.max(-1.0 + 1e-12).ln_1p() * inv_gamma).exp_m1()
-    }
-}
-
-impl<V: Vector> PairTerm<V> for FourtakasDiffusion<V> {
-    const TWO_SIDED: bool = true;
-    #[inline(always)]
-    fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
-        let f = p.f;
-        let vj = f.m[p.j] * f.inv_rho[p.j];
-        let lap = -p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
-        // x_ji = −x_ij.
-        let rho_h = self.rho0 * root_minus_one(-self.g_scaled.dot(p.x_ij), self.inv_gamma, &self.series);
-        let dyn_diff = (f.rho[p.j] - f.rho[p.i]) - rho_h;
-        acc.drho += self.delta_c0 * p.h * 2.0 * dyn_diff * lap * vj;
-    }
-    #[inline(always)]
-    fn pair_lanes(&self, p: &PairLanes<'_, V>, acc: &mut RateLanes) {
-        let f = p.f;
-        let (rho_i, rho_j, inv_j, m_j) = (f.rho[p.i], p.rho_j, p.inv_rho_j, p.m_j);
-        let xg = lane_dot::<V>(&p.x_ij, &p.grad);
-        let mut g: LaneVector = [[0.0; LANES]; 3];
-        for a in 0..V::DIM {
-            g[a] = [self.g_scaled.get(a); LANES];
-        }
-        let gx = lane_dot::<V>(&g, &p.x_ij);
-        let u: Lane = core::array::from_fn(|l| -gx[l]);
-        let root = root_minus_one_lanes(&u, self.inv_gamma, &self.series);
-        // No mask: x_ij·∇W = 0 on the invalid lanes.
-        for l in 0..LANES {
-            let vj = m_j[l] * inv_j[l];
-            let h = p.h[l];
-            let lap = -xg[l] / p.r2[l].max(0.01 * h * h);
-            let dyn_diff = (rho_j[l] - rho_i) - self.rho0 * root[l];
-            acc.drho[l] += self.delta_c0 * h * 2.0 * dyn_diff * lap * vj;
-        }
-    }
-    #[inline(always)]
-    fn pair_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc: &mut RateSimd<S>) {
-        let rho_i = p.f.rho[p.i];
-        let xg = PairSimd::<V, S>::dot(&p.x_ij, &p.grad);
-        let mut g = [S::splat(0.0); 3];
-        for a in 0..V::DIM {
-            g[a] = S::splat(self.g_scaled.get(a));
-        }
-        let u = -PairSimd::<V, S>::dot(&g, &p.x_ij);
-        // The series on every lane, the exact form on the (rare) lanes beyond its range.
-        let mut root = S::splat(self.series[SERIES_TERMS - 1]);
+    pub fn root_minus_one<S: Real>(&self, u: S) -> S {
+        let mut acc = S::splat(self.series[SERIES_TERMS - 1]);
         for &c in self.series[..SERIES_TERMS - 1].iter().rev() {
-            root = root * u + S::splat(c);
+            acc = acc * u + S::splat(c);
         }
-        root = root * u;
-        let far = u.abs().ge(S::splat(SERIES_LIMIT));
-        if far.any() {
-            let (mut r, uu, fb) = (root.to_array(), u.to_array(), far.to_bits());
-            for l in 0..LANES {
-                if fb[l] != 0 {
-                    r[l] = root_minus_one(uu[l], self.inv_gamma, &self.series);
-                }
-            }
-            root = S::from_array(r);
-        }
-        // No mask: x_ij·∇W = 0 on the invalid lanes.
-        let vj = p.m_j * p.inv_rho_j;
-        let h = p.h;
-        let lap = -xg / p.r2.max_of(S::splat(0.01) * h * h);
-        let dyn_diff = (p.rho_j - S::splat(rho_i)) - S::splat(self.rho0) * root;
-        acc.drho = acc.drho + S::splat(self.delta_c0) * h * S::splat(2.0) * dyn_diff * lap * vj;
+        self.beyond_the_series(u, acc * u, 1.0)
     }
-    /// The Laplacian weight is symmetric (`x_ji·∇_j W_ji = x_ij·∇_i W_ij`); the hydrostatic
-    /// reference flips with the pair, `ρ^H_ji = ρ0 ((1 − u)^{1/γ} − 1)`, so both roots come
-    /// from the even and odd parts of one series in `u²`.
-    #[inline(always)]
-    fn pair_both_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc_i: &mut RateSimd<S>, acc_j: &mut RateSimd<S>) {
-        let f = p.f;
-        let (rho_i, inv_i, m_i) = (f.rho[p.i], f.inv_rho[p.i], f.m[p.i]);
-        let xg = PairSimd::<V, S>::dot(&p.x_ij, &p.grad);
-        let mut g = [S::splat(0.0); 3];
-        for a in 0..V::DIM {
-            g[a] = S::splat(self.g_scaled.get(a));
-        }
-        let u = -PairSimd::<V, S>::dot(&g, &p.x_ij);
-        let (mut root_i, mut root_j) = self.roots_both(u);
-        let far = u.abs().ge(S::splat(SERIES_LIMIT));
-        if far.any() {
-            let (mut ri, mut rj, uu, fb) = (root_i.to_array(), root_j.to_array(), u.to_array(), far.to_bits());
-            for l in 0..LANES {
-                if fb[l] != 0 {
-                    ri[l] = root_minus_one(uu[l], self.inv_gamma, &self.series);
-                    rj[l] = root_minus_one(-uu[l], self.inv_gamma, &self.series);
-                }
-            }
-            (root_i, root_j) = (S::from_array(ri), S::from_array(rj));
-        }
-        // No mask: x_ij·∇W = 0 on the invalid lanes.
-        let h = p.h;
-        let lap = -xg / p.r2.max_of(S::splat(0.01) * h * h);
-        let k = S::splat(self.delta_c0) * h * S::splat(2.0) * lap;
-        let rho0 = S::splat(self.rho0);
-        let diff = p.rho_j - S::splat(rho_i);
-        acc_i.drho = acc_i.drho + k * (diff - rho0 * root_i) * (p.m_j * p.inv_rho_j);
-        acc_j.drho = acc_j.drho + k * (-diff - rho0 * root_j) * S::splat(m_i * inv_i);
-    }
-}
 
-impl<V: Vector> FourtakasDiffusion<V> {
-    /// `((1 + u)^{1/γ} − 1, (1 − u)^{1/γ} − 1)` by the series of [`root_minus_one`] split
-    /// into its odd and even parts (Horner in `u²`), valid for `|u| <` [`SERIES_LIMIT`].
+    /// `((1 + u)^{1/γ} − 1, (1 − u)^{1/γ} − 1)`: the series of [`TaitRoot::root_minus_one`]
+    /// split into its odd and even parts (Horner in `u²`), so both roots come from one series.
     #[inline(always)]
-    fn roots_both<S: F64x4>(&self, u: S) -> (S, S) {
+    pub fn roots_both<S: Real>(&self, u: S) -> (S, S) {
         // series[k] = C(1/γ, k + 1): odd powers at even k, even powers at odd k.
         const { assert!(SERIES_TERMS.is_multiple_of(2)) };
         let u2 = u * u;
@@ -309,31 +192,64 @@ impl<V: Vector> FourtakasDiffusion<V> {
             even = even * u2 + S::splat(self.series[2 * k + 1]);
         }
         let (odd, even) = (odd * u, even * u2);
-        (even + odd, even - odd)
+        (self.beyond_the_series(u, even + odd, 1.0), self.beyond_the_series(u, even - odd, -1.0))
+    }
+
+    /// `series` with the lanes where `|u| ≥` [`SERIES_LIMIT`] replaced by the root at `sign·u`
+    /// from [`TaitRoot::far`].
+    #[inline(always)]
+    fn beyond_the_series<S: Real>(&self, u: S, series: S, sign: f64) -> S {
+        let far = u.abs().ge(S::splat(SERIES_LIMIT));
+        if !far.any() {
+            return series;
+        }
+        S::from_fn(|l| if far.is_set(l) { self.far(sign * u.lane(l)) } else { series.lane(l) })
+    }
+
+    /// `expm1(ln1p(u)/γ)`, the root for `|u|` beyond the series' range (a coarse, slow-sound
+    /// scene), also free of the cancellation of `powf(1 + u) − 1`.
+    #[inline(never)]
+    fn far(&self, u: f64) -> f64 {
+        (u.max(-1.0 + 1e-12).ln_1p() * self.inv_gamma).exp_m1()
     }
 }
 
-/// [`root_minus_one`] for every lane: the series on all lanes (branch-free, packed), then
-/// the rare lanes beyond the series' range redone with the other branch, so every lane
-/// gets the bits of the scalar function.
-#[inline(always)]
-fn root_minus_one_lanes(u: &Lane, inv_gamma: f64, series: &[f64; SERIES_TERMS]) -> Lane {
-    let mut acc = [series[SERIES_TERMS - 1]; LANES];
-    for &c in series[..SERIES_TERMS - 1].iter().rev() {
-        for l in 0..LANES {
-            acc[l] = acc[l] * u[l] + c;
-        }
+/// Terms of the binomial series used for small arguments.
+const SERIES_TERMS: usize = 10;
+/// Below this |u| the series is exact to round-off: the first term left out is
+/// `|C(1/γ, 11) u¹¹| ≤ 0.02¹⁰ |u| ≈ 1e-17 |u|`.
+const SERIES_LIMIT: f64 = 0.02;
+
+impl<V: Vector> PairTerm<V> for FourtakasDiffusion<V> {
+    const TWO_SIDED: bool = true;
+    #[inline(always)]
+    fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
+        let rho_i = S::splat(p.f.rho[p.i]);
+        // x_ji = −x_ij.
+        let u = -Pairs::<V, S>::dot(&Pairs::<V, S>::splat(self.g_scaled), &p.x_ij);
+        let root = self.root.root_minus_one(u);
+        // No mask: x_ij·∇W = 0 on the invalid lanes.
+        let vj = p.m_j * p.inv_rho_j;
+        let lap = laplacian_weight(p);
+        let dyn_diff = (p.rho_j - rho_i) - S::splat(self.rho0) * root;
+        acc.drho = acc.drho + S::splat(self.delta_c0) * p.h * S::splat(2.0) * dyn_diff * lap * vj;
     }
-    let mut out: Lane = core::array::from_fn(|l| acc[l] * u[l]);
-    let far = u.iter().fold(false, |any, x| any | (x.abs() >= SERIES_LIMIT));
-    if far {
-        for l in 0..LANES {
-            if u[l].abs() >= SERIES_LIMIT {
-                out[l] = root_minus_one(u[l], inv_gamma, series);
-            }
-        }
+    /// The Laplacian weight is symmetric (`x_ji·∇_j W_ji = x_ij·∇_i W_ij`); the hydrostatic
+    /// reference flips with the pair, `ρ^H_ji = ρ0 ((1 − u)^{1/γ} − 1)`, so both roots come
+    /// from the even and odd parts of one series in `u²` ([`TaitRoot::roots_both`]).
+    #[inline(always)]
+    fn pair_both<S: Real>(&self, p: &Pairs<'_, V, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
+        let f = p.f;
+        let (rho_i, inv_i, m_i) = (f.rho[p.i], f.inv_rho[p.i], f.m[p.i]);
+        let u = -Pairs::<V, S>::dot(&Pairs::<V, S>::splat(self.g_scaled), &p.x_ij);
+        let (root_i, root_j) = self.root.roots_both(u);
+        // No mask: x_ij·∇W = 0 on the invalid lanes.
+        let k = S::splat(self.delta_c0) * p.h * S::splat(2.0) * laplacian_weight(p);
+        let rho0 = S::splat(self.rho0);
+        let diff = p.rho_j - S::splat(rho_i);
+        acc_i.drho = acc_i.drho + k * (diff - rho0 * root_i) * (p.m_j * p.inv_rho_j);
+        acc_j.drho = acc_j.drho + k * (-diff - rho0 * root_j) * S::splat(m_i * inv_i);
     }
-    out
 }
 
 #[cfg(test)]
@@ -348,13 +264,12 @@ mod series_tests {
             for k in -200..=200 {
                 let u = k as f64 * 1e-4;
                 let exact = (u.ln_1p() / gamma).exp_m1();
-                let got = root_minus_one(u, d.inv_gamma, &d.series);
+                let got = d.root.root_minus_one(u);
                 let tol = 1e-15 * u.abs();
                 assert!((got - exact).abs() <= tol, "γ = {gamma}, u = {u}: {got} vs {exact}");
             }
             // Above the limit the other branch takes over, continuously.
-            let (below, above) =
-                (root_minus_one(0.0199999, d.inv_gamma, &d.series), root_minus_one(0.02, d.inv_gamma, &d.series));
+            let (below, above) = (d.root.root_minus_one(0.0199999), d.root.root_minus_one(0.02));
             assert!((above - below).abs() < 1e-6 && above > below);
         }
     }

@@ -1,9 +1,8 @@
 //! Laminar viscosity of Morris, Fox & Zhu (1997), the viscous part of seed eq. 30.
 
-use super::lanes::{Lane, lane_dot};
-use super::simd::{F64x4, PairSimd, RateSimd};
-use super::{Pair, PairLanes, PairTerm, Rate, RateLanes};
+use super::{PairTerm, Pairs, Rates};
 use crate::error::{Result, non_negative};
+use crate::lanes::Real;
 use crate::vector::Vector;
 
 /// $$\frac{d\mathbf v_i}{dt} \mathrel{+}= \sum_j m_j \frac{\mu_i + \mu_j}{\rho_i \rho_j}
@@ -15,7 +14,7 @@ use crate::vector::Vector;
 /// $\nabla \cdot \boldsymbol\sigma_\text{visc} / \rho$ with $\boldsymbol\sigma_\text{visc}$ from
 /// eq. 30; the pair force is along
 /// `v_ij` and antisymmetric, so momentum is conserved (docs `viscosity.md`). `v_ij` is taken
-/// with the neighbour's viscous velocity ([`Pair::v_ij_viscous`]: the no-slip image of a
+/// with the neighbour's viscous velocity ([`Pairs::v_ij_viscous`]: the no-slip image of a
 /// no-slip ghost).
 ///
 /// Morris et al. regularise with $r^2 + 0.01 h^2$; at a fixed $h/\Delta x$ that biases the
@@ -44,49 +43,28 @@ impl MorrisViscosity {
 impl<V: Vector> PairTerm<V> for MorrisViscosity {
     const TWO_SIDED: bool = true;
     #[inline(always)]
-    fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
-        let f = p.f;
-        // (μ_i + μ_j)/(ρ_i ρ_j) = ν (1/ρ_i + 1/ρ_j): one division per pair, not two.
-        let s =
-            f.m[p.j] * (self.nu * (f.inv_rho[p.i] + f.inv_rho[p.j])) * p.x_ij.dot(p.grad) / p.r2.max(0.01 * p.h * p.h);
-        acc.dv += p.v_ij_viscous() * s;
-    }
-    #[inline(always)]
-    fn pair_lanes(&self, p: &PairLanes<'_, V>, acc: &mut RateLanes) {
-        let inv_i = p.f.inv_rho[p.i];
-        let xg = lane_dot::<V>(&p.x_ij, &p.grad);
+    fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
+        let inv_i = S::splat(p.f.inv_rho[p.i]);
+        let xg = Pairs::<V, S>::dot(&p.x_ij, &p.grad);
         let v = p.v_ij_viscous();
-        // The scalar expression lane by lane, in the same order. No mask: a padding lane has
-        // x_ij·∇W = 0 and h = h_i > 0 (validated), so it adds an exact zero.
-        let s: Lane = core::array::from_fn(|l| {
-            let h = p.h[l];
-            p.m_j[l] * (self.nu * (inv_i + p.inv_rho_j[l])) * xg[l] / p.r2[l].max(0.01 * h * h)
-        });
-        acc.add_dv::<V>(&v, &s, false);
-    }
-    #[inline(always)]
-    fn pair_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc: &mut RateSimd<S>) {
-        let inv_i = p.f.inv_rho[p.i];
-        let xg = PairSimd::<V, S>::dot(&p.x_ij, &p.grad);
-        let v = p.v_ij_viscous();
-        // As `pair_lanes` (no mask: a padding lane adds an exact zero).
+        // (μ_i + μ_j)/(ρ_i ρ_j) = ν (1/ρ_i + 1/ρ_j): one division per pair, not two. No mask:
+        // a padding lane has x_ij·∇W = 0 and h = h_i > 0 (validated), so it adds an exact zero.
         let h = p.h;
-        let s =
-            p.m_j * (S::splat(self.nu) * (S::splat(inv_i) + p.inv_rho_j)) * xg / p.r2.max_of(S::splat(0.01) * h * h);
+        let s = p.m_j * (S::splat(self.nu) * (inv_i + p.inv_rho_j)) * xg / p.r2.max_of(S::splat(0.01) * h * h);
         acc.add_dv::<V>(&v, s, false);
     }
     /// The factor `ν (1/ρ_i + 1/ρ_j) x_ij·∇_i W_ij / max(r², 0.01 h²)` is symmetric and
     /// `v_ji = −v_ij`: j gets `−m_i` times it times `v_ij` (fluid pairs: the viscous velocity
     /// is the velocity).
     #[inline(always)]
-    fn pair_both_simd<S: F64x4>(&self, p: &PairSimd<'_, V, S>, acc_i: &mut RateSimd<S>, acc_j: &mut RateSimd<S>) {
+    fn pair_both<S: Real>(&self, p: &Pairs<'_, V, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
         let f = p.f;
-        let (inv_i, m_i) = (f.inv_rho[p.i], f.m[p.i]);
-        let xg = PairSimd::<V, S>::dot(&p.x_ij, &p.grad);
+        let (inv_i, m_i) = (S::splat(f.inv_rho[p.i]), S::splat(f.m[p.i]));
+        let xg = Pairs::<V, S>::dot(&p.x_ij, &p.grad);
         let h = p.h;
-        let k = (S::splat(self.nu) * (S::splat(inv_i) + p.inv_rho_j)) * xg / p.r2.max_of(S::splat(0.01) * h * h);
+        let k = (S::splat(self.nu) * (inv_i + p.inv_rho_j)) * xg / p.r2.max_of(S::splat(0.01) * h * h);
         acc_i.add_dv::<V>(&p.v_ij, p.m_j * k, false);
-        acc_j.add_dv::<V>(&p.v_ij, S::splat(m_i) * k, true);
+        acc_j.add_dv::<V>(&p.v_ij, m_i * k, true);
     }
     fn kinematic_viscosity(&self) -> f64 {
         self.nu

@@ -1,6 +1,7 @@
 //! The stress-divergence form for a full stress tensor, seed eq. 136.
 
-use super::{Pair, PairTerm, Rate};
+use super::{PairTerm, Pairs, Rates, gather_entry, mul_vec};
+use crate::lanes::Real;
 use crate::vector::{Matrix, Vector};
 
 /// `dv_i/dt += Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j²) ∇_i W_ij`, Cauchy stress (tension positive).
@@ -14,11 +15,18 @@ pub struct StressDivergence;
 
 impl<V: Vector> PairTerm<V> for StressDivergence {
     const NEEDS_STRESS: bool = true;
+    const TWO_SIDED: bool = false;
     #[inline(always)]
-    fn pair(&self, p: &Pair<'_, V>, acc: &mut Rate<V>) {
+    fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
         let f = p.f;
-        let (ri, rj) = (f.rho[p.i], f.rho[p.j]);
-        let s = f.stress[p.i] * (1.0 / (ri * ri)) + f.stress[p.j] * (1.0 / (rj * rj));
-        acc.dv += s.mul_vec(p.grad) * f.m[p.j];
+        let ri = f.rho[p.i];
+        let (wi, wj) = (S::splat(1.0 / (ri * ri)), S::splat(1.0) / (p.rho_j * p.rho_j));
+        let si = &f.stress[p.i];
+        // s = σ_i/ρ_i² + σ_j/ρ_j², entry by entry; no mask: ∇W = 0 on the invalid lanes.
+        let s = |r: usize, c: usize| S::splat(si.get(r, c)) * wi + gather_entry::<V, S>(f.stress, &p.j, r, c) * wj;
+        let sg = mul_vec::<V, S>(s, &p.grad);
+        for a in 0..V::DIM {
+            acc.dv[a] = acc.dv[a] + sg[a] * p.m_j;
+        }
     }
 }
