@@ -40,3 +40,8 @@ pub struct UsagePageDoctests;
 #[doc = include_str!("../docs/src/adding-a-term.md")]
 #[cfg(doctest)]
 pub struct AddingATermDoctests;
+
+/// The docs' page on writing a material model: its example is compiled and run as a doc test.
+#[doc = include_str!("../docs/src/adding-a-material.md")]
+#[cfg(doctest)]
+pub struct AddingAMaterialDoctests;

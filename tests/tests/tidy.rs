@@ -1,6 +1,9 @@
 //! Tidy checks that keep the tree honest: module docs on every Rust file, no ignored tests,
 //! every seed equation cited in the code derived somewhere in the docs, every study id the
-//! docs name registered in `cargo xtask verify`, and no control characters in the text.
+//! docs name registered in `cargo xtask verify`, no control characters in the text, and the
+//! invariants of `ARCHITECTURE.md` a test can keep: short library files, no import circle
+//! inside sph-core, one body per formula, the crates' layering, no file I/O and no
+//! process-global switches in the libraries.
 
 use sph_tests::{files_with_ext, workspace_root};
 use std::collections::BTreeSet;
@@ -210,13 +213,213 @@ fn no_control_characters_or_swallowed_tex_escapes() {
 /// The call must stay under the constant condition that codegen folds.
 #[test]
 fn the_once_pass_is_compiled_only_where_it_can_run() {
-    let solver = std::fs::read_to_string(workspace_root().join("crates/sph-core/src/solver.rs")).unwrap();
+    let solver = std::fs::read_to_string(workspace_root().join("crates/sph-core/src/solver/pair_pass.rs")).unwrap();
     let guard = "if const { K::ANTISYMMETRIC && T::TWO_SIDED }\n        && let Some(scratch) = once\n    {";
     let call = "pairs_once(nb,";
     let (at_guard, at_call) = (solver.find(guard), solver.find(call));
     assert!(
         matches!((at_guard, at_call), (Some(g), Some(c)) if g < c && !solver[g..c].contains("\n    }\n")),
-        "solver.rs: the call `{call}` must sit inside `{guard}` (found the guard at {at_guard:?}, the call at {at_call:?})"
+        "pair_pass.rs: the call `{call}` must sit inside `{guard}` (found the guard at {at_guard:?}, the call at {at_call:?})"
     );
-    assert_eq!(solver.matches(call).count(), 1, "solver.rs: one call of the once-pass");
+    assert_eq!(solver.matches(call).count(), 1, "pair_pass.rs: one call of the once-pass");
+}
+
+/// The library crates' source files (the three crates users pull in).
+fn library_files() -> Vec<std::path::PathBuf> {
+    let root = workspace_root();
+    ["sph-core", "sph-walls", "sph-axisym"]
+        .iter()
+        .flat_map(|c| files_with_ext(&root.join("crates").join(c).join("src"), ".rs"))
+        .collect()
+}
+
+/// The lines of `text` that are code: not comments, not doc comments.
+fn code_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.lines().enumerate().filter(|(_, l)| !l.trim_start().starts_with("//")).map(|(k, l)| (k + 1, l))
+}
+
+/// Small modules: no source file of the library crates over 600 lines, but for generated
+/// tables (`tables.rs`, written by a generator, not by hand).
+#[test]
+fn library_files_stay_short() {
+    let long: Vec<String> = library_files()
+        .into_iter()
+        .filter(|f| f.file_name().is_some_and(|n| n != "tables.rs"))
+        .filter_map(|f| {
+            let n = std::fs::read_to_string(&f).unwrap_or_default().lines().count();
+            (n > 600).then(|| format!("{}: {n} lines", f.display()))
+        })
+        .collect();
+    assert!(long.is_empty(), "split these files by stage or concern: {long:#?}");
+}
+
+/// The top-level module of sph-core that a file under `src/` belongs to (`None` for the
+/// crate root).
+fn core_module(src: &std::path::Path, file: &std::path::Path) -> Option<String> {
+    let rel = file.strip_prefix(src).ok()?;
+    let first = rel.components().next()?.as_os_str().to_string_lossy().into_owned();
+    let name = first.trim_end_matches(".rs").to_string();
+    (name != "lib").then_some(name)
+}
+
+/// The modules a line of code names through `crate::module`.
+fn crate_paths(line: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = line;
+    while let Some(k) = rest.find("crate::") {
+        let tail = &rest[k + "crate::".len()..];
+        let end = tail.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(tail.len());
+        out.push(tail[..end].to_string());
+        // `use crate::{a::…, b::…}`: the names at the start of each group entry.
+        if tail.starts_with('{') {
+            let group = &tail[1..tail.find('}').unwrap_or(tail.len())];
+            for item in group.split(',') {
+                let item = item.trim();
+                let end = item.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(item.len());
+                out.push(item[..end].to_string());
+            }
+        }
+        rest = &tail[end.max(1).min(tail.len())..];
+    }
+    out
+}
+
+#[test]
+fn crate_paths_reads_plain_and_grouped_uses() {
+    assert_eq!(crate_paths("use crate::gather::{LanePair, Neighbourhood};"), ["gather"]);
+    assert_eq!(crate_paths("use crate::{lanes::Real, vector::Vector};"), ["", "lanes", "vector"]);
+    assert_eq!(crate_paths("let x = crate::fill::avx2::f(crate::cpu::Simd::Auto);"), ["fill", "cpu"]);
+}
+
+/// The modules of sph-core form no import circle: every `crate::module` a file names (in a
+/// `use` line or a path in code) is an edge from its top-level module, and the graph of
+/// those edges is acyclic, so each layer builds on the ones below only (the lane types and
+/// fills under the neighbour engine, the engine under the terms, all of them under the
+/// solver). Submodules of one top-level module may use each other through `super`.
+#[test]
+fn sph_core_has_no_import_circle() {
+    use std::collections::BTreeMap;
+    let src = workspace_root().join("crates/sph-core/src");
+    let files = files_with_ext(&src, ".rs");
+    let modules: BTreeSet<String> = files.iter().filter_map(|f| core_module(&src, f)).collect();
+    assert!(modules.contains("solver") && modules.contains("lanes"), "modules not found: {modules:?}");
+    let mut edges: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for f in &files {
+        let Some(from) = core_module(&src, f) else { continue };
+        let text = std::fs::read_to_string(f).unwrap_or_default();
+        // The unit tests are not part of the layering (a kernel's tests may build a cloud).
+        let text = text.split("#[cfg(test)]\nmod tests {").next().unwrap_or("");
+        for (_, line) in code_lines(text) {
+            for to in crate_paths(line) {
+                if to != from && modules.contains(&to) {
+                    edges.entry(from.clone()).or_default().insert(to);
+                }
+            }
+        }
+    }
+    // Depth-first search; a back edge is a circle, reported as its path.
+    fn visit(
+        m: &str,
+        edges: &BTreeMap<String, BTreeSet<String>>,
+        state: &mut BTreeMap<String, u8>,
+        path: &mut Vec<String>,
+    ) -> Option<Vec<String>> {
+        match state.get(m) {
+            Some(2) => return None,
+            Some(1) => {
+                let at = path.iter().position(|p| p == m).unwrap_or(0);
+                let mut circle = path[at..].to_vec();
+                circle.push(m.to_string());
+                return Some(circle);
+            }
+            _ => {}
+        }
+        state.insert(m.to_string(), 1);
+        path.push(m.to_string());
+        for to in edges.get(m).into_iter().flatten() {
+            if let Some(c) = visit(to, edges, state, path) {
+                return Some(c);
+            }
+        }
+        path.pop();
+        state.insert(m.to_string(), 2);
+        None
+    }
+    let mut state = BTreeMap::new();
+    for m in &modules {
+        if let Some(circle) = visit(m, &edges, &mut state, &mut Vec::new()) {
+            panic!("sph-core has an import circle: {}", circle.join(" → "));
+        }
+    }
+}
+
+/// One body per formula: a kernel or a pair term is written once, generic over the lane
+/// type, so no function in the kernels' or the terms' files is a second copy of a formula
+/// for one lane width (the `_simd` and `_lanes` forms that were kept in step by hand).
+#[test]
+fn every_formula_has_one_body() {
+    let mut copies = Vec::new();
+    for f in library_files() {
+        let path = f.to_string_lossy().replace('\\', "/");
+        let physics = path.contains("/kernel")
+            || path.contains("/terms")
+            || path.ends_with("repulsion.rs")
+            || path.ends_with("tension.rs");
+        if !physics {
+            continue;
+        }
+        let text = std::fs::read_to_string(&f).unwrap_or_default();
+        for (k, line) in code_lines(&text) {
+            let Some(at) = line.find("fn ") else { continue };
+            let name: String = line[at + 3..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect();
+            if name.ends_with("_simd") || name.ends_with("_lanes") || name == "pair_both_simd" {
+                copies.push(format!("{path}:{k}: fn {name}"));
+            }
+        }
+    }
+    assert!(copies.is_empty(), "a second body of a formula (write it once over `lanes::Real`): {copies:#?}");
+}
+
+/// The layering of ARCHITECTURE.md: sph-core knows nothing of walls or axisymmetry; sph-walls
+/// depends on sph-core only; sph-axisym on sph-core and sph-walls; no library crate does file
+/// I/O (xtask is the only crate that writes files) or keeps a process-global switch (a
+/// pass's choices are configuration, passed in).
+#[test]
+fn the_crates_keep_their_layers() {
+    let root = workspace_root();
+    let deps = |c: &str| -> BTreeSet<String> {
+        let toml = std::fs::read_to_string(root.join("crates").join(c).join("Cargo.toml")).unwrap_or_default();
+        let deps = toml.split("[dependencies]").nth(1).unwrap_or("").split("\n[").next().unwrap_or("").to_string();
+        deps.lines()
+            .filter_map(|l| l.split(['=', '.']).next())
+            .map(|n| n.trim().to_string())
+            .filter(|n| n.starts_with("sph-"))
+            .collect()
+    };
+    assert!(deps("sph-core").is_empty(), "sph-core depends on {:?}", deps("sph-core"));
+    assert_eq!(deps("sph-walls"), BTreeSet::from(["sph-core".to_string()]));
+    assert_eq!(deps("sph-axisym"), BTreeSet::from(["sph-core".to_string(), "sph-walls".to_string()]));
+    let mut bad = Vec::new();
+    for f in library_files() {
+        let path = f.display().to_string();
+        let text = std::fs::read_to_string(&f).unwrap_or_default();
+        for (k, line) in code_lines(&text) {
+            let core = path.contains("sph-core");
+            if core && (line.contains("sph_walls") || line.contains("sph_axisym")) {
+                bad.push(format!("{path}:{k}: sph-core names a crate above it: {}", line.trim()));
+            }
+            for io in ["std::fs", "File::create", "OpenOptions"] {
+                if line.contains(io) && !line.contains("include_str") {
+                    bad.push(format!("{path}:{k}: file I/O in a library crate: {}", line.trim()));
+                }
+            }
+            let t = line.trim_start();
+            if (t.starts_with("static ") || t.starts_with("pub static ") || t.starts_with("pub(crate) static "))
+                && (line.contains("Atomic") || line.contains("mut "))
+            {
+                bad.push(format!("{path}:{k}: a process-global switch: {}", line.trim()));
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
 }

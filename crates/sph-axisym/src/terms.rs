@@ -158,6 +158,11 @@ pub struct RingFourtakasDiffusion {
 }
 
 impl RingFourtakasDiffusion {
+    /// The term of strength `delta` for the liquid `liquid` (its ρ0, c0, γ and the z
+    /// component of its gravity).
+    pub fn for_liquid(delta: f64, liquid: &sph_core::Liquid<DVec2>) -> crate::Result<Self> {
+        Self::new(delta, liquid.c0(), liquid.rho0(), liquid.gamma(), liquid.gravity().y)
+    }
     /// `δ ≥ 0`, `c0 > 0`, the reference density ρ0 > 0, the Tait exponent γ > 0 and the
     /// z component of gravity `g_z` (finite).
     pub fn new(delta: f64, c0: f64, rho0: f64, gamma: f64, g_z: f64) -> crate::Result<Self> {

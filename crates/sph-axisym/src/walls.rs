@@ -24,7 +24,7 @@
 
 use crate::error::{AxisymError, Result, positive};
 use glam::DVec2;
-use sph_core::{GhostSource, Particles, SphError};
+use sph_core::{GhostImage, GhostSource, Particles, SphError};
 use sph_walls::{GhostStats, Motion, Segment, Slip, WallBody, Walls};
 
 /// The mass of the ghost of ring `i` (mass `m_i`, radius `r_i`) mirrored to the radius `r_g`:
@@ -124,6 +124,16 @@ impl GhostSource<DVec2> for RingWalls {
 
     fn refresh(&mut self, time: f64, particles: &mut Particles<DVec2>) -> sph_core::Result<()> {
         self.walls.refresh(time, particles)
+    }
+
+    /// The meridional mirrors of the wrapped walls: a state's `(r, z)` components mirror
+    /// through them, its hoop component is unchanged (the state type's own `mirror`).
+    fn record_images(&mut self) -> bool {
+        self.walls.record_images()
+    }
+
+    fn images(&self) -> &[GhostImage<DVec2>] {
+        self.walls.images()
     }
 }
 

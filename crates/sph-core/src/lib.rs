@@ -28,6 +28,7 @@
 //! absent (docs.rs) the link text names the page and section of `docs/src/`, and the KaTeX
 //! header points the link at that page's source in the repository.
 
+pub mod config;
 pub mod cpu;
 pub mod eos;
 pub mod error;
@@ -37,6 +38,8 @@ pub mod gradient;
 pub mod kernel;
 pub mod lanes;
 pub mod lattice;
+pub mod liquid;
+pub mod material;
 pub mod neighbour;
 mod neighbour_sums;
 pub mod pairs_once;
@@ -49,11 +52,12 @@ pub mod vector;
 
 pub use error::{Result, SphError};
 pub use glam;
+pub use liquid::Liquid;
 pub use neighbour::{CellGrid, Domain};
 pub use particles::{ParticleInit, ParticleKind, Particles};
 pub use solver::{
-    Checkpoint, GhostSource, HealthLimits, Integrator, NoGhosts, PairPass, PhaseTimes, SmoothingLength, Solver,
-    SolverConfig, StressModel, TimeStepControl,
+    Checkpoint, GhostImage, GhostSource, HealthLimits, Integrator, NoGhosts, PairPass, PhaseTimes, SmoothingLength,
+    Solver, SolverConfig, TimeStepControl,
 };
 pub use vector::{Matrix, Vector};
 

@@ -20,12 +20,13 @@ use proptest::prelude::*;
 use sph_core::eos::{EquationOfState, IdealGas, Tait};
 use sph_core::kernel::{CubicSpline, Kernel, QuinticSpline, WendlandC2};
 use sph_core::lattice::{self, SplitMix64};
+use sph_core::material::{Inviscid, Material, Newtonian};
 use sph_core::solver::total_force;
 use sph_core::terms::{
     Continuity, MonaghanViscosity, MorrisViscosity, PairTerm, Pressure, Rate, Sigma, SigmaForm, SigmaOne, SigmaTwo,
     StressDivergence,
 };
-use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, StressModel, Vector};
+use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, Vector};
 
 /// Case count: `PROPTEST_CASES` when set (the property-test runner), else `default`.
 fn cases(default: u32) -> u32 {
@@ -53,41 +54,46 @@ fn random_particles<V: Vector>(n: usize, h_lo: f64, rho0: f64, seed: u64) -> Par
     Particles::from_init(&init).unwrap()
 }
 
-/// One right-hand side of `terms` on `particles` (open box, no body force).
-fn evaluate<V, K, E, T>(particles: Particles<V>, eos: E, terms: T, stress: StressModel) -> Solver<V, K, E, T>
+/// One right-hand side of `terms` on `particles` with the material `material` (open box, no
+/// body force).
+fn evaluate<V, K, E, T, M>(particles: Particles<V>, eos: E, terms: T, material: M) -> Solver<V, K, E, T, NoGhosts, M>
 where
     V: Vector,
     K: Kernel,
     E: EquationOfState,
     T: PairTerm<V>,
+    M: Material<V>,
 {
-    let config = SolverConfig { stress, resort_interval: 0, ..SolverConfig::default() };
-    let mut s = Solver::<V, K, E, T>::new(particles, config, eos, terms, NoGhosts).unwrap();
+    let config = SolverConfig { resort_interval: 0, ..SolverConfig::default() };
+    let mut s =
+        Solver::<V, K, E, T, NoGhosts, M>::with_material(particles, config, eos, terms, NoGhosts, material).unwrap();
     s.evaluate().unwrap();
     s
 }
 
 /// `|Σ m a|` and `Σ m |a|` of the last evaluation.
-fn momentum_residual<V, K, E, T>(s: &Solver<V, K, E, T>) -> (f64, f64)
+fn momentum_residual<V, K, E, T, M>(s: &Solver<V, K, E, T, NoGhosts, M>) -> (f64, f64)
 where
     V: Vector,
     K: Kernel,
     E: EquationOfState,
     T: PairTerm<V>,
+    M: Material<V>,
 {
     let p = s.particles();
     let scale: f64 = (0..p.n_fluid()).map(|k| p.m[k] * s.rates()[k].dv.norm()).sum();
     (total_force(p, s.rates()).norm(), scale)
 }
 
-fn check_momentum<V, K, T>(n: usize, h_lo: f64, c0: f64, seed: u64, terms: T, stress: StressModel)
+fn check_momentum<V, K, T, M>(n: usize, h_lo: f64, c0: f64, seed: u64, terms: T, material: M)
 where
     V: Vector,
     K: Kernel,
     T: PairTerm<V>,
+    M: Material<V>,
 {
     let eos = Tait::new(1000.0, c0, 7.0, 0.0).unwrap();
-    let s = evaluate::<V, K, _, T>(random_particles::<V>(n, h_lo, 1000.0, seed), eos, terms, stress);
+    let s = evaluate::<V, K, _, T, M>(random_particles::<V>(n, h_lo, 1000.0, seed), eos, terms, material);
     let (res, scale) = momentum_residual(&s);
     assert!(res <= TOL * scale, "{}D {terms:?}: |Σ m a| = {res:e}, Σ m|a| = {scale:e}", V::DIM);
     assert!(s.rates().iter().all(|r| r.dv.is_finite() && r.drho.is_finite()));
@@ -103,40 +109,40 @@ proptest! {
 
     #[test]
     fn prop_momentum_sigma_two(n in 10usize..80, h in 0.08f64..0.15, c0 in 1.0f64..50.0, seed in any::<u64>()) {
-        check_momentum::<DVec2, CubicSpline, _>(n, h, c0, seed, wcsph_terms(SigmaTwo), StressModel::Pressure);
-        check_momentum::<DVec3, CubicSpline, _>(n + 20, 1.5 * h, c0, seed, wcsph_terms(SigmaTwo), StressModel::Pressure);
+        check_momentum::<DVec2, CubicSpline, _, _>(n, h, c0, seed, wcsph_terms(SigmaTwo), Inviscid);
+        check_momentum::<DVec3, CubicSpline, _, _>(n + 20, 1.5 * h, c0, seed, wcsph_terms(SigmaTwo), Inviscid);
     }
 
     #[test]
     fn prop_momentum_sigma_one(n in 10usize..80, h in 0.08f64..0.15, c0 in 1.0f64..50.0, seed in any::<u64>()) {
-        check_momentum::<DVec2, WendlandC2, _>(n, h, c0, seed, wcsph_terms(SigmaOne), StressModel::Pressure);
-        check_momentum::<DVec3, WendlandC2, _>(n + 20, 1.5 * h, c0, seed, wcsph_terms(SigmaOne), StressModel::Pressure);
+        check_momentum::<DVec2, WendlandC2, _, _>(n, h, c0, seed, wcsph_terms(SigmaOne), Inviscid);
+        check_momentum::<DVec3, WendlandC2, _, _>(n + 20, 1.5 * h, c0, seed, wcsph_terms(SigmaOne), Inviscid);
     }
 
     #[test]
     fn prop_momentum_sigma_general(
         n in 10usize..80, h in 0.08f64..0.15, c0 in 1.0f64..50.0, sigma in 0.5f64..2.5, seed in any::<u64>()
     ) {
-        check_momentum::<DVec2, QuinticSpline, _>(n, 0.7 * h, c0, seed, wcsph_terms(Sigma(1.5)), StressModel::Pressure);
-        check_momentum::<DVec3, CubicSpline, _>(n + 20, 1.5 * h, c0, seed, wcsph_terms(Sigma(1.5)), StressModel::Pressure);
-        check_momentum::<DVec2, CubicSpline, _>(n, h, c0, seed, wcsph_terms(Sigma(sigma)), StressModel::Pressure);
+        check_momentum::<DVec2, QuinticSpline, _, _>(n, 0.7 * h, c0, seed, wcsph_terms(Sigma(1.5)), Inviscid);
+        check_momentum::<DVec3, CubicSpline, _, _>(n + 20, 1.5 * h, c0, seed, wcsph_terms(Sigma(1.5)), Inviscid);
+        check_momentum::<DVec2, CubicSpline, _, _>(n, h, c0, seed, wcsph_terms(Sigma(sigma)), Inviscid);
     }
 
     /// Each term alone, so a non-conserving term cannot hide behind a larger one.
     #[test]
     fn prop_momentum_each_term_alone(n in 10usize..60, h in 0.08f64..0.15, seed in any::<u64>()) {
-        let sp = StressModel::Pressure;
-        check_momentum::<DVec2, CubicSpline, _>(n, h, 10.0, seed, (Pressure::<_, false>(SigmaTwo),), sp);
-        check_momentum::<DVec2, CubicSpline, _>(n, h, 10.0, seed, (Pressure::<_, false>(SigmaOne),), sp);
-        check_momentum::<DVec2, CubicSpline, _>(n, h, 10.0, seed, (Pressure::<_, false>(Sigma(1.5)),), sp);
-        check_momentum::<DVec2, CubicSpline, _>(n, h, 10.0, seed, (MonaghanViscosity::<false>::new(1.0, 2.0).unwrap(),), sp);
-        check_momentum::<DVec2, CubicSpline, _>(n, h, 10.0, seed, (MorrisViscosity::new(0.1).unwrap(),), sp);
-        check_momentum::<DVec3, CubicSpline, _>(n + 20, 1.5 * h, 10.0, seed, (MorrisViscosity::new(0.1).unwrap(),), sp);
-        check_momentum::<DVec2, CubicSpline, _>(n, h, 10.0, seed, (StressDivergence,), sp);
-        check_momentum::<DVec3, CubicSpline, _>(n + 20, 1.5 * h, 10.0, seed, (StressDivergence,), sp);
-        let newton = StressModel::Newtonian { mu: 5.0 };
-        check_momentum::<DVec2, CubicSpline, _>(n, h, 10.0, seed, (StressDivergence,), newton);
-        check_momentum::<DVec3, CubicSpline, _>(n + 20, 1.5 * h, 10.0, seed, (StressDivergence,), newton);
+        let sp = Inviscid;
+        check_momentum::<DVec2, CubicSpline, _, _>(n, h, 10.0, seed, (Pressure::<_, false>(SigmaTwo),), sp);
+        check_momentum::<DVec2, CubicSpline, _, _>(n, h, 10.0, seed, (Pressure::<_, false>(SigmaOne),), sp);
+        check_momentum::<DVec2, CubicSpline, _, _>(n, h, 10.0, seed, (Pressure::<_, false>(Sigma(1.5)),), sp);
+        check_momentum::<DVec2, CubicSpline, _, _>(n, h, 10.0, seed, (MonaghanViscosity::<false>::new(1.0, 2.0).unwrap(),), sp);
+        check_momentum::<DVec2, CubicSpline, _, _>(n, h, 10.0, seed, (MorrisViscosity::new(0.1).unwrap(),), sp);
+        check_momentum::<DVec3, CubicSpline, _, _>(n + 20, 1.5 * h, 10.0, seed, (MorrisViscosity::new(0.1).unwrap(),), sp);
+        check_momentum::<DVec2, CubicSpline, _, _>(n, h, 10.0, seed, (StressDivergence,), sp);
+        check_momentum::<DVec3, CubicSpline, _, _>(n + 20, 1.5 * h, 10.0, seed, (StressDivergence,), sp);
+        let newton = Newtonian::new(5.0).unwrap();
+        check_momentum::<DVec2, CubicSpline, _, _>(n, h, 10.0, seed, (StressDivergence,), newton);
+        check_momentum::<DVec3, CubicSpline, _, _>(n + 20, 1.5 * h, 10.0, seed, (StressDivergence,), newton);
     }
 
     /// `StressDivergence` with `σ = −P I` is the σ = 2 pressure term, particle by particle.
@@ -147,8 +153,8 @@ proptest! {
         fn compare<V: Vector>(n: usize, h: f64, c0: f64, seed: u64) {
             let eos = Tait::new(1000.0, c0, 7.0, 0.0).unwrap();
             let p = random_particles::<V>(n, h, 1000.0, seed);
-            let a = evaluate::<V, CubicSpline, _, _>(p.clone(), eos, (StressDivergence,), StressModel::Pressure);
-            let b = evaluate::<V, CubicSpline, _, _>(p, eos, (Pressure::<_, false>(SigmaTwo),), StressModel::Pressure);
+            let a = evaluate::<V, CubicSpline, _, _, _>(p.clone(), eos, (StressDivergence,), Inviscid);
+            let b = evaluate::<V, CubicSpline, _, _, _>(p, eos, (Pressure::<_, false>(SigmaTwo),), Inviscid);
             assert_rates_close(a.rates(), b.rates(), "StressDivergence(−P I) vs Pressure<SigmaTwo>");
         }
         compare::<DVec2>(n, h, c0, seed);
@@ -162,14 +168,14 @@ proptest! {
         n in 10usize..80, h in 0.08f64..0.15, c0 in 1.0f64..50.0, seed in any::<u64>()
     ) {
         let eos = Tait::new(1000.0, c0, 7.0, 0.0).unwrap();
-        let sp = StressModel::Pressure;
+        let sp = Inviscid;
         let p = random_particles::<DVec2>(n, h, 1000.0, seed);
         let two = |s| (Continuity(s), Pressure::<_, false>(s));
-        let a = evaluate::<DVec2, CubicSpline, _, _>(p.clone(), eos, two(Sigma(2.0)), sp);
-        let b = evaluate::<DVec2, CubicSpline, _, _>(p.clone(), eos, (Continuity(SigmaTwo), Pressure::<_, false>(SigmaTwo)), sp);
+        let a = evaluate::<DVec2, CubicSpline, _, _, _>(p.clone(), eos, two(Sigma(2.0)), sp);
+        let b = evaluate::<DVec2, CubicSpline, _, _, _>(p.clone(), eos, (Continuity(SigmaTwo), Pressure::<_, false>(SigmaTwo)), sp);
         assert_rates_close(a.rates(), b.rates(), "Sigma(2.0) vs SigmaTwo");
-        let a = evaluate::<DVec2, CubicSpline, _, _>(p.clone(), eos, two(Sigma(1.0)), sp);
-        let b = evaluate::<DVec2, CubicSpline, _, _>(p, eos, (Continuity(SigmaOne), Pressure::<_, false>(SigmaOne)), sp);
+        let a = evaluate::<DVec2, CubicSpline, _, _, _>(p.clone(), eos, two(Sigma(1.0)), sp);
+        let b = evaluate::<DVec2, CubicSpline, _, _, _>(p, eos, (Continuity(SigmaOne), Pressure::<_, false>(SigmaOne)), sp);
         assert_rates_close(a.rates(), b.rates(), "Sigma(1.0) vs SigmaOne");
     }
 
@@ -221,7 +227,7 @@ fn assert_rates_close<V: Vector>(a: &[Rate<V>], b: &[Rate<V>], what: &str) {
 }
 
 fn check_energy<V: Vector, T: PairTerm<V>>(n: usize, h: f64, eos: IdealGas, seed: u64, terms: T) {
-    let s = evaluate::<V, CubicSpline, _, T>(random_particles::<V>(n, h, 1.0, seed), eos, terms, StressModel::Pressure);
+    let s = evaluate::<V, CubicSpline, _, T, _>(random_particles::<V>(n, h, 1.0, seed), eos, terms, Inviscid);
     let p = s.particles();
     let mut de = 0.0;
     let mut scale = 0.0;
@@ -242,7 +248,7 @@ fn check_energy<V: Vector, T: PairTerm<V>>(n: usize, h: f64, eos: IdealGas, seed
 #[test]
 fn momentum_on_a_larger_random_configuration() {
     let p = random_particles::<DVec2>(300, 0.05, 1000.0, 123);
-    let s = evaluate::<DVec2, CubicSpline, _, _>(
+    let s = evaluate::<DVec2, CubicSpline, _, _, _>(
         p,
         Tait::new(1000.0, 20.0, 7.0, 0.0).unwrap(),
         (
@@ -252,7 +258,7 @@ fn momentum_on_a_larger_random_configuration() {
             MorrisViscosity::new(1e-3).unwrap(),
             StressDivergence,
         ),
-        StressModel::Newtonian { mu: 1.0 },
+        Newtonian::new(1.0).unwrap(),
     );
     let (res, scale) = momentum_residual(&s);
     assert!(res <= TOL * scale, "|Σ m a| = {res:e}, Σ m|a| = {scale:e}");

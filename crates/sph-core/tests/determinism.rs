@@ -12,13 +12,12 @@ use glam::DVec2;
 use sph_core::eos::Tait;
 use sph_core::kernel::{CubicSpline, Kernel, WendlandC2};
 use sph_core::lattice;
+use sph_core::material::{Material, Newtonian};
 use sph_core::shifting::ParticleShifting;
 use sph_core::terms::{
     AntuonoDiffusion, Continuity, MonaghanViscosity, PairTerm, Pressure, SigmaTwo, StressDivergence,
 };
-use sph_core::{
-    Domain, Integrator, NoGhosts, ParticleInit, Particles, SmoothingLength, Solver, SolverConfig, StressModel,
-};
+use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, SmoothingLength, Solver, SolverConfig};
 
 const TWO_PI: f64 = 2.0 * core::f64::consts::PI;
 
@@ -43,7 +42,7 @@ fn taylor_green(side: usize, seed: u64) -> Particles<DVec2> {
 }
 
 /// Every bit of the state: fields, rates and clock.
-fn snapshot<K: Kernel, T: PairTerm<DVec2>>(s: &Solver<DVec2, K, Tait, T>) -> Vec<u64> {
+fn snapshot<K: Kernel, T: PairTerm<DVec2>, M: Material<DVec2>>(s: &Solver<DVec2, K, Tait, T, NoGhosts, M>) -> Vec<u64> {
     let p = s.particles();
     let mut out = vec![s.time().to_bits(), s.step_count(), p.len() as u64, p.n_fluid() as u64];
     out.extend(p.id.iter().copied());
@@ -109,7 +108,6 @@ fn every_optional_pass_is_thread_count_independent() {
                 domain: periodic_unit_square(),
                 integrator: Integrator::PredictorCorrector,
                 smoothing: SmoothingLength::Adaptive { eta: 1.3 },
-                stress: StressModel::Newtonian { mu: 1.0 },
                 shifting: Some(ParticleShifting::new(2.0, 1.0 / 1.3).unwrap()),
                 resort_interval: 5,
                 ..SolverConfig::default()
@@ -121,8 +119,11 @@ fn every_optional_pass_is_thread_count_independent() {
                 AntuonoDiffusion::new(0.1, 10.0).unwrap(),
             );
             let eos = Tait::new(1000.0, 10.0, 7.0, 0.0).unwrap();
+            let p = taylor_green(50, 5);
+            let newtonian = Newtonian::new(1.0).unwrap();
             let mut s =
-                Solver::<DVec2, WendlandC2, _, _>::new(taylor_green(50, 5), config, eos, terms, NoGhosts).unwrap();
+                Solver::<DVec2, WendlandC2, _, _, _, _>::with_material(p, config, eos, terms, NoGhosts, newtonian)
+                    .unwrap();
             for _ in 0..12 {
                 s.step(None).unwrap();
             }

@@ -8,7 +8,7 @@ use glam::{DVec2, DVec3};
 use sph_core::eos::Tait;
 use sph_core::kernel::PairKernel;
 use sph_core::terms::{Continuity, FourtakasDiffusion, MonaghanViscosity, Pressure, SigmaTwo};
-use sph_core::{GhostSource, HealthLimits, Particles, Solver, SolverConfig, Vector};
+use sph_core::{GhostSource, HealthLimits, Liquid, Particles, Solver, SolverConfig, Vector};
 use sph_walls::{Motion, NoWallTension, Slip, WallRepulsion, Walls};
 
 /// Column width (the reference length) and gravity.
@@ -33,9 +33,14 @@ impl DamBreak {
     pub fn c0(&self) -> f64 {
         10.0 * (G * 2.0 * A).sqrt()
     }
-    /// The Tait EOS (ρ0 = 1, γ = 7).
+    /// The water: ρ0 = 1, c0 (see [`DamBreak::c0`]), γ = 7, gravity along the last axis;
+    /// the one place the scene's EOS, δ-SPH term, ghost density and body force read.
+    pub fn liquid<V: Vector>(&self) -> Result<Liquid<V>, String> {
+        Liquid::new(1.0, self.c0(), 7.0, self.gravity()).map_err(|e| e.to_string())
+    }
+    /// The Tait EOS of the water.
     pub fn eos(&self) -> Result<Tait, String> {
-        Tait::new(1.0, self.c0(), 7.0, 0.0).map_err(|e| e.to_string())
+        self.liquid::<f64>()?.tait().map_err(|e| e.to_string())
     }
     /// `n` for about `target` fluid particles in dimension `dim` (2 n^dim of them).
     pub fn for_particles(target: f64, dim: usize, h_over_dx: f64) -> DamBreak {
@@ -72,16 +77,16 @@ impl DamBreak {
             NoWallTension(SigmaTwo),
             WallRepulsion::new(self.dx(), 0.01 * self.c0() * self.c0()).map_err(|e| e.to_string())?,
             MonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?,
-            FourtakasDiffusion::new(0.1, self.c0(), 1.0, 7.0, self.gravity::<V>()).map_err(|e| e.to_string())?,
+            self.liquid::<V>()?.fourtakas(0.1).map_err(|e| e.to_string())?,
         ))
     }
     /// The walls of the tank (free slip, Tait ghost density) for kernel `K`.
     pub fn walls_2d<K: PairKernel<DVec2>>(&self) -> Result<Walls<DVec2>, String> {
-        walls::<DVec2, K>(&self.eos()?, self.gravity(), tank_2d(4.0 * A, 3.0 * A, Motion::fixed(), Slip::FreeSlip)?)
+        walls::<DVec2, K>(&self.liquid()?, tank_2d(4.0 * A, 3.0 * A, Motion::fixed(), Slip::FreeSlip)?)
     }
     /// The 3D tank.
     pub fn walls_3d<K: PairKernel<DVec3>>(&self) -> Result<Walls<DVec3>, String> {
-        walls::<DVec3, K>(&self.eos()?, self.gravity(), tank_3d(4.0 * A, A, 3.0 * A, Slip::FreeSlip)?)
+        walls::<DVec3, K>(&self.liquid()?, tank_3d(4.0 * A, A, 3.0 * A, Slip::FreeSlip)?)
     }
     /// Column extent in 2D.
     pub const EXTENT_2D: DVec2 = DVec2::new(1.0, 2.0);

@@ -3,10 +3,10 @@
 use super::walls_tank::{hydrostatic_density, tank_2d, tank_3d, walls, water_column};
 use crate::verify::{Check, Ctx, Outcome, Series, Study};
 use glam::{DVec2, DVec3};
-use sph_core::eos::{EquationOfState, Tait};
+use sph_core::eos::EquationOfState;
 use sph_core::kernel::{PairKernel, QuinticSpline};
-use sph_core::terms::{Continuity, FourtakasDiffusion, MonaghanViscosity, Pressure, SigmaForm, SigmaTwo};
-use sph_core::{Integrator, Particles, Solver, SolverConfig, Vector};
+use sph_core::terms::{Continuity, MonaghanViscosity, Pressure, SigmaForm, SigmaTwo};
+use sph_core::{Integrator, Liquid, Particles, Solver, SolverConfig, Vector};
 use sph_walls::{Motion, Slip, Walls};
 use std::time::Instant;
 
@@ -44,10 +44,14 @@ pub fn run_tank_2d<K: PairKernel<DVec2>, S: SigmaForm>(
     sigma: S,
     integrator: Integrator,
 ) -> Result<TankRun, String> {
-    let c0 = 10.0 * (G * H).sqrt();
-    let eos = Tait::new(1.0, c0, 7.0, 0.0).map_err(|e| e.to_string())?;
-    let w = walls::<DVec2, K>(&eos, DVec2::new(0.0, -G), tank_2d(2.0, 1.0, Motion::fixed(), Slip::NoSlip)?)?;
-    run_tank::<DVec2, K, S>(DVec2::new(2.0, H), H / layers as f64, w, eos, 5.0 * (H / G).sqrt(), sigma, integrator)
+    let water = liquid(DVec2::new(0.0, -G))?;
+    let w = walls::<DVec2, K>(&water, tank_2d(2.0, 1.0, Motion::fixed(), Slip::NoSlip)?)?;
+    run_tank::<DVec2, K, S>(DVec2::new(2.0, H), H / layers as f64, w, water, 5.0 * (H / G).sqrt(), sigma, integrator)
+}
+
+/// The tank's water: ρ0 = 1, c0 = 10 √(gH), γ = 7, under gravity `g`.
+fn liquid<V: Vector>(g: V) -> Result<Liquid<V>, String> {
+    Liquid::new(1.0, 10.0 * (G * H).sqrt(), 7.0, g).map_err(|e| e.to_string())
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -55,23 +59,22 @@ fn run_tank<V: Vector, K: PairKernel<V>, S: SigmaForm>(
     extent: V,
     dx: f64,
     walls: Walls<V>,
-    eos: Tait,
+    water: Liquid<V>,
     t_end: f64,
     sigma: S,
     integrator: Integrator,
 ) -> Result<TankRun, String> {
     let up = V::DIM - 1;
-    let mut g = V::zero();
-    g.set(up, -G);
+    let eos = water.tait().map_err(|e| e.to_string())?;
     let init = water_column(extent, dx, H_OVER_DX * dx, &eos, G)?;
     let n = init.len();
     let particles = Particles::from_init(&init).map_err(|e| e.to_string())?;
-    let config = SolverConfig::<V> { body_force: Some(g), integrator, ..Default::default() };
+    let config = SolverConfig::<V> { body_force: water.body_force(), integrator, ..Default::default() };
     let terms = (
         Continuity(sigma),
         Pressure::<S, false>(sigma),
         MonaghanViscosity::<false>::new(0.02, 0.0).map_err(|e| e.to_string())?,
-        FourtakasDiffusion::new(0.1, eos.c0(), eos.rho0(), eos.gamma(), g).map_err(|e| e.to_string())?,
+        water.fourtakas(0.1).map_err(|e| e.to_string())?,
     );
     let mut solver = Solver::<V, K, _, _, _>::new(particles, config, eos, terms, walls).map_err(|e| e.to_string())?;
     let t0 = Instant::now();
@@ -105,8 +108,7 @@ fn run_tank<V: Vector, K: PairKernel<V>, S: SigmaForm>(
 }
 
 fn run(ctx: &Ctx) -> Result<Outcome, String> {
-    let c0 = 10.0 * (G * H).sqrt();
-    let eos = Tait::new(1.0, c0, 7.0, 0.0).map_err(|e| e.to_string())?;
+    let (water_2d, water_3d) = (liquid(DVec2::new(0.0, -G))?, liquid(DVec3::new(0.0, 0.0, -G))?);
     let t_end = 5.0 * (H / G).sqrt();
     let layers: Vec<usize> = if ctx.full { vec![9, 18, 36, 72] } else { vec![9, 18, 36] };
     let mut errs = Vec::new();
@@ -114,12 +116,9 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     let mut penetrations = 0;
     for &nl in &layers {
         let dx = H / nl as f64;
-        let w = walls::<DVec2, QuinticSpline>(
-            &eos,
-            DVec2::new(0.0, -G),
-            tank_2d(2.0, 1.0, Motion::fixed(), Slip::NoSlip)?,
-        )?;
-        let r = run_tank::<_, QuinticSpline, _>(DVec2::new(2.0, H), dx, w, eos, t_end, SigmaTwo, Integrator::Leapfrog)?;
+        let w = walls::<DVec2, QuinticSpline>(&water_2d, tank_2d(2.0, 1.0, Motion::fixed(), Slip::NoSlip)?)?;
+        let extent = DVec2::new(2.0, H);
+        let r = run_tank::<_, QuinticSpline, _>(extent, dx, w, water_2d, t_end, SigmaTwo, Integrator::Leapfrog)?;
         notes.push(format!(
             "2D, H/dx = {nl}: {} particles, {} steps, {:.2} s; L1 error {:.3e} (against ρ0 g (H − y): {:.3e}); penetrations {}",
             r.n, r.steps, r.wall_s, r.err_exact, r.err_linear, r.penetrations
@@ -129,9 +128,9 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     }
     let nl3 = if ctx.full { 18 } else { 9 };
     let dx3 = H / nl3 as f64;
-    let w3 = walls::<DVec3, QuinticSpline>(&eos, DVec3::new(0.0, 0.0, -G), tank_3d(1.0, 0.5, 1.0, Slip::NoSlip)?)?;
-    let r3 =
-        run_tank::<_, QuinticSpline, _>(DVec3::new(1.0, 0.5, H), dx3, w3, eos, t_end, SigmaTwo, Integrator::Leapfrog)?;
+    let w3 = walls::<DVec3, QuinticSpline>(&water_3d, tank_3d(1.0, 0.5, 1.0, Slip::NoSlip)?)?;
+    let extent = DVec3::new(1.0, 0.5, H);
+    let r3 = run_tank::<_, QuinticSpline, _>(extent, dx3, w3, water_3d, t_end, SigmaTwo, Integrator::Leapfrog)?;
     notes.push(format!(
         "3D 1 × 0.5 tank, H/dx = {nl3}: {} particles, {} steps, {:.2} s; L1 error {:.3e}; penetrations {}",
         r3.n, r3.steps, r3.wall_s, r3.err_exact, r3.penetrations

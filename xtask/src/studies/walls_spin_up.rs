@@ -4,8 +4,9 @@ use crate::verify::{Check, Ctx, Outcome, Series, Study};
 use glam::DVec2;
 use sph_core::eos::LinearEos;
 use sph_core::kernel::{PairKernel, QuinticSpline};
+use sph_core::material::Newtonian;
 use sph_core::terms::{Continuity, MolteniColagrossiDiffusion, SigmaOne, StressDivergence};
-use sph_core::{ParticleInit, Particles, Solver, SolverConfig, StressModel, lattice};
+use sph_core::{ParticleInit, Particles, Solver, SolverConfig, lattice};
 use sph_walls::{Circle, GhostDensity, Motion, Slip, WallBody, Walls};
 
 pub const STUDY: Study = Study {
@@ -40,10 +41,10 @@ fn run_container(n: usize, slip: Slip, t_end: f64) -> Result<(f64, f64, f64), St
             .with_body(WallBody::new("drum", Motion::spin(DVec2::ZERO, OMEGA), slip).with_wall(drum));
     let terms =
         (Continuity(SigmaOne), StressDivergence, MolteniColagrossiDiffusion::new(0.1, c0).map_err(|e| e.to_string())?);
-    let config = SolverConfig::<DVec2> { stress: StressModel::Newtonian { mu: NU }, ..Default::default() };
+    let (config, material) = (SolverConfig::<DVec2>::default(), Newtonian::new(NU).map_err(|e| e.to_string())?);
     let particles = Particles::from_init(&init).map_err(|e| e.to_string())?;
-    let mut solver =
-        Solver::<DVec2, K, _, _, _>::new(particles, config, eos, terms, walls).map_err(|e| e.to_string())?;
+    let mut solver = Solver::<DVec2, K, _, _, _, _>::with_material(particles, config, eos, terms, walls, material)
+        .map_err(|e| e.to_string())?;
     solver.run_until(t_end, |_| {}).map_err(|e| e.to_string())?;
     let p = solver.particles();
     let nf = p.n_fluid();

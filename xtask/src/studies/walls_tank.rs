@@ -3,8 +3,8 @@
 use glam::{DVec2, DVec3};
 use sph_core::eos::Tait;
 use sph_core::kernel::PairKernel;
-use sph_core::{ParticleInit, Vector, lattice};
-use sph_walls::{GhostDensity, Motion, Rectangle, Segment, Slip, WallBody, Walls};
+use sph_core::{Liquid, ParticleInit, Vector, lattice};
+use sph_walls::{Motion, Rectangle, Segment, Slip, WallBody, Walls};
 
 /// Exact weakly compressible hydrostatic density at depth `depth` below a free surface
 /// where ρ = ρ0: `dp = −ρ g dy` through the Tait law gives
@@ -54,9 +54,7 @@ pub fn water_column<V: Vector>(extent: V, dx: f64, h: f64, eos: &Tait, g: f64) -
         .collect())
 }
 
-/// Walls with the Tait ghost density for kernel `K`.
-pub fn walls<V: Vector, K: PairKernel<V>>(eos: &Tait, gravity: V, body: WallBody<V>) -> Result<Walls<V>, String> {
-    Ok(Walls::new(K::CUTOFF, gravity, GhostDensity::Tait { rho0: eos.rho0(), c0: eos.c0(), gamma: eos.gamma() })
-        .map_err(|e| e.to_string())?
-        .with_body(body))
+/// Walls in the liquid `liquid` (its gravity and Tait ghost density) for kernel `K`.
+pub fn walls<V: Vector, K: PairKernel<V>>(liquid: &Liquid<V>, body: WallBody<V>) -> Result<Walls<V>, String> {
+    Ok(Walls::for_liquid(K::CUTOFF, liquid).map_err(|e| e.to_string())?.with_body(body))
 }

@@ -270,7 +270,7 @@ impl<S: Real> Rates<S> {
 
     /// From one [`Rate`] per lane.
     #[inline(always)]
-    pub fn from_lanes<V: Vector>(r: &[Rate<V>]) -> Self {
+    pub fn from_rates<V: Vector>(r: &[Rate<V>]) -> Self {
         let mut dv = [S::splat(0.0); 3];
         for (a, d) in dv.iter_mut().enumerate().take(V::DIM) {
             *d = S::from_fn(|l| r[l].dv.get(a));
@@ -330,7 +330,7 @@ pub fn each_lane<V: Vector, S: Real, T: OnePair<V>>(t: &T, p: &Pairs<'_, V, S>, 
 /// Explained in [docs: conservation.md §4](sph-docs:conservation.html#4-discretisation-seed-eqs-4550).
 #[inline]
 pub fn add_pair<V: Vector, T: super::PairTerm<V>>(t: &T, p: &Pair<'_, V>, acc: &mut Rate<V>) {
-    let mut r = Rates::<f64>::from_lanes(core::slice::from_ref(acc));
+    let mut r = Rates::<f64>::from_rates(core::slice::from_ref(acc));
     t.pair(&Pairs::one(p), &mut r);
     *acc = r.lane(0);
 }

@@ -1,0 +1,153 @@
+//! One evaluation of the right-hand side, top to bottom: the ghosts and the material state
+//! they mirror, the cell list, density and the equation of state, the pre-pass and the
+//! material's stage, the pair pass.
+
+use super::checkpoint::lap;
+use super::pair_pass::pair_pass;
+use super::pre_pass::{Needs, PrePassOut, pre_pass};
+use super::{GhostSource, Solver};
+use crate::config::{PairPass, SmoothingLength};
+use crate::eos::EquationOfState;
+use crate::error::{Result, SphError};
+use crate::gather::Neighbourhood;
+use crate::kernel::PairKernel;
+use crate::material::{Material, State};
+use crate::step_phases::{self, Lengths};
+use crate::terms::{Fields, PairTerm, Rate};
+use crate::vector::Vector;
+use std::time::Instant;
+
+impl<V, K, E, T, G, M> Solver<V, K, E, T, G, M>
+where
+    V: Vector,
+    K: PairKernel<V>,
+    E: EquationOfState,
+    T: PairTerm<V>,
+    G: GhostSource<V>,
+    M: Material<V>,
+{
+    /// Evaluates every rate at the current state: ghosts (and the material state they
+    /// mirror), cell list, density (summation unless a term integrates it) and EOS, the
+    /// pre-pass (density gradients) and the material's stage (stress, state rates) where the
+    /// scene reads them, then the pair pass. Public so tests and studies can inspect a
+    /// single right-hand side.
+    pub fn evaluate(&mut self) -> Result<()> {
+        let mut clock = Instant::now();
+        let nf = self.particles.n_fluid();
+        self.particles.clear_ghosts();
+        if let SmoothingLength::Adaptive { eta } = self.config.smoothing {
+            step_phases::adapt_smoothing(&mut self.particles, nf, eta);
+        }
+        self.times.other += lap(&mut clock);
+        self.ghosts.generate(self.time, &mut self.particles)?;
+        if Self::HAS_STATE {
+            self.mirror_state_onto_ghosts()?;
+        }
+        self.times.ghosts += lap(&mut clock);
+
+        // One scan of the lengths gives both the passes' shortcut and the search radius.
+        let lengths = Lengths::of(&self.particles.h);
+        self.lengths = Some(lengths);
+        let (simd, uniform_h) = (self.config.simd, lengths.uniform.filter(|_| self.config.uniform_h_shortcut));
+        let radius = K::CUTOFF * lengths.max;
+        if T::INTEGRATES_DENSITY {
+            // The densities are the integrated ones (the ghosts carry theirs), so the
+            // equation of state needs no cell list: it runs beside the build, on another
+            // worker when there is one (2D peer on 2 threads: it took 0.08 ms a step after
+            // the build). Element-wise, so the same bits.
+            let (grid, p, inv) = (&mut self.grid, &mut self.particles, &mut self.scratch.inv_rho);
+            let (domain, eos) = (&self.config.domain, self.eos);
+            let (built, ()) = rayon::join(
+                || grid.build(&p.x, radius, domain),
+                || step_phases::equation_of_state(eos, (&p.rho, &p.u), (&mut p.p, &mut p.c), inv),
+            );
+            built?;
+            self.times.neighbours += lap(&mut clock);
+        } else {
+            self.grid.build(&self.particles.x, radius, &self.config.domain)?;
+            self.times.neighbours += lap(&mut clock);
+            let mut rho = core::mem::take(&mut self.scratch.rho_tmp);
+            rho.resize(nf, 0.0);
+            step_phases::summation_density::<V, K>(&self.grid, &self.particles, &mut rho, (uniform_h, simd));
+            self.particles.rho[..nf].copy_from_slice(&rho);
+            self.scratch.rho_tmp = rho;
+            self.times.density += lap(&mut clock);
+            self.ghosts.refresh(self.time, &mut self.particles)?;
+            self.times.ghosts += lap(&mut clock);
+            // The equation of state for fluid and ghosts, and the pair pass's inverse densities.
+            let p = &mut self.particles;
+            let fields = ((&p.rho[..], &p.u[..]), (&mut p.p[..], &mut p.c[..]));
+            step_phases::equation_of_state(self.eos, fields.0, fields.1, &mut self.scratch.inv_rho);
+        }
+
+        let needs = Needs { density_gradient: T::NEEDS_DENSITY_GRADIENT, material: T::NEEDS_STRESS || Self::HAS_STATE };
+        if needs.density_gradient || needs.material {
+            let s = &mut self.scratch;
+            let out = PrePassOut {
+                sums: &mut s.sums,
+                grad_rho: &mut s.grad_rho,
+                stress: &mut s.stress,
+                state_rates: &mut self.state_rates,
+            };
+            let material = (&self.material, &self.state[..]);
+            pre_pass::<V, K, M>((&self.grid, &self.particles), material, needs, (uniform_h, simd), out);
+        }
+        self.times.density += lap(&mut clock);
+
+        // The pair pass.
+        let p = &self.particles;
+        let fields = Fields {
+            x: &p.x,
+            v: &p.v,
+            v_viscous: p.viscous_velocities(),
+            viscous_differs: p.has_viscous_velocities(),
+            m: &p.m,
+            rho: &p.rho,
+            p: &p.p,
+            c: &p.c,
+            u: &p.u,
+            h: &p.h,
+            inv_rho: &self.scratch.inv_rho,
+            grad_rho: &self.scratch.grad_rho,
+            stress: &self.scratch.stress,
+            kind: &p.kind,
+        };
+        let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
+        let g = self.config.body_force;
+        self.rates.resize(nf, Rate::default());
+        // The body force is added as each target's sum is stored (no second pass over the rates).
+        // The once-pass where the configuration allows it (`pair_pass` takes it only where
+        // the kernel and the terms allow it too).
+        let scratch = (self.config.pair_pass == PairPass::Auto).then_some(&mut self.scratch.once);
+        pair_pass::<V, K, T>(&nb, &fields, self.terms, g, (scratch, uniform_h, simd), &mut self.rates);
+        self.rates_valid = true;
+        self.times.pairs += lap(&mut clock);
+        self.times.evaluations += 1;
+        Ok(())
+    }
+
+    /// Each ghost's material state: its source's record seen through the ghost's mirror
+    /// (the ghost source's images, [`GhostSource::images`]).
+    fn mirror_state_onto_ghosts(&mut self) -> Result<()> {
+        let nf = self.particles.n_fluid();
+        let images = self.ghosts.images();
+        let ghosts = self.particles.len() - nf;
+        if images.len() != ghosts {
+            return Err(SphError::InvalidParameter {
+                name: "ghost images",
+                value: images.len() as f64,
+                reason: "the ghost source must record one image per ghost for a material with state",
+            });
+        }
+        self.state.truncate(nf);
+        for image in images {
+            let source = self.state.get(image.source).copied().ok_or(SphError::InvalidParameter {
+                name: "ghost image source",
+                value: image.source as f64,
+                reason: "must be a fluid particle",
+            })?;
+            self.state.push(source.mirror(&image.map));
+        }
+        Ok(())
+    }
+}
