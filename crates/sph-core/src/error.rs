@@ -86,6 +86,13 @@ pub enum SphError {
         /// The ghost source's own error message.
         message: String,
     },
+    /// A material keeps per-particle state, which the ghosts must carry mirrored, and the
+    /// ghost source does not give what that needs (an image per ghost).
+    #[error("the material keeps per-particle state, which the ghosts must mirror, but {reason}")]
+    GhostImages {
+        /// What is missing.
+        reason: String,
+    },
     /// A time step could not be chosen (no finite criterion, or below the floor).
     #[error("time step {dt} at t = {time} is not usable ({reason})")]
     BadTimeStep {

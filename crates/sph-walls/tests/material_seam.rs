@@ -234,5 +234,5 @@ fn a_plain_fluid_keeps_no_state_and_a_stateful_material_needs_images() {
         Opaque(walls),
         PassiveTensor,
     );
-    assert!(matches!(refused, Err(SphError::InvalidParameter { name: "ghosts", .. })), "{:?}", refused.err());
+    assert!(matches!(refused, Err(SphError::GhostImages { .. })), "{:?}", refused.err());
 }

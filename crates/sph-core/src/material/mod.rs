@@ -77,6 +77,12 @@ pub struct ParticleAt<'a, V: Vector, S> {
     /// (docs `gradients.md` §5), when the material asks for it
     /// ([`Material::NEEDS_VELOCITY_GRADIENT`]); zero otherwise.
     pub velocity_gradient: V::Matrix,
+    /// The renormalised density gradient (docs `gradients.md` §5), when the material asks for
+    /// it ([`Material::NEEDS_DENSITY_GRADIENT`]); zero otherwise.
+    pub density_gradient: V,
+    /// The renormalisation matrix `B = M⁻¹` (docs `gradients.md` §4) when the pre-pass
+    /// computed it (the material asks for a gradient); the identity otherwise.
+    pub renormalisation: V::Matrix,
     /// The particle's state (a ghost's is its source's, mirrored).
     pub state: &'a S,
 }
@@ -90,6 +96,8 @@ pub trait Material<V: Vector>: Copy + Send + Sync + core::fmt::Debug + 'static {
     /// True when [`Material::evaluate`] reads [`ParticleAt::velocity_gradient`] (the
     /// solver then computes it, with the renormalisation matrix, in the pre-pass).
     const NEEDS_VELOCITY_GRADIENT: bool = false;
+    /// True when [`Material::evaluate`] reads [`ParticleAt::density_gradient`].
+    const NEEDS_DENSITY_GRADIENT: bool = false;
     /// The Cauchy stress `σ` of the particle (tension positive, what `Fields::stress` holds)
     /// and the rate of its state `dS/dt` (read for fluid particles only).
     fn evaluate(&self, at: &ParticleAt<'_, V, Self::State>) -> (V::Matrix, Self::State);

@@ -133,19 +133,16 @@ where
         let images = self.ghosts.images();
         let ghosts = self.particles.len() - nf;
         if images.len() != ghosts {
-            return Err(SphError::InvalidParameter {
-                name: "ghost images",
-                value: images.len() as f64,
-                reason: "the ghost source must record one image per ghost for a material with state",
-            });
+            let reason = format!("the ghost source gave {} images for {ghosts} ghosts", images.len());
+            return Err(SphError::GhostImages { reason });
         }
         self.state.truncate(nf);
-        for image in images {
-            let source = self.state.get(image.source).copied().ok_or(SphError::InvalidParameter {
-                name: "ghost image source",
-                value: image.source as f64,
-                reason: "must be a fluid particle",
-            })?;
+        for (g, image) in images.iter().enumerate() {
+            let Some(source) = self.state.get(image.source).copied() else {
+                let reason =
+                    format!("the image of ghost {g} names particle {}, not one of the {nf} fluid ones", image.source);
+                return Err(SphError::GhostImages { reason });
+            };
             self.state.push(source.mirror(&image.map));
         }
         Ok(())

@@ -147,11 +147,8 @@ where
     ) -> Result<Self> {
         validate(&mut particles, &config)?;
         if Self::HAS_STATE && !ghosts.record_images() {
-            return Err(SphError::InvalidParameter {
-                name: "ghosts",
-                value: f64::NAN,
-                reason: "the ghost source records no images, which a material with state needs",
-            });
+            let reason = "the ghost source records no images (GhostSource::record_images)".to_string();
+            return Err(SphError::GhostImages { reason });
         }
         let n = particles.n_fluid();
         Ok(Self {

@@ -45,14 +45,11 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
 ) {
     let (n_all, nf) = (p.len(), p.n_fluid());
     let velocity = needs.material && M::NEEDS_VELOCITY_GRADIENT;
-    let summed = needs.density_gradient || velocity;
+    let density = needs.density_gradient || (needs.material && M::NEEDS_DENSITY_GRADIENT);
+    let summed = density || velocity;
     if summed {
-        let wanted = Wanted {
-            concentration: None,
-            matrix: true,
-            velocity: velocity.then(|| p.viscous_velocities()),
-            density: needs.density_gradient,
-        };
+        let wanted =
+            Wanted { concentration: None, matrix: true, velocity: velocity.then(|| p.viscous_velocities()), density };
         neighbour_sums::<V, K>(grid, p, n_all, wanted, (uniform_h, simd), out.sums);
     }
     if needs.density_gradient {
@@ -67,8 +64,12 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
         // B_i = M_i⁻¹ once a particle, for whichever of the two reads it.
         let sums = out.sums.sums.get(k).filter(|_| summed);
         let b = sums.map(|s| s.renormalisation());
-        if let (true, Some(s), Some(b)) = (needs.density_gradient, sums, &b) {
-            out.grad_rho.push(s.density_gradient(b));
+        let grad_rho = match (density, sums, &b) {
+            (true, Some(s), Some(b)) => s.density_gradient(b),
+            _ => V::zero(),
+        };
+        if needs.density_gradient {
+            out.grad_rho.push(grad_rho);
         }
         if needs.material {
             let velocity_gradient = match (velocity, sums, &b) {
@@ -81,6 +82,8 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
                 c: p.c[k],
                 u: p.u[k],
                 velocity_gradient,
+                density_gradient: if M::NEEDS_DENSITY_GRADIENT { grad_rho } else { V::zero() },
+                renormalisation: b.unwrap_or_else(V::Matrix::identity),
                 state: state.get(k).unwrap_or(&no_state),
             };
             let (sigma, rate) = material.evaluate(&at);
