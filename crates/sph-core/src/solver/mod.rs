@@ -344,15 +344,24 @@ where
 
     /// Runs until `t_end` (the last step is shortened to land on it exactly).
     pub fn run_until(&mut self, t_end: f64, mut on_step: impl FnMut(&Self)) -> Result<()> {
-        while self.time < t_end * (1.0 - 1e-12) {
-            if !self.rates_valid {
-                self.evaluate()?;
-            }
-            let dt = self.stable_dt()?.min(t_end - self.time);
-            self.step(Some(dt))?;
+        while self.step_towards(t_end)?.is_some() {
             on_step(self);
         }
         Ok(())
+    }
+
+    /// One step of [`Solver::run_until`]: the stable step, shortened to land on `t_end`;
+    /// `None` (and no step) once the clock is there. For runners that check something
+    /// between steps (an interrupt), with the steps of `run_until` exactly.
+    pub fn step_towards(&mut self, t_end: f64) -> Result<Option<f64>> {
+        if self.time >= t_end * (1.0 - 1e-12) {
+            return Ok(None);
+        }
+        if !self.rates_valid {
+            self.evaluate()?;
+        }
+        let dt = self.stable_dt()?.min(t_end - self.time);
+        self.step(Some(dt)).map(Some)
     }
 
     /// The material's state through one update of the integrator (nothing without state).

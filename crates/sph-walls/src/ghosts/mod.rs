@@ -133,6 +133,11 @@ impl<V: Vector> WallBody<V> {
         self.walls.push(Box::new(wall));
         self
     }
+    /// Adds a wall already boxed (a geometry chosen at run time, from a scene file).
+    pub fn with_boxed_wall(mut self, wall: Box<dyn WallGeometry<V>>) -> Self {
+        self.walls.push(wall);
+        self
+    }
     /// The body's name.
     pub fn name(&self) -> &str {
         &self.name

@@ -1,0 +1,197 @@
+//! From a checked scene to the parts of a solver: particles, walls, the liquid, the
+//! configuration; with the checks that need the built geometry (a wall that cuts a block, a
+//! periodic box shorter than the kernel's reach, a scene too big for the machine).
+
+mod particles;
+mod walls;
+
+pub use particles::hydrostatic_density;
+pub use walls::{Outline, WallDim};
+
+use crate::load::{Scene, SceneError};
+use crate::spec::IntegratorName;
+use crate::validate::At;
+use sph_core::kernel::PairKernel;
+use sph_core::{Domain, HealthLimits, Integrator, Liquid, Particles, SolverConfig, TimeStepControl, Vector};
+use sph_walls::{WallBody, Walls};
+
+/// A scene's solver parts, for the kernel `K`.
+pub struct Built<V: Vector> {
+    /// The fluid particles (block order).
+    pub particles: Particles<V>,
+    /// Particles per block.
+    pub counts: Vec<usize>,
+    /// The walls (every body, possibly none).
+    pub walls: Walls<V>,
+    /// Each body's surfaces' outlines in its frame, for the output.
+    pub outlines: Vec<Vec<Outline>>,
+    /// The liquid's constants.
+    pub liquid: Liquid<V>,
+    /// The solver's configuration.
+    pub config: SolverConfig<V>,
+}
+
+/// Bytes a fluid particle costs in a run (its fields, the cell list's copies, the solver's
+/// scratch and rates, the pair pass's sums), with a margin; ghosts and the neighbour blocks
+/// are extra but smaller.
+fn bytes_per_particle(dim: usize) -> u64 {
+    (60 + 48 * dim as u64) * 4
+}
+
+/// The memory the machine has free (`MemAvailable` of `/proc/meminfo`), if it says.
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// The particles a block holds, estimated from its bounding volume before any is made.
+fn estimated_particles(scene: &Scene) -> f64 {
+    use crate::spec::BlockShape;
+    let s = &scene.file;
+    let d = s.scene.dimension.axes() as i32;
+    let dx = s.scheme.dx;
+    s.blocks
+        .iter()
+        .map(|b| match b.shape() {
+            Ok(BlockShape::Box(x)) => x.min.iter().zip(&x.max).map(|(a, b)| ((b - a) / dx).max(0.0)).product::<f64>(),
+            Ok(BlockShape::Sphere(x)) => (2.0 * x.radius / dx).powi(d),
+            Ok(BlockShape::Cylinder(x)) => (2.0 * x.radius / dx).powi(2) * x.length.map_or(1.0, |l| l / dx),
+            Ok(BlockShape::Polygon(x)) => {
+                let span = |a: usize| {
+                    let v: Vec<f64> = x.points.iter().map(|p| p[a]).collect();
+                    v.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - v.iter().cloned().fold(f64::INFINITY, f64::min)
+                };
+                span(0) * span(1) / (dx * dx)
+            }
+            Ok(BlockShape::Csv(_)) | Err(_) => 0.0,
+        })
+        .sum()
+}
+
+/// Builds the scene's parts for kernel `K` in the dimension `V`.
+pub fn build<V: WallDim, K: PairKernel<V>>(scene: &Scene) -> Result<Built<V>, SceneError> {
+    let s = &scene.file;
+    let dim = V::DIM;
+    // The size first: refuse a scene the machine cannot hold before allocating it.
+    let estimate = estimated_particles(scene);
+    let bytes = estimate * bytes_per_particle(dim) as f64;
+    let limit = available_memory().map_or(f64::INFINITY, |m| 0.8 * m as f64).min(u32::MAX as f64 * 200.0);
+    if estimate > u32::MAX as f64 || bytes > limit {
+        return Err(scene.error(crate::validate::Invalid {
+            path: vec![crate::validate::PathSeg::Key("scheme".into()), crate::validate::PathSeg::Key("dx".into())],
+            message: format!(
+                "about {estimate:.3e} particles need about {:.1} GiB, more than this machine can give ({:.1} GiB); use a larger dx",
+                bytes / 2f64.powi(30),
+                limit / 2f64.powi(30)
+            ),
+        }));
+    }
+    let (init, counts) = particles::particles::<V>(s, &scene.dir).map_err(|e| scene.error(e))?;
+    let particles = Particles::from_init(&init)
+        .map_err(|e| scene.error(crate::validate::Invalid { path: vec![], message: e.to_string() }))?;
+    let gravity = s.liquid.gravity.as_ref().map_or(V::zero(), |g| V::from_fn(|a| g[a]));
+    let liquid = Liquid::new(s.liquid.rho0, s.liquid.c0, s.liquid.gamma, gravity)
+        .and_then(|l| l.with_background_pressure(s.liquid.p0))
+        .map_err(|e| scene.error(crate::validate::Invalid { path: vec![crate::validate::PathSeg::Key("liquid".into())], message: e.to_string() }))?;
+    let mut walls = Walls::for_liquid(K::CUTOFF, &liquid)
+        .map_err(|e| scene.error(crate::validate::Invalid { path: vec![], message: e.to_string() }))?;
+    let mut outlines = Vec::new();
+    let mut bodies: Vec<WallBody<V>> = Vec::new();
+    for (k, w) in s.walls.iter().enumerate() {
+        let (b, o) = walls::body::<V>(w, k, &scene.dir).map_err(|e| scene.error(e))?;
+        bodies.push(b);
+        outlines.push(o);
+    }
+    walls_clear_of_blocks(scene, &bodies, &particles, &counts)?;
+    for b in bodies {
+        walls = walls.with_body(b);
+    }
+    let config = config::<V, K>(scene, &liquid)?;
+    Ok(Built { particles, counts, walls, outlines, liquid, config })
+}
+
+/// No fluid particle behind a wall, or closer to it than a quarter of a spacing (a wall
+/// that cuts a block).
+fn walls_clear_of_blocks<V: Vector>(
+    scene: &Scene,
+    bodies: &[WallBody<V>],
+    p: &Particles<V>,
+    counts: &[usize],
+) -> Result<(), SceneError> {
+    let dx = scene.file.scheme.dx;
+    for (k, b) in bodies.iter().enumerate() {
+        let st = b.motion().at(0.0);
+        let reference = b.motion().reference();
+        for w in b.walls() {
+            for i in 0..p.n_fluid() {
+                // The particle in the body's frame at t = 0.
+                let x = p.x[i];
+                let local = reference + sph_core::Matrix::mul_vec(&sph_core::Matrix::transpose(&st.rotation), x - st.centre);
+                if let Some(proj) = w.project(local)
+                    && proj.distance < 0.25 * dx
+                {
+                    // Particles are numbered block after block at construction.
+                    let block = counts.iter().scan(0, |end, &n| {
+                        *end += n;
+                        Some(*end)
+                    });
+                    let block = block.take_while(|&end| end <= i).count();
+                    let side = if proj.distance <= 0.0 { "behind" } else { "too close to" };
+                    return Err(scene.error(crate::validate::Invalid {
+                        path: At::root().key("wall").index(k).0,
+                        message: format!(
+                            "cuts block {block}: its particle at {:?} is {side} the surface `{}` (distance {:.3e}, dx = {dx})",
+                            x,
+                            w.name(),
+                            proj.distance
+                        ),
+                    }));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The solver's configuration.
+fn config<V: Vector, K: PairKernel<V>>(scene: &Scene, liquid: &Liquid<V>) -> Result<SolverConfig<V>, SceneError> {
+    let s = &scene.file;
+    let mut domain = Domain::OPEN;
+    if let Some(p) = &s.periodic {
+        let reach = 3.0 * K::CUTOFF * s.scheme.h_over_dx * s.scheme.dx;
+        for (k, &a) in p.axes.iter().enumerate() {
+            let length = p.max[a] - p.min[a];
+            let at = At::root().key("periodic").key("axes").index(k);
+            if length < reach {
+                return Err(scene.error(crate::validate::Invalid {
+                    path: at.0,
+                    message: format!(
+                        "the periodic length {length} along axis {a} is shorter than three kernel supports ({reach}); the cell list needs that"
+                    ),
+                }));
+            }
+            domain = domain
+                .with_periodic_axis(a, p.min[a], p.max[a])
+                .map_err(|e| scene.error(crate::validate::Invalid { path: at.0.clone(), message: e.to_string() }))?;
+        }
+    }
+    let gravity = liquid.gravity();
+    let has_gravity = (0..V::DIM).any(|a| gravity.get(a) != 0.0);
+    Ok(SolverConfig::<V> {
+        domain,
+        body_force: has_gravity.then(|| liquid.gravity()),
+        timestep: TimeStepControl { cfl: s.scheme.cfl, ..TimeStepControl::default() },
+        integrator: match s.scheme.integrator {
+            IntegratorName::Leapfrog => Integrator::Leapfrog,
+            IntegratorName::PredictorCorrector => Integrator::PredictorCorrector,
+        },
+        resort_interval: s.scheme.resort_interval,
+        health: HealthLimits {
+            density_band: Some((liquid.rho0(), 0.5, 2.0)),
+            max_speed: Some(10.0 * liquid.c0()),
+        },
+        ..SolverConfig::default()
+    })
+}

@@ -1,0 +1,194 @@
+//! The one dispatch of a run: the scene file's choices (dimension, kernel, viscosity,
+//! density diffusion) become the types of a monomorphised solver, and a [`Job`] runs it.
+//!
+//! The choice is made once per run, so the hot loop is the one a Rust scene with the same
+//! types compiles to: a term the file leaves out is `()` in the tuple, which adds nothing and
+//! costs nothing. The combinations are 2 dimensions × 5 kernels × 3 viscosities × 3
+//! diffusions = 90 instantiations, all compiled into the `sph` binary (docs page
+//! `scene-files.md`, "What the file chooses, and what it costs").
+
+use crate::build::{Built, WallDim, build};
+use crate::load::{Scene, SceneError};
+use crate::spec::{DiffusionModel, Dimension, KernelName, SceneFile};
+use crate::validate::{At, Invalid};
+use sph_core::eos::Tait;
+use sph_core::glam::{DVec2, DVec3};
+use sph_core::kernel::{CubicSpline, PairKernel, QuinticSpline, TruncatedGaussian, WendlandC2, WendlandC4};
+use sph_core::terms::{
+    Continuity, FourtakasDiffusion, MolteniColagrossiDiffusion, MonaghanViscosity, MorrisViscosity, PairTerm, Pressure,
+    SigmaTwo,
+};
+use sph_core::{Liquid, Solver, Vector};
+use sph_walls::{NoWallTension, WallRepulsion, Walls};
+
+/// The terms a scene file composes: continuity and the σ = 2 pressure gradient, the wall
+/// terms (walls push, never pull; the repulsion guard), and the viscosity and diffusion it
+/// chooses (`A` artificial viscosity, `L` laminar viscosity, `D` δ-SPH; `()` where it
+/// chooses none).
+pub type SceneTerms<A, L, D> =
+    (Continuity<SigmaTwo>, Pressure<SigmaTwo, false>, NoWallTension<SigmaTwo>, WallRepulsion, A, L, D);
+
+/// The solver of a scene.
+pub type SceneSolver<V, K, A, L, D> = Solver<V, K, Tait, SceneTerms<A, L, D>, Walls<V>>;
+
+/// A term the scene may ask for, built from its file (`()`: it asks for none).
+pub trait FromScene<V: Vector>: PairTerm<V> {
+    /// The term with the file's coefficients.
+    fn from_scene(s: &SceneFile, liquid: &Liquid<V>) -> Result<Self, Invalid>;
+}
+
+impl<V: Vector> FromScene<V> for () {
+    fn from_scene(_s: &SceneFile, _liquid: &Liquid<V>) -> Result<Self, Invalid> {
+        Ok(())
+    }
+}
+
+fn viscosity() -> At {
+    At::root().key("scheme").key("viscosity")
+}
+
+impl<V: Vector> FromScene<V> for MonaghanViscosity<false> {
+    fn from_scene(s: &SceneFile, _liquid: &Liquid<V>) -> Result<Self, Invalid> {
+        let v = &s.scheme.viscosity;
+        MonaghanViscosity::new(v.alpha.unwrap_or(0.0), v.beta.unwrap_or(0.0)).or_else(|e| viscosity().fail(e.to_string()))
+    }
+}
+
+impl<V: Vector> FromScene<V> for MorrisViscosity {
+    fn from_scene(s: &SceneFile, _liquid: &Liquid<V>) -> Result<Self, Invalid> {
+        MorrisViscosity::new(s.scheme.viscosity.nu.unwrap_or(0.0)).or_else(|e| viscosity().key("nu").fail(e.to_string()))
+    }
+}
+
+fn diffusion() -> At {
+    At::root().key("scheme").key("density_diffusion")
+}
+
+impl<V: Vector> FromScene<V> for MolteniColagrossiDiffusion {
+    fn from_scene(s: &SceneFile, liquid: &Liquid<V>) -> Result<Self, Invalid> {
+        MolteniColagrossiDiffusion::new(s.scheme.density_diffusion.delta, liquid.c0())
+            .or_else(|e| diffusion().fail(e.to_string()))
+    }
+}
+
+impl<V: Vector> FromScene<V> for FourtakasDiffusion<V> {
+    fn from_scene(s: &SceneFile, liquid: &Liquid<V>) -> Result<Self, Invalid> {
+        liquid.fourtakas(s.scheme.density_diffusion.delta).or_else(|e| diffusion().fail(e.to_string()))
+    }
+}
+
+/// What a run does with its solver: called once, with the solver of the scene's types and
+/// the rest of its built parts (walls' outlines, block counts).
+pub trait Job {
+    /// What it gives back.
+    type Output;
+    /// Runs.
+    fn run<V: WallDim, K: PairKernel<V>, T: PairTerm<V>>(
+        self,
+        scene: &Scene,
+        solver: Solver<V, K, Tait, T, Walls<V>>,
+        parts: Parts,
+    ) -> Self::Output;
+}
+
+/// The built parts of a scene besides the solver.
+#[derive(Clone, Debug)]
+pub struct Parts {
+    /// Particles per block.
+    pub counts: Vec<usize>,
+    /// Each wall body's outlines (body frame).
+    pub outlines: Vec<Vec<crate::build::Outline>>,
+    /// The kernel's name.
+    pub kernel: &'static str,
+}
+
+/// Builds the scene's solver (its types from the file) and hands it to `job`.
+pub fn dispatch<J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> {
+    match scene.file.scene.dimension {
+        Dimension::Two => kernel::<DVec2, J>(scene, job),
+        Dimension::Three => kernel::<DVec3, J>(scene, job),
+    }
+}
+
+fn kernel<V: WallDim, J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> {
+    match scene.file.scheme.kernel {
+        KernelName::CubicSpline => viscosities::<V, CubicSpline, J>(scene, job),
+        KernelName::QuinticSpline => viscosities::<V, QuinticSpline, J>(scene, job),
+        KernelName::WendlandC2 => viscosities::<V, WendlandC2, J>(scene, job),
+        KernelName::WendlandC4 => viscosities::<V, WendlandC4, J>(scene, job),
+        KernelName::Gaussian => viscosities::<V, TruncatedGaussian, J>(scene, job),
+    }
+}
+
+fn viscosities<V: WallDim, K: sph_core::kernel::Kernel, J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> {
+    let v = &scene.file.scheme.viscosity;
+    match (v.alpha.is_some(), v.nu.is_some()) {
+        (true, false) => diffusions::<V, K, MonaghanViscosity<false>, (), J>(scene, job),
+        (false, _) => diffusions::<V, K, (), MorrisViscosity, J>(scene, job),
+        (true, true) => diffusions::<V, K, MonaghanViscosity<false>, MorrisViscosity, J>(scene, job),
+    }
+}
+
+fn diffusions<V, K, A, L, J>(scene: &Scene, job: J) -> Result<J::Output, SceneError>
+where
+    V: WallDim,
+    K: sph_core::kernel::Kernel,
+    A: FromScene<V>,
+    L: FromScene<V>,
+    J: Job,
+{
+    match scene.file.scheme.density_diffusion.model {
+        DiffusionModel::None => go::<V, K, A, L, (), J>(scene, job),
+        DiffusionModel::Molteni => go::<V, K, A, L, MolteniColagrossiDiffusion, J>(scene, job),
+        DiffusionModel::Fourtakas => go::<V, K, A, L, FourtakasDiffusion<V>, J>(scene, job),
+    }
+}
+
+/// The scene's solver with these types, and the job.
+fn go<V, K, A, L, D, J>(scene: &Scene, job: J) -> Result<J::Output, SceneError>
+where
+    V: WallDim,
+    K: sph_core::kernel::Kernel,
+    A: FromScene<V>,
+    L: FromScene<V>,
+    D: FromScene<V>,
+    J: Job,
+{
+    let (solver, parts) = scene_solver::<V, K, A, L, D>(scene)?;
+    Ok(job.run(scene, solver, parts))
+}
+
+/// The solver of `scene` with the given types (the dispatch's last step, public so that a
+/// benchmark can compare it with the same scene built in Rust).
+pub fn scene_solver<V, K, A, L, D>(scene: &Scene) -> Result<(SceneSolver<V, K, A, L, D>, Parts), SceneError>
+where
+    V: WallDim,
+    K: sph_core::kernel::Kernel,
+    A: FromScene<V>,
+    L: FromScene<V>,
+    D: FromScene<V>,
+{
+    let Built { particles, counts, walls, outlines, liquid, config } = build::<V, K>(scene)?;
+    let s = &scene.file;
+    let e = |i: Invalid| scene.error(i);
+    let dx = s.scheme.dx;
+    let guard = s.scheme.wall_repulsion.as_ref();
+    let range = guard.and_then(|g| g.range).unwrap_or(dx);
+    let strength = guard.and_then(|g| g.strength).unwrap_or(0.01 * liquid.c0() * liquid.c0());
+    let repulsion = WallRepulsion::new(range, strength)
+        .or_else(|x| At::root().key("scheme").key("wall_repulsion").fail(x.to_string()))
+        .map_err(e)?;
+    let terms = (
+        Continuity(SigmaTwo),
+        Pressure::<SigmaTwo, false>(SigmaTwo),
+        NoWallTension(SigmaTwo),
+        repulsion,
+        A::from_scene(s, &liquid).map_err(e)?,
+        L::from_scene(s, &liquid).map_err(e)?,
+        D::from_scene(s, &liquid).map_err(e)?,
+    );
+    let eos = liquid.tait().map_err(|x| e(Invalid { path: vec![], message: x.to_string() }))?;
+    let solver = Solver::new(particles, config, eos, terms, walls)
+        .map_err(|x| e(Invalid { path: vec![], message: x.to_string() }))?;
+    Ok((solver, Parts { counts, outlines, kernel: <K as sph_core::kernel::Kernel>::NAME }))
+}

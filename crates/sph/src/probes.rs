@@ -1,0 +1,104 @@
+//! The time series' probes: what a row of `series.csv` holds besides the time.
+
+use crate::spec::{ProbeSpec, SceneFile};
+use sph_core::kernel::PairKernel;
+use sph_core::{Particles, Vector};
+
+/// The probes of a scene, ready to read a state.
+#[derive(Clone, Debug)]
+pub struct Probes {
+    probes: Vec<ProbeSpec>,
+    dx: f64,
+    /// The floor of the front probe: the lowest fluid at the start, less half a spacing.
+    floor: f64,
+}
+
+impl Probes {
+    /// The probes of `s`, with the floor from the initial particles `p`.
+    pub fn new<V: Vector>(s: &SceneFile, p: &Particles<V>) -> Self {
+        let dx = s.scheme.dx;
+        let floor = (0..p.n_fluid()).map(|k| p.x[k].get(V::DIM - 1)).fold(f64::INFINITY, f64::min) - 0.5 * dx;
+        Self { probes: s.output.probes.clone(), dx, floor }
+    }
+
+    /// The series' header (after `t`).
+    pub fn header(&self, dim: usize) -> Vec<String> {
+        let axes = ["x", "y", "z"];
+        let mut out = Vec::new();
+        for p in &self.probes {
+            match p {
+                ProbeSpec::Velocity { name, .. } => out.extend((0..dim).map(|a| format!("{name}_{}", axes[a]))),
+                ProbeSpec::Pressure { name, .. }
+                | ProbeSpec::SurfaceHeight { name, .. }
+                | ProbeSpec::Front { name, .. }
+                | ProbeSpec::KineticEnergy { name } => out.push(name.clone()),
+            }
+        }
+        out
+    }
+
+    /// The probes' values at the state `p`, kernel `K`.
+    pub fn values<V: Vector, K: PairKernel<V>>(&self, p: &Particles<V>) -> Vec<f64> {
+        let nf = p.n_fluid();
+        let mut out = Vec::new();
+        for probe in &self.probes {
+            match probe {
+                ProbeSpec::Pressure { at, .. } => {
+                    out.push(interpolate::<V, K>(p, V::from_fn(|a| at[a]), |k| vec![p.p[k]])[0]);
+                }
+                ProbeSpec::Velocity { at, .. } => {
+                    out.extend(interpolate::<V, K>(p, V::from_fn(|a| at[a]), |k| (0..V::DIM).map(|a| p.v[k].get(a)).collect()));
+                }
+                ProbeSpec::SurfaceHeight { x, within, .. } => {
+                    let w = within.unwrap_or(self.dx);
+                    let top = (0..nf)
+                        .filter(|&k| (p.x[k].get(0) - x).abs() < w)
+                        .map(|k| p.x[k].get(V::DIM - 1))
+                        .fold(0.0f64, f64::max);
+                    out.push(top);
+                }
+                ProbeSpec::Front { within, .. } => {
+                    let w = within.unwrap_or(2.0 * self.dx);
+                    let front = (0..nf)
+                        .filter(|&k| p.x[k].get(V::DIM - 1) - self.floor < w)
+                        .map(|k| p.x[k].get(0))
+                        .fold(0.0f64, f64::max);
+                    out.push(front);
+                }
+                ProbeSpec::KineticEnergy { .. } => out.push(p.fluid_kinetic_energy()),
+            }
+        }
+        out
+    }
+}
+
+/// The Shepard-normalised kernel interpolation of `f` (a few components per particle) at
+/// `x` over the fluid: `Σ V_j f_j W(x − x_j) / Σ V_j W(x − x_j)`, NaN where no particle
+/// reaches `x` (the probe is dry).
+fn interpolate<V: Vector, K: PairKernel<V>>(p: &Particles<V>, x: V, f: impl Fn(usize) -> Vec<f64>) -> Vec<f64> {
+    let mut num: Vec<f64> = Vec::new();
+    let mut den = 0.0;
+    for k in 0..p.n_fluid() {
+        let d = x - p.x[k];
+        let r2 = d.norm2();
+        let h = p.h[k];
+        if r2 > (K::CUTOFF * h).powi(2) {
+            continue;
+        }
+        let w = K::pair_value_at(x, d, r2, h) * p.m[k] / p.rho[k];
+        let fk = f(k);
+        if num.is_empty() {
+            num = vec![0.0; fk.len()];
+        }
+        for (n, v) in num.iter_mut().zip(fk) {
+            *n += w * v;
+        }
+        den += w;
+    }
+    if den > 0.0 {
+        num.iter().map(|n| n / den).collect()
+    } else {
+        let comps = f(0).len();
+        vec![f64::NAN; comps]
+    }
+}

@@ -1,0 +1,367 @@
+//! Running a scene: snapshots (VTK), the time series, checkpoints, the log and the progress
+//! bar, and what happens when a run is interrupted or diverges. One loop for `sph run`,
+//! `sph resume` and `sph check`.
+
+use crate::build::{Outline, WallDim};
+use crate::checkpoint::{self, RunCheckpoint};
+use crate::dispatch::{Job, Parts};
+use crate::load::Scene;
+use crate::probes::Probes;
+use crate::vtk;
+use indicatif::{ProgressBar, ProgressStyle};
+use sph_core::eos::Tait;
+use sph_core::kernel::PairKernel;
+use sph_core::terms::PairTerm;
+use sph_core::{Solver, SphError};
+use sph_walls::Walls;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// What a run does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// From the start.
+    Run,
+    /// From the output folder's checkpoint.
+    Resume,
+    /// Build, evaluate once, time two steps and report.
+    Check,
+}
+
+/// How a run runs.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// The output folder.
+    pub out: PathBuf,
+    /// Draw the progress bar.
+    pub progress: bool,
+    /// Set (by a Ctrl-C handler) to stop at the next step with a snapshot and a checkpoint.
+    pub interrupt: Arc<AtomicBool>,
+    /// Stop after this many steps, as an interrupt would (for tests).
+    pub stop_after: Option<u64>,
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// It reached the end time.
+    Finished {
+        /// Steps taken.
+        steps: u64,
+        /// Snapshots written.
+        frames: u64,
+        /// Wall seconds.
+        seconds: f64,
+    },
+    /// It was interrupted; the state at `time` is checkpointed.
+    Interrupted {
+        /// Simulated time.
+        time: f64,
+    },
+    /// The summary of `sph check`.
+    Checked(Summary),
+}
+
+/// What `sph check` reports.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    /// Fluid particles per block.
+    pub blocks: Vec<usize>,
+    /// Ghost particles of the first evaluation.
+    pub ghosts: usize,
+    /// Smoothing length.
+    pub h: f64,
+    /// The kernel.
+    pub kernel: &'static str,
+    /// Reference sound speed.
+    pub c0: f64,
+    /// The first stable time step.
+    pub dt: f64,
+    /// About this many steps to the end time.
+    pub steps: f64,
+    /// About this many seconds of wall time (from two timed steps).
+    pub seconds: f64,
+}
+
+/// Why a run stopped before its end.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// Writing or reading the output failed.
+    #[error("{0}")]
+    Io(String),
+    /// The solver stopped (a divergence names the particle and the field); the last
+    /// checkpoint is left for `sph resume`.
+    #[error("{error}\n  the state at the failure is in {snapshot}; the last checkpoint (t = {checkpoint_time}) is in {dir}: `sph resume {dir}` continues from it")]
+    Solver {
+        /// The solver's error.
+        error: SphError,
+        /// The snapshot of the failing state.
+        snapshot: String,
+        /// The output folder.
+        dir: String,
+        /// The time of the last checkpoint.
+        checkpoint_time: f64,
+    },
+}
+
+/// The runner: the [`Job`] of `sph run`, `sph resume` and `sph check`.
+#[derive(Clone, Debug)]
+pub struct Runner {
+    /// What to do.
+    pub mode: Mode,
+    /// How.
+    pub options: RunOptions,
+}
+
+impl Job for Runner {
+    type Output = Result<Outcome, RunError>;
+    fn run<V: WallDim, K: PairKernel<V>, T: PairTerm<V>>(
+        self,
+        scene: &Scene,
+        solver: Solver<V, K, Tait, T, Walls<V>>,
+        parts: Parts,
+    ) -> Self::Output {
+        let run = Run { scene, solver, parts, opts: self.options, frames: 0, next: 0.0, pvd: Vec::new() };
+        match self.mode {
+            Mode::Check => run.check(),
+            Mode::Run => run.go(false),
+            Mode::Resume => run.go(true),
+        }
+    }
+}
+
+/// A run in progress.
+struct Run<'a, V: WallDim, K: PairKernel<V>, T: PairTerm<V>> {
+    scene: &'a Scene,
+    solver: Solver<V, K, Tait, T, Walls<V>>,
+    parts: Parts,
+    opts: RunOptions,
+    /// Snapshots written.
+    frames: u64,
+    /// The next output time.
+    next: f64,
+    /// The collection's entries.
+    pvd: Vec<(f64, String, usize)>,
+}
+
+fn io<E: std::fmt::Display>(what: &Path) -> impl Fn(E) -> RunError + '_ {
+    move |e| RunError::Io(format!("{}: {e}", what.display()))
+}
+
+impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
+    fn interval(&self) -> f64 {
+        let s = &self.scene.file;
+        s.output.interval.unwrap_or(s.scene.end_time / 50.0)
+    }
+
+    fn check(mut self) -> Result<Outcome, RunError> {
+        let solver_err = |error: SphError| RunError::Solver { error, snapshot: "-".into(), dir: "-".into(), checkpoint_time: 0.0 };
+        self.solver.evaluate().map_err(solver_err)?;
+        let p = self.solver.particles();
+        let ghosts = p.len() - p.n_fluid();
+        let h = p.h[0];
+        let dt = self.solver.stable_dt().map_err(solver_err)?;
+        let t0 = Instant::now();
+        for _ in 0..2 {
+            self.solver.step(None).map_err(solver_err)?;
+        }
+        let per_step = t0.elapsed().as_secs_f64() / 2.0;
+        let steps = self.scene.file.scene.end_time / dt;
+        Ok(Outcome::Checked(Summary {
+            blocks: self.parts.counts.clone(),
+            ghosts,
+            h,
+            kernel: self.parts.kernel,
+            c0: self.scene.file.liquid.c0,
+            dt,
+            steps,
+            seconds: steps * per_step,
+        }))
+    }
+
+    fn go(mut self, resume: bool) -> Result<Outcome, RunError> {
+        let out = self.opts.out.clone();
+        std::fs::create_dir_all(&out).map_err(io(&out))?;
+        let probes = Probes::new(&self.scene.file, self.solver.particles());
+        let series_path = out.join("series.csv");
+        let mut log = std::fs::OpenOptions::new().create(true).append(true).open(out.join("sph.log")).map_err(io(&out))?;
+        let mut series;
+        if resume {
+            let cp: RunCheckpoint<V> = checkpoint::read(&out.join("checkpoint.bin")).map_err(RunError::Io)?;
+            self.solver.restore(&cp.solver).map_err(|e| RunError::Io(e.to_string()))?;
+            self.frames = cp.frames;
+            for k in 0..self.frames {
+                self.pvd.extend(self.entries(k, self.next));
+                self.next += self.interval();
+            }
+            // The series up to the checkpoint: its header and one row a snapshot.
+            let text = std::fs::read_to_string(&series_path).map_err(io(&series_path))?;
+            let kept: Vec<&str> = text.lines().take(1 + self.frames as usize).collect();
+            vtk::write_atomic(&series_path, format!("{}\n", kept.join("\n")).as_bytes()).map_err(io(&series_path))?;
+            series = std::fs::OpenOptions::new().append(true).open(&series_path).map_err(io(&series_path))?;
+            writeln!(log, "resumed at t = {} (step {}, {} snapshots)", self.solver.time(), self.solver.step_count(), self.frames)
+                .map_err(io(&out))?;
+        } else {
+            vtk::write_atomic(&out.join("scene.toml"), self.scene.text.as_bytes()).map_err(io(&out))?;
+            series = std::fs::File::create(&series_path).map_err(io(&series_path))?;
+            let header = probes.header(V::DIM);
+            writeln!(series, "t{}{}", if header.is_empty() { "" } else { "," }, header.join(",")).map_err(io(&series_path))?;
+            let p = self.solver.particles();
+            writeln!(
+                log,
+                "{}: {} fluid particles in {} blocks, {} kernel, h = {}, c0 = {}, end time {}",
+                self.scene.file.scene.name,
+                p.n_fluid(),
+                self.parts.counts.len(),
+                self.parts.kernel,
+                p.h[0],
+                self.scene.file.liquid.c0,
+                self.scene.file.scene.end_time
+            )
+            .map_err(io(&out))?;
+        }
+        let t_end = self.scene.file.scene.end_time;
+        let bar = if self.opts.progress { ProgressBar::new(1000) } else { ProgressBar::hidden() };
+        bar.set_style(
+            ProgressStyle::with_template("{bar:40} t = {msg} [{elapsed_precise} < {eta_precise}]")
+                .map_err(|e| RunError::Io(e.to_string()))?,
+        );
+        let (t0, steps0) = (Instant::now(), self.solver.step_count());
+        let every = u64::from(self.scene.file.output.checkpoint_every);
+        let mut checkpoint_time = self.solver.time();
+        loop {
+            if self.solver.time() + 1e-12 >= self.next {
+                self.snapshot(&out)?;
+                let row = probes.values::<V, K>(self.solver.particles());
+                let cells: Vec<String> = core::iter::once(self.solver.time()).chain(row).map(|v| v.to_string()).collect();
+                writeln!(series, "{}", cells.join(",")).map_err(io(&series_path))?;
+                series.flush().map_err(io(&series_path))?;
+                self.frames += 1;
+                self.next += self.interval();
+                if self.frames % every == 0 {
+                    self.checkpoint(&out)?;
+                    checkpoint_time = self.solver.time();
+                }
+                writeln!(log, "t = {}: step {}, snapshot {}", self.solver.time(), self.solver.step_count(), self.frames - 1)
+                    .map_err(io(&out))?;
+            }
+            if self.solver.time() >= t_end * (1.0 - 1e-12) {
+                break;
+            }
+            let target = self.next.min(t_end);
+            loop {
+                match self.solver.step_towards(target) {
+                    Ok(Some(_)) => {}
+                    Ok(None) => break,
+                    Err(error) => {
+                        bar.abandon();
+                        let path = out.join("particles_failed.vtu");
+                        self.particles_vtu(&path)?;
+                        writeln!(log, "stopped: {error}").map_err(io(&out))?;
+                        let (snapshot, dir) = (path.display().to_string(), out.display().to_string());
+                        return Err(RunError::Solver { error, snapshot, dir, checkpoint_time });
+                    }
+                }
+                let s = &self.solver;
+                bar.set_position((1000.0 * s.time() / t_end) as u64);
+                let sps = (s.step_count() - steps0) as f64 / t0.elapsed().as_secs_f64().max(1e-9);
+                bar.set_message(format!("{:.4} / {t_end} ({sps:.0} steps/s)", s.time()));
+                let stop = self.opts.stop_after.is_some_and(|n| s.step_count() >= n);
+                if self.opts.interrupt.load(Ordering::Relaxed) || stop {
+                    bar.abandon();
+                    self.checkpoint(&out)?;
+                    self.particles_vtu(&out.join("particles_interrupted.vtu"))?;
+                    writeln!(log, "interrupted at t = {} (step {})", self.solver.time(), self.solver.step_count())
+                        .map_err(io(&out))?;
+                    return Ok(Outcome::Interrupted { time: self.solver.time() });
+                }
+            }
+        }
+        let seconds = t0.elapsed().as_secs_f64();
+        bar.finish_with_message(format!("{t_end} done in {seconds:.1} s, {} steps", self.solver.step_count()));
+        writeln!(log, "finished at t = {} after {} steps, {seconds:.2} s", self.solver.time(), self.solver.step_count())
+            .map_err(io(&out))?;
+        Ok(Outcome::Finished { steps: self.solver.step_count(), frames: self.frames, seconds })
+    }
+
+    /// The collection's entries of snapshot `k` at time `t`.
+    fn entries(&self, k: u64, t: f64) -> Vec<(f64, String, usize)> {
+        let mut e = vec![(t, format!("particles_{k:05}.vtu"), 0)];
+        if !self.parts.outlines.is_empty() {
+            e.push((t, format!("walls_{k:05}.vtp"), 1));
+        }
+        e
+    }
+
+    /// The particles, the walls and the collection at the current time.
+    fn snapshot(&mut self, out: &Path) -> Result<(), RunError> {
+        let k = self.frames;
+        let t = self.solver.time();
+        self.particles_vtu(&out.join(format!("particles_{k:05}.vtu")))?;
+        if !self.parts.outlines.is_empty() {
+            self.walls_vtp(&out.join(format!("walls_{k:05}.vtp")), t)?;
+        }
+        self.pvd.extend(self.entries(k, t));
+        let name = &self.scene.file.scene.name;
+        let path = out.join(format!("{name}.pvd"));
+        vtk::collection(&path, &self.pvd).map_err(io(&path))
+    }
+
+    fn checkpoint(&self, out: &Path) -> Result<(), RunError> {
+        let path = out.join("checkpoint.bin");
+        let cp = RunCheckpoint { solver: self.solver.checkpoint(), frames: self.frames };
+        checkpoint::write(&path, &cp).map_err(io(&path))
+    }
+
+    fn particles_vtu(&self, path: &Path) -> Result<(), RunError> {
+        let p = self.solver.particles();
+        let n = p.n_fluid();
+        let c3 = |v: V| -> [f64; 3] { core::array::from_fn(|a| if a < V::DIM { v.get(a) } else { 0.0 }) };
+        // Particles are numbered block after block at construction; ids travel with them.
+        let ends: Vec<u64> = self.parts.counts.iter().scan(0u64, |e, &c| {
+            *e += c as u64;
+            Some(*e)
+        }).collect();
+        let block = |id: u64| ends.iter().take_while(|&&e| e <= id).count() as i64;
+        let fields = [
+            vtk::Array::I64("id", p.id[..n].iter().map(|&i| i as i64).collect()),
+            vtk::Array::I64("block", p.id[..n].iter().map(|&i| block(i)).collect()),
+            vtk::Array::Vec3("velocity", p.v[..n].iter().map(|&v| c3(v)).collect()),
+            vtk::Array::F64("speed", p.v[..n].iter().map(|v| v.norm()).collect()),
+            vtk::Array::F64("density", p.rho[..n].to_vec()),
+            vtk::Array::F64("pressure", p.p[..n].to_vec()),
+            vtk::Array::F64("mass", p.m[..n].to_vec()),
+            vtk::Array::F64("smoothing_length", p.h[..n].to_vec()),
+        ];
+        let points: Vec<[f64; 3]> = p.x[..n].iter().map(|&x| c3(x)).collect();
+        vtk::particles(path, &points, &fields).map_err(io(path))
+    }
+
+    fn walls_vtp(&self, path: &Path, t: f64) -> Result<(), RunError> {
+        let (mut lines, mut polys) = (Vec::new(), Vec::new());
+        for (body, outlines) in self.solver.ghosts().bodies().iter().zip(&self.parts.outlines) {
+            let st = body.motion().at(t);
+            let reference = body.motion().reference();
+            let place = |p: &[f64; 3]| -> [f64; 3] {
+                let w = V::place(V::from_fn(|a| p[a]), &st, reference);
+                core::array::from_fn(|a| if a < V::DIM { w.get(a) } else { 0.0 })
+            };
+            for o in outlines {
+                match o {
+                    Outline::Line(pts) => lines.push(pts.iter().map(place).collect()),
+                    Outline::Face(pts) if pts.len() > 4 => {
+                        // A cylinder's side: quadrilaterals between the pairs of points.
+                        for q in pts.chunks_exact(2).collect::<Vec<_>>().windows(2) {
+                            polys.push(vec![place(&q[0][0]), place(&q[1][0]), place(&q[1][1]), place(&q[0][1])]);
+                        }
+                    }
+                    Outline::Face(pts) => polys.push(pts.iter().map(place).collect()),
+                }
+            }
+        }
+        vtk::walls(path, &lines, &polys).map_err(io(path))
+    }
+}

@@ -1,0 +1,677 @@
+//! The scene file: what a TOML scene says, field by field (docs page `scene-files.md`).
+//!
+//! Every table rejects keys it does not know (`deny_unknown_fields`), so a misspelt key is an
+//! error with its line and column, not a silently ignored setting. Vectors are arrays of as
+//! many numbers as the scene has dimensions; [`crate::validate`] checks them and every range.
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// A whole scene file.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// Name, dimension, end time, threads.
+    pub scene: SceneMeta,
+    /// The liquid: reference density, sound speed, Tait exponent, gravity.
+    pub liquid: LiquidSpec,
+    /// The discretisation and the physics terms.
+    pub scheme: SchemeSpec,
+    /// Blocks of fluid particles.
+    #[serde(default, rename = "block")]
+    pub blocks: Vec<BlockSpec>,
+    /// Walls (rigid bodies of wall surfaces, moving or fixed).
+    #[serde(default, rename = "wall")]
+    pub walls: Vec<WallSpec>,
+    /// Periodic axes.
+    #[serde(default)]
+    pub periodic: Option<PeriodicSpec>,
+    /// What is written and when.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// `[scene]`.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SceneMeta {
+    /// A name for the output and the log.
+    pub name: String,
+    /// One line on what the scene is.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// `"2d"` or `"3d"`.
+    pub dimension: Dimension,
+    /// Simulated end time (> 0).
+    pub end_time: f64,
+    /// Rayon threads (default: all cores).
+    #[serde(default)]
+    pub threads: Option<usize>,
+}
+
+/// The scene's dimension.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+pub enum Dimension {
+    /// Two dimensions (x, y; gravity usually along −y).
+    #[serde(rename = "2d")]
+    Two,
+    /// Three dimensions (x, y, z; gravity usually along −z).
+    #[serde(rename = "3d")]
+    Three,
+}
+
+impl Dimension {
+    /// The number of axes.
+    pub fn axes(self) -> usize {
+        match self {
+            Dimension::Two => 2,
+            Dimension::Three => 3,
+        }
+    }
+}
+
+/// `[liquid]`: a weakly compressible liquid with the Tait equation of state.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LiquidSpec {
+    /// Reference density ρ0 (> 0).
+    pub rho0: f64,
+    /// Reference sound speed c0 (> 0); typically ten times the largest flow speed.
+    pub c0: f64,
+    /// Tait exponent γ (> 0; 7 for water).
+    #[serde(default = "default_gamma")]
+    pub gamma: f64,
+    /// Background pressure P0.
+    #[serde(default)]
+    pub p0: f64,
+    /// Gravity, one component per axis (default: none).
+    #[serde(default)]
+    pub gravity: Option<Vec<f64>>,
+}
+
+fn default_gamma() -> f64 {
+    7.0
+}
+
+/// `[scheme]`: spacing, kernel, terms, integrator.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SchemeSpec {
+    /// Particle spacing dx (> 0).
+    pub dx: f64,
+    /// Smoothing length over spacing, h/dx (> 0; 1.2–1.5 is usual).
+    #[serde(default = "default_h_over_dx")]
+    pub h_over_dx: f64,
+    /// The kernel.
+    #[serde(default)]
+    pub kernel: KernelName,
+    /// Viscosity: Monaghan's artificial viscosity, Morris's laminar one, or both.
+    pub viscosity: ViscositySpec,
+    /// δ-SPH density diffusion (default: none).
+    #[serde(default)]
+    pub density_diffusion: DiffusionSpec,
+    /// The wall guard force (Monaghan's repulsion from ghosts closer than `range`).
+    #[serde(default)]
+    pub wall_repulsion: Option<RepulsionSpec>,
+    /// The integrator.
+    #[serde(default)]
+    pub integrator: IntegratorName,
+    /// Acoustic CFL coefficient (> 0, default 0.25).
+    #[serde(default = "default_cfl")]
+    pub cfl: f64,
+    /// Re-sort the fluid by cell every this many steps (0: never; default 10).
+    #[serde(default = "default_resort")]
+    pub resort_interval: u32,
+}
+
+fn default_h_over_dx() -> f64 {
+    1.3
+}
+fn default_cfl() -> f64 {
+    0.25
+}
+fn default_resort() -> u32 {
+    10
+}
+
+/// The kernels.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum KernelName {
+    /// The cubic B-spline M4 (support 2h).
+    CubicSpline,
+    /// The quintic B-spline M6 (support 3h).
+    QuinticSpline,
+    /// Wendland C2 (support 2h), the default.
+    #[default]
+    WendlandC2,
+    /// Wendland C4 (support 2h).
+    WendlandC4,
+    /// The Gaussian truncated at 3h.
+    Gaussian,
+}
+
+/// `viscosity = { alpha = …, nu = … }`: at least one of the two.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ViscositySpec {
+    /// Monaghan's α (artificial viscosity, ≥ 0).
+    #[serde(default)]
+    pub alpha: Option<f64>,
+    /// Monaghan's β (≥ 0, default 0).
+    #[serde(default)]
+    pub beta: Option<f64>,
+    /// Kinematic viscosity ν of Morris's laminar term (≥ 0).
+    #[serde(default)]
+    pub nu: Option<f64>,
+}
+
+/// `density_diffusion = { model = …, delta = … }`.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DiffusionSpec {
+    /// `"none"` (the default), `"molteni"` or `"fourtakas"` (hydrostatically consistent).
+    #[serde(default)]
+    pub model: DiffusionModel,
+    /// δ (≥ 0, default 0.1).
+    #[serde(default = "default_delta")]
+    pub delta: f64,
+}
+
+fn default_delta() -> f64 {
+    0.1
+}
+
+/// The δ-SPH variants.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum DiffusionModel {
+    /// No density diffusion.
+    #[default]
+    None,
+    /// Molteni & Colagrossi (2009).
+    Molteni,
+    /// Fourtakas et al. (2019): diffuses the dynamic part only.
+    Fourtakas,
+}
+
+/// `wall_repulsion = { range = …, strength = … }`.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RepulsionSpec {
+    /// Range r0 (> 0; default dx).
+    #[serde(default)]
+    pub range: Option<f64>,
+    /// Strength D, an acceleration times a length (> 0; default 0.01 c0²).
+    #[serde(default)]
+    pub strength: Option<f64>,
+}
+
+/// The integrators.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorName {
+    /// Kick–drift–kick leapfrog (one evaluation a step), the default.
+    #[default]
+    Leapfrog,
+    /// Midpoint predictor–corrector (two evaluations a step).
+    PredictorCorrector,
+}
+
+/// `[[block]]`: fluid particles on a regular lattice of spacing dx, cut to a shape: exactly
+/// one of `box`, `sphere`, `cylinder`, `polygon`, `csv`.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BlockSpec {
+    /// An axis-aligned box.
+    #[serde(default, rename = "box")]
+    pub box_: Option<BoxSpec>,
+    /// A disk (2D) or a ball (3D).
+    #[serde(default)]
+    pub sphere: Option<SphereSpec>,
+    /// A cylinder (3D, along z) or an annulus (2D).
+    #[serde(default)]
+    pub cylinder: Option<CylinderSpec>,
+    /// A polygon (2D).
+    #[serde(default)]
+    pub polygon: Option<PolygonSpec>,
+    /// Particles listed in a CSV file.
+    #[serde(default)]
+    pub csv: Option<CsvSpec>,
+    /// Initial velocity (default at rest).
+    #[serde(default)]
+    pub velocity: Option<Vec<f64>>,
+    /// Hydrostatic initial density below the free surface at this height (along the last
+    /// axis, against gravity): `hydrostatic = 2.0`; `true` takes the block's top.
+    #[serde(default)]
+    pub hydrostatic: Option<Hydrostatic>,
+}
+
+impl BlockSpec {
+    /// The one shape the block gives, or the key that is missing or repeated.
+    pub fn shape(&self) -> Result<BlockShape<'_>, String> {
+        let mut given = Vec::new();
+        if let Some(b) = &self.box_ {
+            given.push(BlockShape::Box(b));
+        }
+        if let Some(b) = &self.sphere {
+            given.push(BlockShape::Sphere(b));
+        }
+        if let Some(b) = &self.cylinder {
+            given.push(BlockShape::Cylinder(b));
+        }
+        if let Some(b) = &self.polygon {
+            given.push(BlockShape::Polygon(b));
+        }
+        if let Some(b) = &self.csv {
+            given.push(BlockShape::Csv(b));
+        }
+        match given.len() {
+            1 => Ok(given.remove(0)),
+            0 => Err("give the block a shape: `box`, `sphere`, `cylinder`, `polygon` or `csv`".into()),
+            n => Err(format!("{n} shapes given: a block has one")),
+        }
+    }
+}
+
+/// `hydrostatic = true` (the block's top) or a height.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(untagged)]
+pub enum Hydrostatic {
+    /// `true`: the free surface at the block's top.
+    Top(bool),
+    /// The free surface's height.
+    Surface(f64),
+}
+
+/// The shape of a block.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BlockShape<'a> {
+    /// `box = { … }`.
+    Box(&'a BoxSpec),
+    /// `sphere = { … }`.
+    Sphere(&'a SphereSpec),
+    /// `cylinder = { … }`.
+    Cylinder(&'a CylinderSpec),
+    /// `polygon = { … }`.
+    Polygon(&'a PolygonSpec),
+    /// `csv = { … }`.
+    Csv(&'a CsvSpec),
+}
+
+impl BlockShape<'_> {
+    /// The key the shape is given under.
+    pub fn key(&self) -> &'static str {
+        match self {
+            BlockShape::Box(_) => "box",
+            BlockShape::Sphere(_) => "sphere",
+            BlockShape::Cylinder(_) => "cylinder",
+            BlockShape::Polygon(_) => "polygon",
+            BlockShape::Csv(_) => "csv",
+        }
+    }
+}
+
+/// An axis-aligned box `[min, max]` (each side a whole number of spacings for a block).
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSpec {
+    /// Lower corner.
+    pub min: Vec<f64>,
+    /// Upper corner.
+    pub max: Vec<f64>,
+}
+
+/// A disk (2D) or a ball (3D).
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SphereSpec {
+    /// Centre.
+    pub centre: Vec<f64>,
+    /// Radius (> 0).
+    pub radius: f64,
+}
+
+/// A cylinder (3D) along z, or an annulus (2D: the ring between two radii).
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderSpec {
+    /// Centre of the base (2D: the centre).
+    pub centre: Vec<f64>,
+    /// Outer radius (> 0).
+    pub radius: f64,
+    /// Inner radius (default 0: a full disk or cylinder).
+    #[serde(default)]
+    pub inner_radius: f64,
+    /// 3D: the length along z (> 0).
+    #[serde(default)]
+    pub length: Option<f64>,
+}
+
+/// A polygon (2D), its vertices in order.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PolygonSpec {
+    /// Vertices, at least three.
+    pub points: Vec<Vec<f64>>,
+}
+
+/// Particles listed in a CSV file (`x,y[,z]` per line, header optional), relative to the
+/// scene file.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CsvSpec {
+    /// The file.
+    pub file: String,
+}
+
+/// `[[wall]]`: a rigid body of wall surfaces with one motion and one slip condition: exactly
+/// one of `tank`, `box`, `obstacle`, `segment`, `polygon`, `circle`.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// A name (default `wall-N`).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// An open-topped tank `[min, max]`: floor and sides, fluid inside.
+    #[serde(default)]
+    pub tank: Option<BoxSpec>,
+    /// A closed box `[min, max]`, fluid inside.
+    #[serde(default, rename = "box")]
+    pub box_: Option<BoxSpec>,
+    /// An obstacle block `[min, max]`, fluid outside.
+    #[serde(default)]
+    pub obstacle: Option<BoxSpec>,
+    /// A segment (2D).
+    #[serde(default)]
+    pub segment: Option<SegmentSpec>,
+    /// A polyline (2D).
+    #[serde(default)]
+    pub polygon: Option<PolylineSpec>,
+    /// A circle (2D) or a cylinder along z (3D).
+    #[serde(default)]
+    pub circle: Option<CircleSpec>,
+    /// `"free"` (the default) or `"no-slip"`.
+    #[serde(default)]
+    pub slip: SlipName,
+    /// The body's prescribed motion (default fixed).
+    #[serde(default)]
+    pub motion: MotionSpec,
+}
+
+impl WallSpec {
+    /// The one shape the wall gives.
+    pub fn shape(&self) -> Result<WallShape<'_>, String> {
+        let mut given = Vec::new();
+        if let Some(b) = &self.tank {
+            given.push(WallShape::Tank(b));
+        }
+        if let Some(b) = &self.box_ {
+            given.push(WallShape::Box(b));
+        }
+        if let Some(b) = &self.obstacle {
+            given.push(WallShape::Obstacle(b));
+        }
+        if let Some(b) = &self.segment {
+            given.push(WallShape::Segment(b));
+        }
+        if let Some(b) = &self.polygon {
+            given.push(WallShape::Polygon(b));
+        }
+        if let Some(b) = &self.circle {
+            given.push(WallShape::Circle(b));
+        }
+        match given.len() {
+            1 => Ok(given.remove(0)),
+            0 => Err("give the wall a shape: `tank`, `box`, `obstacle`, `segment`, `polygon` or `circle`".into()),
+            n => Err(format!("{n} shapes given: a wall body has one (give several [[wall]] for more)")),
+        }
+    }
+}
+
+/// Tangential boundary condition.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum SlipName {
+    /// Free slip.
+    #[default]
+    Free,
+    /// No slip.
+    NoSlip,
+}
+
+/// The shape of a wall body.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WallShape<'a> {
+    /// `tank = { … }`.
+    Tank(&'a BoxSpec),
+    /// `box = { … }`.
+    Box(&'a BoxSpec),
+    /// `obstacle = { … }`.
+    Obstacle(&'a BoxSpec),
+    /// `segment = { … }`.
+    Segment(&'a SegmentSpec),
+    /// `polygon = { … }`.
+    Polygon(&'a PolylineSpec),
+    /// `circle = { … }`.
+    Circle(&'a CircleSpec),
+}
+
+impl WallShape<'_> {
+    /// The key the shape is given under.
+    pub fn key(&self) -> &'static str {
+        match self {
+            WallShape::Tank(_) => "tank",
+            WallShape::Box(_) => "box",
+            WallShape::Obstacle(_) => "obstacle",
+            WallShape::Segment(_) => "segment",
+            WallShape::Polygon(_) => "polygon",
+            WallShape::Circle(_) => "circle",
+        }
+    }
+}
+
+/// A segment from `a` to `b`, fluid on the side of `normal`.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentSpec {
+    /// First end.
+    pub a: Vec<f64>,
+    /// Second end.
+    pub b: Vec<f64>,
+    /// Unit normal towards the fluid.
+    pub normal: Vec<f64>,
+}
+
+/// A polyline through `points`, fluid on its left (a counter-clockwise closed polygon: the
+/// fluid inside) unless `fluid = "right"`.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PolylineSpec {
+    /// Vertices, at least two.
+    pub points: Vec<Vec<f64>>,
+    /// Close the polyline back to the first vertex.
+    #[serde(default)]
+    pub closed: bool,
+    /// `"left"` (default) or `"right"` of the direction of travel.
+    #[serde(default)]
+    pub fluid: Side,
+}
+
+/// A circle (2D) or a cylinder along z (3D, from `centre`, `length` long), the fluid inside
+/// (a drum) or outside (an obstacle).
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CircleSpec {
+    /// Centre (3D: of the base).
+    pub centre: Vec<f64>,
+    /// Radius (> 0).
+    pub radius: f64,
+    /// Fluid inside (default) or outside.
+    #[serde(default = "default_true")]
+    pub fluid_inside: bool,
+    /// 3D: the length along z.
+    #[serde(default)]
+    pub length: Option<f64>,
+}
+
+fn default_true() -> bool {
+    true
+}
+
+/// Which side of a polyline the fluid is on.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Side {
+    /// Left of the direction of travel.
+    #[default]
+    Left,
+    /// Right of it.
+    Right,
+}
+
+/// A body's prescribed motion (`motion = { kind = "…", … }`).
+#[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum MotionSpec {
+    /// It does not move.
+    #[default]
+    Fixed,
+    /// Translation at constant velocity.
+    Translation {
+        /// Velocity.
+        velocity: Vec<f64>,
+    },
+    /// A surface sliding along itself (a lid, a conveyor): the wall velocity is `velocity`,
+    /// the geometry stays put.
+    Sliding {
+        /// Velocity.
+        velocity: Vec<f64>,
+    },
+    /// Sinusoidal translation `x(t) = amplitude sin(ω t)`, `ω = 2π frequency` (or `omega`).
+    Oscillation {
+        /// Amplitude vector.
+        amplitude: Vec<f64>,
+        /// Frequency (Hz, > 0); or give `omega`.
+        #[serde(default)]
+        frequency: Option<f64>,
+        /// Angular frequency ω (rad/s, > 0); or give `frequency`.
+        #[serde(default)]
+        omega: Option<f64>,
+    },
+    /// Rotation about `centre` (2D: about z; 3D: about `axis`) at constant angular velocity.
+    Rotation {
+        /// Centre of rotation.
+        centre: Vec<f64>,
+        /// Angular velocity (rad/s).
+        omega: f64,
+        /// 3D: the rotation axis (unit vector).
+        #[serde(default)]
+        axis: Option<Vec<f64>>,
+    },
+    /// Rolling `θ(t) = amplitude sin(ω t)` about `centre` (a sloshing tank, a flap),
+    /// `ω = 2π frequency` (or `omega`).
+    Roll {
+        /// Centre of rotation.
+        centre: Vec<f64>,
+        /// Amplitude (rad).
+        amplitude: f64,
+        /// Frequency (Hz, > 0); or give `omega`.
+        #[serde(default)]
+        frequency: Option<f64>,
+        /// Angular frequency ω (rad/s, > 0); or give `frequency`.
+        #[serde(default)]
+        omega: Option<f64>,
+        /// 3D: the rotation axis (unit vector).
+        #[serde(default)]
+        axis: Option<Vec<f64>>,
+    },
+    /// Translation by a table of displacements, `t,dx,dy[,dz]` per line (CSV, relative to
+    /// the scene file), interpolated linearly (velocity and acceleration of the pieces).
+    Table {
+        /// The file.
+        file: String,
+    },
+}
+
+/// `[periodic]`: periodic axes with their bounds.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PeriodicSpec {
+    /// Lower bounds, one per axis (ignored on axes not listed in `axes`).
+    pub min: Vec<f64>,
+    /// Upper bounds.
+    pub max: Vec<f64>,
+    /// The periodic axes (0 = x, 1 = y, 2 = z).
+    pub axes: Vec<usize>,
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Simulated time between snapshots (> 0; default end_time/50).
+    #[serde(default)]
+    pub interval: Option<f64>,
+    /// Write a checkpoint with every this many snapshots (default 1: every snapshot).
+    #[serde(default = "default_one")]
+    pub checkpoint_every: u32,
+    /// The time series' probes (a row per snapshot in `series.csv`).
+    #[serde(default, rename = "probe")]
+    pub probes: Vec<ProbeSpec>,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self { interval: None, checkpoint_every: 1, probes: Vec::new() }
+    }
+}
+
+fn default_one() -> u32 {
+    1
+}
+
+/// `[[output.probe]]`: one column (or a few) of the time series.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ProbeSpec {
+    /// The pressure at a point (the Shepard-normalised kernel interpolation of the fluid).
+    Pressure {
+        /// Column name.
+        name: String,
+        /// The point.
+        at: Vec<f64>,
+    },
+    /// The velocity at a point (one column per component).
+    Velocity {
+        /// Column name (suffixed `_x`, `_y`, `_z`).
+        name: String,
+        /// The point.
+        at: Vec<f64>,
+    },
+    /// The free-surface height at `x` (along the first axis): the highest fluid particle
+    /// closer than `within` (default dx) to it.
+    SurfaceHeight {
+        /// Column name.
+        name: String,
+        /// The abscissa.
+        x: f64,
+        /// The window's half width (> 0, default dx).
+        #[serde(default)]
+        within: Option<f64>,
+    },
+    /// The front: the largest first coordinate of the fluid lower than `within` (default
+    /// 2 dx) above the floor (the lowest fluid at the start, less half a spacing).
+    Front {
+        /// Column name.
+        name: String,
+        /// The band's height (> 0, default 2 dx).
+        #[serde(default)]
+        within: Option<f64>,
+    },
+    /// The fluid's kinetic energy.
+    KineticEnergy {
+        /// Column name.
+        name: String,
+    },
+}
