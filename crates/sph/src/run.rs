@@ -194,9 +194,9 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
             self.solver.restore(&cp.solver).map_err(|e| RunError::Io(e.to_string()))?;
             self.frames = cp.frames;
             for k in 0..self.frames {
-                self.pvd.extend(self.entries(k, self.next));
-                self.next += self.interval();
+                self.pvd.extend(self.entries(k, k as f64 * self.interval()));
             }
+            self.next = self.frames as f64 * self.interval();
             // The series up to the checkpoint: its header and one row a snapshot.
             let text = std::fs::read_to_string(&series_path).map_err(io(&series_path))?;
             let kept: Vec<&str> = text.lines().take(1 + self.frames as usize).collect();
@@ -240,7 +240,8 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
                 writeln!(series, "{}", cells.join(",")).map_err(io(&series_path))?;
                 series.flush().map_err(io(&series_path))?;
                 self.frames += 1;
-                self.next += self.interval();
+                // A multiple of the interval, not a sum of them: the output times do not drift.
+                self.next = self.frames as f64 * self.interval();
                 if self.frames % every == 0 {
                     self.checkpoint(&out)?;
                     checkpoint_time = self.solver.time();

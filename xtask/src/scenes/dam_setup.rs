@@ -29,7 +29,7 @@ impl DamBreak {
     pub fn dx(&self) -> f64 {
         A / self.n as f64
     }
-    /// Sound speed: ten times the largest free-fall speed √(2 g 2a).
+    /// Sound speed: ten times √(2 g a), the speed of a free fall from the column's half height.
     pub fn c0(&self) -> f64 {
         10.0 * (G * 2.0 * A).sqrt()
     }

@@ -214,7 +214,8 @@ where
             writeln!(ts, "{},{}", solver.time(), series(solver)).map_err(|e| io(e.to_string()))?;
             ts.flush().map_err(|e| io(e.to_string()))?;
             frame += 1;
-            next += dt_out;
+            // A multiple of the interval, not a sum of them: the output times do not drift.
+            next = frame as f64 * dt_out;
         }
         if solver.time() >= t_end * (1.0 - 1e-12) {
             break;
