@@ -31,6 +31,9 @@ pub type SceneTerms<A, L, D> =
 /// The solver of a scene.
 pub type SceneSolver<V, K, A, L, D> = Solver<V, K, Tait, SceneTerms<A, L, D>, Walls<V>>;
 
+/// A scene's solver and its other parts.
+pub type SceneParts<V, K, A, L, D> = (SceneSolver<V, K, A, L, D>, Parts);
+
 /// A term the scene may ask for, built from its file (`()`: it asks for none).
 pub trait FromScene<V: Vector>: PairTerm<V> {
     /// The term with the file's coefficients.
@@ -50,13 +53,15 @@ fn viscosity() -> At {
 impl<V: Vector> FromScene<V> for MonaghanViscosity<false> {
     fn from_scene(s: &SceneFile, _liquid: &Liquid<V>) -> Result<Self, Invalid> {
         let v = &s.scheme.viscosity;
-        MonaghanViscosity::new(v.alpha.unwrap_or(0.0), v.beta.unwrap_or(0.0)).or_else(|e| viscosity().fail(e.to_string()))
+        MonaghanViscosity::new(v.alpha.unwrap_or(0.0), v.beta.unwrap_or(0.0))
+            .or_else(|e| viscosity().fail(e.to_string()))
     }
 }
 
 impl<V: Vector> FromScene<V> for MorrisViscosity {
     fn from_scene(s: &SceneFile, _liquid: &Liquid<V>) -> Result<Self, Invalid> {
-        MorrisViscosity::new(s.scheme.viscosity.nu.unwrap_or(0.0)).or_else(|e| viscosity().key("nu").fail(e.to_string()))
+        MorrisViscosity::new(s.scheme.viscosity.nu.unwrap_or(0.0))
+            .or_else(|e| viscosity().key("nu").fail(e.to_string()))
     }
 }
 
@@ -120,7 +125,10 @@ fn kernel<V: WallDim, J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneE
     }
 }
 
-fn viscosities<V: WallDim, K: sph_core::kernel::Kernel, J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> {
+fn viscosities<V: WallDim, K: sph_core::kernel::Kernel, J: Job>(
+    scene: &Scene,
+    job: J,
+) -> Result<J::Output, SceneError> {
     let v = &scene.file.scheme.viscosity;
     match (v.alpha.is_some(), v.nu.is_some()) {
         (true, false) => diffusions::<V, K, MonaghanViscosity<false>, (), J>(scene, job),
@@ -160,7 +168,7 @@ where
 
 /// The solver of `scene` with the given types (the dispatch's last step, public so that a
 /// benchmark can compare it with the same scene built in Rust).
-pub fn scene_solver<V, K, A, L, D>(scene: &Scene) -> Result<(SceneSolver<V, K, A, L, D>, Parts), SceneError>
+pub fn scene_solver<V, K, A, L, D>(scene: &Scene) -> Result<SceneParts<V, K, A, L, D>, SceneError>
 where
     V: WallDim,
     K: sph_core::kernel::Kernel,

@@ -89,13 +89,21 @@ pub fn load_str(text: &str, name: &str, dir: &Path, sets: &[String]) -> Result<S
         for s in sets {
             set_paths.push(apply_set(&mut table, s)?);
         }
-        merged = toml::to_string(&table).map_err(|e| SceneError::Override { text: sets.join(" "), message: e.to_string() })?;
-        file = toml::from_str(&merged).map_err(|e| SceneError::Override { text: sets.join(" "), message: e.message().to_string() })?;
+        merged = toml::to_string(&table)
+            .map_err(|e| SceneError::Override { text: sets.join(" "), message: e.to_string() })?;
+        file = toml::from_str(&merged)
+            .map_err(|e| SceneError::Override { text: sets.join(" "), message: e.message().to_string() })?;
     }
     if let Err(Invalid { path, message }) = validate(&file, dir) {
         let key = dotted(&path);
         if set_paths.iter().any(|p| key.starts_with(p.as_str())) {
-            return Err(SceneError::Invalid { file: "command line".into(), line: 0, column: 0, key: format!("{key}: "), message });
+            return Err(SceneError::Invalid {
+                file: "command line".into(),
+                line: 0,
+                column: 0,
+                key: format!("{key}: "),
+                message,
+            });
         }
         let (line, column) = locate(text, &path).unwrap_or((0, 0));
         return Err(SceneError::Invalid { file: name.into(), line, column, key: format!("`{key}`: "), message });
@@ -142,10 +150,12 @@ fn locate(text: &str, path: &[PathSeg]) -> Option<(usize, usize)> {
     let mut value: Option<&toml::Spanned<toml::de::DeValue<'_>>> = None;
     for seg in path {
         let next = match (seg, table, value) {
-            (PathSeg::Key(k), Some(t), _) => t.iter().find(|(key, _)| key.get_ref().as_ref() == k.as_str()).map(|(key, v)| {
-                span = key.span();
-                v
-            }),
+            (PathSeg::Key(k), Some(t), _) => {
+                t.iter().find(|(key, _)| key.get_ref().as_ref() == k.as_str()).map(|(key, v)| {
+                    span = key.span();
+                    v
+                })
+            }
             (PathSeg::Key(k), None, Some(v)) => v.get_ref().get(k.as_str()).inspect(|v| span = v.span()),
             (PathSeg::Index(i), _, Some(v)) => v.get_ref().get(*i).inspect(|v| span = v.span()),
             _ => None,

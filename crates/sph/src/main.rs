@@ -104,21 +104,26 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             go(&scene, Mode::Run, out, quiet)
         }
         Cmd::Resume { dir, threads: t, quiet } => {
-            let text = std::fs::read_to_string(dir.join("scene.toml")).map_err(|x| format!("{}: {x}", dir.display()))?;
+            let text =
+                std::fs::read_to_string(dir.join("scene.toml")).map_err(|x| format!("{}: {x}", dir.display()))?;
             let scene = load_str(&text, &dir.join("scene.toml").display().to_string(), &dir, &[]).map_err(e)?;
             threads(t.or(scene.file.scene.threads))?;
             go(&scene, Mode::Resume, dir, quiet)
         }
         Cmd::Check { scene, sets } => {
             let scene = load_file(&scene, &sets).map_err(e)?;
-            let options = RunOptions { out: PathBuf::new(), progress: false, interrupt: Arc::default(), stop_after: None };
+            let options =
+                RunOptions { out: PathBuf::new(), progress: false, interrupt: Arc::default(), stop_after: None };
             match dispatch(&scene, Runner { mode: Mode::Check, options }).map_err(e)? {
                 Ok(Outcome::Checked(s)) => {
                     let total: usize = s.blocks.iter().sum();
                     println!("{}: valid", scene.file.scene.name);
                     println!("  fluid particles {total} (blocks {:?}), ghosts {}", s.blocks, s.ghosts);
                     println!("  kernel {}, h = {:.4e}, c0 = {}", s.kernel, s.h, s.c0);
-                    println!("  time step {:.3e}: about {:.0} steps to t = {}", s.dt, s.steps, scene.file.scene.end_time);
+                    println!(
+                        "  time step {:.3e}: about {:.0} steps to t = {}",
+                        s.dt, s.steps, scene.file.scene.end_time
+                    );
                     println!("  estimated run time {:.0} s on {} threads", s.seconds, rayon::current_num_threads());
                     Ok(ExitCode::SUCCESS)
                 }

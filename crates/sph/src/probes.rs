@@ -47,7 +47,9 @@ impl Probes {
                     out.push(interpolate::<V, K>(p, V::from_fn(|a| at[a]), |k| vec![p.p[k]])[0]);
                 }
                 ProbeSpec::Velocity { at, .. } => {
-                    out.extend(interpolate::<V, K>(p, V::from_fn(|a| at[a]), |k| (0..V::DIM).map(|a| p.v[k].get(a)).collect()));
+                    out.extend(interpolate::<V, K>(p, V::from_fn(|a| at[a]), |k| {
+                        (0..V::DIM).map(|a| p.v[k].get(a)).collect()
+                    }));
                 }
                 ProbeSpec::SurfaceHeight { x, within, .. } => {
                     let w = within.unwrap_or(self.dx);

@@ -94,10 +94,12 @@ pub enum RunError {
     Io(String),
     /// The solver stopped (a divergence names the particle and the field); the last
     /// checkpoint is left for `sph resume`.
-    #[error("{error}\n  the state at the failure is in {snapshot}; the last checkpoint (t = {checkpoint_time}) is in {dir}: `sph resume {dir}` continues from it")]
+    #[error(
+        "{error}\n  the state at the failure is in {snapshot}; the last checkpoint (t = {checkpoint_time}) is in {dir}: `sph resume {dir}` continues from it"
+    )]
     Solver {
         /// The solver's error.
-        error: SphError,
+        error: Box<SphError>,
         /// The snapshot of the failing state.
         snapshot: String,
         /// The output folder.
@@ -158,7 +160,12 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
     }
 
     fn check(mut self) -> Result<Outcome, RunError> {
-        let solver_err = |error: SphError| RunError::Solver { error, snapshot: "-".into(), dir: "-".into(), checkpoint_time: 0.0 };
+        let solver_err = |error: SphError| RunError::Solver {
+            error: Box::new(error),
+            snapshot: "-".into(),
+            dir: "-".into(),
+            checkpoint_time: 0.0,
+        };
         self.solver.evaluate().map_err(solver_err)?;
         let p = self.solver.particles();
         let ghosts = p.len() - p.n_fluid();
@@ -187,7 +194,8 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
         std::fs::create_dir_all(&out).map_err(io(&out))?;
         let probes = Probes::new(&self.scene.file, self.solver.particles());
         let series_path = out.join("series.csv");
-        let mut log = std::fs::OpenOptions::new().create(true).append(true).open(out.join("sph.log")).map_err(io(&out))?;
+        let mut log =
+            std::fs::OpenOptions::new().create(true).append(true).open(out.join("sph.log")).map_err(io(&out))?;
         let mut series;
         if resume {
             let cp: RunCheckpoint<V> = checkpoint::read(&out.join("checkpoint.bin")).map_err(RunError::Io)?;
@@ -202,13 +210,20 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
             let kept: Vec<&str> = text.lines().take(1 + self.frames as usize).collect();
             vtk::write_atomic(&series_path, format!("{}\n", kept.join("\n")).as_bytes()).map_err(io(&series_path))?;
             series = std::fs::OpenOptions::new().append(true).open(&series_path).map_err(io(&series_path))?;
-            writeln!(log, "resumed at t = {} (step {}, {} snapshots)", self.solver.time(), self.solver.step_count(), self.frames)
-                .map_err(io(&out))?;
+            writeln!(
+                log,
+                "resumed at t = {} (step {}, {} snapshots)",
+                self.solver.time(),
+                self.solver.step_count(),
+                self.frames
+            )
+            .map_err(io(&out))?;
         } else {
             vtk::write_atomic(&out.join("scene.toml"), self.scene.text.as_bytes()).map_err(io(&out))?;
             series = std::fs::File::create(&series_path).map_err(io(&series_path))?;
             let header = probes.header(V::DIM);
-            writeln!(series, "t{}{}", if header.is_empty() { "" } else { "," }, header.join(",")).map_err(io(&series_path))?;
+            writeln!(series, "t{}{}", if header.is_empty() { "" } else { "," }, header.join(","))
+                .map_err(io(&series_path))?;
             let p = self.solver.particles();
             writeln!(
                 log,
@@ -236,18 +251,25 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
             if self.solver.time() + 1e-12 >= self.next {
                 self.snapshot(&out)?;
                 let row = probes.values::<V, K>(self.solver.particles());
-                let cells: Vec<String> = core::iter::once(self.solver.time()).chain(row).map(|v| v.to_string()).collect();
+                let cells: Vec<String> =
+                    core::iter::once(self.solver.time()).chain(row).map(|v| v.to_string()).collect();
                 writeln!(series, "{}", cells.join(",")).map_err(io(&series_path))?;
                 series.flush().map_err(io(&series_path))?;
                 self.frames += 1;
                 // A multiple of the interval, not a sum of them: the output times do not drift.
                 self.next = self.frames as f64 * self.interval();
-                if self.frames % every == 0 {
+                if self.frames.is_multiple_of(every) {
                     self.checkpoint(&out)?;
                     checkpoint_time = self.solver.time();
                 }
-                writeln!(log, "t = {}: step {}, snapshot {}", self.solver.time(), self.solver.step_count(), self.frames - 1)
-                    .map_err(io(&out))?;
+                writeln!(
+                    log,
+                    "t = {}: step {}, snapshot {}",
+                    self.solver.time(),
+                    self.solver.step_count(),
+                    self.frames - 1
+                )
+                .map_err(io(&out))?;
             }
             if self.solver.time() >= t_end * (1.0 - 1e-12) {
                 break;
@@ -263,7 +285,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
                         self.particles_vtu(&path)?;
                         writeln!(log, "stopped: {error}").map_err(io(&out))?;
                         let (snapshot, dir) = (path.display().to_string(), out.display().to_string());
-                        return Err(RunError::Solver { error, snapshot, dir, checkpoint_time });
+                        return Err(RunError::Solver { error: Box::new(error), snapshot, dir, checkpoint_time });
                     }
                 }
                 let s = &self.solver;
@@ -283,8 +305,13 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
         }
         let seconds = t0.elapsed().as_secs_f64();
         bar.finish_with_message(format!("{t_end} done in {seconds:.1} s, {} steps", self.solver.step_count()));
-        writeln!(log, "finished at t = {} after {} steps, {seconds:.2} s", self.solver.time(), self.solver.step_count())
-            .map_err(io(&out))?;
+        writeln!(
+            log,
+            "finished at t = {} after {} steps, {seconds:.2} s",
+            self.solver.time(),
+            self.solver.step_count()
+        )
+        .map_err(io(&out))?;
         Ok(Outcome::Finished { steps: self.solver.step_count(), frames: self.frames, seconds })
     }
 
@@ -322,10 +349,15 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
         let n = p.n_fluid();
         let c3 = |v: V| -> [f64; 3] { core::array::from_fn(|a| if a < V::DIM { v.get(a) } else { 0.0 }) };
         // Particles are numbered block after block at construction; ids travel with them.
-        let ends: Vec<u64> = self.parts.counts.iter().scan(0u64, |e, &c| {
-            *e += c as u64;
-            Some(*e)
-        }).collect();
+        let ends: Vec<u64> = self
+            .parts
+            .counts
+            .iter()
+            .scan(0u64, |e, &c| {
+                *e += c as u64;
+                Some(*e)
+            })
+            .collect();
         let block = |id: u64| ends.iter().take_while(|&&e| e <= id).count() as i64;
         let fields = [
             vtk::Array::I64("id", p.id[..n].iter().map(|&i| i as i64).collect()),

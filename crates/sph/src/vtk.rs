@@ -129,7 +129,13 @@ pub fn walls(path: &Path, lines: &[Vec<[f64; 3]>], polys: &[Vec<[f64; 3]>]) -> s
     let (lc, lo) = cells(lines);
     let (pc, po) = cells(polys);
     let pts = Array::Vec3("Points", points.clone());
-    let arrays = [pts, Array::I64("connectivity", lc), Array::I64("offsets", lo), Array::I64("connectivity", pc), Array::I64("offsets", po)];
+    let arrays = [
+        pts,
+        Array::I64("connectivity", lc),
+        Array::I64("offsets", lo),
+        Array::I64("connectivity", pc),
+        Array::I64("offsets", po),
+    ];
     let refs: Vec<&Array<'_>> = arrays.iter().collect();
     let (offsets, data) = appended(&refs);
     let mut x = String::new();
@@ -161,9 +167,12 @@ pub fn collection(path: &Path, entries: &[(f64, String, usize)]) -> std::io::Res
     write_atomic(path, x.as_bytes())
 }
 
+/// Named arrays read back: name, components, the flat values.
+pub type Arrays = Vec<(String, usize, Vec<f64>)>;
+
 /// Reads back what [`particles`] wrote, for the tests: the points and the named arrays
 /// (each as flat f64 values), parsed from the XML header and the appended bytes.
-pub fn read_particles(path: &Path) -> Result<(usize, Vec<(String, usize, Vec<f64>)>), String> {
+pub fn read_particles(path: &Path) -> Result<(usize, Arrays), String> {
     let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
     let marker = b"<AppendedData encoding=\"raw\">\n_";
     let at = bytes.windows(marker.len()).position(|w| w == marker).ok_or("no appended data")?;
@@ -179,7 +188,8 @@ pub fn read_particles(path: &Path) -> Result<(usize, Vec<(String, usize, Vec<f64
         let (name, ty) = (attr(tag, "Name").ok_or("no Name")?, attr(tag, "type").ok_or("no type")?);
         let comps: usize = attr(tag, "NumberOfComponents").and_then(|v| v.parse().ok()).unwrap_or(1);
         let off: usize = attr(tag, "offset").and_then(|v| v.parse().ok()).ok_or("no offset")?;
-        let len = u64::from_le_bytes(data[off..off + 8].try_into().map_err(|_| "short header")?) as usize;
+        let len =
+            u64::from_le_bytes(data.get(off..off + 8).and_then(|b| b.try_into().ok()).ok_or("short header")?) as usize;
         let raw = data.get(off + 8..off + 8 + len).ok_or("short array")?;
         let values: Vec<f64> = match ty.as_str() {
             "Float64" => raw.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8]))).collect(),

@@ -61,7 +61,8 @@ fn estimated_particles(scene: &Scene) -> f64 {
             Ok(BlockShape::Polygon(x)) => {
                 let span = |a: usize| {
                     let v: Vec<f64> = x.points.iter().map(|p| p[a]).collect();
-                    v.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - v.iter().cloned().fold(f64::INFINITY, f64::min)
+                    v.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+                        - v.iter().cloned().fold(f64::INFINITY, f64::min)
                 };
                 span(0) * span(1) / (dx * dx)
             }
@@ -94,7 +95,12 @@ pub fn build<V: WallDim, K: PairKernel<V>>(scene: &Scene) -> Result<Built<V>, Sc
     let gravity = s.liquid.gravity.as_ref().map_or(V::zero(), |g| V::from_fn(|a| g[a]));
     let liquid = Liquid::new(s.liquid.rho0, s.liquid.c0, s.liquid.gamma, gravity)
         .and_then(|l| l.with_background_pressure(s.liquid.p0))
-        .map_err(|e| scene.error(crate::validate::Invalid { path: vec![crate::validate::PathSeg::Key("liquid".into())], message: e.to_string() }))?;
+        .map_err(|e| {
+            scene.error(crate::validate::Invalid {
+                path: vec![crate::validate::PathSeg::Key("liquid".into())],
+                message: e.to_string(),
+            })
+        })?;
     let mut walls = Walls::for_liquid(K::CUTOFF, &liquid)
         .map_err(|e| scene.error(crate::validate::Invalid { path: vec![], message: e.to_string() }))?;
     let mut outlines = Vec::new();
@@ -128,7 +134,8 @@ fn walls_clear_of_blocks<V: Vector>(
             for i in 0..p.n_fluid() {
                 // The particle in the body's frame at t = 0.
                 let x = p.x[i];
-                let local = reference + sph_core::Matrix::mul_vec(&sph_core::Matrix::transpose(&st.rotation), x - st.centre);
+                let local =
+                    reference + sph_core::Matrix::mul_vec(&sph_core::Matrix::transpose(&st.rotation), x - st.centre);
                 if let Some(proj) = w.project(local)
                     && proj.distance < 0.25 * dx
                 {
@@ -188,10 +195,7 @@ fn config<V: Vector, K: PairKernel<V>>(scene: &Scene, liquid: &Liquid<V>) -> Res
             IntegratorName::PredictorCorrector => Integrator::PredictorCorrector,
         },
         resort_interval: s.scheme.resort_interval,
-        health: HealthLimits {
-            density_band: Some((liquid.rho0(), 0.5, 2.0)),
-            max_speed: Some(10.0 * liquid.c0()),
-        },
+        health: HealthLimits { density_band: Some((liquid.rho0(), 0.5, 2.0)), max_speed: Some(10.0 * liquid.c0()) },
         ..SolverConfig::default()
     })
 }

@@ -138,7 +138,13 @@ fn read_points<V: Vector>(at: &At, path: &Path) -> Result<Vec<V>, Invalid> {
         match values {
             Ok(v) if v.len() >= V::DIM && v[..V::DIM].iter().all(|x| x.is_finite()) => out.push(V::from_fn(|a| v[a])),
             Ok(v) => {
-                return at.fail(format!("{}:{}: {} values, need {} finite ones", path.display(), k + 1, v.len(), V::DIM));
+                return at.fail(format!(
+                    "{}:{}: {} values, need {} finite ones",
+                    path.display(),
+                    k + 1,
+                    v.len(),
+                    V::DIM
+                ));
             }
             Err(_) if k == 0 => {}
             Err(e) => return at.fail(format!("{}:{}: {e}", path.display(), k + 1)),
@@ -153,7 +159,8 @@ fn no_overlap<V: Vector>(all: &[ParticleInit<V>], counts: &[usize], dx: f64) -> 
         return Ok(());
     }
     let block_of: Vec<usize> = counts.iter().enumerate().flat_map(|(b, &n)| core::iter::repeat_n(b, n)).collect();
-    let cell = |x: V| -> [i64; 3] { core::array::from_fn(|a| if a < V::DIM { (x.get(a) / dx).floor() as i64 } else { 0 }) };
+    let cell =
+        |x: V| -> [i64; 3] { core::array::from_fn(|a| if a < V::DIM { (x.get(a) / dx).floor() as i64 } else { 0 }) };
     let mut cells: HashMap<[i64; 3], Vec<usize>> = HashMap::new();
     for (k, p) in all.iter().enumerate() {
         cells.entry(cell(p.x)).or_default().push(k);

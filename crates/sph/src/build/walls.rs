@@ -18,14 +18,20 @@ pub enum Outline {
     Face(Vec<[f64; 3]>),
 }
 
+/// A wall shape's surfaces, each with its outline.
+pub type Surfaces<V> = Vec<(Box<dyn WallGeometry<V>>, Outline)>;
+
 /// What a dimension of scene needs of the walls: their geometry, their motions, the
 /// rotation of a body for drawing it.
 pub trait WallDim: Vector {
     /// The surfaces of `shape`, and their outlines.
-    fn surfaces(at: &At, name: &str, shape: WallShape<'_>) -> Result<Vec<(Box<dyn WallGeometry<Self>>, Outline)>, Invalid>;
+    fn surfaces(at: &At, name: &str, shape: WallShape<'_>) -> Result<Surfaces<Self>, Invalid>;
     /// A rotation motion about `centre` with angle `angle(t) = (θ, θ̇, θ̈)` (3D: about `axis`).
-    fn rotation(centre: Self, axis: Option<&[f64]>, angle: impl Fn(f64) -> (f64, f64, f64) + Send + Sync + 'static)
-    -> Motion<Self>;
+    fn rotation(
+        centre: Self,
+        axis: Option<&[f64]>,
+        angle: impl Fn(f64) -> (f64, f64, f64) + Send + Sync + 'static,
+    ) -> Motion<Self>;
     /// A point `p` of the body frame in the world at the state `st` of a body whose
     /// reference point is `reference`.
     fn place(p: Self, st: &MotionState<Self>, reference: Self) -> Self {
