@@ -14,6 +14,8 @@ use std::path::Path;
 const MAGIC: &[u8; 8] = b"SPHCKPT1";
 
 /// A checkpoint with the runner's own counters.
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunCheckpoint<V: Vector> {
     /// The solver's part.
@@ -23,6 +25,8 @@ pub struct RunCheckpoint<V: Vector> {
 }
 
 /// Writes `cp` to `path`.
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
 pub fn write<V: Vector>(path: &Path, cp: &RunCheckpoint<V>) -> std::io::Result<()> {
     let p = &cp.solver.particles;
     let n = p.n_fluid();
@@ -62,6 +66,8 @@ pub fn write<V: Vector>(path: &Path, cp: &RunCheckpoint<V>) -> std::io::Result<(
 }
 
 /// Reads a checkpoint of dimension `V` from `path`.
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
 pub fn read<V: Vector>(path: &Path) -> Result<RunCheckpoint<V>, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let bad = |what: &str| format!("{}: not a checkpoint of this run ({what})", path.display());

@@ -25,16 +25,24 @@ use sph_walls::{NoWallTension, WallRepulsion, Walls};
 /// terms (walls push, never pull; the repulsion guard), and the viscosity and diffusion it
 /// chooses (`A` artificial viscosity, `L` laminar viscosity, `D` δ-SPH; `()` where it
 /// chooses none).
+///
+/// [docs: scene-files.md §6](sph-docs:scene-files.html#6-what-the-file-chooses-and-what-it-costs).
 pub type SceneTerms<A, L, D> =
     (Continuity<SigmaTwo>, Pressure<SigmaTwo, false>, NoWallTension<SigmaTwo>, WallRepulsion, A, L, D);
 
 /// The solver of a scene.
+///
+/// [docs: scene-files.md §6](sph-docs:scene-files.html#6-what-the-file-chooses-and-what-it-costs).
 pub type SceneSolver<V, K, A, L, D> = Solver<V, K, Tait, SceneTerms<A, L, D>, Walls<V>>;
 
 /// A scene's solver and its other parts.
+///
+/// [docs: scene-files.md §6](sph-docs:scene-files.html#6-what-the-file-chooses-and-what-it-costs).
 pub type SceneParts<V, K, A, L, D> = (SceneSolver<V, K, A, L, D>, Parts);
 
 /// A term the scene may ask for, built from its file (`()`: it asks for none).
+///
+/// [docs: scene-files.md §6](sph-docs:scene-files.html#6-what-the-file-chooses-and-what-it-costs).
 pub trait FromScene<V: Vector>: PairTerm<V> {
     /// The term with the file's coefficients.
     fn from_scene(s: &SceneFile, liquid: &Liquid<V>) -> Result<Self, Invalid>;
@@ -84,6 +92,8 @@ impl<V: Vector> FromScene<V> for FourtakasDiffusion<V> {
 
 /// What a run does with its solver: called once, with the solver of the scene's types and
 /// the rest of its built parts (walls' outlines, block counts).
+///
+/// [docs: scene-files.md §6](sph-docs:scene-files.html#6-what-the-file-chooses-and-what-it-costs).
 pub trait Job {
     /// What it gives back.
     type Output;
@@ -97,6 +107,8 @@ pub trait Job {
 }
 
 /// The built parts of a scene besides the solver.
+///
+/// [docs: scene-files.md §6](sph-docs:scene-files.html#6-what-the-file-chooses-and-what-it-costs).
 #[derive(Clone, Debug)]
 pub struct Parts {
     /// Particles per block.
@@ -108,6 +120,8 @@ pub struct Parts {
 }
 
 /// Builds the scene's solver (its types from the file) and hands it to `job`.
+///
+/// [docs: scene-files.md §6](sph-docs:scene-files.html#6-what-the-file-chooses-and-what-it-costs).
 pub fn dispatch<J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> {
     match scene.file.scene.dimension {
         Dimension::Two => kernel::<DVec2, J>(scene, job),
@@ -168,6 +182,8 @@ where
 
 /// The solver of `scene` with the given types (the dispatch's last step, public so that a
 /// benchmark can compare it with the same scene built in Rust).
+///
+/// [docs: scene-files.md §6](sph-docs:scene-files.html#6-what-the-file-chooses-and-what-it-costs).
 pub fn scene_solver<V, K, A, L, D>(scene: &Scene) -> Result<SceneParts<V, K, A, L, D>, SceneError>
 where
     V: WallDim,

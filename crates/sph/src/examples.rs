@@ -1,6 +1,8 @@
 //! The example scenes shipped with `sph` (`sph examples`), embedded in the binary.
 
 /// Every example: file name and text.
+///
+/// [docs: scene-files.md §1](sph-docs:scene-files.html#1-running-a-scene).
 pub const ALL: &[(&str, &str)] = &[
     ("dam-break-2d.toml", include_str!("../scenes/dam-break-2d.toml")),
     ("dam-break-3d.toml", include_str!("../scenes/dam-break-3d.toml")),
@@ -8,6 +10,8 @@ pub const ALL: &[(&str, &str)] = &[
 ];
 
 /// The example named `name` (with or without `.toml`).
+///
+/// [docs: scene-files.md §1](sph-docs:scene-files.html#1-running-a-scene).
 pub fn get(name: &str) -> Option<&'static str> {
     ALL.iter().find(|(n, _)| *n == name || n.trim_end_matches(".toml") == name).map(|(_, t)| *t)
 }

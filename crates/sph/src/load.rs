@@ -7,6 +7,8 @@ use crate::validate::{Invalid, PathSeg, validate};
 use std::path::{Path, PathBuf};
 
 /// A scene that cannot be used, with where in the file the problem is.
+///
+/// [docs: scene-files.md §5](sph-docs:scene-files.html#5-errors).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SceneError {
     /// The file could not be read.
@@ -21,7 +23,7 @@ pub enum SceneError {
     /// wrong type, a value out of range.
     #[error("{file}:{line}:{column}: {key}{message}")]
     Invalid {
-        /// The file (or `command line` for a `--set` override).
+        /// The file.
         file: String,
         /// 1-based line (0 when the problem is not at one place of the file).
         line: usize,
@@ -44,6 +46,8 @@ pub enum SceneError {
 
 /// A scene read from a file (or a string), validated, with the directory its relative
 /// paths (a CSV of particles, a motion table) are read from.
+///
+/// [docs: scene-files.md §5](sph-docs:scene-files.html#5-errors).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     /// The scene.
@@ -70,6 +74,8 @@ impl Scene {
 
 /// Reads, parses and validates the scene file at `path` with the overrides `sets`
 /// (`key.path=value`).
+///
+/// [docs: scene-files.md §5](sph-docs:scene-files.html#5-errors).
 pub fn load_file(path: &Path, sets: &[String]) -> Result<Scene, SceneError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| SceneError::Io { file: path.display().to_string(), message: e.to_string() })?;
@@ -78,6 +84,8 @@ pub fn load_file(path: &Path, sets: &[String]) -> Result<Scene, SceneError> {
 }
 
 /// [`load_file`] on a text; `name` is what the errors call the file.
+///
+/// [docs: scene-files.md §5](sph-docs:scene-files.html#5-errors).
 pub fn load_str(text: &str, name: &str, dir: &Path, sets: &[String]) -> Result<Scene, SceneError> {
     // The file as written first: its syntax, keys and types, with their places.
     let parsed: SceneFile = toml::from_str(text).map_err(|e| toml_error(text, name, &e))?;
@@ -96,14 +104,9 @@ pub fn load_str(text: &str, name: &str, dir: &Path, sets: &[String]) -> Result<S
     }
     if let Err(Invalid { path, message }) = validate(&file, dir) {
         let key = dotted(&path);
-        if set_paths.iter().any(|p| key.starts_with(p.as_str())) {
-            return Err(SceneError::Invalid {
-                file: "command line".into(),
-                line: 0,
-                column: 0,
-                key: format!("{key}: "),
-                message,
-            });
+        // A value from `--set` is named as the override it came from, not a place in the file.
+        if let Some(k) = set_paths.iter().position(|p| key.starts_with(p.as_str())) {
+            return Err(SceneError::Override { text: sets[k].clone(), message: format!("`{key}`: {message}") });
         }
         let (line, column) = locate(text, &path).unwrap_or((0, 0));
         return Err(SceneError::Invalid { file: name.into(), line, column, key: format!("`{key}`: "), message });
@@ -118,6 +121,8 @@ fn toml_error(text: &str, name: &str, e: &toml::de::Error) -> SceneError {
 }
 
 /// 1-based line and column of byte `at` of `text`.
+///
+/// [docs: scene-files.md §5](sph-docs:scene-files.html#5-errors).
 pub fn line_column(text: &str, at: usize) -> (usize, usize) {
     let before = &text[..at.min(text.len())];
     let line = before.matches('\n').count() + 1;

@@ -5,6 +5,8 @@ use sph_core::kernel::PairKernel;
 use sph_core::{Particles, Vector};
 
 /// The probes of a scene, ready to read a state.
+///
+/// [docs: scene-files.md §2.7](sph-docs:scene-files.html#27-output-snapshots-and-probes).
 #[derive(Clone, Debug)]
 pub struct Probes {
     probes: Vec<ProbeSpec>,

@@ -21,6 +21,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// What a run does.
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
     /// From the start.
@@ -32,6 +34,8 @@ pub enum Mode {
 }
 
 /// How a run runs.
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
 #[derive(Clone, Debug)]
 pub struct RunOptions {
     /// The output folder.
@@ -45,6 +49,8 @@ pub struct RunOptions {
 }
 
 /// How a run ended.
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
     /// It reached the end time.
@@ -66,6 +72,8 @@ pub enum Outcome {
 }
 
 /// What `sph check` reports.
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
     /// Fluid particles per block.
@@ -87,6 +95,8 @@ pub struct Summary {
 }
 
 /// Why a run stopped before its end.
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     /// Writing or reading the output failed.
@@ -110,6 +120,8 @@ pub enum RunError {
 }
 
 /// The runner: the [`Job`] of `sph run`, `sph resume` and `sph check`.
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
 #[derive(Clone, Debug)]
 pub struct Runner {
     /// What to do.

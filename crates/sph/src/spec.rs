@@ -8,6 +8,8 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// A whole scene file.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
@@ -32,6 +34,8 @@ pub struct SceneFile {
 }
 
 /// `[scene]`.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SceneMeta {
@@ -50,6 +54,8 @@ pub struct SceneMeta {
 }
 
 /// The scene's dimension.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 pub enum Dimension {
     /// Two dimensions (x, y; gravity usually along −y).
@@ -71,6 +77,8 @@ impl Dimension {
 }
 
 /// `[liquid]`: a weakly compressible liquid with the Tait equation of state.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct LiquidSpec {
@@ -94,6 +102,8 @@ fn default_gamma() -> f64 {
 }
 
 /// `[scheme]`: spacing, kernel, terms, integrator.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SchemeSpec {
@@ -135,6 +145,8 @@ fn default_resort() -> u32 {
 }
 
 /// The kernels.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case")]
 pub enum KernelName {
@@ -152,6 +164,8 @@ pub enum KernelName {
 }
 
 /// `viscosity = { alpha = …, nu = … }`: at least one of the two.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ViscositySpec {
@@ -167,6 +181,8 @@ pub struct ViscositySpec {
 }
 
 /// `density_diffusion = { model = …, delta = … }`.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct DiffusionSpec {
@@ -183,6 +199,8 @@ fn default_delta() -> f64 {
 }
 
 /// The δ-SPH variants.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case")]
 pub enum DiffusionModel {
@@ -196,6 +214,8 @@ pub enum DiffusionModel {
 }
 
 /// `wall_repulsion = { range = …, strength = … }`.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct RepulsionSpec {
@@ -208,6 +228,8 @@ pub struct RepulsionSpec {
 }
 
 /// The integrators.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case")]
 pub enum IntegratorName {
@@ -220,6 +242,8 @@ pub enum IntegratorName {
 
 /// `[[block]]`: fluid particles on a regular lattice of spacing dx, cut to a shape: exactly
 /// one of `box`, `sphere`, `cylinder`, `polygon`, `csv`.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct BlockSpec {
@@ -275,6 +299,8 @@ impl BlockSpec {
 }
 
 /// `hydrostatic = true` (the block's top) or a height.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(untagged)]
 pub enum Hydrostatic {
@@ -285,6 +311,8 @@ pub enum Hydrostatic {
 }
 
 /// The shape of a block.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum BlockShape<'a> {
     /// `box = { … }`.
@@ -313,6 +341,8 @@ impl BlockShape<'_> {
 }
 
 /// An axis-aligned box `[min, max]` (each side a whole number of spacings for a block).
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct BoxSpec {
@@ -323,6 +353,8 @@ pub struct BoxSpec {
 }
 
 /// A disk (2D) or a ball (3D).
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SphereSpec {
@@ -333,6 +365,8 @@ pub struct SphereSpec {
 }
 
 /// A cylinder (3D) along z, or an annulus (2D: the ring between two radii).
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct CylinderSpec {
@@ -349,6 +383,8 @@ pub struct CylinderSpec {
 }
 
 /// A polygon (2D), its vertices in order.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct PolygonSpec {
@@ -358,6 +394,8 @@ pub struct PolygonSpec {
 
 /// Particles listed in a CSV file (`x,y[,z]` per line, header optional), relative to the
 /// scene file.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct CsvSpec {
@@ -367,6 +405,8 @@ pub struct CsvSpec {
 
 /// `[[wall]]`: a rigid body of wall surfaces with one motion and one slip condition: exactly
 /// one of `tank`, `box`, `obstacle`, `segment`, `polygon`, `circle`.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct WallSpec {
@@ -430,6 +470,8 @@ impl WallSpec {
 }
 
 /// Tangential boundary condition.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case")]
 pub enum SlipName {
@@ -441,6 +483,8 @@ pub enum SlipName {
 }
 
 /// The shape of a wall body.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum WallShape<'a> {
     /// `tank = { … }`.
@@ -472,6 +516,8 @@ impl WallShape<'_> {
 }
 
 /// A segment from `a` to `b`, fluid on the side of `normal`.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SegmentSpec {
@@ -485,6 +531,8 @@ pub struct SegmentSpec {
 
 /// A polyline through `points`, fluid on its left (a counter-clockwise closed polygon: the
 /// fluid inside) unless `fluid = "right"`.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct PolylineSpec {
@@ -500,6 +548,8 @@ pub struct PolylineSpec {
 
 /// A circle (2D) or a cylinder along z (3D, from `centre`, `length` long), the fluid inside
 /// (a drum) or outside (an obstacle).
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct CircleSpec {
@@ -520,6 +570,8 @@ fn default_true() -> bool {
 }
 
 /// Which side of a polyline the fluid is on.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case")]
 pub enum Side {
@@ -531,6 +583,8 @@ pub enum Side {
 }
 
 /// A body's prescribed motion (`motion = { kind = "…", … }`).
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum MotionSpec {
@@ -595,6 +649,8 @@ pub enum MotionSpec {
 }
 
 /// `[periodic]`: periodic axes with their bounds.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct PeriodicSpec {
@@ -607,6 +663,8 @@ pub struct PeriodicSpec {
 }
 
 /// `[output]`.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
@@ -632,6 +690,8 @@ fn default_one() -> u32 {
 }
 
 /// `[[output.probe]]`: one column (or a few) of the time series.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum ProbeSpec {

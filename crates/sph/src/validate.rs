@@ -6,6 +6,8 @@ use crate::spec::*;
 use std::path::Path;
 
 /// A step of a key path: a table key or an array index.
+///
+/// [docs: scene-files.md §5](sph-docs:scene-files.html#5-errors).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum PathSeg {
     /// A key.
@@ -15,6 +17,8 @@ pub enum PathSeg {
 }
 
 /// A scene value that is not allowed: its key path and why.
+///
+/// [docs: scene-files.md §5](sph-docs:scene-files.html#5-errors).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Invalid {
     /// Where.
@@ -24,6 +28,8 @@ pub struct Invalid {
 }
 
 /// The path being checked, and the error constructors.
+///
+/// [docs: scene-files.md §5](sph-docs:scene-files.html#5-errors).
 pub struct At(pub Vec<PathSeg>);
 
 impl At {
@@ -93,6 +99,8 @@ impl At {
 }
 
 /// Checks every value of `s` (`dir`: where relative file names are read from).
+///
+/// [docs: scene-files.md §5](sph-docs:scene-files.html#5-errors).
 pub fn validate(s: &SceneFile, dir: &Path) -> Result<(), Invalid> {
     let root = At(Vec::new());
     let dim = s.scene.dimension.axes();
@@ -309,6 +317,8 @@ fn wall(at: &At, w: &WallSpec, dim: usize, dir: &Path) -> Result<(), Invalid> {
 }
 
 /// ω from `frequency` (Hz) or `omega` (rad/s): exactly one of the two, > 0.
+///
+/// [docs: scene-files.md §5](sph-docs:scene-files.html#5-errors).
 pub fn angular_frequency(at: &At, frequency: Option<f64>, omega: Option<f64>) -> Result<f64, Invalid> {
     match (frequency, omega) {
         (Some(f), None) => Ok(core::f64::consts::TAU * at.key("frequency").positive(f)?),

@@ -12,6 +12,8 @@ use std::io::Write;
 use std::path::Path;
 
 /// A point array.
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
 pub enum Array<'a> {
     /// Scalars.
     F64(&'a str, Vec<f64>),
@@ -48,6 +50,8 @@ impl Array<'_> {
 }
 
 /// Writes `bytes` to `path` through a temporary file and a rename.
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let tmp = path.with_extension(format!("{}.tmp", path.extension().and_then(|e| e.to_str()).unwrap_or("")));
     {
@@ -72,6 +76,8 @@ fn appended(arrays: &[&Array<'_>]) -> (Vec<usize>, Vec<u8>) {
 }
 
 /// The particles `points` with the point arrays `fields`, as an UnstructuredGrid of vertices.
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
 pub fn particles(path: &Path, points: &[[f64; 3]], fields: &[Array<'_>]) -> std::io::Result<()> {
     let n = points.len();
     let pts = Array::Vec3("Points", points.to_vec());
@@ -113,6 +119,8 @@ pub fn particles(path: &Path, points: &[[f64; 3]], fields: &[Array<'_>]) -> std:
 }
 
 /// Lines (2D walls) and polygons (3D faces) as PolyData.
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
 pub fn walls(path: &Path, lines: &[Vec<[f64; 3]>], polys: &[Vec<[f64; 3]>]) -> std::io::Result<()> {
     let mut points = Vec::new();
     let mut cells = |groups: &[Vec<[f64; 3]>]| {
@@ -158,6 +166,8 @@ pub fn walls(path: &Path, lines: &[Vec<[f64; 3]>], polys: &[Vec<[f64; 3]>]) -> s
 }
 
 /// A `.pvd` collection: `(time, file, part)` entries (part 0 the particles, 1 the walls).
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
 pub fn collection(path: &Path, entries: &[(f64, String, usize)]) -> std::io::Result<()> {
     let mut x = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n");
     for (t, file, part) in entries {
@@ -168,10 +178,14 @@ pub fn collection(path: &Path, entries: &[(f64, String, usize)]) -> std::io::Res
 }
 
 /// Named arrays read back: name, components, the flat values.
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
 pub type Arrays = Vec<(String, usize, Vec<f64>)>;
 
 /// Reads back what [`particles`] wrote, for the tests: the points and the named arrays
 /// (each as flat f64 values), parsed from the XML header and the appended bytes.
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
 pub fn read_particles(path: &Path) -> Result<(usize, Arrays), String> {
     let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
     let marker = b"<AppendedData encoding=\"raw\">\n_";

@@ -33,12 +33,8 @@ tank = { min = [0.0, 0.0], max = [2.0, 2.0] }
 /// come from the build), returning the error.
 fn error_of(text: &str) -> SceneError {
     let built = load_str(text, "scene.toml", Path::new("."), &[]).and_then(|scene| {
-        let options = RunOptions {
-            out: std::env::temp_dir(),
-            progress: false,
-            interrupt: Default::default(),
-            stop_after: None,
-        };
+        let options =
+            RunOptions { out: std::env::temp_dir(), progress: false, interrupt: Default::default(), stop_after: None };
         dispatch(&scene, Runner { mode: Mode::Check, options }).map(|_| ())
     });
     match built {
@@ -118,7 +114,11 @@ fn a_non_finite_number_is_located() {
 fn overlapping_blocks_are_located_at_the_second() {
     let text = format!("{BASE}\n[[block]]\nbox = {{ min = [0.5, 0.5], max = [1.5, 1.5] }}\n");
     let (line, _, message) = located(&text);
-    assert_eq!(line, text.lines().enumerate().filter(|(_, l)| l.contains("[[block]]")).map(|(k, _)| k + 1).last().unwrap(), "{message}");
+    assert_eq!(
+        line,
+        text.lines().enumerate().filter(|(_, l)| l.contains("[[block]]")).map(|(k, _)| k + 1).last().unwrap(),
+        "{message}"
+    );
     assert!(message.contains("overlap"), "{message}");
 }
 

@@ -16,6 +16,8 @@ use sph_core::{Domain, HealthLimits, Integrator, Liquid, Particles, SolverConfig
 use sph_walls::{WallBody, Walls};
 
 /// A scene's solver parts, for the kernel `K`.
+///
+/// [docs: scene-files.md §2.4](sph-docs:scene-files.html#24-block-fluid-particles).
 pub struct Built<V: Vector> {
     /// The fluid particles (block order).
     pub particles: Particles<V>,
@@ -72,6 +74,8 @@ fn estimated_particles(scene: &Scene) -> f64 {
 }
 
 /// Builds the scene's parts for kernel `K` in the dimension `V`.
+///
+/// [docs: scene-files.md §2.4](sph-docs:scene-files.html#24-block-fluid-particles).
 pub fn build<V: WallDim, K: PairKernel<V>>(scene: &Scene) -> Result<Built<V>, SceneError> {
     let s = &scene.file;
     let dim = V::DIM;

@@ -8,6 +8,8 @@ use std::collections::HashMap;
 use std::path::Path;
 
 /// The particles of every block, in block order, and how many each block gave.
+///
+/// [docs: scene-files.md §2.4](sph-docs:scene-files.html#24-block-fluid-particles).
 pub fn particles<V: Vector>(s: &SceneFile, dir: &Path) -> Result<(Vec<ParticleInit<V>>, Vec<usize>), Invalid> {
     let dx = s.scheme.dx;
     let h = s.scheme.h_over_dx * dx;
@@ -46,6 +48,8 @@ pub fn particles<V: Vector>(s: &SceneFile, dir: &Path) -> Result<(Vec<ParticleIn
 /// The density at `depth` below a free surface of a Tait liquid at hydrostatic rest under
 /// gravity `g`: `ρ0 (1 + (γ − 1) g d/c0²)^{1/(γ − 1)}` (the exponential for γ = 1), the
 /// exact compressible profile `dp = c² dρ = ρ g dd` (docs `walls.md` §5).
+///
+/// [docs: scene-files.md §2.4](sph-docs:scene-files.html#24-block-fluid-particles).
 pub fn hydrostatic_density(rho0: f64, c0: f64, gamma: f64, g: f64, depth: f64) -> f64 {
     if (gamma - 1.0).abs() < 1e-12 {
         rho0 * (g * depth / (c0 * c0)).exp()

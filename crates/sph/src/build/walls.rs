@@ -10,6 +10,8 @@ use std::path::Path;
 
 /// A wall surface's outline in the body frame: a polyline (2D) or polygons (3D), for the
 /// output.
+///
+/// [docs: scene-files.md §2.5](sph-docs:scene-files.html#25-wall-rigid-bodies-and-their-motions).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outline {
     /// Points joined in order (2D walls).
@@ -19,10 +21,14 @@ pub enum Outline {
 }
 
 /// A wall shape's surfaces, each with its outline.
+///
+/// [docs: scene-files.md §2.5](sph-docs:scene-files.html#25-wall-rigid-bodies-and-their-motions).
 pub type Surfaces<V> = Vec<(Box<dyn WallGeometry<V>>, Outline)>;
 
 /// What a dimension of scene needs of the walls: their geometry, their motions, the
 /// rotation of a body for drawing it.
+///
+/// [docs: scene-files.md §2.5](sph-docs:scene-files.html#25-wall-rigid-bodies-and-their-motions).
 pub trait WallDim: Vector {
     /// The surfaces of `shape`, and their outlines.
     fn surfaces(at: &At, name: &str, shape: WallShape<'_>) -> Result<Surfaces<Self>, Invalid>;
@@ -181,6 +187,8 @@ impl WallDim for DVec3 {
 }
 
 /// One wall body of a scene, built; `k` its index (for the default name and errors).
+///
+/// [docs: scene-files.md §2.5](sph-docs:scene-files.html#25-wall-rigid-bodies-and-their-motions).
 pub fn body<V: WallDim>(w: &WallSpec, k: usize, dir: &Path) -> Result<(WallBody<V>, Vec<Outline>), Invalid> {
     let at = At::root().key("wall").index(k);
     let name = w.name.clone().unwrap_or_else(|| format!("wall-{k}"));
