@@ -2,8 +2,8 @@
 //! the scene format's JSON schema. Docs page `scene-files.md`.
 
 use clap::{Parser, Subcommand};
-use sph::run::{Mode, Outcome, RunOptions, Runner};
-use sph::{Scene, SceneError, dispatch::dispatch, examples, load_file, load_str};
+use sph::run::{Mode, Outcome, RunOptions, run_scene};
+use sph::{Scene, SceneError, examples, load_file, load_str};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -114,7 +114,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             let scene = load_file(&scene, &sets).map_err(e)?;
             let options =
                 RunOptions { out: PathBuf::new(), progress: false, interrupt: Arc::default(), stop_after: None };
-            match dispatch(&scene, Runner { mode: Mode::Check, options }).map_err(e)? {
+            match run_scene(&scene, Mode::Check, options).map_err(e)? {
                 Ok(Outcome::Checked(s)) => {
                     let total: usize = s.blocks.iter().sum();
                     println!("{}: valid", scene.file.scene.name);
@@ -162,7 +162,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
 
 fn go(scene: &Scene, mode: Mode, out: PathBuf, quiet: bool) -> Result<ExitCode, String> {
     let options = RunOptions { out: out.clone(), progress: !quiet, interrupt: interrupt(), stop_after: None };
-    let outcome = dispatch(scene, Runner { mode, options }).map_err(|x| x.to_string())?.map_err(|x| x.to_string())?;
+    let outcome = run_scene(scene, mode, options).map_err(|x| x.to_string())?.map_err(|x| x.to_string())?;
     match outcome {
         Outcome::Finished { steps, frames, seconds } => {
             let pvd = out.join(format!("{}.pvd", scene.file.scene.name));

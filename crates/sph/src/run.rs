@@ -5,7 +5,7 @@
 use crate::build::{Outline, WallDim};
 use crate::checkpoint::{self, RunCheckpoint};
 use crate::dispatch::{Job, Parts};
-use crate::load::Scene;
+use crate::load::{Scene, SceneError};
 use crate::probes::Probes;
 use crate::vtk;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -117,6 +117,16 @@ pub enum RunError {
         /// The time of the last checkpoint.
         checkpoint_time: f64,
     },
+}
+
+/// Runs `scene` in `mode`: the one dispatch of `sph run`, `sph resume` and `sph check`, and
+/// the one place its 90 solver types are instantiated (a caller in another crate, the binary
+/// or a test, calls this plain function and compiles none of them again). The outer error is
+/// a scene that cannot be built, the inner one a run that failed.
+///
+/// [docs: scene-files.md §6](sph-docs:scene-files.html#6-what-the-file-chooses-and-what-it-costs).
+pub fn run_scene(scene: &Scene, mode: Mode, options: RunOptions) -> Result<Result<Outcome, RunError>, SceneError> {
+    crate::dispatch::dispatch(scene, Runner { mode, options })
 }
 
 /// The runner: the [`Job`] of `sph run`, `sph resume` and `sph check`.

@@ -2,8 +2,8 @@
 //! readers when a Python with the `vtk` package is given), a resumed run equal bitwise to an
 //! uninterrupted one, every example scene running a few steps (docs page `scene-files.md`).
 
-use sph::run::{Mode, Outcome, RunOptions, Runner};
-use sph::{Scene, dispatch::dispatch, examples, load_str, vtk};
+use sph::run::{Mode, Outcome, RunOptions, run_scene};
+use sph::{Scene, examples, load_str, vtk};
 use std::path::{Path, PathBuf};
 
 /// A fresh, empty output folder for one test.
@@ -22,7 +22,7 @@ fn coarse_dam_break(end: f64) -> Scene {
 
 fn run(scene: &Scene, mode: Mode, out: &Path, stop_after: Option<u64>) -> Outcome {
     let options = RunOptions { out: out.to_path_buf(), progress: false, interrupt: Default::default(), stop_after };
-    dispatch(scene, Runner { mode, options }).unwrap().unwrap()
+    run_scene(scene, mode, options).unwrap().unwrap()
 }
 
 /// The array `name` of a snapshot read back.
@@ -127,9 +127,7 @@ fn the_example_dam_break_is_the_built_in_one() {
     // `cargo xtask run dam-break-2d` and the example file build the same particles.
     let scene = load_str(examples::get("dam-break-2d").unwrap(), "dam-break-2d.toml", Path::new("."), &[]).unwrap();
     let options = RunOptions { out: PathBuf::new(), progress: false, interrupt: Default::default(), stop_after: None };
-    let Ok(Outcome::Checked(s)) = dispatch(&scene, Runner { mode: Mode::Check, options }).unwrap() else {
-        panic!("no summary")
-    };
+    let Ok(Outcome::Checked(s)) = run_scene(&scene, Mode::Check, options).unwrap() else { panic!("no summary") };
     assert_eq!(s.blocks, vec![3200]);
     assert!((s.h - 1.3 * 0.025).abs() < 1e-15);
 }

@@ -2,7 +2,7 @@
 //! file (docs page `scene-files.md`, "Errors"), and nothing panics on a mutated file.
 
 use proptest::prelude::*;
-use sph::{SceneError, dispatch::dispatch, load_str, run::Mode, run::RunOptions, run::Runner};
+use sph::{SceneError, load_str, run::Mode, run::RunOptions, run::run_scene};
 use std::path::Path;
 
 /// A small valid 2D dam break; each test breaks one thing in it.
@@ -35,7 +35,7 @@ fn error_of(text: &str) -> SceneError {
     let built = load_str(text, "scene.toml", Path::new("."), &[]).and_then(|scene| {
         let options =
             RunOptions { out: std::env::temp_dir(), progress: false, interrupt: Default::default(), stop_after: None };
-        dispatch(&scene, Runner { mode: Mode::Check, options }).map(|_| ())
+        run_scene(&scene, Mode::Check, options).map(|_| ())
     });
     match built {
         Ok(()) => panic!("accepted:\n{text}"),
@@ -183,7 +183,7 @@ proptest! {
                 let options = RunOptions { out: std::env::temp_dir(), progress: false, interrupt: Default::default(), stop_after: None };
                 // A scene that loads must build or fail with an error; its check takes two steps.
                 if scene.file.scheme.dx >= 0.05 {
-                    let _ = dispatch(&scene, Runner { mode: Mode::Check, options });
+                    let _ = run_scene(&scene, Mode::Check, options);
                 }
             }
         }
