@@ -7,6 +7,9 @@ pub const ALL: &[(&str, &str)] = &[
     ("dam-break-2d.toml", include_str!("../scenes/dam-break-2d.toml")),
     ("dam-break-3d.toml", include_str!("../scenes/dam-break-3d.toml")),
     ("flap-2d.toml", include_str!("../scenes/flap-2d.toml")),
+    ("sloshing-tank-2d.toml", include_str!("../scenes/sloshing-tank-2d.toml")),
+    ("dam-break-obstacle-2d.toml", include_str!("../scenes/dam-break-obstacle-2d.toml")),
+    ("lid-driven-cavity-2d.toml", include_str!("../scenes/lid-driven-cavity-2d.toml")),
 ];
 
 /// The example named `name` (with or without `.toml`).

@@ -114,7 +114,8 @@ pub fn build<V: WallDim, K: PairKernel<V>>(scene: &Scene) -> Result<Built<V>, Sc
         bodies.push(b);
         outlines.push(o);
     }
-    walls_clear_of_blocks(scene, &bodies, &particles, &counts)?;
+    let support = K::CUTOFF * scene.file.scheme.h_over_dx * scene.file.scheme.dx;
+    walls_clear_of_blocks(scene, &bodies, &particles, &counts, support)?;
     for b in bodies {
         walls = walls.with_body(b);
     }
@@ -122,13 +123,16 @@ pub fn build<V: WallDim, K: PairKernel<V>>(scene: &Scene) -> Result<Built<V>, Sc
     Ok(Built { particles, counts, walls, outlines, liquid, config })
 }
 
-/// No fluid particle behind a wall, or closer to it than a quarter of a spacing (a wall
-/// that cuts a block).
+/// No fluid particle behind a wall within the kernel's `support` of it, or closer to it than
+/// a quarter of a spacing (a wall that cuts a block). Only the support counts: a face's
+/// signed distance is that of its whole slab, so the fluid in front of an obstacle is far
+/// behind the obstacle's back face, which the ghosts of that face never reach.
 fn walls_clear_of_blocks<V: Vector>(
     scene: &Scene,
     bodies: &[WallBody<V>],
     p: &Particles<V>,
     counts: &[usize],
+    support: f64,
 ) -> Result<(), SceneError> {
     let dx = scene.file.scheme.dx;
     for (k, b) in bodies.iter().enumerate() {
@@ -142,6 +146,7 @@ fn walls_clear_of_blocks<V: Vector>(
                     reference + sph_core::Matrix::mul_vec(&sph_core::Matrix::transpose(&st.rotation), x - st.centre);
                 if let Some(proj) = w.project(local)
                     && proj.distance < 0.25 * dx
+                    && proj.distance > -support
                 {
                     // Particles are numbered block after block at construction.
                     let block = counts.iter().scan(0, |end, &n| {
