@@ -189,3 +189,15 @@ proptest! {
         }
     }
 }
+
+/// Regression: the wall-cuts-block check took a face's signed distance over its whole slab,
+/// so the fluid in front of an obstacle was "behind" the obstacle's back face.
+#[test]
+fn an_obstacle_beside_the_fluid_does_not_cut_it() {
+    let text = format!("{BASE}\n[[wall]]\nname = \"block\"\nobstacle = {{ min = [1.5, 0.0], max = [1.7, 0.3] }}\n");
+    let scene = load_str(&text, "scene.toml", Path::new("."), &[]).unwrap();
+    let options =
+        RunOptions { out: std::env::temp_dir(), progress: false, interrupt: Default::default(), stop_after: None };
+    let checked = run_scene(&scene, Mode::Check, options).unwrap();
+    assert!(checked.is_ok(), "{checked:?}");
+}
