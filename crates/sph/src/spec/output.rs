@@ -1,0 +1,93 @@
+//! `[periodic]` and `[output]`: periodic axes, snapshots and probes (docs page
+//! `scene-files.md` §2.6–2.7).
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// `[periodic]`: periodic axes with their bounds.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PeriodicSpec {
+    /// Lower bounds, one per axis (ignored on axes not listed in `axes`).
+    pub min: Vec<f64>,
+    /// Upper bounds.
+    pub max: Vec<f64>,
+    /// The periodic axes (0 = x, 1 = y, 2 = z).
+    pub axes: Vec<usize>,
+}
+
+/// `[output]`.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Simulated time between snapshots (> 0; default end_time/50).
+    #[serde(default)]
+    pub interval: Option<f64>,
+    /// Write a checkpoint with every this many snapshots (default 1: every snapshot).
+    #[serde(default = "default_one")]
+    pub checkpoint_every: u32,
+    /// The time series' probes (a row per snapshot in `series.csv`).
+    #[serde(default, rename = "probe")]
+    pub probes: Vec<ProbeSpec>,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self { interval: None, checkpoint_every: 1, probes: Vec::new() }
+    }
+}
+
+fn default_one() -> u32 {
+    1
+}
+
+/// `[[output.probe]]`: one column (or a few) of the time series.
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ProbeSpec {
+    /// The pressure at a point (the Shepard-normalised kernel interpolation of the fluid).
+    Pressure {
+        /// Column name.
+        name: String,
+        /// The point.
+        at: Vec<f64>,
+    },
+    /// The velocity at a point (one column per component).
+    Velocity {
+        /// Column name (suffixed `_x`, `_y`, `_z`).
+        name: String,
+        /// The point.
+        at: Vec<f64>,
+    },
+    /// The free-surface height at `x` (along the first axis): the highest fluid particle
+    /// closer than `within` (default dx) to it.
+    SurfaceHeight {
+        /// Column name.
+        name: String,
+        /// The abscissa.
+        x: f64,
+        /// The window's half width (> 0, default dx).
+        #[serde(default)]
+        within: Option<f64>,
+    },
+    /// The front: the largest first coordinate of the fluid lower than `within` (default
+    /// 2 dx) above the floor (the lowest fluid at the start, less half a spacing).
+    Front {
+        /// Column name.
+        name: String,
+        /// The band's height (> 0, default 2 dx).
+        #[serde(default)]
+        within: Option<f64>,
+    },
+    /// The fluid's kinetic energy.
+    KineticEnergy {
+        /// Column name.
+        name: String,
+    },
+}
