@@ -58,6 +58,20 @@ impl Tait {
     pub fn p0(&self) -> f64 {
         self.p0
     }
+    /// The density at `depth` below a free surface (where ρ = ρ0) of the liquid at
+    /// hydrostatic rest under gravity `g`: integrating dp = ρ g dd through the Tait law,
+    /// $\rho = \rho_0 \left[1 + (\gamma - 1) g d / c_0^2\right]^{1/(\gamma - 1)}$
+    /// ($\rho_0 e^{g d / c_0^2}$ for γ = 1); derived in
+    /// [docs: walls.md §5](sph-docs:walls.html#5-the-ghost-density-integrating-through-the-tait-law-seed-eqs-6973),
+    /// checked by `tait_hydrostatic_density_balances_gravity`.
+    pub fn hydrostatic_density(&self, g: f64, depth: f64) -> f64 {
+        let (rho0, c0, gamma) = (self.rho0, self.c0, self.gamma);
+        if (gamma - 1.0).abs() < 1e-12 {
+            rho0 * (g * depth / (c0 * c0)).exp()
+        } else {
+            rho0 * (1.0 + (gamma - 1.0) * g * depth / (c0 * c0)).powf(1.0 / (gamma - 1.0))
+        }
+    }
     /// Inverse: $\rho(P) = \rho_0 \left[1 + \gamma (P - P_0)/(\rho_0 c_0^2)\right]^{1/\gamma}$; error where
     /// the bracket is ≤ 0 (tension beyond the cavitation limit $P_0 - \rho_0 c_0^2/\gamma$).
     pub fn density(&self, p: f64) -> Result<f64> {
@@ -206,6 +220,22 @@ mod tests {
         let dp = (e.pressure(rho + d, 0.0) - e.pressure(rho - d, 0.0)) / (2.0 * d);
         assert!((dp.sqrt() - e.sound_speed(rho, 0.0)).abs() < 1e-6);
         assert_eq!(e.pressure(1000.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn tait_hydrostatic_density_balances_gravity() {
+        // dp/dd = ρ g along the profile, for γ = 7 and the γ = 1 limit.
+        for gamma in [7.0, 1.0] {
+            let (e, g) = (Tait::new(1000.0, 20.0, gamma, 0.0).unwrap(), 9.81);
+            assert_eq!(e.hydrostatic_density(g, 0.0), 1000.0);
+            for depth in [0.5, 2.0, 8.0] {
+                let h = 1e-4;
+                let p = |d: f64| e.pressure(e.hydrostatic_density(g, d), 0.0);
+                let dp = (p(depth + h) - p(depth - h)) / (2.0 * h);
+                let rho_g = e.hydrostatic_density(g, depth) * g;
+                assert!((dp - rho_g).abs() < 1e-6 * rho_g, "γ = {gamma}, d = {depth}: {dp} vs {rho_g}");
+            }
+        }
     }
 
     #[test]

@@ -7,15 +7,9 @@ use sph_core::{Liquid, ParticleInit, Vector, lattice};
 use sph_walls::{Motion, Rectangle, Segment, Slip, WallBody, Walls};
 
 /// Exact weakly compressible hydrostatic density at depth `depth` below a free surface
-/// where ρ = ρ0: `dp = −ρ g dy` through the Tait law gives
-/// `ρ = ρ0 [1 + (γ − 1) g depth / c0²]^{1/(γ−1)}` (γ = 1: `ρ0 exp(g depth / c0²)`).
+/// where ρ = ρ0 ([`Tait::hydrostatic_density`]).
 pub fn hydrostatic_density(eos: &Tait, g: f64, depth: f64) -> f64 {
-    let (rho0, c0, gamma) = (eos.rho0(), eos.c0(), eos.gamma());
-    if (gamma - 1.0).abs() < 1e-12 {
-        rho0 * (g * depth / (c0 * c0)).exp()
-    } else {
-        rho0 * (1.0 + (gamma - 1.0) * g * depth / (c0 * c0)).powf(1.0 / (gamma - 1.0))
-    }
+    eos.hydrostatic_density(g, depth)
 }
 
 /// Segments of an open-topped 2D tank `[0, width] × [0, height]` (no-slip unless told).

@@ -5,7 +5,6 @@
 mod particles;
 mod walls;
 
-pub use particles::hydrostatic_density;
 pub use walls::{Outline, WallDim};
 
 use crate::load::{Scene, SceneError};

@@ -3,6 +3,7 @@
 
 use crate::spec::{BlockShape, Hydrostatic, SceneFile};
 use crate::validate::{At, Invalid};
+use sph_core::eos::Tait;
 use sph_core::{ParticleInit, Vector, lattice};
 use std::collections::HashMap;
 use std::path::Path;
@@ -34,28 +35,16 @@ pub fn particles<V: Vector>(s: &SceneFile, dir: &Path) -> Result<(Vec<ParticleIn
         };
         let v = b.velocity.as_ref().map_or(V::zero(), |v| V::from_fn(|a| v[a]));
         let g = s.liquid.gravity.as_ref().map_or(0.0, |g| -g[V::DIM - 1]);
-        let (rho0, c0, gamma) = (s.liquid.rho0, s.liquid.c0, s.liquid.gamma);
+        let l = &s.liquid;
+        let tait = Tait::new(l.rho0, l.c0, l.gamma, l.p0).or_else(|e| At::root().key("liquid").fail(e.to_string()))?;
         counts.push(points.len());
         all.extend(points.into_iter().map(|x| {
-            let rho = surface.map_or(rho0, |z| hydrostatic_density(rho0, c0, gamma, g, z - x.get(V::DIM - 1)));
+            let rho = surface.map_or(l.rho0, |z| tait.hydrostatic_density(g, z - x.get(V::DIM - 1)));
             ParticleInit { x, v, m: rho * dx.powi(V::DIM as i32), rho, h, u: 0.0 }
         }));
     }
     no_overlap::<V>(&all, &counts, dx)?;
     Ok((all, counts))
-}
-
-/// The density at `depth` below a free surface of a Tait liquid at hydrostatic rest under
-/// gravity `g`: `ρ0 (1 + (γ − 1) g d/c0²)^{1/(γ − 1)}` (the exponential for γ = 1), the
-/// exact compressible profile `dp = c² dρ = ρ g dd` (docs `walls.md` §5).
-///
-/// [docs: scene-files.md §2.4](sph-docs:scene-files.html#24-block-fluid-particles).
-pub fn hydrostatic_density(rho0: f64, c0: f64, gamma: f64, g: f64, depth: f64) -> f64 {
-    if (gamma - 1.0).abs() < 1e-12 {
-        rho0 * (g * depth / (c0 * c0)).exp()
-    } else {
-        rho0 * (1.0 + (gamma - 1.0) * g * depth / (c0 * c0)).powf(1.0 / (gamma - 1.0))
-    }
 }
 
 /// The lattice points of one block.
