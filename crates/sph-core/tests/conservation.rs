@@ -24,7 +24,7 @@ use sph_core::material::{Inviscid, Material, Newtonian};
 use sph_core::solver::total_force;
 use sph_core::terms::{
     Continuity, MonaghanViscosity, MorrisViscosity, PairTerm, Pressure, Rate, Sigma, SigmaForm, SigmaOne, SigmaTwo,
-    StressDivergence,
+    StressDivergence, StressDivergenceWithWork,
 };
 use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, Vector};
 
@@ -214,6 +214,25 @@ proptest! {
         // With integrated density the instantaneous balance holds as well.
         check_energy::<DVec2, _>(n, h, eos, seed, (Continuity(SigmaTwo), Pressure::<_, true>(SigmaTwo), MonaghanViscosity::<true>::new(1.0, 2.0).unwrap()));
     }
+
+    /// `StressDivergenceWithWork` returns the power of a full stress tensor (here a Newtonian
+    /// one, deviatoric part included) as internal energy, and with `σ = −P I` it moves the
+    /// particles as the σ = 2 pressure term.
+    #[test]
+    fn prop_stress_work_conserves_energy(
+        n in 10usize..80, h in 0.08f64..0.15, gamma in 1.1f64..1.7, seed in any::<u64>()
+    ) {
+        let eos = IdealGas::new(gamma).unwrap();
+        let newton = Newtonian::new(0.3).unwrap();
+        check_energy_with::<DVec2, _, _>(n, h, eos, seed, (StressDivergenceWithWork,), newton);
+        check_energy_with::<DVec3, _, _>(n + 20, 1.5 * h, eos, seed, (StressDivergenceWithWork,), newton);
+        let p = random_particles::<DVec2>(n, h, 1.0, seed);
+        let a = evaluate::<DVec2, CubicSpline, _, _, _>(p.clone(), eos, (StressDivergenceWithWork,), Inviscid);
+        let b = evaluate::<DVec2, CubicSpline, _, _, _>(p, eos, (Pressure::<_, true>(SigmaTwo),), Inviscid);
+        // The accelerations agree; the energies are two conserving splits of one work (the
+        // pair-averaged ½(P_i/ρ_i² + P_j/ρ_j²) here, P_i/ρ_i² in `Pressure`).
+        assert_rates_close(a.rates(), b.rates(), "StressDivergenceWithWork(−P I) vs Pressure<SigmaTwo, true>");
+    }
 }
 
 fn assert_rates_close<V: Vector>(a: &[Rate<V>], b: &[Rate<V>], what: &str) {
@@ -227,7 +246,18 @@ fn assert_rates_close<V: Vector>(a: &[Rate<V>], b: &[Rate<V>], what: &str) {
 }
 
 fn check_energy<V: Vector, T: PairTerm<V>>(n: usize, h: f64, eos: IdealGas, seed: u64, terms: T) {
-    let s = evaluate::<V, CubicSpline, _, T, _>(random_particles::<V>(n, h, 1.0, seed), eos, terms, Inviscid);
+    check_energy_with(n, h, eos, seed, terms, Inviscid);
+}
+
+fn check_energy_with<V: Vector, T: PairTerm<V>, M: Material<V>>(
+    n: usize,
+    h: f64,
+    eos: IdealGas,
+    seed: u64,
+    terms: T,
+    material: M,
+) {
+    let s = evaluate::<V, CubicSpline, _, T, _>(random_particles::<V>(n, h, 1.0, seed), eos, terms, material);
     let p = s.particles();
     let mut de = 0.0;
     let mut scale = 0.0;

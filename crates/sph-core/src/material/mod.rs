@@ -10,13 +10,18 @@
 //! stress tensor they read (`Fields::stress`, e.g. `StressDivergence`).
 //!
 //! [`Inviscid`] (σ = −P I) and [`Newtonian`] (seed eq. 30) are the two stateless materials of
-//! the crate; a plain fluid uses `Inviscid` and pays nothing for the seam (no state, no pass,
+//! the crate; [`ElasticPlastic`] is the hypo-elastic J2 solid (docs page `solids.md`), its
+//! state a [`SolidState`]. A plain fluid uses `Inviscid` and pays nothing for the seam (no state, no pass,
 //! no memory: the stage runs only where a term reads the stress). Docs pages `viscosity.md`
 //! and `adding-a-material.md`.
 
 mod fluids;
+pub mod plasticity;
+mod solid;
 
 pub use fluids::{Inviscid, Newtonian};
+pub use plasticity::{FlowStress, JohnsonCook, LinearHardening, NoYield, radial_return};
+pub use solid::{Elastic, ElasticPlastic, SolidState, jaumann_rate};
 
 use crate::vector::{Matrix, Vector};
 

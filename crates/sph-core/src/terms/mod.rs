@@ -30,7 +30,7 @@ pub use morris1997_viscosity::MorrisViscosity;
 pub use pairs::{
     Fields, OnePair, Pair, Pairs, Rate, RateLanes, Rates, add_pair, each_lane, gather_entry, mul_vec, pair_rate,
 };
-pub use stress_divergence::StressDivergence;
+pub use stress_divergence::{StressDivergence, StressDivergenceWithWork};
 
 use crate::lanes::Real;
 use crate::vector::Vector;

@@ -18,15 +18,46 @@ impl<V: Vector> PairTerm<V> for StressDivergence {
     const TWO_SIDED: bool = false;
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
-        let f = p.f;
-        let ri = f.rho[p.i];
-        let (wi, wj) = (S::splat(1.0 / (ri * ri)), S::splat(1.0) / (p.rho_j * p.rho_j));
-        let si = &f.stress[p.i];
-        // s = σ_i/ρ_i² + σ_j/ρ_j², entry by entry; no mask: ∇W = 0 on the invalid lanes.
-        let s = |r: usize, c: usize| S::splat(si.get(r, c)) * wi + gather_entry::<V, S>(f.stress, &p.j, r, c) * wj;
-        let sg = mul_vec::<V, S>(s, &p.grad);
+        let sg = stress_pair(p);
         for a in 0..V::DIM {
             acc.dv[a] = acc.dv[a] + sg[a] * p.m_j;
         }
     }
+}
+
+/// [`StressDivergence`] with the work of the stress in the energy equation,
+/// `du_i/dt += −½ Σ_j m_j v_ij · (σ_i/ρ_i² + σ_j/ρ_j²) ∇_i W_ij`, so that `Σ m (v²/2 + u)` is
+/// conserved pair by pair (with `σ = −P I` the σ = 2 pressure work). For a solid whose
+/// equation of state reads the energy (`MieGruneisen`): the deviatoric part is the plastic and
+/// elastic work `S : ε̇ / ρ`.
+///
+/// Derivation: [docs: solids.md §3](sph-docs:solids.html#3-hypo-elastic-stress-the-jaumann-rate).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StressDivergenceWithWork;
+
+impl<V: Vector> PairTerm<V> for StressDivergenceWithWork {
+    const NEEDS_STRESS: bool = true;
+    const TWO_SIDED: bool = false;
+    #[inline(always)]
+    fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
+        let sg = stress_pair(p);
+        let mut work = S::splat(0.0);
+        for a in 0..V::DIM {
+            acc.dv[a] = acc.dv[a] + sg[a] * p.m_j;
+            work = work + p.v_ij[a] * sg[a];
+        }
+        acc.du = acc.du - S::splat(0.5) * p.m_j * work;
+    }
+}
+
+/// `(σ_i/ρ_i² + σ_j/ρ_j²) ∇_i W_ij`, lane by lane: the one body of both stress terms.
+#[inline(always)]
+fn stress_pair<V: Vector, S: Real>(p: &Pairs<'_, V, S>) -> [S; 3] {
+    let f = p.f;
+    let ri = f.rho[p.i];
+    let (wi, wj) = (S::splat(1.0 / (ri * ri)), S::splat(1.0) / (p.rho_j * p.rho_j));
+    let si = &f.stress[p.i];
+    // s = σ_i/ρ_i² + σ_j/ρ_j², entry by entry; no mask: ∇W = 0 on the invalid lanes.
+    let s = |r: usize, c: usize| S::splat(si.get(r, c)) * wi + gather_entry::<V, S>(f.stress, &p.j, r, c) * wj;
+    mul_vec::<V, S>(s, &p.grad)
 }

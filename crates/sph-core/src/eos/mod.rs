@@ -3,6 +3,10 @@
 //! Docs page `eos.md`. The seed's eq. 35 (and its copy eq. 73) writes `(γ/γ0)^γ`; the ratio
 //! is the density ratio `(ρ/ρ0)^γ` (errata eq. 35).
 
+mod solid;
+
+pub use solid::{ElasticModuli, MieGruneisen, SolidEos};
+
 use crate::error::{Result, SphError, finite, positive};
 
 /// A barotropic or caloric equation of state.
