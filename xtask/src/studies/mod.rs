@@ -10,6 +10,8 @@ mod axisym_vs_3d;
 pub(crate) mod gradients;
 mod interpolation;
 mod kernel_moments;
+mod solids_elastic_wave;
+mod solids_plastic_return;
 pub(crate) mod lattice_field;
 pub mod sod;
 pub mod taylor_green;
@@ -44,5 +46,8 @@ pub fn all() -> Vec<Study> {
         walls_channel::COUETTE,
         walls_channel::POISEUILLE,
         walls_spin_up::STUDY,
+        solids_plastic_return::STUDY,
+        solids_elastic_wave::LONGITUDINAL,
+        solids_elastic_wave::SHEAR,
     ]
 }
