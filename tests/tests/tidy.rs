@@ -160,7 +160,7 @@ fn every_study_id_named_in_the_docs_exists() {
     assert!(ids.contains("core/sod"), "study registry not found: {ids:?}");
     let docs = docs_text();
     let mut unknown = BTreeSet::new();
-    for prefix in ["core/", "walls/", "axisym/"] {
+    for prefix in ["core/", "walls/", "axisym/", "solids/"] {
         let mut rest = docs.as_str();
         while let Some(k) = rest.find(prefix) {
             let before = rest[..k].chars().next_back();

@@ -109,7 +109,10 @@ fn series<V: Vector>(
     let mut errs = Vec::new();
     for &nx in ns {
         let r = standing_wave::<V, QuinticSpline>(nx, axis, speed)?;
-        notes.push(format!("{label}, nx = {nx}: |ω/ω_exact − 1| = {:.3e}, {} steps, {:.2} s", r.error, r.steps, r.wall_s));
+        notes.push(format!(
+            "{label}, nx = {nx}: |ω/ω_exact − 1| = {:.3e}, {} steps, {:.2} s",
+            r.error, r.steps, r.wall_s
+        ));
         errs.push(r.error);
     }
     Ok(Series::ordered(label, ns.iter().map(|&n| n as f64).collect(), errs, 2.0, 1.7))

@@ -81,7 +81,8 @@ fn drive<V: Vector, Y: FlowStress>(flow: Y, l0: V::Matrix, phases: &[(f64, usize
     for &(sign, steps) in phases {
         let l = l0 * sign;
         for _ in 0..steps {
-            let rate = SolidState { deviator: sph_core::material::jaumann_rate::<V>(G, &l, &s.deviator), plastic_strain: 0.0 };
+            let rate =
+                SolidState { deviator: sph_core::material::jaumann_rate::<V>(G, &l, &s.deviator), plastic_strain: 0.0 };
             s = State::<V>::advance(&s, &rate, DT);
             Material::<V>::constrain(&material, &mut s);
             e += sign * edot * DT;
@@ -115,7 +116,9 @@ fn run(_ctx: &Ctx) -> Result<Outcome, String> {
     let mut checks = Vec::new();
     let mut notes = Vec::new();
     for (label, (ds, dep, ep)) in &cases {
-        notes.push(format!("{label}: max |S − S_exact|/σ_y = {ds:.2e}, max |ε_p − exact|/ε_p = {dep:.2e}, final ε_p = {ep:.4e}"));
+        notes.push(format!(
+            "{label}: max |S − S_exact|/σ_y = {ds:.2e}, max |ε_p − exact|/ε_p = {dep:.2e}, final ε_p = {ep:.4e}"
+        ));
         checks.push(Check::at_most(format!("{label}: deviator error / σ_y"), *ds, 1e-12));
         checks.push(Check::at_most(format!("{label}: plastic strain relative error"), *dep, 1e-12));
         checks.push(Check::at_least(format!("{label}: the path yields (final ε_p)"), *ep, 1e-3));

@@ -108,13 +108,13 @@ impl<E: EquationOfState> EquationOfState for SolidEos<E> {
 /// with the compression $\eta = 1 - \rho_0/\rho$,
 ///
 /// $$P = P_H(\eta)\left(1 - \tfrac{\Gamma_0}{2}\eta\right) + \Gamma_0 \rho_0 e,\qquad
-/// P_H = \frac{\rho_0 c_0^2\, \eta}{(1 - s\eta)^2}\ (\eta > 0),\quad P_H = \rho_0 c_0^2 \eta\ (\eta \le 0),$$
+/// P_H = \frac{\rho_0 c_0^2 \eta}{(1 - s\eta)^2}\ (\eta > 0),\quad P_H = \rho_0 c_0^2 \eta\ (\eta \le 0),$$
 ///
 /// `e` the specific internal energy (so the scheme integrates the energy equation). The
 /// Hugoniot is singular at $\eta = 1/s$: a compression beyond it gives an infinite pressure,
 /// which the health check reports.
 ///
-/// Derivation: [docs: solids.md §2](sph-docs:solids.html#2-mie-grüneisen).
+/// Derivation: [docs: solids.md §2](sph-docs:solids.html#2-the-shock-equation-of-state).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MieGruneisen {
     rho0: f64,
@@ -155,7 +155,7 @@ impl EquationOfState for MieGruneisen {
         let (ph, _) = self.hugoniot(eta);
         ph * (1.0 - 0.5 * self.gamma0 * eta) + self.gamma0 * self.rho0 * u
     }
-    /// $c^2 = \partial P/\partial\rho|_e + (P/\rho^2)\,\partial P/\partial e|_\rho$, clamped at 0 in
+    /// $c^2 = \partial P/\partial\rho + (P/\rho^2) \partial P/\partial e$ (the first at constant e, the second at constant ρ), clamped at 0 in
     /// strong tension (where the law has no real sound speed).
     #[inline]
     fn sound_speed(&self, rho: f64, u: f64) -> f64 {

@@ -67,10 +67,10 @@ impl FlowStress for LinearHardening {
 }
 
 /// The strain-hardening part of Johnson–Cook's flow stress (Johnson & Cook 1983),
-/// $\sigma_y = A + B\,\varepsilon_p^{\,n}$. The strain-rate factor $1 + C \ln\dot\varepsilon^*$
-/// and the thermal softening $1 - T^{*m}$ are not modelled (docs §6).
+/// $\sigma_y = A + B \varepsilon_p^{n}$. The strain-rate factor $1 + C \ln(\dot\varepsilon_p/\dot\varepsilon_0)$
+/// and the thermal softening $1 - T_h^m$ ($T_h$ the homologous temperature) are not modelled (docs §6).
 ///
-/// Derivation: [docs: solids.md §6](sph-docs:solids.html#6-johnson-cook).
+/// Derivation: [docs: solids.md §6](sph-docs:solids.html#6-johnson-cook-hardening).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JohnsonCook {
     a: f64,
@@ -103,9 +103,9 @@ impl FlowStress for JohnsonCook {
 }
 
 /// The radial return of J2 plasticity: given the trial equivalent stress
-/// $q^* = \sqrt{3/2\, S^*\!:\!S^*}$ of an elastic update and the plastic strain `ε_p`, the
-/// plastic multiplier Δλ solving $q^* - 3G\Delta\lambda = \sigma_y(\varepsilon_p + \Delta\lambda)$
-/// and the factor $(q^* - 3G\Delta\lambda)/q^*$ that scales the trial deviator back onto the
+/// $q_t = \sqrt{3 S_t : S_t / 2}$ of an elastic update and the plastic strain `ε_p`, the
+/// plastic multiplier Δλ solving $q_t - 3G\Delta\lambda = \sigma_y(\varepsilon_p + \Delta\lambda)$
+/// and the factor $(q_t - 3G\Delta\lambda)/q_t$ that scales the trial deviator back onto the
 /// yield surface. Returns `(scale, Δλ)`; `(1, 0)` inside the surface.
 ///
 /// Newton's method in a bracket that shrinks every iteration (bisection when a Newton step

@@ -17,7 +17,7 @@ use crate::vector::{Matrix, Vector};
 pub struct SolidState<V: Vector> {
     /// The deviatoric stress (symmetric), in-plane block.
     pub deviator: V::Matrix,
-    /// The effective plastic strain $\varepsilon_p = \int \sqrt{2/3\, \dot\varepsilon^p : \dot\varepsilon^p}\, dt$.
+    /// The effective plastic strain $\varepsilon_p = \int \sqrt{2 \dot\varepsilon^p : \dot\varepsilon^p / 3} dt$.
     pub plastic_strain: f64,
 }
 
@@ -43,7 +43,7 @@ impl<V: Vector> SolidState<V> {
     pub fn out_of_plane(&self) -> f64 {
         if V::DIM == 3 { 0.0 } else { -self.deviator.trace() / (3 - V::DIM) as f64 }
     }
-    /// The von Mises equivalent stress $q = \sqrt{3/2\, S:S}$, out-of-plane components included.
+    /// The von Mises equivalent stress $q = \sqrt{3 S:S/2}$, out-of-plane components included.
     pub fn equivalent_stress(&self) -> f64 {
         let zz = self.out_of_plane();
         (1.5 * (self.deviator.ddot(&self.deviator) + (3 - V::DIM) as f64 * zz * zz)).sqrt()
@@ -81,7 +81,7 @@ fn product<V: Vector>(a: &V::Matrix, b: &V::Matrix) -> V::Matrix {
 /// The Jaumann rate of a hypo-elastic solid: with $L_{ab} = \partial v_a/\partial x_b$,
 /// $\dot\varepsilon = (L + L^\mathsf{T})/2$ and the spin $W = (L - L^\mathsf{T})/2$,
 ///
-/// $$\frac{dS}{dt} = 2G\left(\dot\varepsilon - \tfrac13 \operatorname{tr}\dot\varepsilon\, I\right) + W S - S W,$$
+/// $$\frac{dS}{dt} = 2G\left(\dot\varepsilon - \tfrac13 \operatorname{tr}\dot\varepsilon I\right) + W S - S W,$$
 ///
 /// so that a rigid rotation carries `S` with the body ($S = R S_0 R^\mathsf{T}$). Gray et al.'s
 /// $S\Omega - \Omega S$ is the same with their $\Omega = -W$.
