@@ -13,6 +13,7 @@ mod divergence;
 mod extremes;
 mod long_run;
 pub mod scenes;
+mod solids;
 mod timestep;
 
 use crate::verify::Check;
@@ -133,6 +134,7 @@ pub fn all() -> Vec<Case> {
         axis::CASE,
         divergence::CASE,
         determinism::CASE,
+        solids::CASE,
     ]
 }
 

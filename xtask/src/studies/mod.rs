@@ -12,7 +12,7 @@ mod interpolation;
 mod kernel_moments;
 pub(crate) mod lattice_field;
 pub mod sod;
-mod solids_elastic_wave;
+pub mod solids_elastic_wave;
 mod solids_plastic_return;
 pub mod taylor_green;
 mod walls_accelerating;

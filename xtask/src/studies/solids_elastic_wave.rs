@@ -3,11 +3,13 @@
 
 use crate::verify::{Check, Ctx, Outcome, Series, Study};
 use glam::DVec2;
-use sph_core::eos::{ElasticModuli, SolidEos};
+use sph_core::eos::{ElasticModuli, LinearEos, SolidEos};
 use sph_core::kernel::{Kernel, QuinticSpline};
 use sph_core::material::{Elastic, NoYield};
 use sph_core::terms::{Continuity, SigmaTwo, StressDivergence};
-use sph_core::{Domain, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, Vector, lattice};
+use sph_core::{
+    Domain, Matrix, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, TimeStepControl, Vector, lattice,
+};
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -43,9 +45,17 @@ struct WaveRun {
     wall_s: f64,
 }
 
-/// A standing wave of `nx` particles per wavelength with velocity along `axis`, in `V`'s
-/// dimension; frequency error against `speed · 2π`.
-fn standing_wave<V: Vector, K: Kernel>(nx: usize, axis: usize, speed: f64) -> Result<WaveRun, String> {
+/// The standing-wave solid of the studies (and of the stress suite's `solids` case).
+pub type WaveSolver<V, K> =
+    Solver<V, K, SolidEos<LinearEos>, (Continuity<SigmaTwo>, StressDivergence), NoGhosts, Elastic>;
+
+/// The periodic solid with `nx` particles per wavelength and `v_axis = A sin(2πx)`, in `V`'s
+/// dimension (2D: a unit square), with the time-step control `timestep`.
+pub fn wave_solver<V: Vector, K: Kernel>(
+    nx: usize,
+    axis: usize,
+    timestep: TimeStepControl,
+) -> Result<WaveSolver<V, K>, String> {
     let e = |e: sph_core::SphError| e.to_string();
     let dx = 1.0 / nx as f64;
     let k = 2.0 * PI;
@@ -58,14 +68,41 @@ fn standing_wave<V: Vector, K: Kernel>(nx: usize, axis: usize, speed: f64) -> Re
             ParticleInit { x, v, m: RHO0 * dx.powi(V::DIM as i32), rho: RHO0, h: H_OVER_DX * dx, u: 0.0 }
         })
         .collect();
-    let moduli = ElasticModuli::new(BULK, SHEAR_MODULUS).map_err(e)?;
-    let eos = SolidEos::linear(RHO0, moduli).map_err(e)?;
-    let config = SolverConfig::<V> { domain: Domain::periodic_box(V::zero(), hi).map_err(e)?, ..Default::default() };
+    let eos = SolidEos::linear(RHO0, moduli()?).map_err(e)?;
+    let config =
+        SolverConfig::<V> { domain: Domain::periodic_box(V::zero(), hi).map_err(e)?, timestep, ..Default::default() };
     let material = Elastic::new(SHEAR_MODULUS, NoYield).map_err(e)?;
     let terms = (Continuity(SigmaTwo), StressDivergence);
     let particles = Particles::from_init(&init).map_err(e)?;
-    let mut solver =
-        Solver::<V, K, _, _, _, _>::with_material(particles, config, eos, terms, NoGhosts, material).map_err(e)?;
+    Solver::with_material(particles, config, eos, terms, NoGhosts, material).map_err(e)
+}
+
+/// The solid's moduli.
+pub fn moduli() -> Result<ElasticModuli, String> {
+    ElasticModuli::new(BULK, SHEAR_MODULUS).map_err(|e| e.to_string())
+}
+
+/// The elastic energy of the linear solid, `Σ m (P²/2K + S:S/4G)/ρ` (out-of-plane deviator
+/// included), plus the kinetic energy: conserved by the continuum.
+pub fn total_energy<V: Vector, K: Kernel>(s: &WaveSolver<V, K>) -> f64 {
+    let p = s.particles();
+    (0..p.n_fluid())
+        .map(|i| {
+            let st = &s.state()[i];
+            let zz = st.out_of_plane();
+            let ss = st.deviator.ddot(&st.deviator) + (3 - V::DIM) as f64 * zz * zz;
+            let elastic = (p.p[i] * p.p[i] / (2.0 * BULK) + ss / (4.0 * SHEAR_MODULUS)) / p.rho[i];
+            p.m[i] * (0.5 * p.v[i].dot(p.v[i]) + elastic)
+        })
+        .sum()
+}
+
+/// A standing wave of `nx` particles per wavelength with velocity along `axis`, in `V`'s
+/// dimension; frequency error against `speed · 2π`.
+fn standing_wave<V: Vector, K: Kernel>(nx: usize, axis: usize, speed: f64) -> Result<WaveRun, String> {
+    let e = |e: sph_core::SphError| e.to_string();
+    let k = 2.0 * PI;
+    let mut solver = wave_solver::<V, K>(nx, axis, TimeStepControl::default())?;
     // The mode's amplitude: the least-squares projection of v_axis on sin(kx).
     let amplitude = |p: &Particles<V>| {
         let (mut num, mut den) = (0.0, 0.0);
@@ -130,8 +167,7 @@ fn finish(series: Vec<Series>, notes: Vec<String>) -> Outcome {
 }
 
 fn run_longitudinal(ctx: &Ctx) -> Result<Outcome, String> {
-    let moduli = ElasticModuli::new(BULK, SHEAR_MODULUS).map_err(|e| e.to_string())?;
-    let cp = moduli.longitudinal_speed(RHO0);
+    let cp = moduli()?.longitudinal_speed(RHO0);
     let mut notes = Vec::new();
     let ns1: Vec<usize> = if ctx.full { vec![20, 40, 80, 160, 320] } else { vec![20, 40, 80, 160] };
     let ns2: Vec<usize> = if ctx.full { vec![16, 32, 64, 128] } else { vec![16, 32, 64] };
@@ -141,9 +177,8 @@ fn run_longitudinal(ctx: &Ctx) -> Result<Outcome, String> {
 }
 
 fn run_shear(ctx: &Ctx) -> Result<Outcome, String> {
-    let moduli = ElasticModuli::new(BULK, SHEAR_MODULUS).map_err(|e| e.to_string())?;
     let mut notes = Vec::new();
     let ns: Vec<usize> = if ctx.full { vec![16, 32, 64, 128] } else { vec![16, 32, 64] };
-    let s = series::<DVec2>("2D plane strain, c_s", &ns, 1, moduli.shear_speed(RHO0), &mut notes)?;
+    let s = series::<DVec2>("2D plane strain, c_s", &ns, 1, moduli()?.shear_speed(RHO0), &mut notes)?;
     Ok(finish(vec![s], notes))
 }

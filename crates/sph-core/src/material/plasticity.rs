@@ -116,7 +116,8 @@ impl FlowStress for JohnsonCook {
 #[inline]
 pub fn radial_return<Y: FlowStress>(flow: &Y, shear_modulus: f64, q_trial: f64, plastic_strain: f64) -> (f64, f64) {
     let sy0 = flow.flow_stress(plastic_strain);
-    if !(q_trial > sy0) {
+    // Inside the surface, or a NaN trial (the health check reports the NaN).
+    if q_trial.partial_cmp(&sy0) != Some(core::cmp::Ordering::Greater) {
         return (1.0, 0.0);
     }
     let three_g = 3.0 * shear_modulus;
