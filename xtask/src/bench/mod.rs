@@ -8,6 +8,7 @@ mod pareto;
 mod plot;
 pub mod profile;
 mod ring;
+mod solid;
 mod throughput;
 mod unused;
 
@@ -39,6 +40,7 @@ struct Report {
     unused_terms: Vec<unused::UnusedRow>,
     pareto: Vec<pareto::Problem>,
     ring_kernel: Option<ring::RingCost>,
+    solid_step: Vec<solid::SolidRow>,
 }
 
 impl Report {
@@ -47,6 +49,7 @@ impl Report {
             && self.unused_terms.is_empty()
             && self.pareto.is_empty()
             && self.ring_kernel.is_none()
+            && self.solid_step.is_empty()
     }
 }
 
@@ -76,9 +79,13 @@ pub fn run(quick: bool, only: Option<&str>, out: Option<PathBuf>) -> Result<bool
         eprintln!("ring kernel pair cost (1 thread):");
         report.ring_kernel = Some(ring::run(quick, reps.max(5))?);
     }
+    if wanted("solid-step") {
+        eprintln!("the solid step against the fluid step (1 thread):");
+        report.solid_step = solid::run(quick, reps)?;
+    }
     if report.is_empty() {
         return Err(format!(
-            "no benchmark case matches `{}` (cases: {}, unused-terms, {}, ring-kernel)",
+            "no benchmark case matches `{}` (cases: {}, unused-terms, {}, ring-kernel, solid-step)",
             only.unwrap_or_default(),
             throughput::cases(false).iter().map(|c| c.name).collect::<Vec<_>>().join(", "),
             pareto::CASES.join(", ")
@@ -199,6 +206,20 @@ fn markdown(r: &Report) -> String {
             s,
             "\nTargets: ≥ 3× DualSPHysics per thread in 2D, ≥ 2× in 3D (aim 4× and 3×). Our particle counts are fluid particles only; the peers' include their boundary particles.\n"
         );
+    }
+    if !r.solid_step.is_empty() {
+        let _ = writeln!(s, "## The solid step against the fluid step (periodic lattice, quintic h = Δ, 1 thread)\n");
+        let _ = writeln!(s, "| case | variant | N | ns/particle-step | × fluid |");
+        let _ = writeln!(s, "|---|---|---|---|---|");
+        for row in &r.solid_step {
+            let st = row.ns_per_particle_step;
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {:.0} ({:.0}–{:.0}) | {:.2} |",
+                row.case, row.variant, row.particles, st.median, st.min, st.max, row.ratio_to_fluid
+            );
+        }
+        let _ = writeln!(s);
     }
     if !r.unused_terms.is_empty() {
         let _ = writeln!(s, "## Cost of what a scene does not use (2D dam break, 1 thread)\n");
