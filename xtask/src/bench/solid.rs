@@ -70,7 +70,8 @@ fn fluid_particles<V: Vector>(nx: usize) -> Result<(Particles<V>, SolverConfig<V
 
 fn variants<V: Vector>(nx: usize) -> Result<Vec<(&'static str, Step)>, String> {
     let e = |e: sph_core::SphError| e.to_string();
-    let solid = crate::studies::solids_elastic_wave::wave_solver::<V, QuinticSpline>(nx, 0, TimeStepControl::default())?;
+    let solid =
+        crate::studies::solids_elastic_wave::wave_solver::<V, QuinticSpline>(nx, 0, TimeStepControl::default())?;
     let eos = LinearEos::new(1.0, 1.0, 0.0).map_err(e)?;
     let (p, c) = fluid_particles::<V>(nx)?;
     let fluid = Solver::<V, QuinticSpline, _, _, NoGhosts, _>::with_material(

@@ -49,7 +49,7 @@ impl Real for Avx2 {
     }
     #[inline(always)]
     fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
-        Self::from_array(core::array::from_fn(f))
+        Self::from_array(super::lanes_from_fn(f))
     }
     #[inline(always)]
     fn lane(self, l: usize) -> f64 {

@@ -24,6 +24,15 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 /// Explained in [docs: benchmarks.md, The hot path](sph-docs:benchmarks.html#the-hot-path).
 pub const LANES: usize = 4;
 
+/// `[f(0), f(1), f(2), f(3)]`, in that order: what `core::array::from_fn` gives, written out
+/// because that function is not always inlined into the SIMD copies of a pass (where it is
+/// not, every lane gather becomes a call through its `try_trait::Wrapped` adaptor: 22% of the
+/// 3D stress pass, `cargo xtask bench --only solid-step`).
+#[inline(always)]
+pub(crate) fn lanes_from_fn(mut f: impl FnMut(usize) -> f64) -> [f64; LANES] {
+    [f(0), f(1), f(2), f(3)]
+}
+
 /// One value per lane of a chunk.
 ///
 /// Explained in [docs: benchmarks.md, The hot path](sph-docs:benchmarks.html#the-hot-path).
@@ -294,7 +303,7 @@ impl Real for Portable {
     }
     #[inline(always)]
     fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
-        Portable(core::array::from_fn(f))
+        Portable(lanes_from_fn(f))
     }
     #[inline(always)]
     fn lane(self, l: usize) -> f64 {

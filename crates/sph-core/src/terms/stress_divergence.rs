@@ -57,7 +57,15 @@ fn stress_pair<V: Vector, S: Real>(p: &Pairs<'_, V, S>) -> [S; 3] {
     let ri = f.rho[p.i];
     let (wi, wj) = (S::splat(1.0 / (ri * ri)), S::splat(1.0) / (p.rho_j * p.rho_j));
     let si = &f.stress[p.i];
-    // s = σ_i/ρ_i² + σ_j/ρ_j², entry by entry; no mask: ∇W = 0 on the invalid lanes.
-    let s = |r: usize, c: usize| S::splat(si.get(r, c)) * wi + gather_entry::<V, S>(f.stress, &p.j, r, c) * wj;
-    mul_vec::<V, S>(s, &p.grad)
+    // s = σ_i/ρ_i² + σ_j/ρ_j², entry by entry; no mask: ∇W = 0 on the invalid lanes. The
+    // entries go to an array first: arithmetic inside a closure is compiled without the AVX2
+    // copy's target features, and its lane products then stay out-of-line calls (measured:
+    // the 2D stress pass 6× slower than the pressure pass, `cargo xtask bench --only solid-step`).
+    let mut s = [[S::splat(0.0); 3]; 3];
+    for (r, row) in s.iter_mut().enumerate().take(V::DIM) {
+        for (c, e) in row.iter_mut().enumerate().take(V::DIM) {
+            *e = S::splat(si.get(r, c)) * wi + gather_entry::<V, S>(f.stress, &p.j, r, c) * wj;
+        }
+    }
+    mul_vec::<V, S>(|r, c| s[r][c], &p.grad)
 }
