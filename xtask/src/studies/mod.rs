@@ -14,6 +14,7 @@ pub(crate) mod lattice_field;
 pub mod sod;
 pub mod solids_elastic_wave;
 mod solids_plastic_return;
+mod solids_tensile_instability;
 pub mod taylor_green;
 mod walls_accelerating;
 mod walls_channel;
@@ -49,5 +50,6 @@ pub fn all() -> Vec<Study> {
         solids_plastic_return::STUDY,
         solids_elastic_wave::LONGITUDINAL,
         solids_elastic_wave::SHEAR,
+        solids_tensile_instability::STUDY,
     ]
 }

@@ -80,13 +80,18 @@ where
             step_phases::equation_of_state(self.eos, fields.0, fields.1, &mut self.scratch.inv_rho);
         }
 
-        let needs = Needs { density_gradient: T::NEEDS_DENSITY_GRADIENT, material: T::NEEDS_STRESS || Self::HAS_STATE };
+        let needs = Needs {
+            density_gradient: T::NEEDS_DENSITY_GRADIENT,
+            material: T::NEEDS_STRESS || Self::HAS_STATE,
+            artificial_stress: T::NEEDS_ARTIFICIAL_STRESS.then(|| self.terms.artificial_stress_epsilon()),
+        };
         if needs.density_gradient || needs.material {
             let s = &mut self.scratch;
             let out = PrePassOut {
                 sums: &mut s.sums,
                 grad_rho: &mut s.grad_rho,
                 stress: &mut s.stress,
+                artificial_stress: &mut s.artificial_stress,
                 state_rates: &mut self.state_rates,
             };
             let material = (&self.material, &self.state[..]);
@@ -110,6 +115,7 @@ where
             inv_rho: &self.scratch.inv_rho,
             grad_rho: &self.scratch.grad_rho,
             stress: &self.scratch.stress,
+            artificial_stress: &self.scratch.artificial_stress,
             kind: &p.kind,
         };
         let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };

@@ -46,6 +46,7 @@ struct Scratch<V: Vector, S> {
     state0: Vec<S>,
     grad_rho: Vec<V>,
     stress: Vec<V::Matrix>,
+    artificial_stress: Vec<V::Matrix>,
     /// The neighbour sums of shifting and of the renormalised pre-passes.
     sums: SumsScratch<V>,
     perm: Vec<u32>,
@@ -67,6 +68,7 @@ impl<V: Vector, S> Default for Scratch<V, S> {
             state0: Vec::new(),
             grad_rho: Vec::new(),
             stress: Vec::new(),
+            artificial_stress: Vec::new(),
             sums: SumsScratch::default(),
             perm: Vec::new(),
             permute: PermuteScratch::default(),

@@ -8,6 +8,7 @@ use crate::material::{Material, ParticleAt};
 use crate::neighbour::CellGrid;
 use crate::neighbour_sums::{SumsScratch, Wanted, neighbour_sums};
 use crate::particles::Particles;
+use crate::terms::artificial_stress_tensor;
 use crate::vector::{Matrix, Vector};
 
 /// What the scene reads before the pair pass.
@@ -17,6 +18,8 @@ pub(super) struct Needs {
     pub(super) density_gradient: bool,
     /// The material's stage runs: a term reads the stress, or the material has state.
     pub(super) material: bool,
+    /// A term reads the artificial stress, with this ε (then `material` is true too).
+    pub(super) artificial_stress: Option<f64>,
 }
 
 /// The buffers the pre-pass fills (caller-owned, reused every step).
@@ -25,6 +28,7 @@ pub(super) struct PrePassOut<'a, V: Vector, S> {
     pub(super) sums: &'a mut SumsScratch<V>,
     pub(super) grad_rho: &'a mut Vec<V>,
     pub(super) stress: &'a mut Vec<V::Matrix>,
+    pub(super) artificial_stress: &'a mut Vec<V::Matrix>,
     pub(super) state_rates: &'a mut Vec<S>,
 }
 
@@ -59,6 +63,9 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
         out.stress.resize(n_all, V::Matrix::zero());
         out.state_rates.resize(nf, M::State::default());
     }
+    if needs.artificial_stress.is_some() {
+        out.artificial_stress.resize(n_all, V::Matrix::zero());
+    }
     let no_state = M::State::default();
     for k in 0..n_all {
         // B_i = M_i⁻¹ once a particle, for whichever of the two reads it.
@@ -87,6 +94,9 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
                 state: state.get(k).unwrap_or(&no_state),
             };
             let (sigma, rate) = material.evaluate(&at);
+            if let Some(eps) = needs.artificial_stress {
+                out.artificial_stress[k] = artificial_stress_tensor::<V>(&sigma, p.rho[k], eps);
+            }
             out.stress[k] = sigma;
             if let Some(r) = out.state_rates.get_mut(k) {
                 *r = rate;

@@ -16,6 +16,7 @@
 
 mod continuity;
 mod delta_sph;
+mod gray2001_artificial_stress;
 mod momentum;
 mod monaghan1992_viscosity;
 mod morris1997_viscosity;
@@ -24,6 +25,7 @@ mod stress_divergence;
 
 pub use continuity::Continuity;
 pub use delta_sph::{AntuonoDiffusion, FourtakasDiffusion, MolteniColagrossiDiffusion, TaitRoot};
+pub use gray2001_artificial_stress::{ArtificialStress, artificial_stress_tensor, symmetric_eigen};
 pub use momentum::{Pressure, Sigma, SigmaForm, SigmaOne, SigmaTwo};
 pub use monaghan1992_viscosity::MonaghanViscosity;
 pub use morris1997_viscosity::MorrisViscosity;
@@ -45,6 +47,9 @@ pub trait PairTerm<V: Vector>: Copy + Send + Sync + core::fmt::Debug {
     const NEEDS_DENSITY_GRADIENT: bool = false;
     /// True when the term reads [`Fields::stress`] (the scene's material then provides it).
     const NEEDS_STRESS: bool = false;
+    /// True when the term reads [`Fields::artificial_stress`] (the solver then computes it
+    /// from the material's stress with [`PairTerm::artificial_stress_epsilon`]).
+    const NEEDS_ARTIFICIAL_STRESS: bool = false;
     /// True when the term integrates density (a continuity equation); with none, the solver
     /// uses summation density.
     const INTEGRATES_DENSITY: bool = false;
@@ -77,6 +82,10 @@ pub trait PairTerm<V: Vector>: Copy + Send + Sync + core::fmt::Debug {
     fn artificial_viscosity(&self) -> (f64, f64) {
         (0.0, 0.0)
     }
+    /// The ε of the Gray–Monaghan–Swift artificial stress the term reads (0 for none).
+    fn artificial_stress_epsilon(&self) -> f64 {
+        0.0
+    }
 }
 
 impl<V: Vector> PairTerm<V> for () {
@@ -93,6 +102,7 @@ macro_rules! tuple_terms {
             const NEEDS_DENSITY_GRADIENT: bool = false $(|| $t::NEEDS_DENSITY_GRADIENT)+;
             const NEEDS_STRESS: bool = false $(|| $t::NEEDS_STRESS)+;
             const INTEGRATES_DENSITY: bool = false $(|| $t::INTEGRATES_DENSITY)+;
+            const NEEDS_ARTIFICIAL_STRESS: bool = false $(|| $t::NEEDS_ARTIFICIAL_STRESS)+;
             const TWO_SIDED: bool = true $(&& $t::TWO_SIDED)+;
             #[inline(always)]
             fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
@@ -109,6 +119,9 @@ macro_rules! tuple_terms {
                 let mut ab = (0.0f64, 0.0f64);
                 $(let t = self.$n.artificial_viscosity(); ab = (ab.0.max(t.0), ab.1.max(t.1));)+
                 ab
+            }
+            fn artificial_stress_epsilon(&self) -> f64 {
+                0.0f64 $(.max(self.$n.artificial_stress_epsilon()))+
             }
         }
     };

@@ -48,6 +48,9 @@ pub struct Fields<'a, V: Vector> {
     pub grad_rho: &'a [V],
     /// Stress tensors (empty unless a term asks for them), from the scene's material.
     pub stress: &'a [V::Matrix],
+    /// The Gray–Monaghan–Swift artificial stress of every particle (empty unless a term asks,
+    /// [`super::PairTerm::NEEDS_ARTIFICIAL_STRESS`]).
+    pub artificial_stress: &'a [V::Matrix],
     /// Particle kinds (fluid or ghost), for terms that treat boundary pairs differently.
     pub kind: &'a [ParticleKind],
 }
