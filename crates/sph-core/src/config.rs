@@ -167,6 +167,10 @@ pub(crate) fn validate<V: Vector>(particles: &mut Particles<V>, config: &SolverC
             crate::error::finite("body force", g.get(a))?;
         }
     }
+    if particles.n_clamped() > 0 && config.shifting.is_some() {
+        let reason = "particle shifting would move clamped particles: a scene with clamped particles runs without it";
+        return Err(SphError::InvalidParameter { name: "shifting", value: particles.n_clamped() as f64, reason });
+    }
     for k in 0..particles.n_fluid() {
         particles.x[k] = config.domain.wrap(particles.x[k]);
     }

@@ -18,6 +18,10 @@ pub enum ParticleKind {
     Fluid = 0,
     /// Ghost or boundary particle: a neighbour in every sum, never integrated.
     Ghost = 1,
+    /// A fluid-range particle held in place (the clamped root of a cantilever): in every sum
+    /// and integrated like a fluid particle (density, energy, a material's state), but its
+    /// acceleration is zero and its velocity stays zero ([`Particles::clamp`]).
+    Clamped = 2,
 }
 
 /// The initial state of one particle.
@@ -69,6 +73,7 @@ pub struct Particles<V: Vector> {
     /// (see [`Particles::push_ghost_with_viscous_velocity`]).
     v_viscous: Vec<V>,
     n_fluid: usize,
+    n_clamped: usize,
 }
 
 impl<V: Vector> Particles<V> {
@@ -122,6 +127,26 @@ impl<V: Vector> Particles<V> {
     #[inline]
     pub fn n_fluid(&self) -> usize {
         self.n_fluid
+    }
+    /// Holds in place every fluid particle for which `select(index, position)` is true: it
+    /// becomes [`ParticleKind::Clamped`] with zero velocity. Returns how many are clamped
+    /// now. Clamped particles keep their kind through re-sorts and checkpoints.
+    ///
+    /// Explained in [docs: solids.md §7](sph-docs:solids.html#7-clamped-particles).
+    pub fn clamp(&mut self, mut select: impl FnMut(usize, &V) -> bool) -> usize {
+        for k in 0..self.n_fluid {
+            if self.kind[k] == ParticleKind::Fluid && select(k, &self.x[k]) {
+                self.kind[k] = ParticleKind::Clamped;
+                self.v[k] = V::zero();
+                self.n_clamped += 1;
+            }
+        }
+        self.n_clamped
+    }
+    /// Number of clamped particles (a part of the fluid range).
+    #[inline]
+    pub fn n_clamped(&self) -> usize {
+        self.n_clamped
     }
     /// Removes every ghost, keeping the fluid (capacity is kept: no allocation when warm).
     pub fn clear_ghosts(&mut self) {

@@ -13,6 +13,7 @@ mod kernel_moments;
 pub(crate) mod lattice_field;
 pub mod sod;
 pub mod solids_elastic_wave;
+mod solids_oscillating_plate;
 mod solids_plastic_return;
 mod solids_tensile_instability;
 pub mod taylor_green;
@@ -51,5 +52,6 @@ pub fn all() -> Vec<Study> {
         solids_elastic_wave::LONGITUDINAL,
         solids_elastic_wave::SHEAR,
         solids_tensile_instability::STUDY,
+        solids_oscillating_plate::STUDY,
     ]
 }

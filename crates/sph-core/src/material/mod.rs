@@ -78,8 +78,9 @@ pub struct ParticleAt<'a, V: Vector, S> {
     pub c: f64,
     /// Specific internal energy.
     pub u: f64,
-    /// The renormalised velocity gradient `(∇v)_ab = ∂v_a/∂x_b` of the viscous velocities
-    /// (docs `gradients.md` §5), when the material asks for it
+    /// The velocity gradient `(∇v)_ab = ∂v_a/∂x_b` of the viscous velocities, renormalised
+    /// (docs `gradients.md` §5) or plain ([`Material::RENORMALISED_VELOCITY_GRADIENT`]),
+    /// when the material asks for it
     /// ([`Material::NEEDS_VELOCITY_GRADIENT`]); zero otherwise.
     pub velocity_gradient: V::Matrix,
     /// The renormalised density gradient (docs `gradients.md` §5), when the material asks for
@@ -103,6 +104,11 @@ pub trait Material<V: Vector>: Copy + Send + Sync + core::fmt::Debug + 'static {
     const NEEDS_VELOCITY_GRADIENT: bool = false;
     /// True when [`Material::evaluate`] reads [`ParticleAt::density_gradient`].
     const NEEDS_DENSITY_GRADIENT: bool = false;
+    /// Whether the velocity gradient it reads is renormalised (`B Σ_j V_j v_ji ⊗ ∇W`, exact
+    /// for linear fields up to free surfaces; the default) or plain (`Σ_j V_j v_ji ⊗ ∇W`,
+    /// the discrete adjoint of the stress divergence, so that the stress's work and the
+    /// kinetic energy balance pair by pair: what a solid needs, docs `solids.md` §3).
+    const RENORMALISED_VELOCITY_GRADIENT: bool = true;
     /// The Cauchy stress `σ` of the particle (tension positive, what `Fields::stress` holds)
     /// and the rate of its state `dS/dt` (read for fluid particles only).
     fn evaluate(&self, at: &ParticleAt<'_, V, Self::State>) -> (V::Matrix, Self::State);

@@ -132,6 +132,10 @@ impl<Y: FlowStress> ElasticPlastic<Y> {
 impl<V: Vector, Y: FlowStress> Material<V> for ElasticPlastic<Y> {
     type State = SolidState<V>;
     const NEEDS_VELOCITY_GRADIENT: bool = true;
+    // The plain gradient: with `StressDivergence` the stress's power and the kinetic energy
+    // balance pair by pair (the renormalised one breaks the balance at free surfaces, and a
+    // cantilever's energy grows until it tears: docs solids.md §3).
+    const RENORMALISED_VELOCITY_GRADIENT: bool = false;
 
     #[inline]
     fn evaluate(&self, at: &ParticleAt<'_, V, SolidState<V>>) -> (V::Matrix, SolidState<V>) {

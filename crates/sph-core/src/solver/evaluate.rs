@@ -12,6 +12,7 @@ use crate::error::{Result, SphError};
 use crate::gather::Neighbourhood;
 use crate::kernel::PairKernel;
 use crate::material::{Material, State};
+use crate::particles::ParticleKind;
 use crate::step_phases::{self, Lengths};
 use crate::terms::{Fields, PairTerm, Rate};
 use crate::vector::Vector;
@@ -126,6 +127,14 @@ where
         // the kernel and the terms allow it too).
         let scratch = (self.config.pair_pass == PairPass::Auto).then_some(&mut self.scratch.once);
         pair_pass::<V, K, T>(&nb, &fields, self.terms, g, (scratch, uniform_h, simd), &mut self.rates);
+        if self.particles.n_clamped() > 0 {
+            // Held in place: no acceleration (their velocity is and stays zero).
+            for (r, kind) in self.rates.iter_mut().zip(&self.particles.kind) {
+                if *kind == ParticleKind::Clamped {
+                    r.dv = V::zero();
+                }
+            }
+        }
         self.rates_valid = true;
         self.times.pairs += lap(&mut clock);
         self.times.evaluations += 1;

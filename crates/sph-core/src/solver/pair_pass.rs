@@ -163,7 +163,7 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
 pub fn total_force<V: Vector>(particles: &Particles<V>, rates: &[Rate<V>]) -> V {
     let mut s = V::zero();
     for k in 0..particles.n_fluid() {
-        debug_assert_eq!(particles.kind[k], ParticleKind::Fluid);
+        debug_assert_ne!(particles.kind[k], ParticleKind::Ghost);
         s += rates[k].dv * particles.m[k];
     }
     s

@@ -80,7 +80,8 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
         }
         if needs.material {
             let velocity_gradient = match (velocity, sums, &b) {
-                (true, Some(s), Some(b)) => s.velocity_gradient(b),
+                (true, Some(s), Some(b)) if M::RENORMALISED_VELOCITY_GRADIENT => s.velocity_gradient(b),
+                (true, Some(s), Some(_)) => s.grad_v,
                 _ => V::Matrix::zero(),
             };
             let at = ParticleAt {
