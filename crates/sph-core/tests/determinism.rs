@@ -139,3 +139,44 @@ fn every_optional_pass_is_thread_count_independent() {
 fn repeated_runs_are_identical() {
     assert!(run_basic(2, 50, 5) == run_basic(2, 50, 5));
 }
+
+#[test]
+fn a_plastic_solid_with_artificial_stress_is_thread_count_independent() {
+    use sph_core::material::{ElasticPlastic, LinearHardening, State};
+    use sph_core::terms::ArtificialStress;
+    let run = |threads: usize| -> Vec<u64> {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let config = SolverConfig { domain: periodic_unit_square(), resort_interval: 4, ..SolverConfig::default() };
+            let terms = (
+                Continuity(SigmaTwo),
+                StressDivergence,
+                ArtificialStress::<WendlandC2>::new(0.3, 4, 1.0 / 1.3, 2).unwrap(),
+            );
+            let eos = Tait::new(1000.0, 10.0, 7.0, 0.0).unwrap();
+            // A yield stress the Taylor–Green shear exceeds within the run.
+            let solid = ElasticPlastic::new(2.0e4, LinearHardening::new(50.0, 1.0e3).unwrap()).unwrap();
+            let mut s = Solver::<DVec2, WendlandC2, _, _, _, _>::with_material(
+                taylor_green(50, 9),
+                config,
+                eos,
+                terms,
+                NoGhosts,
+                solid,
+            )
+            .unwrap();
+            for _ in 0..12 {
+                s.step(None).unwrap();
+            }
+            let mut out = snapshot(&s);
+            for st in s.state() {
+                out.extend((0..4).map(|k| State::<DVec2>::component(st, k).to_bits()));
+            }
+            assert!(s.state().iter().any(|st| st.plastic_strain > 0.0), "the run yields");
+            out
+        })
+    };
+    let one = run(1);
+    let two = run(2);
+    assert!(one == two, "plastic solid: state differs between 1 and 2 threads");
+}

@@ -10,6 +10,10 @@ use crate::neighbour_sums::{SumsScratch, Wanted, neighbour_sums};
 use crate::particles::Particles;
 use crate::terms::artificial_stress_tensor;
 use crate::vector::{Matrix, Vector};
+use rayon::prelude::*;
+
+/// Particles per rayon job of the material stage.
+const STAGE_CHUNK: usize = 512;
 
 /// What the scene reads before the pair pass.
 #[derive(Clone, Copy, Debug)]
@@ -56,52 +60,75 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
             Wanted { concentration: None, matrix: true, velocity: velocity.then(|| p.viscous_velocities()), density };
         neighbour_sums::<V, K>(grid, p, n_all, wanted, (uniform_h, simd), out.sums);
     }
-    if needs.density_gradient {
-        out.grad_rho.clear();
-    }
-    if needs.material {
-        out.stress.resize(n_all, V::Matrix::zero());
-        out.state_rates.resize(nf, M::State::default());
-    }
-    if needs.artificial_stress.is_some() {
-        out.artificial_stress.resize(n_all, V::Matrix::zero());
-    }
-    let no_state = M::State::default();
-    for k in 0..n_all {
-        // B_i = M_i⁻¹ once a particle, for whichever of the two reads it.
-        let sums = out.sums.sums.get(k).filter(|_| summed);
-        let b = sums.map(|s| s.renormalisation());
-        let grad_rho = match (density, sums, &b) {
+    // B_i = M_i⁻¹ once a particle for whichever of the two reads it; every particle's values
+    // are its own (no sums across particles here), so the passes run in parallel chunks with
+    // the same bits on any thread count.
+    let sums = &out.sums.sums;
+    let at_k = |k: usize| {
+        let s = sums.get(k).filter(|_| summed);
+        let b = s.map(|s| s.renormalisation());
+        let grad_rho = match (density, s, &b) {
             (true, Some(s), Some(b)) => s.density_gradient(b),
             _ => V::zero(),
         };
-        if needs.density_gradient {
-            out.grad_rho.push(grad_rho);
-        }
-        if needs.material {
-            let velocity_gradient = match (velocity, sums, &b) {
-                (true, Some(s), Some(b)) if M::RENORMALISED_VELOCITY_GRADIENT => s.velocity_gradient(b),
-                (true, Some(s), Some(_)) => s.grad_v,
-                _ => V::Matrix::zero(),
-            };
-            let at = ParticleAt {
-                rho: p.rho[k],
-                p: p.p[k],
-                c: p.c[k],
-                u: p.u[k],
-                velocity_gradient,
-                density_gradient: if M::NEEDS_DENSITY_GRADIENT { grad_rho } else { V::zero() },
-                renormalisation: b.unwrap_or_else(V::Matrix::identity),
-                state: state.get(k).unwrap_or(&no_state),
-            };
-            let (sigma, rate) = material.evaluate(&at);
-            if let Some(eps) = needs.artificial_stress {
-                out.artificial_stress[k] = artificial_stress_tensor::<V>(&sigma, p.rho[k], eps);
+        (s, b, grad_rho)
+    };
+    if needs.density_gradient {
+        out.grad_rho.clear();
+        out.grad_rho.resize(n_all, V::zero());
+        out.grad_rho.par_chunks_mut(STAGE_CHUNK).enumerate().for_each(|(c, g)| {
+            for (l, o) in g.iter_mut().enumerate() {
+                *o = at_k(c * STAGE_CHUNK + l).2;
             }
-            out.stress[k] = sigma;
-            if let Some(r) = out.state_rates.get_mut(k) {
-                *r = rate;
+        });
+    }
+    if !needs.material {
+        return;
+    }
+    out.stress.resize(n_all, V::Matrix::zero());
+    out.state_rates.resize(nf, M::State::default());
+    let no_state = M::State::default();
+    let evaluate = |k: usize| {
+        let (s, b, grad_rho) = at_k(k);
+        let velocity_gradient = match (velocity, s, &b) {
+            (true, Some(s), Some(b)) if M::RENORMALISED_VELOCITY_GRADIENT => s.velocity_gradient(b),
+            (true, Some(s), Some(_)) => s.grad_v,
+            _ => V::Matrix::zero(),
+        };
+        let at = ParticleAt {
+            rho: p.rho[k],
+            p: p.p[k],
+            c: p.c[k],
+            u: p.u[k],
+            velocity_gradient,
+            density_gradient: if M::NEEDS_DENSITY_GRADIENT { grad_rho } else { V::zero() },
+            renormalisation: b.unwrap_or_else(V::Matrix::identity),
+            state: state.get(k).unwrap_or(&no_state),
+        };
+        material.evaluate(&at)
+    };
+    // The fluid (stress and state rate), then the ghosts (stress only).
+    let (fluid, ghosts) = out.stress.split_at_mut(nf);
+    fluid.par_chunks_mut(STAGE_CHUNK).zip(out.state_rates.par_chunks_mut(STAGE_CHUNK)).enumerate().for_each(
+        |(c, (sigma, rate))| {
+            for (l, (s, r)) in sigma.iter_mut().zip(rate.iter_mut()).enumerate() {
+                (*s, *r) = evaluate(c * STAGE_CHUNK + l);
             }
+        },
+    );
+    ghosts.par_chunks_mut(STAGE_CHUNK).enumerate().for_each(|(c, sigma)| {
+        for (l, s) in sigma.iter_mut().enumerate() {
+            *s = evaluate(nf + c * STAGE_CHUNK + l).0;
         }
+    });
+    if let Some(eps) = needs.artificial_stress {
+        out.artificial_stress.resize(n_all, V::Matrix::zero());
+        let stress = &out.stress[..];
+        out.artificial_stress.par_chunks_mut(STAGE_CHUNK).enumerate().for_each(|(c, r)| {
+            for (l, o) in r.iter_mut().enumerate() {
+                let k = c * STAGE_CHUNK + l;
+                *o = artificial_stress_tensor::<V>(&stress[k], p.rho[k], eps);
+            }
+        });
     }
 }
