@@ -6,21 +6,24 @@ use glam::DVec2;
 use sph_core::eos::{ElasticModuli, SolidEos};
 use sph_core::kernel::CubicSpline;
 use sph_core::material::{Elastic, NoYield};
-use sph_core::terms::{ArtificialStress, Continuity, PairTerm, SigmaTwo, StressDivergence};
+use sph_core::terms::{ArtificialStress, Continuity, MonaghanViscosity, PairTerm, SigmaTwo, StressDivergence};
 use sph_core::{Domain, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, lattice};
 
 pub const STUDY: Study = Study {
     id: "solids/tensile-instability",
-    description: "The tensile instability (Swegle et al. 1995) and the artificial stress of Gray, Monaghan & Swift (2001): a periodic 2D elastic solid (K = 0.5, G = 0.375, c_p = 1) at uniform tension σ = 0.01 (ρ = 0.98 ρ0), its lattice perturbed by 1% of Δ, cubic spline h = 1.5Δ, continuity + stress divergence, run for 20 wave transits of the box, nx = 16, 24, 32. Asserted: without the artificial stress the perturbation grows and the particles clump (smallest pair distance below 0.5Δ; in compression or unstressed the lattice holds). Reported: the same with the artificial stress (ε = 0.3, n = 4), which slows the clumping here but does not stop it (an open finding, docs solids.md §8).",
+    description: "The tensile instability (Swegle et al. 1995) and the artificial stress of Gray, Monaghan & Swift (2001): a periodic 2D elastic solid (K = 0.5, G = 0.375, c_p = 1) at uniform tension σ = 0.01 (ρ = 0.98 ρ0), its lattice perturbed by 1% of Δ, cubic spline h = 1.2Δ, continuity + stress divergence + Monaghan viscosity α = 0.3, run for 20 wave transits of the box, nx = 16, 24, 32. Without the artificial stress the particles pair up (asserted: smallest pair distance ≤ 0.8Δ); with it (ε = 0.3, n = 4) the lattice holds (asserted: ≥ 0.85Δ).",
     full_only: false,
     run,
 };
 
 const BULK: f64 = 0.5;
 const SHEAR: f64 = 0.375;
-/// h/Δ = 1.5: the neighbours at q = 0.67 and 0.94, around and beyond the cubic spline's
-/// inflection point (q = 2/3).
-const H_OVER_DX: f64 = 1.5;
+/// h/Δ = 1.2: the neighbours at q = 0.83 and 1.18, beyond the cubic spline's inflection
+/// point (q = 2/3).
+const H_OVER_DX: f64 = 1.2;
+/// Monaghan's α (β = 0), as Gray et al. run their solids: without any dissipation the
+/// lattice's noise grows with or without the artificial stress (docs solids.md §8).
+const ALPHA: f64 = 0.3;
 /// Gray et al.'s ε and n.
 const EPSILON: f64 = 0.3;
 const EXPONENT: usize = 4;
@@ -88,8 +91,9 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     let mut notes = Vec::new();
     let mut checks = Vec::new();
     for &nx in &ns {
-        let (d0, v0, e0) = run_case(nx, (Continuity(SigmaTwo), StressDivergence))?;
-        let (d1, v1, e1) = run_case(nx, (Continuity(SigmaTwo), StressDivergence, stress))?;
+        let av = MonaghanViscosity::<false>::new(ALPHA, 0.0).map_err(|e| e.to_string())?;
+        let (d0, v0, e0) = run_case(nx, (Continuity(SigmaTwo), StressDivergence, av))?;
+        let (d1, v1, e1) = run_case(nx, (Continuity(SigmaTwo), StressDivergence, av, stress))?;
         let stopped = |e: &Option<String>| e.as_ref().map(|e| format!(" (stopped: {e})")).unwrap_or_default();
         notes.push(format!(
             "nx = {nx}: without the artificial stress smallest distance {d0:.3}Δ, final max speed {v0:.2e} c_p{}; with it {d1:.3}Δ, {v1:.2e} c_p{}",
@@ -99,10 +103,13 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
         checks.push(Check::at_most(
             format!("nx = {nx}, no artificial stress: the lattice clumps (smallest distance / Δ)"),
             d0,
-            0.5,
+            0.8,
         ));
-        // Reported, not asserted: in this test the term slows the clumping but does not stop it
-        // (solids.md §8).
+        checks.push(Check::at_least(
+            format!("nx = {nx}, artificial stress: the lattice holds (smallest distance / Δ)"),
+            d1,
+            0.85,
+        ));
         without.push(d0.max(1e-300));
         with.push(d1);
     }
