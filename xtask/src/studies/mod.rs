@@ -16,6 +16,7 @@ pub mod solids_elastic_wave;
 mod solids_oscillating_plate;
 mod solids_plastic_return;
 mod solids_tensile_instability;
+mod solids_wall_rebound;
 pub mod taylor_green;
 mod walls_accelerating;
 mod walls_channel;
@@ -53,5 +54,6 @@ pub fn all() -> Vec<Study> {
         solids_elastic_wave::SHEAR,
         solids_tensile_instability::STUDY,
         solids_oscillating_plate::STUDY,
+        solids_wall_rebound::STUDY,
     ]
 }
