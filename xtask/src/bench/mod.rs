@@ -80,7 +80,7 @@ pub fn run(quick: bool, only: Option<&str>, out: Option<PathBuf>) -> Result<bool
         report.ring_kernel = Some(ring::run(quick, reps.max(5))?);
     }
     if wanted("solid-step") {
-        eprintln!("the solid step against the fluid step (1 thread):");
+        eprintln!("the solid step against the fluid step (1 and 2 threads):");
         report.solid_step = solid::run(quick, reps)?;
     }
     if report.is_empty() {
@@ -208,15 +208,15 @@ fn markdown(r: &Report) -> String {
         );
     }
     if !r.solid_step.is_empty() {
-        let _ = writeln!(s, "## The solid step against the fluid step (periodic lattice, quintic h = Δ, 1 thread)\n");
-        let _ = writeln!(s, "| case | variant | N | ns/particle-step | × fluid |");
-        let _ = writeln!(s, "|---|---|---|---|---|");
+        let _ = writeln!(s, "## The solid step against the fluid step (periodic lattice, quintic h = Δ)\n");
+        let _ = writeln!(s, "| case | threads | variant | N | ns/particle-step | × fluid |");
+        let _ = writeln!(s, "|---|---|---|---|---|---|");
         for row in &r.solid_step {
             let st = row.ns_per_particle_step;
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {:.0} ({:.0}–{:.0}) | {:.2} |",
-                row.case, row.variant, row.particles, st.median, st.min, st.max, row.ratio_to_fluid
+                "| {} | {} | {} | {} | {:.0} ({:.0}–{:.0}) | {:.2} |",
+                row.case, row.threads, row.variant, row.particles, st.median, st.min, st.max, row.ratio_to_fluid
             );
         }
         let _ = writeln!(s);

@@ -22,9 +22,11 @@ pub struct SolidRow {
     pub variant: String,
     /// Fluid particles.
     pub particles: usize,
-    /// Nanoseconds per particle-step (median, min, max over repetitions), one thread.
+    /// Threads.
+    pub threads: usize,
+    /// Nanoseconds per particle-step (median, min, max over repetitions).
     pub ns_per_particle_step: Stats,
-    /// Median over the fluid step's median.
+    /// Median over the fluid step's median on as many threads.
     pub ratio_to_fluid: f64,
 }
 
@@ -100,36 +102,43 @@ fn variants<V: Vector>(nx: usize) -> Result<Vec<(&'static str, Step)>, String> {
     ])
 }
 
-/// Times every variant in 2D and 3D on one thread, the variants alternating repetition by
-/// repetition (the machines are noisy).
+/// Times every variant in 2D and 3D on one and two threads, the variants alternating
+/// repetition by repetition (the machines are noisy).
 pub fn run(quick: bool, reps: usize) -> Result<Vec<SolidRow>, String> {
-    let pool = pool(1)?;
     let (n2, n3, steps) = if quick { (64, 16, 20) } else { (128, 24, 40) };
     let mut rows = Vec::new();
-    for (case, mut vs, particles) in [
-        (format!("2D, {n2}²"), pool.install(|| variants::<glam::DVec2>(n2))?, n2 * n2),
-        (format!("3D, {n3}³"), pool.install(|| variants::<glam::DVec3>(n3))?, n3 * n3 * n3),
-    ] {
-        let mut times = vec![Vec::new(); vs.len()];
-        for rep in 0..=reps {
-            for (k, (_, v)) in vs.iter_mut().enumerate() {
-                let t = pool.install(|| v(steps))?;
-                if rep > 0 {
-                    times[k].push(t); // the first repetition warms up
+    for threads in [1, 2] {
+        let pool = pool(threads)?;
+        for (case, mut vs, particles) in [
+            (format!("2D, {n2}²"), variants::<glam::DVec2>(n2)?, n2 * n2),
+            (format!("3D, {n3}³"), variants::<glam::DVec3>(n3)?, n3 * n3 * n3),
+        ] {
+            let mut times = vec![Vec::new(); vs.len()];
+            for rep in 0..=reps {
+                for (k, (_, v)) in vs.iter_mut().enumerate() {
+                    let t = pool.install(|| v(steps))?;
+                    if rep > 0 {
+                        times[k].push(t); // the first repetition warms up
+                    }
                 }
             }
-        }
-        let fluid = Stats::of(&times[0]).median;
-        for ((name, _), t) in vs.iter().zip(&times) {
-            let st = Stats::of(t);
-            eprintln!("  {case}, {name}: {:.0} ns/particle-step ({:.2}× the fluid)", st.median, st.median / fluid);
-            rows.push(SolidRow {
-                case: case.clone(),
-                variant: name.to_string(),
-                particles,
-                ratio_to_fluid: st.median / fluid,
-                ns_per_particle_step: st,
-            });
+            let fluid = Stats::of(&times[0]).median;
+            for ((name, _), t) in vs.iter().zip(&times) {
+                let st = Stats::of(t);
+                eprintln!(
+                    "  {case}, {threads} thread(s), {name}: {:.0} ns/particle-step ({:.2}× the fluid)",
+                    st.median,
+                    st.median / fluid
+                );
+                rows.push(SolidRow {
+                    case: case.clone(),
+                    variant: name.to_string(),
+                    particles,
+                    threads,
+                    ratio_to_fluid: st.median / fluid,
+                    ns_per_particle_step: st,
+                });
+            }
         }
     }
     Ok(rows)
