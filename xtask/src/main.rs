@@ -60,14 +60,14 @@ enum Cmd {
         /// List the scenes.
         #[arg(long)]
         list: bool,
-        /// Particles across the scene's reference length.
-        #[arg(long)]
+        /// Particles across the scene's reference length (≥ 1).
+        #[arg(long, value_parser = at_least_one)]
         resolution: Option<usize>,
         /// Output directory (default target/scenes/SCENE).
         #[arg(long)]
         out: Option<std::path::PathBuf>,
-        /// Simulated end time.
-        #[arg(long)]
+        /// Simulated end time (finite, > 0).
+        #[arg(long, value_parser = positive_time)]
         t_end: Option<f64>,
     },
     /// Benchmarks: throughput, scaling, run time against error, cost of unused terms, the
@@ -91,8 +91,8 @@ enum Cmd {
         /// Steps after the first.
         #[arg(long, default_value_t = 5)]
         steps: usize,
-        /// Rayon threads.
-        #[arg(long, default_value_t = 1)]
+        /// Rayon threads (≥ 1).
+        #[arg(long, default_value_t = 1, value_parser = at_least_one)]
         threads: usize,
     },
     /// Run every property test of the workspace with a large case count (release mode).
@@ -122,6 +122,24 @@ enum Cmd {
     },
 }
 
+/// A count flag: an integer ≥ 1 (clap names the flag in its error).
+fn at_least_one(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        Ok(_) => Err("must be at least 1".into()),
+        Err(e) => Err(format!("not a whole number ({e})")),
+    }
+}
+
+/// A time flag: a finite number > 0 (a NaN end time would never be reached).
+fn positive_time(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(t) if t.is_finite() && t > 0.0 => Ok(t),
+        Ok(t) => Err(format!("must be finite and > 0, got {t}")),
+        Err(e) => Err(format!("not a number ({e})")),
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.cmd {
@@ -140,5 +158,29 @@ fn main() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Cli;
+    use clap::Parser;
+
+    #[test]
+    fn a_nan_end_time_is_refused_not_run_forever() {
+        // `--t-end nan` used to start a run that no clock reaches (it ran until it diverged).
+        let err = Cli::try_parse_from(["xtask", "run", "dam-break-2d", "--t-end", "nan"]).err().unwrap().to_string();
+        assert!(err.contains("--t-end") && err.contains("finite"), "{err}");
+        assert!(Cli::try_parse_from(["xtask", "run", "dam-break-2d", "--t-end=-1"]).is_err());
+        assert!(Cli::try_parse_from(["xtask", "run", "dam-break-2d", "--t-end", "0.5"]).is_ok());
+    }
+
+    #[test]
+    fn counts_below_one_are_refused_with_the_flag_named() {
+        // `--resolution 0` used to fail deep in the set-up naming an internal `r0` = inf.
+        let err = Cli::try_parse_from(["xtask", "run", "dam-break-2d", "--resolution", "0"]).err().unwrap().to_string();
+        assert!(err.contains("--resolution") && err.contains("at least 1"), "{err}");
+        let err = Cli::try_parse_from(["xtask", "profile", "2d-peer", "--threads", "0"]).err().unwrap().to_string();
+        assert!(err.contains("--threads"), "{err}");
     }
 }
