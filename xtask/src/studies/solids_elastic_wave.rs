@@ -1,15 +1,13 @@
 //! `solids/elastic-wave` and `solids/shear-wave`: standing elastic waves in a periodic solid;
 //! their frequencies against `c_p k` and `c_s k`.
 
-use crate::verify::{Check, Ctx, Outcome, Series, Study};
+use crate::verify::{Check, Ctx, Outcome, Series, Study, line_slope, zero_crossings};
 use glam::DVec2;
 use sph_core::eos::{ElasticModuli, LinearEos, SolidEos};
 use sph_core::kernel::{Kernel, QuinticSpline};
-use sph_core::material::{Elastic, NoYield};
+use sph_core::material::{Elastic, NoYield, SolidState};
 use sph_core::terms::{Continuity, SigmaTwo, StressDivergence};
-use sph_core::{
-    Domain, Matrix, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, TimeStepControl, Vector, lattice,
-};
+use sph_core::{Domain, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, TimeStepControl, Vector, lattice};
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -82,19 +80,23 @@ pub fn moduli() -> Result<ElasticModuli, String> {
     ElasticModuli::new(BULK, SHEAR_MODULUS).map_err(|e| e.to_string())
 }
 
-/// The elastic energy of the linear solid, `Σ m (P²/2K + S:S/4G)/ρ` (out-of-plane deviator
-/// included), plus the kinetic energy: conserved by the continuum.
-pub fn total_energy<V: Vector, K: Kernel>(s: &WaveSolver<V, K>) -> f64 {
-    let p = s.particles();
+/// The kinetic and elastic energy of a linear solid of moduli `moduli`,
+/// `Σ m (v²/2 + (P²/2K + S:S/4G)/ρ)` (out-of-plane deviator included): conserved by the
+/// continuum.
+pub fn linear_elastic_energy<V: Vector>(p: &Particles<V>, state: &[SolidState<V>], moduli: &ElasticModuli) -> f64 {
     (0..p.n_fluid())
         .map(|i| {
-            let st = &s.state()[i];
-            let zz = st.out_of_plane();
-            let ss = st.deviator.ddot(&st.deviator) + (3 - V::DIM) as f64 * zz * zz;
-            let elastic = (p.p[i] * p.p[i] / (2.0 * BULK) + ss / (4.0 * SHEAR_MODULUS)) / p.rho[i];
+            let elastic =
+                (p.p[i] * p.p[i] / (2.0 * moduli.bulk) + state[i].deviator_norm2() / (4.0 * moduli.shear)) / p.rho[i];
             p.m[i] * (0.5 * p.v[i].dot(p.v[i]) + elastic)
         })
         .sum()
+}
+
+/// [`linear_elastic_energy`] of the wave's solid.
+pub fn total_energy<V: Vector, K: Kernel>(s: &WaveSolver<V, K>) -> f64 {
+    let moduli = ElasticModuli { bulk: BULK, shear: SHEAR_MODULUS };
+    linear_elastic_energy(s.particles(), s.state(), &moduli)
 }
 
 /// A standing wave of `nx` particles per wavelength with velocity along `axis`, in `V`'s
@@ -119,20 +121,13 @@ fn standing_wave<V: Vector, K: Kernel>(nx: usize, axis: usize, speed: f64) -> Re
     let t0 = Instant::now();
     solver.run_until(t_end, |s| samples.push((s.time(), amplitude(s.particles())))).map_err(e)?;
     let wall_s = t0.elapsed().as_secs_f64();
-    // Zero crossings by linear interpolation (a(t) ∝ cos ωt is straight there), at (k + ½)π/ω.
-    let crossings: Vec<f64> = samples
-        .windows(2)
-        .filter(|w| w[0].1 * w[1].1 < 0.0)
-        .map(|w| w[0].0 + (w[1].0 - w[0].0) * w[0].1 / (w[0].1 - w[1].1))
-        .collect();
+    // Zero crossings (a(t) ∝ cos ωt is straight there), at (k + ½)π/ω.
+    let crossings = zero_crossings(&samples);
     if crossings.len() < 4 {
         return Err(format!("nx = {nx}: {} zero crossings of the mode amplitude, 4 expected", crossings.len()));
     }
-    let n = crossings.len() as f64;
     let xs: Vec<f64> = (0..crossings.len()).map(|j| j as f64 + 0.5).collect();
-    let (mx, my) = (xs.iter().sum::<f64>() / n, crossings.iter().sum::<f64>() / n);
-    let slope = xs.iter().zip(&crossings).map(|(x, y)| (x - mx) * (y - my)).sum::<f64>()
-        / xs.iter().map(|x| (x - mx).powi(2)).sum::<f64>();
+    let slope = line_slope(&xs, &crossings);
     Ok(WaveRun { error: (PI / slope / omega - 1.0).abs(), steps: solver.step_count(), wall_s })
 }
 

@@ -1,13 +1,14 @@
 //! `solids/oscillating-plate`: the clamped plate of Gray, Monaghan & Swift (2001) in its first
 //! bending mode; period against thin-plate theory, energy, stability.
 
-use crate::verify::{Check, Ctx, Outcome, Series, Study};
+use super::solids_elastic_wave::linear_elastic_energy;
+use crate::verify::{Check, Ctx, Outcome, Series, Study, line_slope, zero_crossings};
 use glam::DVec2;
 use sph_core::eos::{ElasticModuli, SolidEos};
 use sph_core::kernel::{Kernel, WendlandC2};
 use sph_core::material::{Elastic, NoYield};
 use sph_core::terms::{Continuity, MonaghanViscosity, SigmaTwo, StressDivergence};
-use sph_core::{Matrix, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, lattice};
+use sph_core::{NoGhosts, ParticleInit, Particles, Solver, SolverConfig, lattice};
 use std::time::Instant;
 
 pub const STUDY: Study = Study {
@@ -62,19 +63,6 @@ type PlateSolver = Solver<
     Elastic,
 >;
 
-fn energy(s: &PlateSolver, moduli: &ElasticModuli) -> f64 {
-    let p = s.particles();
-    (0..p.n_fluid())
-        .map(|i| {
-            let st = &s.state()[i];
-            let zz = st.out_of_plane();
-            let ss = st.deviator.ddot(&st.deviator) + zz * zz;
-            let elastic = (p.p[i] * p.p[i] / (2.0 * moduli.bulk) + ss / (4.0 * moduli.shear)) / p.rho[i];
-            p.m[i] * (0.5 * p.v[i].length_squared() + elastic)
-        })
-        .sum()
-}
-
 fn run_plate(per_thickness: usize, periods: f64) -> Result<PlateRun, String> {
     let e = |e: sph_core::SphError| e.to_string();
     let dx = H / per_thickness as f64;
@@ -115,7 +103,7 @@ fn run_plate(per_thickness: usize, periods: f64) -> Result<PlateRun, String> {
         sum / n
     };
     s.evaluate().map_err(e)?;
-    let e0 = energy(&s, &moduli);
+    let e0 = linear_elastic_energy(s.particles(), s.state(), &moduli);
     let mut drift = 0.0f64;
     let mut samples = vec![(0.0, tip_speed(&s))];
     let v0 = samples[0].1;
@@ -129,17 +117,12 @@ fn run_plate(per_thickness: usize, periods: f64) -> Result<PlateRun, String> {
             late_max = late_max.max(v.abs());
         }
         if s.step_count().is_multiple_of(50) {
-            drift = drift.max((energy(s, &moduli) / e0 - 1.0).abs());
+            drift = drift.max((linear_elastic_energy(s.particles(), s.state(), &moduli) / e0 - 1.0).abs());
         }
     })
     .map_err(e)?;
     let wall_s = t0.elapsed().as_secs_f64();
-    let crossings: Vec<f64> = samples
-        .windows(2)
-        .filter(|w| w[0].1 * w[1].1 < 0.0)
-        .map(|w| w[0].0 + (w[1].0 - w[0].0) * w[0].1 / (w[0].1 - w[1].1))
-        .take(4)
-        .collect();
+    let crossings: Vec<f64> = zero_crossings(&samples).into_iter().take(4).collect();
     if crossings.len() < 4 {
         return Err(format!(
             "H/Δ = {per_thickness}: {} zero crossings of the tip velocity, 4 expected",
@@ -147,11 +130,8 @@ fn run_plate(per_thickness: usize, periods: f64) -> Result<PlateRun, String> {
         ));
     }
     // Crossings at (2k + 1) T/4: the spacing is T/2 (least squares).
-    let n = crossings.len() as f64;
     let xs: Vec<f64> = (0..crossings.len()).map(|j| j as f64).collect();
-    let (mx, my) = (xs.iter().sum::<f64>() / n, crossings.iter().sum::<f64>() / n);
-    let slope = xs.iter().zip(&crossings).map(|(x, y)| (x - mx) * (y - my)).sum::<f64>()
-        / xs.iter().map(|x| (x - mx).powi(2)).sum::<f64>();
+    let slope = line_slope(&xs, &crossings);
     Ok(PlateRun {
         period: 2.0 * slope,
         energy_drift: drift,

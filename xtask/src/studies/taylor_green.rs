@@ -1,6 +1,6 @@
 //! `core/taylor-green`: the 2D Taylor–Green vortex at Re = 100.
 
-use crate::verify::{Check, Ctx, Outcome, Series, Study};
+use crate::verify::{Check, Ctx, Outcome, Series, Study, line_slope};
 use glam::DVec2;
 use sph_core::eos::LinearEos;
 use sph_core::kernel::{Kernel, QuinticSpline};
@@ -138,12 +138,8 @@ fn simulate<K: Kernel, T: PairTerm<DVec2>>(
     let t0 = Instant::now();
     solver.run_until(T_END, |s| samples.push((s.time(), amp(s).ln()))).map_err(|e| e.to_string())?;
     let wall_s = t0.elapsed().as_secs_f64();
-    let fit: Vec<(f64, f64)> = samples.into_iter().filter(|(t, _)| *t >= 0.1).collect();
-    let n = fit.len() as f64;
-    let mt = fit.iter().map(|p| p.0).sum::<f64>() / n;
-    let my = fit.iter().map(|p| p.1).sum::<f64>() / n;
-    let slope =
-        fit.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum::<f64>() / fit.iter().map(|p| (p.0 - mt).powi(2)).sum::<f64>();
+    let (ts, ys): (Vec<f64>, Vec<f64>) = samples.into_iter().filter(|(t, _)| *t >= 0.1).unzip();
+    let slope = line_slope(&ts, &ys);
     Ok((slope, wall_s, solver.step_count()))
 }
 

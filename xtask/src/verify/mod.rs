@@ -68,6 +68,23 @@ pub fn fit_order(n: &[f64], e: &[f64]) -> Option<f64> {
     (sxx > 0.0).then(|| -sxy / sxx)
 }
 
+/// The times where a sampled signal `(t, a)` changes sign, by linear interpolation between
+/// the samples around each change (where an oscillation crosses zero it is nearly straight).
+pub fn zero_crossings(samples: &[(f64, f64)]) -> Vec<f64> {
+    samples
+        .windows(2)
+        .filter(|w| w[0].1 * w[1].1 < 0.0)
+        .map(|w| w[0].0 + (w[1].0 - w[0].0) * w[0].1 / (w[0].1 - w[1].1))
+        .collect()
+}
+
+/// Least-squares slope of `ys` against `xs`.
+pub fn line_slope(xs: &[f64], ys: &[f64]) -> f64 {
+    let n = xs.len() as f64;
+    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+    xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum::<f64>() / xs.iter().map(|x| (x - mx).powi(2)).sum::<f64>()
+}
+
 /// A study's outcome.
 #[derive(Clone, Debug, Serialize)]
 pub struct StudyResult {

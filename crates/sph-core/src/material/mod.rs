@@ -87,7 +87,8 @@ pub struct ParticleAt<'a, V: Vector, S> {
     /// it ([`Material::NEEDS_DENSITY_GRADIENT`]); zero otherwise.
     pub density_gradient: V,
     /// The renormalisation matrix `B = M⁻¹` (docs `gradients.md` §4) when the pre-pass
-    /// computed it (the material asks for a gradient); the identity otherwise.
+    /// computed it (the material asks for the renormalised velocity gradient or for the
+    /// density gradient, or a term asks for the latter); the identity otherwise.
     pub renormalisation: V::Matrix,
     /// The particle's state (a ghost's is its source's, mirrored).
     pub state: &'a S,

@@ -43,10 +43,14 @@ impl<V: Vector> SolidState<V> {
     pub fn out_of_plane(&self) -> f64 {
         if V::DIM == 3 { 0.0 } else { -self.deviator.trace() / (3 - V::DIM) as f64 }
     }
+    /// `S:S` of the 3D deviator, out-of-plane components included.
+    pub fn deviator_norm2(&self) -> f64 {
+        let zz = self.out_of_plane();
+        self.deviator.ddot(&self.deviator) + (3 - V::DIM) as f64 * zz * zz
+    }
     /// The von Mises equivalent stress $q = \sqrt{3 S:S/2}$, out-of-plane components included.
     pub fn equivalent_stress(&self) -> f64 {
-        let zz = self.out_of_plane();
-        (1.5 * (self.deviator.ddot(&self.deviator) + (3 - V::DIM) as f64 * zz * zz)).sqrt()
+        (1.5 * self.deviator_norm2()).sqrt()
     }
 }
 

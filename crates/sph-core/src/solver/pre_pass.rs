@@ -55,30 +55,32 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
     let velocity = needs.material && M::NEEDS_VELOCITY_GRADIENT;
     let density = needs.density_gradient || (needs.material && M::NEEDS_DENSITY_GRADIENT);
     let summed = density || velocity;
+    // B = M⁻¹ only where something reads it: a density gradient, or a material that reads
+    // the renormalised velocity gradient (a solid reads the plain one and needs no matrix).
+    let renormalised = density || (velocity && M::RENORMALISED_VELOCITY_GRADIENT);
     if summed {
-        let wanted =
-            Wanted { concentration: None, matrix: true, velocity: velocity.then(|| p.viscous_velocities()), density };
+        let velocities = velocity.then(|| p.viscous_velocities());
+        let wanted = Wanted { concentration: None, matrix: renormalised, velocity: velocities, density };
         neighbour_sums::<V, K>(grid, p, n_all, wanted, (uniform_h, simd), out.sums);
     }
-    // B_i = M_i⁻¹ once a particle for whichever of the two reads it; every particle's values
-    // are its own (no sums across particles here), so the passes run in parallel chunks with
-    // the same bits on any thread count.
+    // Every particle's values are its own (no sums across particles here), so the passes run
+    // in parallel chunks with the same bits on any thread count.
     let sums = &out.sums.sums;
     let at_k = |k: usize| {
         let s = sums.get(k).filter(|_| summed);
-        let b = s.map(|s| s.renormalisation());
-        let grad_rho = match (density, s, &b) {
-            (true, Some(s), Some(b)) => s.density_gradient(b),
-            _ => V::zero(),
-        };
-        (s, b, grad_rho)
+        (s, s.filter(|_| renormalised).map(|s| s.renormalisation()))
+    };
+    let density_gradient = |s: Option<&crate::neighbour_sums::Sums<V>>, b: &Option<V::Matrix>| match (s, b) {
+        (Some(s), Some(b)) => s.density_gradient(b),
+        _ => V::zero(),
     };
     if needs.density_gradient {
         out.grad_rho.clear();
         out.grad_rho.resize(n_all, V::zero());
         out.grad_rho.par_chunks_mut(STAGE_CHUNK).enumerate().for_each(|(c, g)| {
             for (l, o) in g.iter_mut().enumerate() {
-                *o = at_k(c * STAGE_CHUNK + l).2;
+                let (s, b) = at_k(c * STAGE_CHUNK + l);
+                *o = density_gradient(s, &b);
             }
         });
     }
@@ -88,12 +90,18 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
     out.stress.resize(n_all, V::Matrix::zero());
     out.state_rates.resize(nf, M::State::default());
     let no_state = M::State::default();
+    let grad_rho_done = &out.grad_rho[..];
     let evaluate = |k: usize| {
-        let (s, b, grad_rho) = at_k(k);
+        let (s, b) = at_k(k);
         let velocity_gradient = match (velocity, s, &b) {
             (true, Some(s), Some(b)) if M::RENORMALISED_VELOCITY_GRADIENT => s.velocity_gradient(b),
-            (true, Some(s), Some(_)) => s.grad_v,
+            (true, Some(s), _) => s.grad_v,
             _ => V::Matrix::zero(),
+        };
+        let density_gradient = match grad_rho_done.get(k) {
+            _ if !M::NEEDS_DENSITY_GRADIENT => V::zero(),
+            Some(&g) => g, // the density pass's, not computed again
+            None => density_gradient(s, &b),
         };
         let at = ParticleAt {
             rho: p.rho[k],
@@ -101,7 +109,7 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
             c: p.c[k],
             u: p.u[k],
             velocity_gradient,
-            density_gradient: if M::NEEDS_DENSITY_GRADIENT { grad_rho } else { V::zero() },
+            density_gradient,
             renormalisation: b.unwrap_or_else(V::Matrix::identity),
             state: state.get(k).unwrap_or(&no_state),
         };
