@@ -249,6 +249,34 @@ impl PairKernel<DVec2> for RingKernel {
         }
         [S::from_lanes(&g[0]), S::from_lanes(&g[1]), S::splat(0.0)]
     }
+    const HOOP: bool = true;
+    /// The ring average of the 3D difference-form gradient (seed eqs. 182–185 corrected,
+    /// [`crate::strain::gradient_pair`]), one pair at a time: `[[∂U^r/∂r, ∂U^r/∂z],
+    /// [∂U^z/∂r, ∂U^z/∂z]]` and the hoop entry `U^r/r`. The volume `vol` is 0 on padding
+    /// lanes, and so is every entry there.
+    #[inline(always)]
+    fn velocity_gradient_pair<S: Real>(
+        xi: DVec2,
+        (x_ij, r2, h): (&[S; 3], S, S),
+        (_, vol): (&[S; 3], S),
+        (vi, vj): (&[S; 3], &[S; 3]),
+    ) -> ([[S; 3]; 3], S) {
+        let (dr, dz, r2, h, vol) =
+            (x_ij[0].to_lanes(), x_ij[1].to_lanes(), r2.to_lanes(), h.to_lanes(), vol.to_lanes());
+        let (vi, vjr, vjz) = (DVec2::new(vi[0].lane(0), vi[1].lane(0)), vj[0].to_lanes(), vj[1].to_lanes());
+        let mut e = [[0.0; LANES]; 5];
+        for l in 0..S::WIDTH {
+            if vol[l] == 0.0 {
+                continue;
+            }
+            let p = RingPair::from_neighbour(xi, DVec2::new(dr[l], dz[l]), r2[l], h[l]);
+            let g = crate::strain::gradient_pair(&p, xi.x, xi.x - dr[l], dz[l], vi, DVec2::new(vjr[l], vjz[l]), vol[l]);
+            (e[0][l], e[1][l], e[2][l], e[3][l], e[4][l]) = (g.rr, g.rz, g.zr, g.zz, g.tt);
+        }
+        let z = S::splat(0.0);
+        let m = |k: usize| S::from_lanes(&e[k]);
+        ([[m(0), m(1), z], [m(2), m(3), z], [z, z, z]], m(4))
+    }
     /// A neighbour at the same radius, displaced axially by `r`.
     #[inline(always)]
     fn reference_value(xi: DVec2, r: f64, h: f64) -> f64 {

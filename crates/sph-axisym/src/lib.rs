@@ -12,6 +12,8 @@
 //!   summation density, cell list and integrators work unchanged) and [`RingPair`];
 //! * [`stress`] — `a_r`, `a_z` from `(σ_rr, σ_θθ, σ_zz, σ_rz)` (seed §3.5.1, corrected);
 //! * [`strain`] — `ε̇_rr, ε̇_θθ, ε̇_zz, ε̇_rz`, the density rate and `Ω^θ` (seed §3.5.2–3.5.3);
+//! * [`solid`] — [`RingStressDivergence`]: the r–z solid's stress divergence and work, the
+//!   hoop stress from the pressure and the meridional block;
 //! * [`terms`] — pair terms for the core solver: continuity, pressure with compression work,
 //!   Monaghan viscosity with heating, all ring-averaged;
 //! * [`fastexp`] — the inline exponential of the hot loop;
@@ -48,6 +50,7 @@ pub mod fastexp;
 pub mod kernel;
 pub mod quadrature;
 pub mod setup;
+pub mod solid;
 pub mod strain;
 pub mod stress;
 pub mod terms;
@@ -56,6 +59,7 @@ pub mod walls;
 pub use error::{AxisymError, Result};
 pub use kernel::{KAPPA, RingKernel, RingPair};
 pub use setup::{RingLattice, axis_domain, axis_domain_periodic_z, ring_particles};
+pub use solid::{RingStressDivergence, axi_stress};
 pub use strain::{RingGradient, StrainRate, strain_rates, strain_rates_renormalised};
 pub use stress::{AxiStress, stress_acceleration};
 pub use terms::{RingContinuity, RingFourtakasDiffusion, RingMonaghanViscosity, RingPressure};

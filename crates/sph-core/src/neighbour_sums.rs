@@ -36,12 +36,14 @@ pub(crate) struct Sums<V: Vector> {
     pub grad_c: V,
     pub l: V::Matrix,
     pub grad_v: V::Matrix,
+    /// The hoop entry `U^r/r` of the velocity gradient (a ring kernel's, [`PairKernel::HOOP`]).
+    pub hoop_v: f64,
     pub grad_rho: V,
 }
 
 impl<V: Vector> Sums<V> {
     fn zero() -> Self {
-        Self { grad_c: V::zero(), l: V::Matrix::zero(), grad_v: V::Matrix::zero(), grad_rho: V::zero() }
+        Self { grad_c: V::zero(), l: V::Matrix::zero(), grad_v: V::Matrix::zero(), hoop_v: 0.0, grad_rho: V::zero() }
     }
 
     /// `B_i`: the inverse of the matrix sum, or the identity where it is singular (an
@@ -113,6 +115,7 @@ struct SumLanes {
     grad_c: LaneVector,
     l: [LaneVector; 3],
     grad_v: [LaneVector; 3],
+    hoop_v: Lane,
     grad_rho: LaneVector,
     w_ref: f64,
 }
@@ -121,7 +124,7 @@ impl SumLanes {
     #[inline(always)]
     fn new(w_ref: f64) -> Self {
         let z = [[0.0; LANES]; 3];
-        Self { grad_c: z, l: [z; 3], grad_v: [z; 3], grad_rho: z, w_ref }
+        Self { grad_c: z, l: [z; 3], grad_v: [z; 3], hoop_v: [0.0; LANES], grad_rho: z, w_ref }
     }
 
     /// The totals, `((l0 + l1) + (l2 + l3))` for every entry (as `RateLanes::sum`).
@@ -132,6 +135,7 @@ impl SumLanes {
             grad_c: V::from_fn(|a| s(&self.grad_c[a])),
             l: V::Matrix::from_fn(|r, c| s(&self.l[r][c])),
             grad_v: V::Matrix::from_fn(|r, c| s(&self.grad_v[r][c])),
+            hoop_v: s(&self.hoop_v),
             grad_rho: V::from_fn(|a| s(&self.grad_rho[a])),
         }
     }
@@ -171,9 +175,11 @@ impl<V: Vector, K: PairKernel<V>> LanePair<SumLanes> for SumsPair<'_, V, K> {
             Some((_, scale)) => K::pair_gradient_uniform(xi, &n.x_ij, n.r2, scale),
             None => K::pair_gradient(xi, &n.x_ij, n.r2, n.h),
         };
-        // (The padding lanes are the target itself at x_ij = 0: ∇W = 0 there, so every
-        // sum below gets zeros from them.)
-        let vj = S::gather(self.volume, &n.j);
+        // The padding lanes are the target itself at x_ij = 0: a radial kernel's ∇W is 0
+        // there, a ring kernel's is not (the ring of i sees itself, and the real self pair is
+        // already among the valid lanes). Their volume is masked to 0, so every sum below
+        // gets zeros from them (the same bits on the valid lanes).
+        let vj = n.mask.and(S::gather(self.volume, &n.j));
         let g: [S; 3] = core::array::from_fn(|a| grad[a] * vj);
         if let Some(s) = &self.wanted.concentration {
             // W(Δx) at target i's own length for every lane whose h_ij is h_i (all of them
@@ -200,12 +206,19 @@ impl<V: Vector, K: PairKernel<V>> LanePair<SumLanes> for SumsPair<'_, V, K> {
             }
         }
         if let Some(v) = self.wanted.velocity {
+            let v_i: [S; 3] = core::array::from_fn(|r| S::splat(if r < V::DIM { v[i].get(r) } else { 0.0 }));
+            let v_j: [S; 3] =
+                core::array::from_fn(
+                    |r| if r < V::DIM { S::from_array(n.j.map(|j| v[j].get(r))) } else { S::splat(0.0) },
+                );
+            let (gv, hoop) = K::velocity_gradient_pair(xi, (&n.x_ij, n.r2, n.h), (&g, vj), (&v_i, &v_j));
             for r in 0..V::DIM {
-                let vj = S::from_array(n.j.map(|j| v[j].get(r)));
-                let dv = vj - S::splat(v[i].get(r));
                 for c in 0..V::DIM {
-                    add_lanes(&mut acc.grad_v[r][c], dv * g[c]);
+                    add_lanes(&mut acc.grad_v[r][c], gv[r][c]);
                 }
+            }
+            if K::HOOP {
+                add_lanes(&mut acc.hoop_v, hoop);
             }
         }
         if self.wanted.density {

@@ -1,5 +1,6 @@
 //! The registered verification studies.
 
+mod axisym_cylinder_breathing;
 pub(crate) mod axisym_hydrostatic;
 pub mod axisym_interpolation;
 mod axisym_lattice;
@@ -55,5 +56,6 @@ pub fn all() -> Vec<Study> {
         solids_tensile_instability::STUDY,
         solids_oscillating_plate::STUDY,
         solids_wall_rebound::STUDY,
+        axisym_cylinder_breathing::STUDY,
     ]
 }

@@ -81,8 +81,10 @@ fn drive<V: Vector, Y: FlowStress>(flow: Y, l0: V::Matrix, phases: &[(f64, usize
     for &(sign, steps) in phases {
         let l = l0 * sign;
         for _ in 0..steps {
-            let rate =
-                SolidState { deviator: sph_core::material::jaumann_rate::<V>(G, &l, &s.deviator), plastic_strain: 0.0 };
+            let rate = SolidState {
+                deviator: sph_core::material::jaumann_rate::<V>(G, &l, 0.0, &s.deviator),
+                plastic_strain: 0.0,
+            };
             s = State::<V>::advance(&s, &rate, DT);
             Material::<V>::constrain(&material, &mut s);
             e += sign * edot * DT;

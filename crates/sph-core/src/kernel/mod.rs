@@ -137,6 +137,36 @@ pub trait PairKernel<V: Vector>: Copy + Default + Send + Sync + core::fmt::Debug
     /// Weight at separation `r` in the bulk around `x_i` (the `W(Δx)` of the shifting
     /// anti-clustering term).
     fn reference_value(xi: V, r: f64, h: f64) -> f64;
+    /// True when the kernel's velocity gradient has a hoop entry `U^r/r` beside its
+    /// meridional block (the ring kernel of sph-axisym): then the pre-pass sums the hoop
+    /// part of [`PairKernel::velocity_gradient_pair`] too. False for every Cartesian kernel.
+    ///
+    /// Explained in [docs: solids.md §11](sph-docs:solids.html#11-the-r-z-solid).
+    const HOOP: bool = false;
+    /// One pair's share of the plain velocity gradient of particle `i`: the entries
+    /// `[r][c]` of `V_j (v_j − v_i) ⊗ ∇_i W_ij` and the hoop entry (0 unless
+    /// [`PairKernel::HOOP`]). `vol_grad` is `V_j ∇_i W_ij` (the gradient already scaled by the
+    /// neighbour's volume `vol = V_j`), `vi`, `vj` the velocities' components. The default is
+    /// the Cartesian outer product; a ring kernel returns the ring average of the 3D one,
+    /// which is not the meridional outer product (docs `axisymmetric.md` §5).
+    ///
+    /// Explained in [docs: solids.md §11](sph-docs:solids.html#11-the-r-z-solid).
+    #[inline(always)]
+    fn velocity_gradient_pair<S: Real>(
+        _xi: V,
+        _neighbour: (&[S; 3], S, S),
+        (vol_grad, _vol): (&[S; 3], S),
+        (vi, vj): (&[S; 3], &[S; 3]),
+    ) -> ([[S; 3]; 3], S) {
+        let mut g = [[S::splat(0.0); 3]; 3];
+        for (r, row) in g.iter_mut().enumerate().take(V::DIM) {
+            let dv = vj[r] - vi[r];
+            for (c, e) in row.iter_mut().enumerate().take(V::DIM) {
+                *e = dv * vol_grad[c];
+            }
+        }
+        (g, S::splat(0.0))
+    }
     /// [`PairKernel::pair_value`] of one pair in vector form.
     #[inline(always)]
     fn pair_value_at(xi: V, x_ij: V, r2: f64, h: f64) -> f64 {

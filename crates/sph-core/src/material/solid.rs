@@ -88,15 +88,23 @@ fn product<V: Vector>(a: &V::Matrix, b: &V::Matrix) -> V::Matrix {
 /// $$\frac{dS}{dt} = 2G\left(\dot\varepsilon - \tfrac13 \operatorname{tr}\dot\varepsilon I\right) + W S - S W,$$
 ///
 /// so that a rigid rotation carries `S` with the body ($S = R S_0 R^\mathsf{T}$). Gray et al.'s
-/// $S\Omega - \Omega S$ is the same with their $\Omega = -W$.
+/// $S\Omega - \Omega S$ is the same with their $\Omega = -W$. The trace is the 3D one: the
+/// in-plane block's plus `hoop`, the out-of-plane strain rate ($\dot\varepsilon_{\theta\theta}$
+/// in r–z, §11; 0 in Cartesian plane strain). The spin of r–z, the hoop vorticity
+/// $\Omega^\theta = W_{rz}$, rotates the meridional block and leaves $S_{\theta\theta}$ alone.
 ///
 /// Derivation: [docs: solids.md §3](sph-docs:solids.html#3-hypo-elastic-stress-the-jaumann-rate).
 #[inline]
-pub fn jaumann_rate<V: Vector>(shear_modulus: f64, velocity_gradient: &V::Matrix, s: &V::Matrix) -> V::Matrix {
+pub fn jaumann_rate<V: Vector>(
+    shear_modulus: f64,
+    velocity_gradient: &V::Matrix,
+    hoop: f64,
+    s: &V::Matrix,
+) -> V::Matrix {
     let l = *velocity_gradient;
     let lt = l.transpose();
     let (d, w) = ((l + lt) * 0.5, (l - lt) * 0.5);
-    let dev = d - V::Matrix::identity() * (d.trace() / 3.0);
+    let dev = d - V::Matrix::identity() * ((d.trace() + hoop) / 3.0);
     dev * (2.0 * shear_modulus) + product::<V>(&w, s) - product::<V>(s, &w)
 }
 
@@ -144,7 +152,7 @@ impl<V: Vector, Y: FlowStress> Material<V> for ElasticPlastic<Y> {
     #[inline]
     fn evaluate(&self, at: &ParticleAt<'_, V, SolidState<V>>) -> (V::Matrix, SolidState<V>) {
         let s = at.state.deviator;
-        let rate = jaumann_rate::<V>(self.shear_modulus, &at.velocity_gradient, &s);
+        let rate = jaumann_rate::<V>(self.shear_modulus, &at.velocity_gradient, at.hoop_strain_rate, &s);
         (V::Matrix::identity() * (-at.p) + s, SolidState { deviator: rate, plastic_strain: 0.0 })
     }
 
@@ -178,8 +186,8 @@ mod tests {
             let dt = 1.0 / steps as f64;
             let mut s = s0;
             for _ in 0..steps {
-                let half = s + jaumann_rate::<DVec2>(1.0, &l, &s) * (0.5 * dt);
-                s += jaumann_rate::<DVec2>(1.0, &l, &half) * dt;
+                let half = s + jaumann_rate::<DVec2>(1.0, &l, 0.0, &s) * (0.5 * dt);
+                s += jaumann_rate::<DVec2>(1.0, &l, 0.0, &half) * dt;
             }
             let r = DMat2::from_angle(omega);
             let exact = r * s0 * r.transpose();
@@ -198,8 +206,8 @@ mod tests {
         let l3 = DMat3::from_cols(DVec3::new(0.3, 0.1, 0.0), DVec3::new(-0.2, -0.05, 0.0), DVec3::ZERO);
         let (mut s2, mut s3) = (SolidState::<DVec2>::default(), SolidState::<DVec3>::default());
         for _ in 0..200 {
-            let r2 = SolidState { deviator: jaumann_rate::<DVec2>(10.0, &l2, &s2.deviator), plastic_strain: 0.0 };
-            let r3 = SolidState { deviator: jaumann_rate::<DVec3>(10.0, &l3, &s3.deviator), plastic_strain: 0.0 };
+            let r2 = SolidState { deviator: jaumann_rate::<DVec2>(10.0, &l2, 0.0, &s2.deviator), plastic_strain: 0.0 };
+            let r3 = SolidState { deviator: jaumann_rate::<DVec3>(10.0, &l3, 0.0, &s3.deviator), plastic_strain: 0.0 };
             s2 = State::<DVec2>::advance(&s2, &r2, 0.01);
             s3 = State::<DVec3>::advance(&s3, &r3, 0.01);
             Material::<DVec2>::constrain(&m, &mut s2);

@@ -98,6 +98,11 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
             (true, Some(s), _) => s.grad_v,
             _ => V::Matrix::zero(),
         };
+        // The hoop entry of a ring kernel's gradient (plain: it has no renormalisation).
+        let hoop_strain_rate = match s {
+            Some(s) if K::HOOP && velocity => s.hoop_v,
+            _ => 0.0,
+        };
         let density_gradient = match grad_rho_done.get(k) {
             _ if !M::NEEDS_DENSITY_GRADIENT => V::zero(),
             Some(&g) => g, // the density pass's, not computed again
@@ -109,6 +114,7 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
             c: p.c[k],
             u: p.u[k],
             velocity_gradient,
+            hoop_strain_rate,
             density_gradient,
             renormalisation: b.unwrap_or_else(V::Matrix::identity),
             state: state.get(k).unwrap_or(&no_state),
