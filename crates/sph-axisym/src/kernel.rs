@@ -249,7 +249,7 @@ impl PairKernel<DVec2> for RingKernel {
         }
         [S::from_lanes(&g[0]), S::from_lanes(&g[1]), S::splat(0.0)]
     }
-    const HOOP: bool = true;
+    const OUT_OF_PLANE: bool = true;
     /// The ring average of the 3D difference-form gradient (seed eqs. 182–185 corrected,
     /// [`crate::strain::gradient_pair`]), one pair at a time: `[[∂U^r/∂r, ∂U^r/∂z],
     /// [∂U^z/∂r, ∂U^z/∂z]]` and the hoop entry `U^r/r`. The volume `vol` is 0 on padding

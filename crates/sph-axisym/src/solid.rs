@@ -1,5 +1,5 @@
 //! The r–z solid: the stress divergence of the full axisymmetric stress tensor as a pair term
-//! for the core solver, with the stress's work (docs page `solids.md`, §11).
+//! for the core solver, with the stress's work (docs page `solids.md`, §10).
 //!
 //! The material stage of the core solver hands a material the 2×2 meridional block of the
 //! stress it returns (`Fields::stress`: `σ_rr, σ_rz, σ_zz`). The hoop component is not
@@ -23,7 +23,7 @@ use sph_core::terms::{Fields, OnePair, Pair, PairTerm, Pairs, Rate, Rates, each_
 /// `Fields::stress` and the hoop component `σ_θθ = −3p − (σ_rr + σ_zz)` (module docs; a
 /// deviator traceless in 3D).
 ///
-/// Derivation: [docs: solids.md §11](sph-docs:solids.html#11-the-r-z-solid).
+/// Derivation: [docs: solids.md §10](sph-docs:solids.html#10-the-rz-solid).
 #[inline(always)]
 pub fn axi_stress(stress: &DMat2, p: f64) -> AxiStress {
     let (rr, rz, zz) = (stress.x_axis.x, stress.y_axis.x, stress.y_axis.y);
@@ -43,7 +43,7 @@ fn scaled_stress(f: &Fields<'_, DVec2>, k: usize) -> AxiStress {
 /// [`crate::strain::gradient_pair`] with the hoop entry), so `Σ m (½|U|² + u)` is conserved
 /// pair by pair (for a Mie–Grüneisen solid). With `σ = −P I` it is [`crate::RingPressure`].
 ///
-/// Derivation: [docs: solids.md §11](sph-docs:solids.html#11-the-r-z-solid).
+/// Derivation: [docs: solids.md §10](sph-docs:solids.html#10-the-rz-solid).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RingStressDivergence<const ENERGY: bool>;
 

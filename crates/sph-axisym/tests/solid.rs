@@ -56,7 +56,10 @@ impl Material<DVec2> for Recorder {
     const RENORMALISED_VELOCITY_GRADIENT: bool = false;
     fn evaluate(&self, at: &ParticleAt<'_, DVec2, Gradient>) -> (DMat2, Gradient) {
         let l = at.velocity_gradient;
-        (DMat2::IDENTITY * -at.p, Gradient([l.x_axis.x, l.y_axis.x, l.x_axis.y, l.y_axis.y, at.hoop_strain_rate]))
+        (
+            DMat2::IDENTITY * -at.p,
+            Gradient([l.x_axis.x, l.y_axis.x, l.x_axis.y, l.y_axis.y, at.out_of_plane_strain_rate]),
+        )
     }
 }
 
@@ -158,7 +161,7 @@ fn with_a_pressure_alone_the_stress_divergence_is_the_ring_pressure_term() {
     let eos = IdealGas::new(5.0 / 3.0).unwrap();
     let mut stress = Solver::<DVec2, RingKernel, _, _, NoGhosts, Inviscid>::with_material(
         ring_particles(&init).unwrap(),
-        config.clone(),
+        config,
         eos,
         (RingContinuity, RingStressDivergence::<true>),
         NoGhosts,

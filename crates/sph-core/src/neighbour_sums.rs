@@ -36,14 +36,20 @@ pub(crate) struct Sums<V: Vector> {
     pub grad_c: V,
     pub l: V::Matrix,
     pub grad_v: V::Matrix,
-    /// The hoop entry `U^r/r` of the velocity gradient (a ring kernel's, [`PairKernel::HOOP`]).
-    pub hoop_v: f64,
+    /// The out-of-plane entry of the velocity gradient ([`PairKernel::OUT_OF_PLANE`]).
+    pub out_of_plane_v: f64,
     pub grad_rho: V,
 }
 
 impl<V: Vector> Sums<V> {
     fn zero() -> Self {
-        Self { grad_c: V::zero(), l: V::Matrix::zero(), grad_v: V::Matrix::zero(), hoop_v: 0.0, grad_rho: V::zero() }
+        Self {
+            grad_c: V::zero(),
+            l: V::Matrix::zero(),
+            grad_v: V::Matrix::zero(),
+            out_of_plane_v: 0.0,
+            grad_rho: V::zero(),
+        }
     }
 
     /// `B_i`: the inverse of the matrix sum, or the identity where it is singular (an
@@ -115,7 +121,7 @@ struct SumLanes {
     grad_c: LaneVector,
     l: [LaneVector; 3],
     grad_v: [LaneVector; 3],
-    hoop_v: Lane,
+    out_of_plane_v: Lane,
     grad_rho: LaneVector,
     w_ref: f64,
 }
@@ -124,7 +130,7 @@ impl SumLanes {
     #[inline(always)]
     fn new(w_ref: f64) -> Self {
         let z = [[0.0; LANES]; 3];
-        Self { grad_c: z, l: [z; 3], grad_v: [z; 3], hoop_v: [0.0; LANES], grad_rho: z, w_ref }
+        Self { grad_c: z, l: [z; 3], grad_v: [z; 3], out_of_plane_v: [0.0; LANES], grad_rho: z, w_ref }
     }
 
     /// The totals, `((l0 + l1) + (l2 + l3))` for every entry (as `RateLanes::sum`).
@@ -135,7 +141,7 @@ impl SumLanes {
             grad_c: V::from_fn(|a| s(&self.grad_c[a])),
             l: V::Matrix::from_fn(|r, c| s(&self.l[r][c])),
             grad_v: V::Matrix::from_fn(|r, c| s(&self.grad_v[r][c])),
-            hoop_v: s(&self.hoop_v),
+            out_of_plane_v: s(&self.out_of_plane_v),
             grad_rho: V::from_fn(|a| s(&self.grad_rho[a])),
         }
     }
@@ -217,8 +223,8 @@ impl<V: Vector, K: PairKernel<V>> LanePair<SumLanes> for SumsPair<'_, V, K> {
                     add_lanes(&mut acc.grad_v[r][c], gv[r][c]);
                 }
             }
-            if K::HOOP {
-                add_lanes(&mut acc.hoop_v, hoop);
+            if K::OUT_OF_PLANE {
+                add_lanes(&mut acc.out_of_plane_v, hoop);
             }
         }
         if self.wanted.density {

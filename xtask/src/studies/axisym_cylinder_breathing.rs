@@ -3,7 +3,7 @@
 //!
 //! The radial displacement `u = A J1(k r)` with `k = ω/c_p` solves the Navier equation of a
 //! plane-strain cylinder; a traction-free surface `σ_rr(R) = (λ + 2G) u' + λ u/r = 0` gives
-//! `x J0(x) = (2G/(λ + 2G)) J1(x)`, `x = kR` (docs `solids.md` §11). The hoop stress
+//! `x J0(x) = (2G/(λ + 2G)) J1(x)`, `x = kR` (docs `solids.md` §10). The hoop stress
 //! `σ_θθ = λ ∇·u + 2G u/r` and the hoop strain rate `U^r/r` enter every ring's equation,
 //! so the mode's frequency tests the whole r–z solid: the ring strain rates the material
 //! integrates, the hoop stress the pair term derives, the axis.

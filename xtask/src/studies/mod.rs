@@ -7,6 +7,7 @@ mod axisym_lattice;
 pub(crate) mod axisym_noh;
 mod axisym_ring_kernel;
 mod axisym_strain_rates;
+pub(crate) mod axisym_taylor_bar;
 mod axisym_vs_3d;
 pub(crate) mod gradients;
 mod interpolation;
@@ -18,6 +19,7 @@ mod solids_oscillating_plate;
 mod solids_plastic_return;
 mod solids_tensile_instability;
 mod solids_wall_rebound;
+mod taylor_bar_3d;
 pub mod taylor_green;
 mod walls_accelerating;
 mod walls_channel;
@@ -57,5 +59,6 @@ pub fn all() -> Vec<Study> {
         solids_oscillating_plate::STUDY,
         solids_wall_rebound::STUDY,
         axisym_cylinder_breathing::STUDY,
+        axisym_taylor_bar::STUDY,
     ]
 }

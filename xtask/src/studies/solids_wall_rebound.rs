@@ -93,7 +93,7 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
         "The rebound is reported, not asserted: the ghost wall is bilateral. When the reflected wave returns and \
          the bar should leave the wall, the ghosts (which mirror the front particles' density and stress) pull \
          on it in tension and the bar leaves at about half its speed. A frictionless contact that cannot pull \
-         (the ghosts' normal traction limited to compression) is open work; docs solids.md §9."
+         (the ghosts' normal traction limited to compression) is open work; docs solids.md §11."
             .into(),
     );
     Ok(Outcome {

@@ -137,20 +137,22 @@ pub trait PairKernel<V: Vector>: Copy + Default + Send + Sync + core::fmt::Debug
     /// Weight at separation `r` in the bulk around `x_i` (the `W(Δx)` of the shifting
     /// anti-clustering term).
     fn reference_value(xi: V, r: f64, h: f64) -> f64;
-    /// True when the kernel's velocity gradient has a hoop entry `U^r/r` beside its
-    /// meridional block (the ring kernel of sph-axisym): then the pre-pass sums the hoop
-    /// part of [`PairKernel::velocity_gradient_pair`] too. False for every Cartesian kernel.
+    /// True when the kernel's velocity gradient has an out-of-plane diagonal entry beside its
+    /// in-plane block: a 2D kernel of a body of revolution, whose hoop strain rate `U^r/r` is
+    /// that entry (the ring kernel of sph-axisym). Then the pre-pass sums the out-of-plane part
+    /// of [`PairKernel::velocity_gradient_pair`] too. False for every Cartesian kernel, where
+    /// 2D is plane strain.
     ///
-    /// Explained in [docs: solids.md §11](sph-docs:solids.html#11-the-r-z-solid).
-    const HOOP: bool = false;
+    /// Explained in [docs: solids.md §10](sph-docs:solids.html#10-the-rz-solid).
+    const OUT_OF_PLANE: bool = false;
     /// One pair's share of the plain velocity gradient of particle `i`: the entries
-    /// `[r][c]` of `V_j (v_j − v_i) ⊗ ∇_i W_ij` and the hoop entry (0 unless
-    /// [`PairKernel::HOOP`]). `vol_grad` is `V_j ∇_i W_ij` (the gradient already scaled by the
+    /// `[r][c]` of `V_j (v_j − v_i) ⊗ ∇_i W_ij` and the out-of-plane entry (0 unless
+    /// [`PairKernel::OUT_OF_PLANE`]). `vol_grad` is `V_j ∇_i W_ij` (the gradient already scaled by the
     /// neighbour's volume `vol = V_j`), `vi`, `vj` the velocities' components. The default is
     /// the Cartesian outer product; a ring kernel returns the ring average of the 3D one,
     /// which is not the meridional outer product (docs `axisymmetric.md` §5).
     ///
-    /// Explained in [docs: solids.md §11](sph-docs:solids.html#11-the-r-z-solid).
+    /// Explained in [docs: solids.md §10](sph-docs:solids.html#10-the-rz-solid).
     #[inline(always)]
     fn velocity_gradient_pair<S: Real>(
         _xi: V,

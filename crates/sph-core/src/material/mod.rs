@@ -83,11 +83,11 @@ pub struct ParticleAt<'a, V: Vector, S> {
     /// when the material asks for it
     /// ([`Material::NEEDS_VELOCITY_GRADIENT`]); zero otherwise.
     pub velocity_gradient: V::Matrix,
-    /// The hoop strain rate `ε̇_θθ = U^r/r` of an axisymmetric geometry (the ring kernel's
-    /// hoop entry of the plain velocity gradient, [`crate::kernel::PairKernel::HOOP`]), when
-    /// the material asks for the velocity gradient; 0 for every Cartesian kernel, where 2D is
-    /// plane strain and 1D uniaxial strain (docs `solids.md` §4 and §11).
-    pub hoop_strain_rate: f64,
+    /// The out-of-plane strain rate, the kernel's out-of-plane entry of the plain velocity
+    /// gradient ([`crate::kernel::PairKernel::OUT_OF_PLANE`]: the hoop strain rate `U^r/r` of a
+    /// ring kernel), when the material asks for the velocity gradient; 0 for every Cartesian
+    /// kernel, where 2D is plane strain and 1D uniaxial strain (docs `solids.md` §4 and §10).
+    pub out_of_plane_strain_rate: f64,
     /// The renormalised density gradient (docs `gradients.md` §5), when the material asks for
     /// it ([`Material::NEEDS_DENSITY_GRADIENT`]); zero otherwise.
     pub density_gradient: V,

@@ -90,7 +90,7 @@ fn product<V: Vector>(a: &V::Matrix, b: &V::Matrix) -> V::Matrix {
 /// so that a rigid rotation carries `S` with the body ($S = R S_0 R^\mathsf{T}$). Gray et al.'s
 /// $S\Omega - \Omega S$ is the same with their $\Omega = -W$. The trace is the 3D one: the
 /// in-plane block's plus `hoop`, the out-of-plane strain rate ($\dot\varepsilon_{\theta\theta}$
-/// in r–z, §11; 0 in Cartesian plane strain). The spin of r–z, the hoop vorticity
+/// in r–z, §10; 0 in Cartesian plane strain). The spin of r–z, the hoop vorticity
 /// $\Omega^\theta = W_{rz}$, rotates the meridional block and leaves $S_{\theta\theta}$ alone.
 ///
 /// Derivation: [docs: solids.md §3](sph-docs:solids.html#3-hypo-elastic-stress-the-jaumann-rate).
@@ -152,7 +152,7 @@ impl<V: Vector, Y: FlowStress> Material<V> for ElasticPlastic<Y> {
     #[inline]
     fn evaluate(&self, at: &ParticleAt<'_, V, SolidState<V>>) -> (V::Matrix, SolidState<V>) {
         let s = at.state.deviator;
-        let rate = jaumann_rate::<V>(self.shear_modulus, &at.velocity_gradient, at.hoop_strain_rate, &s);
+        let rate = jaumann_rate::<V>(self.shear_modulus, &at.velocity_gradient, at.out_of_plane_strain_rate, &s);
         (V::Matrix::identity() * (-at.p) + s, SolidState { deviator: rate, plastic_strain: 0.0 })
     }
 

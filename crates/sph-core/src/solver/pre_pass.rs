@@ -98,9 +98,9 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
             (true, Some(s), _) => s.grad_v,
             _ => V::Matrix::zero(),
         };
-        // The hoop entry of a ring kernel's gradient (plain: it has no renormalisation).
-        let hoop_strain_rate = match s {
-            Some(s) if K::HOOP && velocity => s.hoop_v,
+        // The out-of-plane entry of the kernel's gradient (plain: it has no renormalisation).
+        let out_of_plane_strain_rate = match s {
+            Some(s) if K::OUT_OF_PLANE && velocity => s.out_of_plane_v,
             _ => 0.0,
         };
         let density_gradient = match grad_rho_done.get(k) {
@@ -114,7 +114,7 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
             c: p.c[k],
             u: p.u[k],
             velocity_gradient,
-            hoop_strain_rate,
+            out_of_plane_strain_rate,
             density_gradient,
             renormalisation: b.unwrap_or_else(V::Matrix::identity),
             state: state.get(k).unwrap_or(&no_state),
