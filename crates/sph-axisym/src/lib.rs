@@ -62,7 +62,9 @@ pub use setup::{RingLattice, axis_domain, axis_domain_periodic_z, ring_particles
 pub use solid::{RingStressDivergence, axi_stress};
 pub use strain::{RingGradient, StrainRate, strain_rates, strain_rates_renormalised};
 pub use stress::{AxiStress, stress_acceleration};
-pub use terms::{RingContinuity, RingFourtakasDiffusion, RingMonaghanViscosity, RingPressure};
+pub use terms::{
+    RingArtificialConductivity, RingContinuity, RingFourtakasDiffusion, RingMonaghanViscosity, RingPressure,
+};
 pub use walls::{RingWalls, cylinder_tank, ghost_ring_mass};
 
 /// The README's example, compiled and run as a doc test.

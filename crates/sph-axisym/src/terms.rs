@@ -15,7 +15,9 @@ use crate::strain::continuity_pair;
 use glam::DVec2;
 use sph_core::Result;
 use sph_core::lanes::Real;
-use sph_core::terms::{MonaghanViscosity, OnePair, Pair, PairTerm, Pairs, Rate, Rates, TaitRoot, each_lane};
+use sph_core::terms::{
+    ArtificialConductivity, MonaghanViscosity, OnePair, Pair, PairTerm, Pairs, Rate, Rates, TaitRoot, each_lane,
+};
 
 /// The ring pair from the neighbour as the solver found it (`r_j = r_i − x_ij.x`, `r2`): the
 /// same arithmetic as `RingKernel::pair_gradient`, so the compiler can share the two.
@@ -203,5 +205,43 @@ impl OnePair<DVec2> for RingFourtakasDiffusion {
         let rho_h = self.rho0 * self.root.root_minus_one::<f64>(-self.g_scaled * p.x_ij.y);
         let dyn_diff = (f.rho[p.j] - f.rho[p.i]) - rho_h;
         acc.drho += self.delta_c0 * p.h * 4.0 * dyn_diff * w / (p.h * p.h) * vj;
+    }
+}
+
+/// Price's artificial conductivity on rings (`sph_core::terms::ArtificialConductivity`, docs
+/// page `shocks.md` §1): `du_i/dt += Σ_j (m_j/ρ̄) α_u v^u h (u_i − u_j) ⟨x_ij·∇_i W3/r²⟩`. For
+/// the Gaussian `x·∇W3/r² = −(2/h²) W3` at every point of the ring, so the ring average is
+/// exactly `−(2/h²) Wc`: no regulariser and no quadrature. Antisymmetric, so total energy is
+/// conserved pair by pair.
+///
+/// Derivation: [docs: shocks.md §1](sph-docs:shocks.html#1-artificial-conductivity).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RingArtificialConductivity {
+    cartesian: ArtificialConductivity,
+}
+
+impl RingArtificialConductivity {
+    /// Validated: `α_u ≥ 0`.
+    pub fn new(alpha_u: f64) -> Result<Self> {
+        Ok(Self { cartesian: ArtificialConductivity::new(alpha_u)? })
+    }
+}
+
+impl PairTerm<DVec2> for RingArtificialConductivity {
+    const TWO_SIDED: bool = false;
+    #[inline(always)]
+    fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
+        each_lane(self, p, acc);
+    }
+}
+
+impl OnePair<DVec2> for RingArtificialConductivity {
+    #[inline(always)]
+    fn one_pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
+        let f = p.f;
+        let one = Pairs::one(p);
+        let kappa = self.cartesian.coefficient(&one);
+        let w = crate::kernel::ring_value(f.x[p.i].x, f.x[p.j].x, p.r2, p.h);
+        acc.du -= f.m[p.j] * kappa * (f.u[p.i] - f.u[p.j]) * 2.0 * w / (p.h * p.h);
     }
 }

@@ -7,7 +7,8 @@ use proptest::prelude::*;
 use sph_axisym::strain::continuity_pair;
 use sph_axisym::stress::{AxiStress, stress_acceleration};
 use sph_axisym::{
-    RingContinuity, RingKernel, RingMonaghanViscosity, RingPair, RingPressure, axis_domain, ring_particles,
+    RingArtificialConductivity, RingContinuity, RingKernel, RingMonaghanViscosity, RingPair, RingPressure, axis_domain,
+    ring_particles,
 };
 use sph_core::eos::IdealGas;
 use sph_core::gather::{Neighbourhood, gather};
@@ -93,7 +94,12 @@ fn solver_terms_conserve_z_momentum_and_energy() {
     let particles = ring_particles(&init).unwrap();
     let config = SolverConfig { domain: axis_domain(), ..Default::default() };
     let eos = IdealGas::new(5.0 / 3.0).unwrap();
-    let terms = (RingContinuity, RingPressure::<true>, RingMonaghanViscosity::<true>::new(1.0, 2.0).unwrap());
+    let terms = (
+        RingContinuity,
+        RingPressure::<true>,
+        RingMonaghanViscosity::<true>::new(1.0, 2.0).unwrap(),
+        RingArtificialConductivity::new(1.0).unwrap(),
+    );
     let mut solver = Solver::<DVec2, RingKernel, _, _, NoGhosts>::new(particles, config, eos, terms, NoGhosts).unwrap();
     solver.evaluate().unwrap();
     let p = solver.particles();

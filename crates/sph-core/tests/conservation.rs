@@ -23,8 +23,8 @@ use sph_core::lattice::{self, SplitMix64};
 use sph_core::material::{Inviscid, Material, Newtonian};
 use sph_core::solver::total_force;
 use sph_core::terms::{
-    Continuity, MonaghanViscosity, MorrisViscosity, PairTerm, Pressure, Rate, Sigma, SigmaForm, SigmaOne, SigmaTwo,
-    StressDivergence, StressDivergenceWithWork,
+    ArtificialConductivity, Continuity, MonaghanViscosity, MorrisViscosity, PairTerm, Pressure, Rate, Sigma, SigmaForm,
+    SigmaOne, SigmaTwo, StressDivergence, StressDivergenceWithWork,
 };
 use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, Vector};
 
@@ -213,6 +213,19 @@ proptest! {
         check_energy::<DVec2, _>(n, h, eos, seed, (Pressure::<_, true>(Sigma(1.5)), MonaghanViscosity::<true>::new(0.5, 1.0).unwrap()));
         // With integrated density the instantaneous balance holds as well.
         check_energy::<DVec2, _>(n, h, eos, seed, (Continuity(SigmaTwo), Pressure::<_, true>(SigmaTwo), MonaghanViscosity::<true>::new(1.0, 2.0).unwrap()));
+    }
+
+    /// Price's artificial conductivity only moves internal energy between particles: with it
+    /// the balance of the ideal gas still holds pair by pair (2D and 3D, both pair passes).
+    #[test]
+    fn prop_artificial_conductivity_conserves_energy(
+        n in 10usize..80, h in 0.08f64..0.15, gamma in 1.1f64..1.7, alpha_u in 0.1f64..3.0, seed in any::<u64>()
+    ) {
+        let eos = IdealGas::new(gamma).unwrap();
+        let ac = ArtificialConductivity::new(alpha_u).unwrap();
+        check_energy::<DVec2, _>(n, h, eos, seed, (Pressure::<_, true>(SigmaTwo), MonaghanViscosity::<true>::new(1.0, 2.0).unwrap(), ac));
+        check_energy::<DVec3, _>(n + 20, 1.5 * h, eos, seed, (Pressure::<_, true>(SigmaTwo), ac));
+        check_energy::<DVec2, _>(n, h, eos, seed, (ac,));
     }
 
     /// `StressDivergenceWithWork` returns the power of a full stress tensor (here a Newtonian

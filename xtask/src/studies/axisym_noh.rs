@@ -4,7 +4,8 @@ use crate::verify::{Check, Ctx, Outcome, Series, Study};
 use glam::DVec2;
 use sph_axisym::setup::ring_smoothing_length;
 use sph_axisym::{
-    RingKernel, RingLattice, RingMonaghanViscosity, RingPressure, axis_domain, axis_domain_periodic_z, ring_particles,
+    RingArtificialConductivity, RingKernel, RingLattice, RingMonaghanViscosity, RingPressure, axis_domain,
+    axis_domain_periodic_z, ring_particles,
 };
 use sph_core::eos::IdealGas;
 use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Solver, SolverConfig, TimeStepControl};
@@ -12,7 +13,7 @@ use std::time::Instant;
 
 pub const STUDY: Study = Study {
     id: "axisym/noh",
-    description: "Noh implosions (γ = 5/3, ρ0 = 1, u0 = −1, p0 = 0) in r–z at t = 0.6: cylindrical (uniform in z, periodic z) and spherical (a half-disk of rings); ring pressure with compression work, ring Monaghan viscosity α = 1, β = 2 with heating, summation density, ring smoothing length h = 1.2 √(m/(2πrρ)) capped at its initial value, predictor–corrector. Shock at r = t/3 = 0.2, post-shock density 16 (cylindrical) and 64 (spherical): errors of the shock radius and of the plateau density against resolution.",
+    description: "Noh implosions (γ = 5/3, ρ0 = 1, u0 = −1, p0 = 0) in r–z at t = 0.6: cylindrical (uniform in z, periodic z) and spherical (a half-disk of rings); ring pressure with compression work, ring Monaghan viscosity α = 1, β = 2 with heating, ring artificial conductivity α_u = 1 (Price 2008; the finest resolution also without it), summation density, ring smoothing length h = 1.2 √(m/(2πrρ)) capped at its initial value, predictor–corrector. Shock at r = t/3 = 0.2, post-shock density 16 (cylindrical) and 64 (spherical): errors of the shock radius and of the plateau density against resolution.",
     full_only: false,
     run,
 };
@@ -20,6 +21,8 @@ pub const STUDY: Study = Study {
 const GAMMA: f64 = 5.0 / 3.0;
 pub(crate) const T_END: f64 = 0.6;
 pub(crate) const ETA: f64 = 1.2;
+/// Price's artificial conductivity coefficient (his value; docs shocks.md §1).
+const ALPHA_U: f64 = 1.0;
 const R_SHOCK: f64 = T_END / 3.0;
 
 #[derive(Clone, Copy, PartialEq)]
@@ -93,8 +96,8 @@ pub(crate) fn set_up(geom: Geometry, n: usize) -> Result<(Vec<ParticleInit<DVec2
     }
 }
 
-fn run_noh(geom: Geometry, n: usize) -> Result<NohRun, String> {
-    run_noh_with(geom, n, Integrator::PredictorCorrector, (1.0, 2.0))
+fn run_noh(geom: Geometry, n: usize, alpha_u: f64) -> Result<NohRun, String> {
+    run_noh_with(geom, n, Integrator::PredictorCorrector, (1.0, 2.0), alpha_u)
 }
 
 /// The study's implosion with a chosen integrator and viscosity `(α, β)`: the
@@ -106,10 +109,16 @@ pub(crate) fn run_noh_sweep(
     integrator: Integrator,
     alpha_beta: (f64, f64),
 ) -> Result<(f64, f64), String> {
-    run_noh_with(geom, n, integrator, alpha_beta).map(|r| (r.wall_s, r.plateau_error))
+    run_noh_with(geom, n, integrator, alpha_beta, 0.0).map(|r| (r.wall_s, r.plateau_error))
 }
 
-fn run_noh_with(geom: Geometry, n: usize, integrator: Integrator, (alpha, beta): (f64, f64)) -> Result<NohRun, String> {
+fn run_noh_with(
+    geom: Geometry,
+    n: usize,
+    integrator: Integrator,
+    (alpha, beta): (f64, f64),
+    alpha_u: f64,
+) -> Result<NohRun, String> {
     let (init, domain) = set_up(geom, n)?;
     let rings = init.len();
     let particles = ring_particles(&init).map_err(|e| e.to_string())?;
@@ -119,7 +128,11 @@ fn run_noh_with(geom: Geometry, n: usize, integrator: Integrator, (alpha, beta):
         timestep: TimeStepControl { cfl: 0.3, ..Default::default() },
         ..Default::default()
     };
-    let terms = (RingPressure::<true>, RingMonaghanViscosity::<true>::new(alpha, beta).map_err(|e| e.to_string())?);
+    let terms = (
+        RingPressure::<true>,
+        RingMonaghanViscosity::<true>::new(alpha, beta).map_err(|e| e.to_string())?,
+        RingArtificialConductivity::new(alpha_u).map_err(|e| e.to_string())?,
+    );
     let eos = IdealGas::new(GAMMA).map_err(|e| e.to_string())?;
     let mut solver = Solver::<DVec2, RingKernel, _, _, NoGhosts>::new(particles, config, eos, terms, NoGhosts)
         .map_err(|e| e.to_string())?;
@@ -197,7 +210,7 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
         (Geometry::Cylindrical, if ctx.full { vec![25, 50, 100, 200] } else { vec![25, 50] }),
         (Geometry::Spherical, if ctx.full { vec![20, 30, 40, 60] } else { vec![20, 30] }),
     ] {
-        let runs = ns.iter().map(|&n| run_noh(geom, n)).collect::<Result<Vec<_>, _>>()?;
+        let runs = ns.iter().map(|&n| run_noh(geom, n, ALPHA_U)).collect::<Result<Vec<_>, _>>()?;
         let res: Vec<f64> = ns.iter().map(|&n| n as f64).collect();
         for (r, &n) in runs.iter().zip(&ns) {
             notes.push(format!(
@@ -212,6 +225,23 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
             ));
         }
         let finest = runs.last().ok_or("no runs")?;
+        // The finest resolution without the conductivity, for its effect.
+        let n_last = *ns.last().ok_or("no resolutions")?;
+        let plain = run_noh(geom, n_last, 0.0)?;
+        notes.push(format!(
+            "{} N = {n_last} without artificial conductivity: shock radius error {:.3e}, plateau density error {:.3e}, {} steps",
+            geom.name(),
+            plain.shock_error,
+            plain.plateau_error,
+            plain.steps
+        ));
+        if geom == Geometry::Cylindrical {
+            checks.push(Check::at_most(
+                "cylindrical plateau error with conductivity over without, finest",
+                finest.plateau_error / plain.plateau_error,
+                1.0,
+            ));
+        }
         series.push(Series::ordered(
             format!("{} plateau density", geom.name()),
             res.clone(),

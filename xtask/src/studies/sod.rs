@@ -4,7 +4,7 @@ use crate::exact::riemann::{Riemann, State};
 use crate::verify::{Check, Ctx, Outcome, Series, Study};
 use sph_core::eos::IdealGas;
 use sph_core::kernel::{CubicSpline, Kernel};
-use sph_core::terms::{MonaghanViscosity, Pressure, SigmaForm, SigmaTwo};
+use sph_core::terms::{ArtificialConductivity, MonaghanViscosity, PairTerm, Pressure, SigmaForm, SigmaTwo};
 use sph_core::{
     GhostSource, Integrator, ParticleInit, Particles, SmoothingLength, Solver, SolverConfig, TimeStepControl,
 };
@@ -52,7 +52,18 @@ impl GhostSource<f64> for FixedBuffer {
 /// Runs Sod's problem with `n` particles in [−0.5, 0.5] (equal masses: 8n/9 left, n/9
 /// right). The fluid extends to ±0.75 with the same spacings, then fixed buffer particles.
 pub fn run_sod<K: Kernel>(n: usize, eta: f64, integrator: Integrator) -> Result<SodRun, String> {
-    run_sod_general::<K, SigmaTwo>(n, eta, integrator, SigmaTwo, 0.5)
+    run_sod_general::<K, SigmaTwo, ()>(n, eta, integrator, SigmaTwo, 0.5, ())
+}
+
+/// [`run_sod`] with Price's artificial conductivity `α_u` added (docs `shocks.md` §1).
+pub fn run_sod_conductive<K: Kernel>(
+    n: usize,
+    eta: f64,
+    integrator: Integrator,
+    alpha_u: f64,
+) -> Result<SodRun, String> {
+    let ac = ArtificialConductivity::new(alpha_u).map_err(|e| e.to_string())?;
+    run_sod_general::<K, SigmaTwo, _>(n, eta, integrator, SigmaTwo, 0.5, ac)
 }
 
 /// [`run_sod`] with the momentum and energy equations in the σ-form `sigma` (the run time
@@ -63,21 +74,23 @@ pub fn run_sod_with<K: Kernel, S: SigmaForm>(
     integrator: Integrator,
     sigma: S,
 ) -> Result<SodRun, String> {
-    run_sod_general::<K, S>(n, eta, integrator, sigma, 0.5)
+    run_sod_general::<K, S, ()>(n, eta, integrator, sigma, 0.5, ())
 }
 
 /// [`run_sod`] with the acoustic CFL coefficient `cfl` (the study uses 0.5).
 pub fn run_sod_cfl<K: Kernel>(n: usize, eta: f64, integrator: Integrator, cfl: f64) -> Result<SodRun, String> {
-    run_sod_general::<K, SigmaTwo>(n, eta, integrator, SigmaTwo, cfl)
+    run_sod_general::<K, SigmaTwo, ()>(n, eta, integrator, SigmaTwo, cfl, ())
 }
 
-/// Sod with every choice explicit: kernel, σ-form, integrator, CFL coefficient.
-pub fn run_sod_general<K: Kernel, S: SigmaForm>(
+/// Sod with every choice explicit: kernel, σ-form, integrator, CFL coefficient, and a term
+/// added to the pressure and the viscosity (`()` for none).
+pub fn run_sod_general<K: Kernel, S: SigmaForm, X: PairTerm<f64> + 'static>(
     n: usize,
     eta: f64,
     integrator: Integrator,
     sigma: S,
     cfl: f64,
+    extra: X,
 ) -> Result<SodRun, String> {
     let nl = 8 * n / 9;
     let nr = n - nl;
@@ -101,7 +114,8 @@ pub fn run_sod_general<K: Kernel, S: SigmaForm>(
         timestep: TimeStepControl { cfl, ..Default::default() },
         ..Default::default()
     };
-    let terms = (Pressure::<S, true>(sigma), MonaghanViscosity::<true>::new(1.0, 2.0).map_err(|e| e.to_string())?);
+    let terms =
+        (Pressure::<S, true>(sigma), MonaghanViscosity::<true>::new(1.0, 2.0).map_err(|e| e.to_string())?, extra);
     let mut solver = Solver::<f64, K, _, _, FixedBuffer>::new(particles, config, eos, terms, FixedBuffer(buffer))
         .map_err(|e| e.to_string())?;
     let t0 = Instant::now();
@@ -142,10 +156,26 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
             notes.push(format!("For scale: PySPH's best schemes reach ≈1.1e-3 at ≈1500 particles in ≈5 s; here N = 1600 gives {:.3e} in {:.3} s.", r.l1, r.wall_s));
         }
     }
+    // The same with Price's artificial conductivity (α_u = 1): it smooths u across the contact,
+    // where the pressure blip of the plain scheme sits.
+    let mut errs_ac = Vec::new();
+    for &n in &ns {
+        let r = run_sod_conductive::<CubicSpline>(n, 2.0, Integrator::Leapfrog, 1.0)?;
+        notes.push(format!(
+            "with artificial conductivity α_u = 1, N = {n}: L1 = {:.4e}, {} steps, {:.3} s",
+            r.l1, r.steps, r.wall_s
+        ));
+        errs_ac.push(r.l1);
+    }
     let res: Vec<f64> = ns.iter().map(|&n| n as f64).collect();
     let finest_1600 = ns.iter().position(|&n| n == 1600).map(|k| errs[k]).unwrap_or(f64::NAN);
     Ok(Outcome {
-        series: vec![Series::ordered("cubic spline, η = 2, leapfrog", res, errs, 1.0, 0.7)],
+        series: vec![
+            Series::ordered("cubic spline, η = 2, leapfrog", res.clone(), errs, 1.0, 0.7),
+            // Reported: conductivity diffuses u across the shock and the rarefaction and widens
+            // the contact's density jump (docs shocks.md §1).
+            Series::informational("the same with artificial conductivity α_u = 1", res, errs_ac),
+        ],
         checks: vec![
             Check::at_most("L1 density error at N = 1600", finest_1600, 2.5e-3),
             Check::at_most("wall seconds of the finest quick run", last_wall, 5.0),

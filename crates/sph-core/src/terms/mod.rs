@@ -21,6 +21,7 @@ mod momentum;
 mod monaghan1992_viscosity;
 mod morris1997_viscosity;
 mod pairs;
+mod price2008_conductivity;
 mod stress_divergence;
 
 pub use continuity::Continuity;
@@ -32,6 +33,7 @@ pub use morris1997_viscosity::MorrisViscosity;
 pub use pairs::{
     Fields, OnePair, Pair, Pairs, Rate, RateLanes, Rates, add_pair, each_lane, gather_entry, mul_vec, pair_rate,
 };
+pub use price2008_conductivity::ArtificialConductivity;
 pub use stress_divergence::{StressDivergence, StressDivergenceWithWork};
 
 use crate::lanes::Real;
