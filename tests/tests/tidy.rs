@@ -423,3 +423,45 @@ fn the_crates_keep_their_layers() {
     }
     assert!(bad.is_empty(), "{bad:#?}");
 }
+
+/// The `figures/…` paths a page refers to (`](figures/x.svg)` or `src="figures/x.svg"`).
+fn figure_refs(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for pat in ["](figures/", "src=\"figures/"] {
+        let mut rest = text;
+        while let Some(k) = rest.find(pat) {
+            let tail = &rest[k + pat.len() - "figures/".len()..];
+            let end = tail.find([')', '"', ' ']).unwrap_or(tail.len());
+            out.push(tail[..end].to_string());
+            rest = &tail[end..];
+        }
+    }
+    out
+}
+
+#[test]
+fn figure_refs_reads_markdown_images_and_html() {
+    let t = "a ![x](figures/verify/a.svg) b <img src=\"figures/bench/b.svg\" alt=\"\"> c";
+    assert_eq!(figure_refs(t), ["figures/verify/a.svg", "figures/bench/b.svg"]);
+}
+
+/// Every figure a page of the book shows exists under `docs/src/`, and every file under
+/// `docs/src/figures/` is shown by some page (`cargo xtask figures` regenerates them).
+#[test]
+fn figures_and_pages_refer_to_each_other() {
+    let src = workspace_root().join("docs/src");
+    let mut referenced = BTreeSet::new();
+    for page in files_with_ext(&src, ".md") {
+        let text = std::fs::read_to_string(&page).unwrap_or_default();
+        for r in figure_refs(&text) {
+            assert!(src.join(&r).is_file(), "{} shows {r}, which does not exist", page.display());
+            referenced.insert(r);
+        }
+    }
+    for ext in [".svg", ".png", ".gif"] {
+        for f in files_with_ext(&src.join("figures"), ext) {
+            let rel = f.strip_prefix(&src).unwrap().to_string_lossy().replace('\\', "/");
+            assert!(referenced.contains(&rel), "{rel} is shown by no page of docs/src");
+        }
+    }
+}

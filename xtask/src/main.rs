@@ -8,12 +8,15 @@
 //! - `docs`: build the mdBook and the API docs (`--check`: links, pages, study ids, the API
 //!   docs' links to the book);
 //! - `proptest`: every property test of the workspace with a large case count;
-//! - `stress`: robustness cases with documented bounds, writing `target/stress/report.{json,md}`.
+//! - `stress`: robustness cases with documented bounds, writing `target/stress/report.{json,md}`;
+//! - `figures`: the book's figures (convergence plots, Pareto fronts) from quick runs, into
+//!   `docs/src/figures/`.
 
 mod bench;
 mod doc_links;
 mod docs;
 mod exact;
+mod figures;
 mod proptest_runner;
 mod scenes;
 mod stress;
@@ -107,6 +110,13 @@ enum Cmd {
         #[arg(long)]
         seed: Option<u64>,
     },
+    /// Regenerate the book's figures from quick runs into docs/src/figures (sections
+    /// `verify`: a convergence plot per study; `bench`: Pareto fronts and scaling).
+    Figures {
+        /// Only sections whose name contains this pattern.
+        #[arg(long)]
+        only: Option<String>,
+    },
     /// Run the stress cases (time-step limits, long runs, disorder, extremes, axis,
     /// divergence, determinism) and assert their documented bounds.
     Stress {
@@ -150,6 +160,7 @@ fn main() -> ExitCode {
         Cmd::Profile { case, steps, threads } => bench::profile::run(&case, steps, threads),
         Cmd::Proptest { cases, only, seed } => proptest_runner::run(cases, only.as_deref(), seed),
         Cmd::Stress { quick, only, out } => stress::run(quick, only.as_deref(), out),
+        Cmd::Figures { only } => figures::run(only.as_deref()),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

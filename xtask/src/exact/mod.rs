@@ -2,3 +2,4 @@
 
 pub mod radial;
 pub mod riemann;
+pub mod sedov;

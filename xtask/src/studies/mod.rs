@@ -13,6 +13,7 @@ pub(crate) mod gradients;
 mod interpolation;
 mod kernel_moments;
 pub(crate) mod lattice_field;
+pub mod sedov;
 pub mod sod;
 pub mod solids_elastic_wave;
 mod solids_oscillating_plate;
@@ -39,11 +40,13 @@ pub fn all() -> Vec<Study> {
         gradients::DIFFERENCE,
         gradients::RENORMALISED,
         sod::STUDY,
+        sedov::CARTESIAN,
         taylor_green::STUDY,
         axisym_ring_kernel::STUDY,
         axisym_interpolation::STUDY,
         axisym_strain_rates::STUDY,
         axisym_noh::STUDY,
+        sedov::RZ,
         axisym_hydrostatic::STUDY,
         axisym_vs_3d::STUDY,
         walls_seed_demo::STUDY,

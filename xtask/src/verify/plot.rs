@@ -9,7 +9,8 @@ pub fn file_stem(id: &str) -> String {
     id.replace('/', "_")
 }
 
-/// Error against resolution on log–log axes, one line per series.
+/// Error against resolution on log–log axes, one line per series, each asserted series with
+/// its expected order drawn as a thin slope through its first point.
 pub fn study_plot(dir: &Path, r: &StudyResult) -> Result<(), Box<dyn std::error::Error>> {
     let path = dir.join(format!("{}.svg", file_stem(&r.id)));
     let root = SVGBackend::new(&path, (720, 480)).into_drawing_area();
@@ -50,6 +51,14 @@ pub fn study_plot(dir: &Path, r: &StudyResult) -> Result<(), Box<dyn std::error:
             .label(label)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
         chart.draw_series(data.iter().map(|&(x, y)| Circle::new((x, y), 4, color.filled())))?;
+        // The expected order as a slope through the series' first point, in its colour, thin.
+        if let (Some(p), Some(&(n0, e0)), Some(&(n1, _))) = (s.expected_order, data.first(), data.last()) {
+            let slope = vec![(n0, e0), (n1, e0 * (n1 / n0).powf(-p))];
+            chart
+                .draw_series(LineSeries::new(slope, color.mix(0.5).stroke_width(1)))?
+                .label(format!("expected order {p}"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.mix(0.5).stroke_width(1)));
+        }
     }
     chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
     root.present()?;
