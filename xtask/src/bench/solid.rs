@@ -1,7 +1,9 @@
 //! The solid step against the fluid step: the elastic solid of `solids/elastic-wave`
-//! (material stage, renormalised velocity gradient, state integration, `StressDivergence`)
+//! (material stage, plain velocity gradient, state integration, `StressDivergence`)
 //! and, on the same lattice, kernel and time step, the fluid (continuity + σ = 2 pressure)
-//! and the fluid written as a stress divergence (`Inviscid` + `StressDivergence`).
+//! and the fluid written as a stress divergence (`Inviscid` + `StressDivergence`); in r–z the
+//! solid of `axisym/cylinder-breathing` (ring strain rates, `RingStressDivergence`) against
+//! the ring fluid (ring continuity + ring pressure) on the same rings.
 
 use super::measure::{Stats, pool};
 use serde::Serialize;
@@ -33,9 +35,10 @@ pub struct SolidRow {
 type Step = Box<dyn FnMut(usize) -> Result<f64, String> + Send>;
 
 /// The timed steps of a solver (one boxed call per repetition, not per step).
-fn stepper<V, E, T, M>(mut s: Solver<V, QuinticSpline, E, T, NoGhosts, M>) -> Step
+fn stepper<V, K, E, T, M>(mut s: Solver<V, K, E, T, NoGhosts, M>) -> Step
 where
     V: Vector,
+    K: sph_core::kernel::PairKernel<V>,
     E: EquationOfState,
     T: PairTerm<V> + 'static,
     M: Material<V>,
@@ -102,16 +105,70 @@ fn variants<V: Vector>(nx: usize) -> Result<Vec<(&'static str, Step)>, String> {
     ])
 }
 
+/// The r–z variants on a cylinder of `n` rings across its radius, uniform in z (the rings of
+/// `axisym/cylinder-breathing`).
+fn ring_variants(n: usize) -> Result<(Vec<(&'static str, Step)>, usize), String> {
+    use sph_axisym::{RingContinuity, RingKernel, RingLattice, RingPressure, RingStressDivergence};
+    let e = |e: sph_core::SphError| e.to_string();
+    let ea = |e: sph_axisym::AxisymError| e.to_string();
+    let dx = 1.0 / n as f64;
+    let lz = (3.0 * sph_axisym::KAPPA * 1.2).ceil() * dx;
+    let lattice = RingLattice { r_max: 1.0, z_min: 0.0, z_max: lz, dx, eta: 1.2, rho0: 1.0, u0: 0.0 };
+    let mut init = lattice.build().map_err(ea)?;
+    for p in &mut init {
+        p.v = glam::DVec2::new(1e-4 * p.x.x, 0.0);
+    }
+    let rings = init.len();
+    let config = || -> Result<SolverConfig<glam::DVec2>, String> {
+        Ok(SolverConfig {
+            domain: sph_axisym::axis_domain_periodic_z(0.0, lz).map_err(ea)?,
+            timestep: TimeStepControl::default(),
+            ..Default::default()
+        })
+    };
+    let moduli = sph_core::eos::ElasticModuli::from_young_poisson(1.0, 0.3).map_err(e)?;
+    let particles = || sph_axisym::ring_particles(&init).map_err(ea);
+    let eos = sph_core::eos::SolidEos::linear(1.0, moduli).map_err(e)?;
+    let fluid = Solver::<_, RingKernel, _, _, NoGhosts, _>::with_material(
+        particles()?,
+        config()?,
+        LinearEos::new(1.0, 1.0, 0.0).map_err(e)?,
+        (RingContinuity, RingPressure::<false>),
+        NoGhosts,
+        Inviscid,
+    )
+    .map_err(e)?;
+    let material = sph_core::material::Elastic::new(moduli.shear, sph_core::material::NoYield).map_err(e)?;
+    let solid = Solver::<_, RingKernel, _, _, NoGhosts, _>::with_material(
+        particles()?,
+        config()?,
+        eos,
+        (RingContinuity, RingStressDivergence::<false>),
+        NoGhosts,
+        material,
+    )
+    .map_err(e)?;
+    Ok((
+        vec![
+            ("r–z fluid: ring continuity + ring pressure", stepper(fluid)),
+            ("r–z elastic solid: ElasticPlastic + RingStressDivergence", stepper(solid)),
+        ],
+        rings,
+    ))
+}
+
 /// Times every variant in 2D and 3D on one and two threads, the variants alternating
 /// repetition by repetition (the machines are noisy).
 pub fn run(quick: bool, reps: usize) -> Result<Vec<SolidRow>, String> {
-    let (n2, n3, steps) = if quick { (64, 16, 20) } else { (128, 24, 40) };
+    let (n2, n3, nr, steps) = if quick { (64, 16, 64, 20) } else { (128, 24, 128, 40) };
     let mut rows = Vec::new();
     for threads in [1, 2] {
         let pool = pool(threads)?;
+        let (rz, rings) = ring_variants(nr)?;
         for (case, mut vs, particles) in [
             (format!("2D, {n2}²"), variants::<glam::DVec2>(n2)?, n2 * n2),
             (format!("3D, {n3}³"), variants::<glam::DVec3>(n3)?, n3 * n3 * n3),
+            (format!("r–z, {nr} rings across"), rz, rings),
         ] {
             let mut times = vec![Vec::new(); vs.len()];
             for rep in 0..=reps {
