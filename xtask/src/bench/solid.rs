@@ -34,6 +34,9 @@ pub struct SolidRow {
 
 type Step = Box<dyn FnMut(usize) -> Result<f64, String> + Send>;
 
+/// Named timed solvers.
+type Variants = Vec<(&'static str, Step)>;
+
 /// The timed steps of a solver (one boxed call per repetition, not per step).
 fn stepper<V, K, E, T, M>(mut s: Solver<V, K, E, T, NoGhosts, M>) -> Step
 where
@@ -73,7 +76,7 @@ fn fluid_particles<V: Vector>(nx: usize) -> Result<(Particles<V>, SolverConfig<V
     Ok((Particles::from_init(&init).map_err(e)?, config))
 }
 
-fn variants<V: Vector>(nx: usize) -> Result<Vec<(&'static str, Step)>, String> {
+fn variants<V: Vector>(nx: usize) -> Result<Variants, String> {
     let e = |e: sph_core::SphError| e.to_string();
     let solid =
         crate::studies::solids_elastic_wave::wave_solver::<V, QuinticSpline>(nx, 0, TimeStepControl::default())?;
@@ -107,7 +110,7 @@ fn variants<V: Vector>(nx: usize) -> Result<Vec<(&'static str, Step)>, String> {
 
 /// The r–z variants on a cylinder of `n` rings across its radius, uniform in z (the rings of
 /// `axisym/cylinder-breathing`).
-fn ring_variants(n: usize) -> Result<(Vec<(&'static str, Step)>, usize), String> {
+fn ring_variants(n: usize) -> Result<(Variants, usize), String> {
     use sph_axisym::{RingContinuity, RingKernel, RingLattice, RingPressure, RingStressDivergence};
     let e = |e: sph_core::SphError| e.to_string();
     let ea = |e: sph_axisym::AxisymError| e.to_string();

@@ -26,11 +26,11 @@ pub const STUDY: Study = Study {
     run,
 };
 
-const RHO0: f64 = 1.0;
-const YOUNG: f64 = 1.0;
-const POISSON: f64 = 0.3;
-const ETA: f64 = 1.2;
-const AMPLITUDE: f64 = 1e-4;
+pub(crate) const RHO0: f64 = 1.0;
+pub(crate) const YOUNG: f64 = 1.0;
+pub(crate) const POISSON: f64 = 0.3;
+pub(crate) const ETA: f64 = 1.2;
+pub(crate) const AMPLITUDE: f64 = 1e-4;
 
 /// `J_n(x)` by its power series (x ≤ 5 here: 40 terms reach round-off).
 fn bessel_j(n: u32, x: f64) -> f64 {
@@ -58,15 +58,58 @@ fn breathing_root(q: f64) -> f64 {
     0.5 * (a + b)
 }
 
-struct Run {
-    error: f64,
-    rings: usize,
-    steps: u64,
-    wall_s: f64,
+pub(crate) struct Run {
+    pub error: f64,
+    pub rings: usize,
+    pub steps: u64,
+    pub wall_s: f64,
+}
+
+/// The relative error of a mode's frequency against `omega`: the elastic rings `init` in
+/// `domain` (ring continuity + `RingStressDivergence`, no viscosity), the zero crossings of
+/// `amplitude` over `periods` exact periods. Shared with `axisym/ring-breathing`.
+pub(crate) fn ring_mode_frequency(
+    init: &[sph_core::ParticleInit<DVec2>],
+    domain: sph_core::Domain,
+    moduli: &ElasticModuli,
+    (omega, periods): (f64, f64),
+    amplitude: impl Fn(&Particles<DVec2>) -> f64,
+) -> Result<Run, String> {
+    let e = |e: sph_core::SphError| e.to_string();
+    let ea = |e: sph_axisym::AxisymError| e.to_string();
+    let config = SolverConfig::<DVec2> { domain, timestep: TimeStepControl::default(), ..Default::default() };
+    let eos = SolidEos::<LinearEos>::linear(RHO0, *moduli).map_err(e)?;
+    let material = Elastic::new(moduli.shear, NoYield).map_err(e)?;
+    let terms = (RingContinuity, RingStressDivergence::<false>);
+    let particles = ring_particles(init).map_err(ea)?;
+    let mut solver = Solver::<DVec2, RingKernel, _, _, NoGhosts, _>::with_material(
+        particles, config, eos, terms, NoGhosts, material,
+    )
+    .map_err(e)?;
+    let t_end = periods * 2.0 * PI / omega;
+    let mut samples = vec![(0.0, amplitude(solver.particles()))];
+    let t0 = Instant::now();
+    solver.run_until(t_end, |s| samples.push((s.time(), amplitude(s.particles())))).map_err(e)?;
+    let wall_s = t0.elapsed().as_secs_f64();
+    let crossings = zero_crossings(&samples);
+    // Crossings closer than a quarter of a half-period to the last one kept are the
+    // wiggles of faster modes (the cross-section's own) while the amplitude passes zero.
+    let mut kept: Vec<f64> = Vec::new();
+    for c in crossings {
+        if kept.last().is_none_or(|&l| c - l > 0.25 * PI / omega) {
+            kept.push(c);
+        }
+    }
+    let crossings = kept;
+    if crossings.len() < 4 {
+        return Err(format!("{} zero crossings of the mode amplitude, 4 expected", crossings.len()));
+    }
+    let xs: Vec<f64> = (0..crossings.len()).map(|j| j as f64 + 0.5).collect();
+    let slope = line_slope(&xs, &crossings);
+    Ok(Run { error: (PI / slope / omega - 1.0).abs(), rings: init.len(), steps: solver.step_count(), wall_s })
 }
 
 fn breathe(n: usize, moduli: &ElasticModuli, x: f64) -> Result<Run, String> {
-    let e = |e: sph_core::SphError| e.to_string();
     let ea = |e: sph_axisym::AxisymError| e.to_string();
     let dx = 1.0 / n as f64;
     // z period: three kernel supports, whole spacings (the mode is uniform in z).
@@ -76,20 +119,6 @@ fn breathe(n: usize, moduli: &ElasticModuli, x: f64) -> Result<Run, String> {
     for p in &mut init {
         p.v = DVec2::new(AMPLITUDE * bessel_j(1, x * p.x.x), 0.0);
     }
-    let rings = init.len();
-    let config = SolverConfig::<DVec2> {
-        domain: axis_domain_periodic_z(0.0, lz).map_err(ea)?,
-        timestep: TimeStepControl::default(),
-        ..Default::default()
-    };
-    let eos = SolidEos::<LinearEos>::linear(RHO0, *moduli).map_err(e)?;
-    let material = Elastic::new(moduli.shear, NoYield).map_err(e)?;
-    let terms = (RingContinuity, RingStressDivergence::<false>);
-    let particles = ring_particles(&init).map_err(ea)?;
-    let mut solver = Solver::<DVec2, RingKernel, _, _, NoGhosts, _>::with_material(
-        particles, config, eos, terms, NoGhosts, material,
-    )
-    .map_err(e)?;
     // The mode amplitude: the mass-weighted projection of U^r on J1(kr).
     let amplitude = |p: &Particles<DVec2>| {
         let (mut num, mut den) = (0.0, 0.0);
@@ -101,18 +130,8 @@ fn breathe(n: usize, moduli: &ElasticModuli, x: f64) -> Result<Run, String> {
         num / den
     };
     let omega = x * moduli.longitudinal_speed(RHO0);
-    let t_end = 4.2 * PI / omega;
-    let mut samples = vec![(0.0, amplitude(solver.particles()))];
-    let t0 = Instant::now();
-    solver.run_until(t_end, |s| samples.push((s.time(), amplitude(s.particles())))).map_err(e)?;
-    let wall_s = t0.elapsed().as_secs_f64();
-    let crossings = zero_crossings(&samples);
-    if crossings.len() < 4 {
-        return Err(format!("n = {n}: {} zero crossings of the mode amplitude, 4 expected", crossings.len()));
-    }
-    let xs: Vec<f64> = (0..crossings.len()).map(|j| j as f64 + 0.5).collect();
-    let slope = line_slope(&xs, &crossings);
-    Ok(Run { error: (PI / slope / omega - 1.0).abs(), rings, steps: solver.step_count(), wall_s })
+    let domain = axis_domain_periodic_z(0.0, lz).map_err(ea)?;
+    ring_mode_frequency(&init, domain, moduli, (omega, 2.1), amplitude).map_err(|m| format!("n = {n}: {m}"))
 }
 
 fn run(ctx: &Ctx) -> Result<Outcome, String> {

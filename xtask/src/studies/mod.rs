@@ -1,10 +1,11 @@
 //! The registered verification studies.
 
-mod axisym_cylinder_breathing;
+pub(crate) mod axisym_cylinder_breathing;
 pub(crate) mod axisym_hydrostatic;
 pub mod axisym_interpolation;
 mod axisym_lattice;
 pub(crate) mod axisym_noh;
+mod axisym_ring_breathing;
 mod axisym_ring_kernel;
 mod axisym_strain_rates;
 pub(crate) mod axisym_taylor_bar;
@@ -62,6 +63,7 @@ pub fn all() -> Vec<Study> {
         solids_oscillating_plate::STUDY,
         solids_wall_rebound::STUDY,
         axisym_cylinder_breathing::STUDY,
+        axisym_ring_breathing::STUDY,
         axisym_taylor_bar::STUDY,
     ]
 }
