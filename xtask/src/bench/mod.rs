@@ -17,19 +17,6 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// The peers' published-here figures (issue 5; measured on this kind of machine): particle-
-/// steps per second on 1 and 2 threads, at their case sizes and settings.
-const PEERS: [(&str, &str, f64, f64); 3] = [
-    (
-        "DualSPHysics 5.4, 2D dam break (21,001 particles, Wendland C2, h = 1.41 dx, AV + density diffusion)",
-        "2D",
-        1.8e6,
-        3.1e6,
-    ),
-    ("PySPH 1.0, 2D dam break (25,153 particles)", "2D", 1.6e6, 2.7e6),
-    ("DualSPHysics 5.4, 3D dam break (171,496 particles, cubic spline, h = 1.73 dx)", "3D", 0.25e6, 0.49e6),
-];
-
 /// Everything measured, as written to `report.json`.
 #[derive(Serialize, Default)]
 struct Report {
@@ -177,31 +164,12 @@ fn markdown(r: &Report) -> String {
                 }
             }
         }
+        // No ratio against a peer measured elsewhere: another machine's figures are not
+        // comparable (they once printed 2.09× where the same-machine ratio was 3.4–3.6×).
         let _ = writeln!(
             s,
-            "\n### Against the peers (their figures from issue 5, ours from this run at the matching case size and settings)\n"
+            "\n### Against the peers\n\nNo peer was run in this bench, so no ratio is printed: figures measured on another machine are not comparable. A same-machine comparison with DualSPHysics built from its source (`../shared/peers/`) is run by hand; running it from the bench (`--dualsphysics DIR`) is open work."
         );
-        let _ =
-            writeln!(s, "| peer | peer 1 thread | ours 1 thread | ratio | peer 2 threads | ours 2 threads | ratio |");
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|");
-        for (name, dim, p1, p2) in PEERS {
-            let case = if dim == "2D" { "throughput/2d-peer" } else { "throughput/3d-peer" };
-            let ours = |th: usize| {
-                r.throughput.iter().find(|t| t.case == case && t.threads == th).map(|t| t.particle_steps_per_s.median)
-            };
-            if let (Some(o1), Some(o2)) = (ours(1), ours(2)) {
-                let _ = writeln!(
-                    s,
-                    "| {name} | {:.2} M | {:.2} M | {:.2}× | {:.2} M | {:.2} M | {:.2}× |",
-                    p1 / 1e6,
-                    o1 / 1e6,
-                    o1 / p1,
-                    p2 / 1e6,
-                    o2 / 1e6,
-                    o2 / p2
-                );
-            }
-        }
         let _ = writeln!(
             s,
             "\nTargets: ≥ 3× DualSPHysics per thread in 2D, ≥ 2× in 3D (aim 4× and 3×). Our particle counts are fluid particles only; the peers' include their boundary particles.\n"

@@ -208,7 +208,9 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     ];
     for (geom, ns) in [
         (Geometry::Cylindrical, if ctx.full { vec![25, 50, 100, 200] } else { vec![25, 50] }),
-        (Geometry::Spherical, if ctx.full { vec![20, 30, 40, 60] } else { vec![20, 30] }),
+        // N = 20 is left out of --full: with the conductivity its plateau (29 of 64) never reaches the
+        // shock-detection level, and a series with an undetected shock cannot fit an order.
+        (Geometry::Spherical, if ctx.full { vec![30, 40, 60] } else { vec![20, 30] }),
     ] {
         let runs = ns.iter().map(|&n| run_noh(geom, n, ALPHA_U)).collect::<Result<Vec<_>, _>>()?;
         let res: Vec<f64> = ns.iter().map(|&n| n as f64).collect();

@@ -19,6 +19,7 @@ pub mod sod;
 pub mod solids_elastic_wave;
 mod solids_oscillating_plate;
 mod solids_plastic_return;
+mod solids_rubber_rings;
 mod solids_tensile_instability;
 mod solids_wall_rebound;
 mod taylor_bar_3d;
@@ -62,6 +63,7 @@ pub fn all() -> Vec<Study> {
         solids_tensile_instability::STUDY,
         solids_oscillating_plate::STUDY,
         solids_wall_rebound::STUDY,
+        solids_rubber_rings::STUDY,
         axisym_cylinder_breathing::STUDY,
         axisym_ring_breathing::STUDY,
         axisym_taylor_bar::STUDY,
