@@ -47,10 +47,11 @@ fn bessel_j(n: u32, x: f64) -> f64 {
 }
 
 /// The first positive root of `x J0(x) − q J1(x)`, `q = 2G/(λ + 2G)`, by bisection (it lies
-/// below the first zero of J0, 2.405, where the function is negative; near 0 it is `x(1 − q/2) > 0`).
+/// at or below the first zero of J0, 2.405, so below 2.5, where the function is negative; near 0 it is `x(1 − q/2) > 0`).
 fn breathing_root(q: f64) -> f64 {
     let f = |x: f64| x * bessel_j(0, x) - q * bessel_j(1, x);
-    let (mut a, mut b) = (1e-3, 2.4048);
+    // J0(2.5) < 0 and J1(2.5) > 0: the function is negative there for every q ≥ 0.
+    let (mut a, mut b) = (1e-3, 2.5);
     for _ in 0..200 {
         let m = 0.5 * (a + b);
         if f(m) > 0.0 { a = m } else { b = m }
