@@ -237,7 +237,7 @@ fn axisym_column_sweep(quick: bool) -> Problem {
 }
 
 /// The cylindrical Noh implosion in r–z (`axisym/noh`): integrator × viscosity (α, β) ×
-/// rings per unit length.
+/// artificial conductivity off or on × rings per unit length.
 fn axisym_noh_sweep(quick: bool) -> Problem {
     let ns: &[usize] = if quick { &[25, 50] } else { &[25, 50, 100] };
     // The weaker viscosity needs 5–7× the steps (the post-shock rings crowd and their h
@@ -247,8 +247,12 @@ fn axisym_noh_sweep(quick: bool) -> Problem {
     for integ in INTEGRATORS {
         for &n in ns {
             for &ab in viscosities {
-                let r = axisym_noh::run_noh_sweep(Geometry::Cylindrical, n, integ, ab);
-                push(&mut points, format!("ring kernel, α = {}, β = {}, {}", ab.0, ab.1, integ.name()), n, r);
+                // Without and with the ring artificial conductivity (α_u = 1, docs shocks.md §1).
+                for au in [0.0, 1.0] {
+                    let r = axisym_noh::run_noh_sweep(Geometry::Cylindrical, n, integ, (ab, au));
+                    let ac = if au > 0.0 { ", conductivity α_u = 1" } else { "" };
+                    push(&mut points, format!("ring kernel, α = {}, β = {}{ac}, {}", ab.0, ab.1, integ.name()), n, r);
+                }
             }
         }
     }

@@ -107,9 +107,9 @@ pub(crate) fn run_noh_sweep(
     geom: Geometry,
     n: usize,
     integrator: Integrator,
-    alpha_beta: (f64, f64),
+    (alpha_beta, alpha_u): ((f64, f64), f64),
 ) -> Result<(f64, f64), String> {
-    run_noh_with(geom, n, integrator, alpha_beta, 0.0).map(|r| (r.wall_s, r.plateau_error))
+    run_noh_with(geom, n, integrator, alpha_beta, alpha_u).map(|r| (r.wall_s, r.plateau_error))
 }
 
 fn run_noh_with(
