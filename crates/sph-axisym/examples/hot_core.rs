@@ -30,10 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let terms = (RingPressure::<true>, RingMonaghanViscosity::<true>::new(1.0, 2.0)?);
     let mut solver =
         Solver::<DVec2, RingKernel, _, _, NoGhosts>::new(particles, config, IdealGas::new(gamma)?, terms, NoGhosts)?;
-    let energy = |s: &Solver<DVec2, RingKernel, IdealGas, _, NoGhosts>| {
-        let p = s.particles();
-        p.fluid_kinetic_energy() + (0..p.n_fluid()).map(|k| p.m[k] * p.u[k]).sum::<f64>()
-    };
+    let energy = |s: &Solver<DVec2, RingKernel, IdealGas, _, NoGhosts>| s.particles().fluid_total_energy();
     solver.evaluate()?;
     let e0 = energy(&solver);
     for k in 1..=4 {

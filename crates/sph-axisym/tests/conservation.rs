@@ -2,6 +2,9 @@
 //! for any stress field, total energy with the ring pressure and viscosity terms, and the
 //! continuity equation as the time derivative of the summation density.
 
+mod common;
+
+use common::random_rings;
 use glam::DVec2;
 use proptest::prelude::*;
 use sph_axisym::strain::continuity_pair;
@@ -14,23 +17,6 @@ use sph_core::eos::IdealGas;
 use sph_core::gather::{Neighbourhood, gather};
 use sph_core::lattice::SplitMix64;
 use sph_core::{CellGrid, NoGhosts, ParticleInit, Solver, SolverConfig};
-
-fn random_rings(n: usize, seed: u64) -> Vec<ParticleInit<DVec2>> {
-    let mut rng = SplitMix64(seed);
-    (0..n)
-        .map(|_| {
-            let x = DVec2::new(rng.next_f64() * 0.6, rng.next_f64() * 0.6);
-            ParticleInit {
-                x,
-                v: DVec2::new(rng.symmetric(), rng.symmetric()),
-                m: (0.5 + rng.next_f64()) * x.x.max(0.01) * 0.05,
-                rho: 0.8 + 0.4 * rng.next_f64(),
-                h: 0.08 + 0.04 * rng.next_f64(),
-                u: 1.0 + rng.next_f64(),
-            }
-        })
-        .collect()
-}
 
 fn z_momentum_residual(init: &[ParticleInit<DVec2>], seed: u64) -> (f64, f64) {
     let mut rng = SplitMix64(seed ^ 0x5eed);

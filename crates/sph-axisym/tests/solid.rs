@@ -3,6 +3,9 @@
 //! conserves z-momentum and, with the stress's work, total energy, and with a pressure alone
 //! it is the ring pressure term.
 
+mod common;
+
+use common::random_rings;
 use glam::{DMat2, DVec2};
 use sph_axisym::strain::gradient_pair;
 use sph_axisym::{
@@ -11,24 +14,7 @@ use sph_axisym::{
 use sph_core::eos::{IdealGas, SolidEos};
 use sph_core::lattice::SplitMix64;
 use sph_core::material::{Elastic, Inviscid, Material, ParticleAt, State};
-use sph_core::{NoGhosts, ParticleInit, Solver, SolverConfig};
-
-fn random_rings(n: usize, seed: u64) -> Vec<ParticleInit<DVec2>> {
-    let mut rng = SplitMix64(seed);
-    (0..n)
-        .map(|_| {
-            let x = DVec2::new(rng.next_f64() * 0.6, rng.next_f64() * 0.6);
-            ParticleInit {
-                x,
-                v: DVec2::new(rng.symmetric(), rng.symmetric()),
-                m: (0.5 + rng.next_f64()) * x.x.max(0.01) * 0.05,
-                rho: 0.8 + 0.4 * rng.next_f64(),
-                h: 0.08 + 0.04 * rng.next_f64(),
-                u: 1.0 + rng.next_f64(),
-            }
-        })
-        .collect()
-}
+use sph_core::{NoGhosts, Solver, SolverConfig};
 
 /// The velocity gradient a material sees, recorded as its state's rate.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

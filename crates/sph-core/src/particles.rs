@@ -222,6 +222,13 @@ impl<V: Vector> Particles<V> {
     pub fn fluid_kinetic_energy(&self) -> f64 {
         (0..self.n_fluid).map(|k| 0.5 * self.m[k] * self.v[k].norm2()).sum()
     }
+    /// Total fluid energy `Σ m (½|v|² + u)`, kinetic plus internal: what the energy equation
+    /// conserves.
+    ///
+    /// Derivation: [docs: conservation.md §5.3](sph-docs:conservation.html#53-the-energy-equation-and-total-energy).
+    pub fn fluid_total_energy(&self) -> f64 {
+        self.fluid_kinetic_energy() + (0..self.n_fluid).map(|k| self.m[k] * self.u[k]).sum::<f64>()
+    }
 
     /// Re-orders the fluid particles so that fluid slot `k` receives old slot `perm[k]`.
     /// `perm` must be a permutation of `0..n_fluid()`; ghosts must have been cleared.

@@ -1,6 +1,6 @@
 //! `axisym/noh`: the cylindrical and spherical Noh implosions in r–z.
 
-use crate::verify::{Check, Ctx, Outcome, Series, Study};
+use crate::verify::{Check, Ctx, Outcome, Series, Study, outermost_crossing, run_with_smoothing};
 use glam::DVec2;
 use sph_axisym::setup::ring_smoothing_length;
 use sph_axisym::{
@@ -136,27 +136,14 @@ fn run_noh_with(
     let eos = IdealGas::new(GAMMA).map_err(|e| e.to_string())?;
     let mut solver = Solver::<DVec2, RingKernel, _, _, NoGhosts>::new(particles, config, eos, terms, NoGhosts)
         .map_err(|e| e.to_string())?;
-    let energy = |p: &sph_core::Particles<DVec2>| {
-        p.fluid_kinetic_energy() + (0..p.n_fluid()).map(|k| p.m[k] * p.u[k]).sum::<f64>()
-    };
-    let e0 = energy(solver.particles());
+    let e0 = solver.particles().fluid_total_energy();
     let floor = 1e-3 / n as f64;
     let h0 = ETA / n as f64;
     let t0 = Instant::now();
-    while solver.time() < T_END * (1.0 - 1e-12) {
-        solver.evaluate().map_err(|e| e.to_string())?;
-        let dt = solver.stable_dt().map_err(|e| e.to_string())?.min(T_END - solver.time());
-        solver.step(Some(dt)).map_err(|e| e.to_string())?;
-        // The ring smoothing length from the density of the last evaluation (the predictor–
-        // corrector re-evaluates at the start of every step, so this costs nothing extra),
-        // capped at the initial h: the gas only compresses, and the cap keeps the truncated
-        // summation density of the free outer edge from inflating h there.
-        let p = solver.particles_mut();
-        for k in 0..p.n_fluid() {
-            p.h[k] = ring_smoothing_length(p.m[k], p.rho[k], p.x[k].x, ETA, floor).min(h0);
-        }
-    }
-    solver.evaluate().map_err(|e| e.to_string())?;
+    // The ring smoothing length, capped at the initial h: the gas only compresses, and the cap
+    // keeps the truncated summation density of the free outer edge from inflating h there.
+    let rule = |m: f64, rho: f64, x: DVec2| ring_smoothing_length(m, rho, x.x, ETA, floor).min(h0);
+    run_with_smoothing(&mut solver, T_END, rule)?;
     let wall_s = t0.elapsed().as_secs_f64();
     let p = solver.particles();
     // Binned radial profile of the density, bins of a quarter of the initial spacing.
@@ -178,17 +165,9 @@ fn run_noh_with(
         }
     }
     let mid = 0.5 * (geom.post_shock() + geom.pre_shock());
-    let mean = |b: usize| if cnt[b] > 0 { sum[b] / cnt[b] as f64 } else { 0.0 };
+    let means: Vec<Option<f64>> = (0..nb).map(|b| (cnt[b] > 0).then(|| sum[b] / cnt[b] as f64)).collect();
     // The outermost bin whose mean density reaches the mid value, interpolated with the next.
-    let mut shock = f64::NAN;
-    for b in (0..nb - 1).rev() {
-        if cnt[b] > 0 && mean(b) >= mid {
-            let (r0, r1) = ((b as f64 + 0.5) * bin, (b as f64 + 1.5) * bin);
-            let (d0, d1) = (mean(b), mean(b + 1));
-            shock = if d0 != d1 { r0 + (r1 - r0) * (d0 - mid) / (d0 - d1) } else { r0 };
-            break;
-        }
-    }
+    let shock = outermost_crossing(&means, bin, mid).unwrap_or(f64::NAN);
     let plateau = plateau / plateau_n.max(1) as f64;
     Ok(NohRun {
         shock_error: (shock - R_SHOCK).abs() / R_SHOCK,
@@ -196,7 +175,7 @@ fn run_noh_with(
         rings,
         steps: solver.step_count(),
         wall_s,
-        energy_drift: (energy(p) / e0 - 1.0).abs(),
+        energy_drift: (p.fluid_total_energy() / e0 - 1.0).abs(),
     })
 }
 

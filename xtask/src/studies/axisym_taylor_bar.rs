@@ -71,6 +71,15 @@ pub(crate) struct BarResult {
     pub kinetic_left: f64,
 }
 
+/// The bar's final length and foot radius from its particles' `(height, distance from the
+/// axis)`: the highest particle plus `Δ/2`, and the outermost within `Δ` of the wall plus `Δ/2`
+/// (a particle stands for a cell of the initial spacing). Shared by the r–z and the 3D runs.
+pub(crate) fn bar_shape(points: impl Iterator<Item = (f64, f64)> + Clone, dx: f64) -> (f64, f64) {
+    let top = points.clone().map(|(z, _)| z).fold(f64::MIN, f64::max);
+    let foot = points.filter(|&(z, _)| z < dx).map(|(_, r)| r).fold(0.0, f64::max);
+    (top + 0.5 * dx, foot + 0.5 * dx)
+}
+
 /// The bar in r–z with `n` rings across its radius.
 pub(crate) fn run_rz(bar: &TaylorBar, n: usize) -> Result<BarResult, String> {
     let e = |e: sph_core::SphError| e.to_string();
@@ -107,8 +116,8 @@ pub(crate) fn run_rz(bar: &TaylorBar, n: usize) -> Result<BarResult, String> {
     let wall_s = t0.elapsed().as_secs_f64();
     let p = s.particles();
     let nf = p.n_fluid();
-    let top = (0..nf).map(|k| p.x[k].y).fold(f64::MIN, f64::max);
-    let foot = (0..nf).filter(|&k| p.x[k].y < dx).map(|k| p.x[k].x).fold(0.0, f64::max);
+    let (length, foot_radius) = bar_shape((0..nf).map(|k| (p.x[k].y, p.x[k].x)), dx);
+    let top = length - 0.5 * dx;
     let max_plastic_strain = s.state().iter().map(|st| st.plastic_strain).fold(0.0, f64::max);
     // The outer radius of every layer of initial spacing in height.
     let layers = ((top / dx).ceil() as usize).max(1);
@@ -118,8 +127,8 @@ pub(crate) fn run_rz(bar: &TaylorBar, n: usize) -> Result<BarResult, String> {
         profile[l].1 = profile[l].1.max(p.x[k].x + 0.5 * dx);
     }
     Ok(BarResult {
-        length: top + 0.5 * dx,
-        foot_radius: foot + 0.5 * dx,
+        length,
+        foot_radius,
         max_plastic_strain,
         rings,
         steps: s.step_count(),

@@ -3,7 +3,7 @@
 //! (`exact::sedov`).
 
 use crate::exact::sedov::Sedov;
-use crate::verify::{Check, Ctx, Outcome, Series, Study};
+use crate::verify::{Check, Ctx, Outcome, Series, Study, outermost_crossing, run_with_smoothing};
 use glam::DVec2;
 use sph_axisym::{
     RingArtificialConductivity, RingKernel, RingLattice, RingMonaghanViscosity, RingPressure, axis_domain,
@@ -80,20 +80,12 @@ fn measure(exact: &Sedov, t: f64, pts: impl Iterator<Item = (f64, f64, f64)> + C
             vol += v;
         }
     }
-    let mean = |b: usize| if cnt[b] > 0 { sum[b] / cnt[b] as f64 } else { 0.0 };
+    let means: Vec<Option<f64>> = (0..nb).map(|b| (cnt[b] > 0).then(|| sum[b] / cnt[b] as f64)).collect();
     // The shock: where the binned profile, coming in from outside, first rises through the
     // midpoint between the ambient density and the profile's peak (the middle of the smeared
     // jump; the peak itself sits a kernel width behind the front and moves by whole bins).
-    let peak = (0..nb).map(mean).fold(0.0, f64::max);
-    let mid = 0.5 * (1.0 + peak);
-    let mut r_shock = f64::NAN;
-    for b in (0..nb - 1).rev() {
-        if cnt[b] > 0 && mean(b) >= mid {
-            let (r0, d0, d1) = ((b as f64 + 0.5) * bin, mean(b), mean(b + 1));
-            r_shock = if d0 != d1 { r0 + bin * (d0 - mid) / (d0 - d1) } else { r0 };
-            break;
-        }
-    }
+    let peak = means.iter().flatten().fold(0.0, |a: f64, &d| a.max(d));
+    let r_shock = outermost_crossing(&means, bin, 0.5 * (1.0 + peak)).unwrap_or(f64::NAN);
     ((r_shock - r_exact).abs() / r_exact, l1 / vol)
 }
 
@@ -190,23 +182,9 @@ where
     K: sph_core::kernel::PairKernel<DVec2>,
     T: sph_core::terms::PairTerm<DVec2>,
 {
-    let e = |e: sph_core::SphError| e.to_string();
-    let energy =
-        |p: &Particles<DVec2>| p.fluid_kinetic_energy() + (0..p.n_fluid()).map(|k| p.m[k] * p.u[k]).sum::<f64>();
-    let e0 = energy(s.particles());
+    let e0 = s.particles().fluid_total_energy();
     let t0 = Instant::now();
-    while s.time() < t_end * (1.0 - 1e-12) {
-        s.evaluate().map_err(e)?;
-        let dt = s.stable_dt().map_err(e)?.min(t_end - s.time());
-        s.step(Some(dt)).map_err(e)?;
-        // h from the density of the last evaluation (the predictor–corrector re-evaluates
-        // at the start of every step), capped: see HRule's users.
-        let p = s.particles_mut();
-        for k in 0..p.n_fluid() {
-            p.h[k] = h_of(p.m[k], p.rho[k], p.x[k]);
-        }
-    }
-    s.evaluate().map_err(e)?;
+    run_with_smoothing(s, t_end, h_of)?;
     let wall_s = t0.elapsed().as_secs_f64();
     let p = s.particles();
     let nf = p.n_fluid();
@@ -215,7 +193,7 @@ where
     Ok(Blast {
         shock_error,
         l1,
-        energy_drift: (energy(p) / e0 - 1.0).abs(),
+        energy_drift: (p.fluid_total_energy() / e0 - 1.0).abs(),
         particles: nf,
         steps: s.step_count(),
         wall_s,

@@ -2,7 +2,7 @@
 //! symmetry planes (free-slip ghost walls at x = 0 and y = 0) on the rigid frictionless wall
 //! z = 0, the r–z run's cross-check.
 
-use super::axisym_taylor_bar::{BarResult, TaylorBar};
+use super::axisym_taylor_bar::{BarResult, TaylorBar, bar_shape};
 use glam::DVec3;
 use sph_core::eos::{ElasticModuli, LinearEos, SolidEos};
 use sph_core::kernel::{PairKernel, WendlandC2};
@@ -58,12 +58,10 @@ pub(crate) fn run_3d(bar: &TaylorBar, n: usize) -> Result<BarResult, String> {
     let wall_s = t0.elapsed().as_secs_f64();
     let p = s.particles();
     let nf = p.n_fluid();
-    let radius = |k: usize| p.x[k].x.hypot(p.x[k].y);
-    let top = (0..nf).map(|k| p.x[k].z).fold(f64::MIN, f64::max);
-    let foot = (0..nf).filter(|&k| p.x[k].z < dx).map(radius).fold(0.0, f64::max);
+    let (length, foot_radius) = bar_shape((0..nf).map(|k| (p.x[k].z, p.x[k].x.hypot(p.x[k].y))), dx);
     Ok(BarResult {
-        length: top + 0.5 * dx,
-        foot_radius: foot + 0.5 * dx,
+        length,
+        foot_radius,
         max_plastic_strain: s.state().iter().map(|st| st.plastic_strain).fold(0.0, f64::max),
         rings: nf,
         steps: s.step_count(),

@@ -78,6 +78,50 @@ pub fn zero_crossings(samples: &[(f64, f64)]) -> Vec<f64> {
         .collect()
 }
 
+/// Where a binned radial profile, read from outside in, first reaches `level`: the outermost
+/// bin `b` with a mean `≥ level`, interpolated linearly with bin `b + 1` (an empty bin counts
+/// as 0), bin `b` centred at `(b + ½) bin`; `None` when no bin reaches it. The shock fronts of
+/// `axisym/noh` and the Sedov studies.
+pub fn outermost_crossing(means: &[Option<f64>], bin: f64, level: f64) -> Option<f64> {
+    (0..means.len().saturating_sub(1)).rev().find_map(|b| {
+        let d0 = means[b].filter(|&d| d >= level)?;
+        let d1 = means[b + 1].unwrap_or(0.0);
+        let (r0, r1) = ((b as f64 + 0.5) * bin, (b as f64 + 1.5) * bin);
+        Some(if d0 != d1 { r0 + (r1 - r0) * (d0 - level) / (d0 - d1) } else { r0 })
+    })
+}
+
+/// Steps `s` to `t_end` at its stable time step, re-evaluating at the start of every step and
+/// setting each fluid particle's smoothing length from the density of that evaluation,
+/// `h = h_of(m, ρ, x)` (the predictor–corrector re-evaluates there anyway, so this costs
+/// nothing extra), then evaluates the final state. The implosions and blasts whose `h` must
+/// follow a density that changes by orders of magnitude (`axisym/noh`, the Sedov studies).
+pub fn run_with_smoothing<V, K, E, T, G, M>(
+    s: &mut sph_core::Solver<V, K, E, T, G, M>,
+    t_end: f64,
+    h_of: impl Fn(f64, f64, V) -> f64,
+) -> Result<(), String>
+where
+    V: sph_core::Vector,
+    K: sph_core::kernel::PairKernel<V>,
+    E: sph_core::eos::EquationOfState,
+    T: sph_core::terms::PairTerm<V>,
+    G: sph_core::GhostSource<V>,
+    M: sph_core::material::Material<V>,
+{
+    let e = |e: sph_core::SphError| e.to_string();
+    while s.time() < t_end * (1.0 - 1e-12) {
+        s.evaluate().map_err(e)?;
+        let dt = s.stable_dt().map_err(e)?.min(t_end - s.time());
+        s.step(Some(dt)).map_err(e)?;
+        let p = s.particles_mut();
+        for k in 0..p.n_fluid() {
+            p.h[k] = h_of(p.m[k], p.rho[k], p.x[k]);
+        }
+    }
+    s.evaluate().map_err(e)
+}
+
 /// Least-squares slope of `ys` against `xs`.
 pub fn line_slope(xs: &[f64], ys: &[f64]) -> f64 {
     let n = xs.len() as f64;

@@ -1,4 +1,5 @@
-//! Shared helpers of the integration tests: the reference table and random ring pairs.
+//! Shared helpers of the integration tests: the reference table, random ring pairs and
+//! random ring sets.
 
 #![allow(dead_code)]
 
@@ -17,4 +18,23 @@ pub fn reference_rows() -> Vec<[f64; 6]> {
 /// Relative error, with values below the smallest normal double compared absolutely.
 pub fn rel(got: f64, want: f64) -> f64 {
     if want.abs() < 1e-300 { (got - want).abs() / 1e-300 } else { (got - want).abs() / want.abs() }
+}
+
+/// `n` rings at random in the meridional quarter `[0, 0.6]²` with random velocities, ring-like
+/// masses, densities, smoothing lengths and energies (the conservation and solid tests).
+pub fn random_rings(n: usize, seed: u64) -> Vec<sph_core::ParticleInit<glam::DVec2>> {
+    let mut rng = sph_core::lattice::SplitMix64(seed);
+    (0..n)
+        .map(|_| {
+            let x = glam::DVec2::new(rng.next_f64() * 0.6, rng.next_f64() * 0.6);
+            sph_core::ParticleInit {
+                x,
+                v: glam::DVec2::new(rng.symmetric(), rng.symmetric()),
+                m: (0.5 + rng.next_f64()) * x.x.max(0.01) * 0.05,
+                rho: 0.8 + 0.4 * rng.next_f64(),
+                h: 0.08 + 0.04 * rng.next_f64(),
+                u: 1.0 + rng.next_f64(),
+            }
+        })
+        .collect()
 }
