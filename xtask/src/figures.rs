@@ -29,8 +29,8 @@ pub fn run(only: Option<&str>) -> Result<bool, String> {
             "stress" => crate::stress::run(true, None, Some(scratch.clone()))?,
             // The fronts, then the throughput (its scaling plot; the second run draws no front).
             _ => {
-                crate::bench::run(true, Some("pareto"), Some(scratch.clone()))?
-                    & crate::bench::run(true, Some("throughput"), Some(scratch.clone()))?
+                crate::bench::run(true, Some("pareto"), Some(scratch.clone()), None)?
+                    & crate::bench::run(true, Some("throughput"), Some(scratch.clone()), None)?
             }
         };
         let dest = root.join("docs/src/figures").join(section);

@@ -85,6 +85,10 @@ enum Cmd {
         /// Output directory (default target/bench).
         #[arg(long)]
         out: Option<std::path::PathBuf>,
+        /// A DualSPHysics build (the DEST of `../shared/peers/build-dualsphysics.sh`): its
+        /// dam breaks run interleaved with ours, and the report gives the ratios.
+        #[arg(long)]
+        dualsphysics: Option<std::path::PathBuf>,
     },
     /// Run a fixed number of steps of one throughput case (for `valgrind --tool=callgrind`).
     Profile {
@@ -156,7 +160,7 @@ fn main() -> ExitCode {
         Cmd::Verify { only, full, list, out } => verify::run(only.as_deref(), full, list, out),
         Cmd::Docs { check } => docs::run(check),
         Cmd::Run { scene, list, resolution, out, t_end } => scenes::run(scene.as_deref(), list, resolution, out, t_end),
-        Cmd::Bench { quick, only, out } => bench::run(quick, only.as_deref(), out),
+        Cmd::Bench { quick, only, out, dualsphysics } => bench::run(quick, only.as_deref(), out, dualsphysics),
         Cmd::Profile { case, steps, threads } => bench::profile::run(&case, steps, threads),
         Cmd::Proptest { cases, only, seed } => proptest_runner::run(cases, only.as_deref(), seed),
         Cmd::Stress { quick, only, out } => stress::run(quick, only.as_deref(), out),

@@ -9,6 +9,7 @@
 //! (`e^{−q}`, `q ≥ 0`) has no branch at all: it floors the result at `e^{−708}`.
 
 use crate::bessel::tables::EXP2_2048;
+use sph_core::lanes::Real;
 
 /// `2048/ln 2`.
 const INV_L: f64 = 2_954.639_443_740_597;
@@ -40,24 +41,29 @@ pub fn exp(x: f64) -> f64 {
     scaled * p
 }
 
-/// `e^{−q}` for `q ≥ 0` (the kernel's `e^{−d²/h²}`), about 1 ulp for `q < 708`; for
-/// `q ≥ 708` it returns `e^{−708} ≈ 3.3e-308` (far beyond the kernel's cut, `q ≤ 16`), and NaN
-/// stays NaN. Branch-free: one `minsd` instead of the range check of [`exp`].
+/// `e^{−q}` for `q ≥ 0` (the kernel's `e^{−d²/h²}`) on every lane, about 1 ulp for `q <
+/// 708`; for `q ≥ 708` it returns `e^{−708} ≈ 3.3e-308` (far beyond the kernel's cut, `q ≤
+/// 16`), and NaN stays NaN. Branch-free: one `min` instead of the range check of [`exp`];
+/// the table index and the exponent come from each lane's bits, so lane `l` has the bits
+/// of the one-lane call.
 ///
 /// Derivation: [docs: axisymmetric.md §2](sph-docs:axisymmetric.html#2-bessel-functions-and-their-stable-evaluation).
 #[inline(always)]
-pub fn exp_neg(q: f64) -> f64 {
-    // `if q > 708 { 708 } else { q }` is minsd(708, q): NaN passes through.
-    let q = if q > 708.0 { 708.0 } else { q };
-    let t = SHIFT - q * INV_L;
-    let k = t.to_bits() as i64 - SHIFT.to_bits() as i64; // round(−q·2048/ln2) ≤ 0
-    let kf = t - SHIFT;
+pub fn exp_neg<S: Real>(q: S) -> S {
+    // `if q > 708 { 708 } else { q }`: NaN passes through.
+    let cap = S::splat(708.0);
+    let q = q.gt(cap).select(cap, q);
+    let t = S::splat(SHIFT) - q * S::splat(INV_L);
+    let kf = t - S::splat(SHIFT);
     // −r = q + kf·ln2/2048 ∈ [−ln2/4096, ln2/4096]; e^r = 1 − m + m²/2 − m³/6, m = −r.
-    let m = (q + kf * L_HI) + kf * L_LO;
-    let p = (1.0 - m) + (m * m) * (0.5 - m * (1.0 / 6.0));
-    let j = (k & 2047) as usize;
-    let e = k >> 11;
-    let scaled = f64::from_bits((EXP2_2048[j].to_bits() as i64 + (e << 52)) as u64);
+    let m = (q + kf * S::splat(L_HI)) + kf * S::splat(L_LO);
+    let p = (S::splat(1.0) - m) + (m * m) * (S::splat(0.5) - m * S::splat(1.0 / 6.0));
+    let tl = t.to_lanes();
+    let scaled = S::from_fn(|l| {
+        let k = tl[l].to_bits() as i64 - SHIFT.to_bits() as i64; // round(−q·2048/ln2) ≤ 0
+        let (j, e) = ((k & 2047) as usize, k >> 11);
+        f64::from_bits((EXP2_2048[j].to_bits() as i64).wrapping_add(e << 52) as u64)
+    });
     scaled * p
 }
 
@@ -87,19 +93,19 @@ mod tests {
         let mut worst = 0.0f64;
         for k in 0..200_001 {
             let q = 40.0 * k as f64 / 200_000.0;
-            let (a, b) = (exp_neg(q), (-q).exp());
+            let (a, b) = (exp_neg::<f64>(q), (-q).exp());
             worst = worst.max((a - b).abs() / b);
         }
         assert!(worst < 4.5e-16, "worst relative difference {worst:e}");
         for q in [0.0, 1e-300, 1e-8, 16.0, 700.0, 707.9] {
-            let (a, b) = (exp_neg(q), (-q).exp());
+            let (a, b) = (exp_neg::<f64>(q), (-q).exp());
             assert!((a - b).abs() <= 4.5e-16 * b, "{q}: {a} {b}");
         }
-        assert_eq!(exp_neg(0.0), 1.0);
+        assert_eq!(exp_neg::<f64>(0.0), 1.0);
         for q in [708.0, 1000.0, f64::INFINITY] {
-            assert_eq!(exp_neg(q), exp_neg(708.0));
-            assert!(exp_neg(q) > 0.0 && exp_neg(q) < 4e-308);
+            assert_eq!(exp_neg::<f64>(q), exp_neg::<f64>(708.0));
+            assert!(exp_neg::<f64>(q) > 0.0 && exp_neg::<f64>(q) < 4e-308);
         }
-        assert!(exp_neg(f64::NAN).is_nan());
+        assert!(exp_neg::<f64>(f64::NAN).is_nan());
     }
 }

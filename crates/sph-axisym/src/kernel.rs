@@ -90,59 +90,84 @@ struct Core {
     q2: f64,
 }
 
-/// The Bessel part of the pair at `β = 2 r_i r_j/h²` (docs page `axisymmetric.md`, §2,
-/// "Cost"). No division in the polynomials; the two divisions `1/h` and `x = 1/β =
-/// h²/(2 r_i r_j)` are independent, so the exponential (which needs only `1/h²`) and the
-/// Bessel part start at once and run in parallel:
+/// What the value and the gradients of a pair need, on every lane: `NORM_3D e^{−β}I0(β)/h³`,
+/// `1/h²`, `1 − I1/I0` and `x = 1/β`.
+#[derive(Clone, Copy)]
+struct Lanes<S> {
+    pre: S,
+    inv_h2: S,
+    s1: S,
+    x: S,
+}
+
+/// The Bessel part of the pair at `β = 2 r_i r_j/h²` on every lane (docs page
+/// `axisymmetric.md`, §2, "Cost"). No division in the polynomials; the two divisions `1/h`
+/// and `x = 1/β = h²/(2 r_i r_j)` are independent, so the exponential (which needs only
+/// `1/h²`) and the Bessel part start at once and run in parallel:
 ///
 /// * near (`β < 32.25`): `β = 2 r_i r_j (1/h)²` and the near tables;
 /// * far (`β ≥ 32.25`, the common case): `4096x` picks the piece and `1 − I1/I0 = x S`; `√x`
 ///   (the one square root) scales `G` to `e^{−β}I0 = G √x/√(2π)`, off the gradient's
 ///   critical path.
 ///
-/// `FULL` adds `I1/I0`, `⟨sin²θ⟩`, `I2/I0` (the series below β = 1, the recurrence above).
+/// One lane takes one region; several take the far one on every lane and the near one
+/// where any lane needs it, then pick per lane: each lane has the bits of the one-lane call.
 #[inline(always)]
-fn core<const FULL: bool>(ri: f64, rj: f64, h: f64) -> Core {
-    let p2 = 2.0 * ri * rj;
-    let inv_h = 1.0 / h;
+fn core_lanes<S: Real>(ri: S, rj: S, h: S) -> Lanes<S> {
+    let p2 = S::splat(2.0) * ri * rj;
+    let inv_h = S::splat(1.0) / h;
     let inv_h2 = inv_h * inv_h;
     // 1/β (∞ on the axis); the region test reads it, so the common path has no other.
     let x = (h * h) / p2;
-    if x > 1.0 / ASYMPTOTIC_START {
-        let beta = p2 * inv_h2;
-        let [e, s1] = bessel::near(beta);
-        let (r1, sin2, q2) = if !FULL {
-            (0.0, 0.0, 0.0)
-        } else if beta < SERIES_END {
+    let near = x.gt(S::splat(1.0 / ASYMPTOTIC_START));
+    let any_near = near.any();
+    let zero = S::splat(0.0);
+    let (mut pre, mut s1) = (zero, zero);
+    if S::WIDTH > 1 || !any_near {
+        let [g, sv] = bessel::far(S::splat(FAR_Y) * x);
+        s1 = x * sv;
+        // NORM_3D e^{−β}I0/h³ = NORM_FAR G √x/h³.
+        pre = ((S::splat(NORM_FAR) * inv_h) * inv_h2) * (x.sqrt() * g);
+    }
+    if any_near {
+        let [e, s1_near] = bessel::near(p2 * inv_h2);
+        s1 = near.select(s1_near, s1);
+        pre = near.select(S::splat(NORM_3D) * inv_h2 * inv_h * e, pre);
+    }
+    Lanes { pre, inv_h2, s1, x }
+}
+
+/// [`core_lanes`] on one pair; `FULL` adds `I1/I0`, `⟨sin²θ⟩`, `I2/I0` (the series below
+/// β = 1, the recurrence above).
+#[inline(always)]
+fn core<const FULL: bool>(ri: f64, rj: f64, h: f64) -> Core {
+    let Lanes { pre, inv_h2, s1, x } = core_lanes::<f64>(ri, rj, h);
+    let (r1, sin2, q2) = if !FULL {
+        (0.0, 0.0, 0.0)
+    } else if x > 1.0 / ASYMPTOTIC_START {
+        let beta = 2.0 * ri * rj * inv_h2;
+        if beta < SERIES_END {
             let (r1, q2) = bessel::series_ratios(beta);
             (r1, 0.5 - 0.5 * q2, q2)
         } else {
             let r1 = 1.0 - s1;
             let sin2 = r1 / beta;
             (r1, sin2, 1.0 - 2.0 * sin2)
-        };
-        Core { pre: NORM_3D * inv_h2 * inv_h * e, inv_h2, s1, r1, sin2, q2 }
+        }
     } else {
-        let [g, sv] = bessel::far(FAR_Y * x);
-        let s1 = x * sv;
-        let (r1, sin2, q2) = if FULL {
-            let r1 = 1.0 - s1;
-            let sin2 = r1 * x;
-            (r1, sin2, 1.0 - 2.0 * sin2)
-        } else {
-            (0.0, 0.0, 0.0)
-        };
-        // NORM_3D e^{−β}I0/h³ = NORM_FAR G √x/h³.
-        Core { pre: ((NORM_FAR * inv_h) * inv_h2) * (x.sqrt() * g), inv_h2, s1, r1, sin2, q2 }
-    }
+        let r1 = 1.0 - s1;
+        let sin2 = r1 * x;
+        (r1, sin2, 1.0 - 2.0 * sin2)
+    };
+    Core { pre, inv_h2, s1, r1, sin2, q2 }
 }
 
-/// `Wc` and `k = −(2/h²) Wc` from the core and `d²`: the one exponential.
+/// `Wc` and `k = −(2/h²) Wc` from the core's `pre`, `1/h²` and `d²`: the one exponential.
 #[inline(always)]
-fn value_and_k(c: &Core, d2: f64) -> (f64, f64) {
-    let e = exp_neg(d2 * c.inv_h2);
+fn value_and_k<S: Real>(pre: S, inv_h2: S, d2: S) -> (S, S) {
+    let e = exp_neg(d2 * inv_h2);
     // The factors are formed before the exponential arrives: one multiply after it each.
-    (c.pre * e, (-2.0 * c.inv_h2 * c.pre) * e)
+    (pre * e, (S::splat(-2.0) * inv_h2 * pre) * e)
 }
 
 impl RingPair {
@@ -167,7 +192,7 @@ impl RingPair {
     #[inline(always)]
     fn from_parts(ri: f64, rj: f64, dr: f64, dz: f64, d2: f64, h: f64) -> Self {
         let c = core::<true>(ri, rj, h);
-        let (w, k) = value_and_k(&c, d2);
+        let (w, k) = value_and_k(c.pre, c.inv_h2, d2);
         Self {
             w,
             grad_i: DVec2::new(k * (dr + rj * c.s1), k * dz),
@@ -199,7 +224,8 @@ impl RingPair {
 /// Derivation: [docs: axisymmetric.md §1](sph-docs:axisymmetric.html#1-the-ring-kernel-from-the-3d-gaussian).
 #[inline(always)]
 pub fn ring_value(ri: f64, rj: f64, d2: f64, h: f64) -> f64 {
-    value_and_k(&core::<false>(ri, rj, h), d2).0
+    let c = core_lanes::<f64>(ri, rj, h);
+    value_and_k(c.pre, c.inv_h2, d2).0
 }
 
 /// `(∂Wc/∂r_i, ∂Wc/∂z_i)` alone (seed eqs. 154–155; docs page `axisymmetric.md`, §3).
@@ -208,14 +234,19 @@ pub fn ring_value(ri: f64, rj: f64, d2: f64, h: f64) -> f64 {
 #[inline(always)]
 pub fn ring_gradient(ri: f64, rj: f64, dz: f64, h: f64) -> DVec2 {
     let dr = ri - rj;
-    gradient(ri, rj, dr, dz, dr * dr + dz * dz, h)
+    let [g, _] = gradients::<f64>(ri, rj, dr, dz, dr * dr + dz * dz, h);
+    DVec2::new(g[0], g[1])
 }
 
+/// `[∇_i Wc, ∇_j Wc]` on every lane from `r_i`, `r_j`, `x_ij = (dr, dz)`, `d²` and `h`:
+/// `∂Wc/∂r_i = k (dr + r_j (1 − I1/I0))`, `∂Wc/∂r_j = k (r_i (1 − I1/I0) − dr)`,
+/// `∂Wc/∂z_i = −∂Wc/∂z_j = k dz` with `k = −(2/h²) Wc` (seed eqs. 154–155).
 #[inline(always)]
-fn gradient(ri: f64, rj: f64, dr: f64, dz: f64, d2: f64, h: f64) -> DVec2 {
-    let c = core::<false>(ri, rj, h);
-    let (_, k) = value_and_k(&c, d2);
-    DVec2::new(k * (dr + rj * c.s1), k * dz)
+fn gradients<S: Real>(ri: S, rj: S, dr: S, dz: S, d2: S, h: S) -> [[S; 3]; 2] {
+    let c = core_lanes(ri, rj, h);
+    let (_, k) = value_and_k(c.pre, c.inv_h2, d2);
+    let (gz, zero) = (k * dz, S::splat(0.0));
+    [[k * (dr + rj * c.s1), gz, zero], [k * (ri * c.s1 - dr), -gz, zero]]
 }
 
 impl RingKernel {
@@ -224,30 +255,30 @@ impl RingKernel {
     #[inline(always)]
     pub fn value_gradient(xi: DVec2, x_ij: DVec2, r2: f64, h: f64) -> (f64, DVec2) {
         let rj = xi.x - x_ij.x;
-        let c = core::<false>(xi.x, rj, h);
-        let (w, k) = value_and_k(&c, r2);
+        let c = core_lanes::<f64>(xi.x, rj, h);
+        let (w, k) = value_and_k(c.pre, c.inv_h2, r2);
         (w, DVec2::new(k * (x_ij.x + rj * c.s1), k * x_ij.y))
     }
 }
 
 impl PairKernel<DVec2> for RingKernel {
     const CUTOFF: f64 = KAPPA;
-    /// One pair at a time (the Bessel tables do not pack).
+    /// Four pairs at once in the passes (the Bessel tables per lane, [`core_lanes`]).
     #[inline(always)]
     fn pair_value<S: Real>(xi: DVec2, x_ij: &[S; 3], r2: S, h: S) -> S {
-        let (dr, r2, h) = (x_ij[0].to_lanes(), r2.to_lanes(), h.to_lanes());
-        S::from_fn(|l| ring_value(xi.x, xi.x - dr[l], r2[l], h[l]))
+        let ri = S::splat(xi.x);
+        let c = core_lanes(ri, ri - x_ij[0], h);
+        value_and_k(c.pre, c.inv_h2, r2).0
     }
-    /// One pair at a time (the Bessel tables do not pack).
     #[inline(always)]
     fn pair_gradient<S: Real>(xi: DVec2, x_ij: &[S; 3], r2: S, h: S) -> [S; 3] {
-        let (dr, dz, r2, h) = (x_ij[0].to_lanes(), x_ij[1].to_lanes(), r2.to_lanes(), h.to_lanes());
-        let mut g = [[0.0; LANES]; 2];
-        for l in 0..S::WIDTH {
-            let v = gradient(xi.x, xi.x - dr[l], dr[l], dz[l], r2[l], h[l]);
-            (g[0][l], g[1][l]) = (v.x, v.y);
-        }
-        [S::from_lanes(&g[0]), S::from_lanes(&g[1]), S::splat(0.0)]
+        Self::pair_gradients(xi, x_ij, r2, h)[0]
+    }
+    /// `[∇_i Wc, ∇_j Wc]` from one evaluation: `∂Wc/∂r_j ≠ −∂Wc/∂r_i` (seed eqs. 154–155).
+    #[inline(always)]
+    fn pair_gradients<S: Real>(xi: DVec2, x_ij: &[S; 3], r2: S, h: S) -> [[S; 3]; 2] {
+        let ri = S::splat(xi.x);
+        gradients(ri, ri - x_ij[0], x_ij[0], x_ij[1], r2, h)
     }
     const OUT_OF_PLANE: bool = true;
     /// The ring average of the 3D difference-form gradient (seed eqs. 182–185 corrected,

@@ -10,21 +10,26 @@
 //! (docs page `axisymmetric.md`, §6); with them total energy is conserved pairwise and the
 //! continuity equation is the exact time derivative of `Σ m_j Wc`.
 
-use crate::kernel::RingPair;
+use crate::kernel::RingKernel;
+#[cfg(doc)]
 use crate::strain::continuity_pair;
 use glam::DVec2;
 use sph_core::Result;
+use sph_core::kernel::PairKernel;
 use sph_core::lanes::Real;
-use sph_core::terms::{
-    ArtificialConductivity, MonaghanViscosity, OnePair, Pair, PairTerm, Pairs, Rate, Rates, TaitRoot, each_lane,
-};
+use sph_core::terms::{ArtificialConductivity, MonaghanViscosity, PairTerm, Pairs, Rates, TaitRoot};
 
-/// The ring pair from the neighbour as the solver found it (`r_j = r_i − x_ij.x`, `r2`): the
-/// same arithmetic as `RingKernel::pair_gradient`, so the compiler can share the two.
+/// `m_j (U^r_i ∂Wc/∂r_i + U^r_j ∂Wc/∂r_j + (U^z_i − U^z_j) ∂Wc/∂z_i)` on every lane, from the
+/// pass's two gradients (`grad`, `grad_j`): [`continuity_pair`]'s arithmetic, with `vj` the
+/// neighbours' velocities and `dvz = U^z_i − U^z_j` (`v` and `v_ij`, or the viscous ones).
+/// Zero on the padding lanes, where both gradients are.
+///
+/// Derivation: [docs: axisymmetric.md §6](sph-docs:axisymmetric.html#6-pair-terms-for-the-core-solver).
 #[inline(always)]
-fn ring_pair(p: &Pair<'_, DVec2>) -> (RingPair, DVec2, DVec2) {
-    let f = p.f;
-    (RingPair::from_neighbour(f.x[p.i], p.x_ij, p.r2, p.h), f.v[p.i], f.v[p.j])
+fn continuity_lanes<S: Real>(p: &Pairs<'_, DVec2, S>, vj: &[DVec2], dvz: S) -> S {
+    let j = p.j.as_ref();
+    let vjr = S::from_fn(|l| vj[j[l]].x);
+    p.m_j * (S::splat(p.f.v[p.i].x) * p.grad[0] + vjr * p.grad_j[0] + dvz * p.grad[1])
 }
 
 /// The 3D continuity equation averaged over rings (σ = 2 form, seed eq. 47 in 3D):
@@ -41,16 +46,7 @@ impl PairTerm<DVec2> for RingContinuity {
     const TWO_SIDED: bool = false;
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
-        // The ring arithmetic does not pack: one pair at a time.
-        each_lane(self, p, acc);
-    }
-}
-
-impl OnePair<DVec2> for RingContinuity {
-    #[inline(always)]
-    fn one_pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
-        let (rp, vi, vj) = ring_pair(p);
-        acc.drho += continuity_pair(&rp, vi, vj, p.f.m[p.j]);
+        acc.drho = acc.drho + continuity_lanes(p, p.f.v, p.v_ij[1]);
     }
 }
 
@@ -67,22 +63,14 @@ impl<const ENERGY: bool> PairTerm<DVec2> for RingPressure<ENERGY> {
     const TWO_SIDED: bool = false;
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
-        each_lane(self, p, acc);
-    }
-}
-
-impl<const ENERGY: bool> OnePair<DVec2> for RingPressure<ENERGY> {
-    #[inline(always)]
-    fn one_pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
         let f = p.f;
-        let (ri, rj) = (f.rho[p.i], f.rho[p.j]);
-        let ai = f.p[p.i] / (ri * ri);
-        let aj = f.p[p.j] / (rj * rj);
-        let mj = f.m[p.j];
-        acc.dv -= p.grad * (mj * (ai + aj));
+        let rho_i = f.rho[p.i];
+        let ai = S::splat(f.p[p.i] / (rho_i * rho_i));
+        let aj = p.p_j / (p.rho_j * p.rho_j);
+        // Zero on the padding lanes: the gradient is.
+        acc.add_dv::<DVec2>(&p.grad, p.m_j * (ai + aj), true);
         if ENERGY {
-            let (rp, vi, vj) = ring_pair(p);
-            acc.du += ai * continuity_pair(&rp, vi, vj, mj);
+            acc.du = acc.du + ai * continuity_lanes(p, f.v, p.v_ij[1]);
         }
     }
 }
@@ -111,30 +99,17 @@ impl<const ENERGY: bool> PairTerm<DVec2> for RingMonaghanViscosity<ENERGY> {
     const TWO_SIDED: bool = false;
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
-        each_lane(self, p, acc);
+        // The neighbours' viscous velocities (a no-slip ghost's no-slip image), as in `pi_ij`;
+        // Π = 0 for receding pairs and on the padding lanes (the gradient is 0 there too).
+        let v_ij = p.v_ij_viscous();
+        let pi_ij = self.cartesian.pi_ij(p, &v_ij);
+        acc.add_dv::<DVec2>(&p.grad, p.m_j * pi_ij, true);
+        if ENERGY {
+            acc.du = acc.du + S::splat(0.5) * pi_ij * continuity_lanes(p, p.f.v_viscous, v_ij[1]);
+        }
     }
     fn artificial_viscosity(&self) -> (f64, f64) {
         self.cartesian.coefficients()
-    }
-}
-
-impl<const ENERGY: bool> OnePair<DVec2> for RingMonaghanViscosity<ENERGY> {
-    #[inline(always)]
-    fn one_pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
-        // The neighbour's viscous velocity (a no-slip ghost's no-slip image), as in `pi_ij`.
-        let v_ij = p.v_ij_viscous();
-        let vr = v_ij.dot(p.x_ij);
-        if vr >= 0.0 {
-            return;
-        }
-        let one = Pairs::one(p);
-        let pi_ij = self.cartesian.pi_ij(&one, &[v_ij.x, v_ij.y, 0.0]);
-        let mj = p.f.m[p.j];
-        acc.dv -= p.grad * (mj * pi_ij);
-        if ENERGY {
-            let (rp, vi, _) = ring_pair(p);
-            acc.du += 0.5 * pi_ij * continuity_pair(&rp, vi, p.f.v_viscous[p.j], mj);
-        }
     }
 }
 
@@ -190,21 +165,15 @@ impl PairTerm<DVec2> for RingFourtakasDiffusion {
     const TWO_SIDED: bool = false;
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
-        each_lane(self, p, acc);
-    }
-}
-
-impl OnePair<DVec2> for RingFourtakasDiffusion {
-    #[inline(always)]
-    fn one_pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
         let f = p.f;
-        let vj = f.m[p.j] / f.rho[p.j];
-        let (ri, rj) = (f.x[p.i].x, f.x[p.j].x);
-        let w = crate::kernel::ring_value(ri, rj, p.r2, p.h);
+        let vj = p.m_j / p.rho_j;
+        // Wc is not zero at x_ij = 0: the padding lanes are masked.
+        let w = p.mask.select(RingKernel::pair_value(f.x[p.i], &p.x_ij, p.r2, p.h), S::splat(0.0));
         // g·x_ji = g_z (z_j − z_i) = −g_z x_ij.y.
-        let rho_h = self.rho0 * self.root.root_minus_one::<f64>(-self.g_scaled * p.x_ij.y);
-        let dyn_diff = (f.rho[p.j] - f.rho[p.i]) - rho_h;
-        acc.drho += self.delta_c0 * p.h * 4.0 * dyn_diff * w / (p.h * p.h) * vj;
+        let rho_h = S::splat(self.rho0) * self.root.root_minus_one(-S::splat(self.g_scaled) * p.x_ij[1]);
+        let dyn_diff = (p.rho_j - S::splat(f.rho[p.i])) - rho_h;
+        let h = p.h;
+        acc.drho = acc.drho + S::splat(self.delta_c0) * h * S::splat(4.0) * dyn_diff * w / (h * h) * vj;
     }
 }
 
@@ -231,17 +200,11 @@ impl PairTerm<DVec2> for RingArtificialConductivity {
     const TWO_SIDED: bool = false;
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
-        each_lane(self, p, acc);
-    }
-}
-
-impl OnePair<DVec2> for RingArtificialConductivity {
-    #[inline(always)]
-    fn one_pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
         let f = p.f;
-        let one = Pairs::one(p);
-        let kappa = self.cartesian.coefficient(&one);
-        let w = crate::kernel::ring_value(f.x[p.i].x, f.x[p.j].x, p.r2, p.h);
-        acc.du -= f.m[p.j] * kappa * (f.u[p.i] - f.u[p.j]) * 2.0 * w / (p.h * p.h);
+        let kappa = self.cartesian.coefficient(p);
+        // Wc is not zero at x_ij = 0: the padding lanes are masked.
+        let w = p.mask.select(RingKernel::pair_value(f.x[p.i], &p.x_ij, p.r2, p.h), S::splat(0.0));
+        let du = S::splat(f.u[p.i]) - p.gather(f.u);
+        acc.du = acc.du - p.m_j * kappa * du * S::splat(2.0) * w / (p.h * p.h);
     }
 }

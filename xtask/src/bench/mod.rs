@@ -5,9 +5,11 @@
 
 mod measure;
 mod pareto;
+mod peer;
 mod plot;
 pub mod profile;
 mod ring;
+pub mod rz;
 mod solid;
 mod throughput;
 mod unused;
@@ -28,6 +30,10 @@ struct Report {
     pareto: Vec<pareto::Problem>,
     ring_kernel: Option<ring::RingCost>,
     solid_step: Vec<solid::SolidRow>,
+    rz_step: Vec<rz::RzRow>,
+    /// The DualSPHysics build given with `--dualsphysics`, if any.
+    dualsphysics: Option<String>,
+    peers: Vec<peer::PeerRow>,
 }
 
 impl Report {
@@ -37,18 +43,25 @@ impl Report {
             && self.pareto.is_empty()
             && self.ring_kernel.is_none()
             && self.solid_step.is_empty()
+            && self.rz_step.is_empty()
+            && self.peers.is_empty()
     }
 }
 
 /// Runs the benchmark. Targets that are missed are reported (in the summary and the
 /// report), not turned into a failure: timings are not pass/fail on a shared machine.
-pub fn run(quick: bool, only: Option<&str>, out: Option<PathBuf>) -> Result<bool, String> {
+pub fn run(quick: bool, only: Option<&str>, out: Option<PathBuf>, dualsphysics: Option<PathBuf>) -> Result<bool, String> {
     let out = out.unwrap_or_else(|| crate::verify::workspace_root().join("target/bench"));
     std::fs::create_dir_all(&out).map_err(|e| format!("creating {}: {e}", out.display()))?;
     // `--only P` keeps the cases whose name (`section/case`) contains P.
     let wanted = |name: &str| only.is_none_or(|o| name.contains(o));
     let reps = if quick { 3 } else { 5 };
-    let mut report = Report { quick, threads_available: rayon::current_num_threads(), ..Default::default() };
+    let mut report = Report {
+        quick,
+        threads_available: rayon::current_num_threads(),
+        dualsphysics: dualsphysics.as_ref().map(|d| d.display().to_string()),
+        ..Default::default()
+    };
     let t0 = Instant::now();
     if throughput::cases(quick).iter().any(|c| wanted(c.name)) {
         eprintln!("throughput (dam break, full step):");
@@ -70,12 +83,23 @@ pub fn run(quick: bool, only: Option<&str>, out: Option<PathBuf>) -> Result<bool
         eprintln!("the solid step against the fluid step (1 and 2 threads):");
         report.solid_step = solid::run(quick, reps)?;
     }
+    if wanted("rz-step") {
+        eprintln!("the r–z step against the 2D step, same points and neighbours (1 and 2 threads):");
+        report.rz_step = rz::run(quick, reps)?;
+    }
+    if let Some(dir) = &dualsphysics {
+        if peer::cases(quick).iter().any(|c| wanted(c.name)) {
+            eprintln!("against DualSPHysics, interleaved (1 and 2 threads):");
+            report.peers = peer::run(dir, quick, if quick { 2 } else { 3 }, &wanted)?;
+        }
+    }
     if report.is_empty() {
         return Err(format!(
-            "no benchmark case matches `{}` (cases: {}, unused-terms, {}, ring-kernel, solid-step)",
+            "no benchmark case matches `{}` (cases: {}, unused-terms, {}, ring-kernel, solid-step, rz-step, and with --dualsphysics {})",
             only.unwrap_or_default(),
             throughput::cases(false).iter().map(|c| c.name).collect::<Vec<_>>().join(", "),
-            pareto::CASES.join(", ")
+            pareto::CASES.join(", "),
+            peer::cases(false).iter().map(|c| c.name).collect::<Vec<_>>().join(", ")
         ));
     }
     report.wall_s = t0.elapsed().as_secs_f64();
@@ -164,17 +188,12 @@ fn markdown(r: &Report) -> String {
                 }
             }
         }
-        // No ratio against a peer measured elsewhere: another machine's figures are not
-        // comparable (they once printed 2.09× where the same-machine ratio was 3.4–3.6×).
-        let _ = writeln!(
-            s,
-            "\n### Against the peers\n\nNo peer was run in this bench, so no ratio is printed: figures measured on another machine are not comparable. A same-machine comparison with DualSPHysics built from its source (`../shared/peers/`) is run by hand; running it from the bench (`--dualsphysics DIR`) is open work."
-        );
         let _ = writeln!(
             s,
             "\nTargets: ≥ 3× DualSPHysics per thread in 2D, ≥ 2× in 3D (aim 4× and 3×). Our particle counts are fluid particles only; the peers' include their boundary particles.\n"
         );
     }
+    peer_markdown(&mut s, r);
     if !r.solid_step.is_empty() {
         let _ = writeln!(s, "## The solid step against the fluid step (periodic lattice, quintic h = Δ)\n");
         let _ = writeln!(s, "| case | threads | variant | N | ns/particle-step | × fluid |");
@@ -188,6 +207,21 @@ fn markdown(r: &Report) -> String {
             );
         }
         let _ = writeln!(s);
+    }
+    if !r.rz_step.is_empty() {
+        let _ = writeln!(s, "## The r–z step against the 2D step (same points, same neighbours)\n");
+        let _ = writeln!(s, "| rings | threads | neighbours r–z / 2D | r–z ns/particle-step | 2D ns/particle-step | r–z / 2D |");
+        let _ = writeln!(s, "|---|---|---|---|---|---|");
+        for row in &r.rz_step {
+            let (a, b, q) = (row.rz_ns, row.plane_ns, row.ratio);
+            let _ = writeln!(
+                s,
+                "| {0}×{0} ({1}) | {2} | {3:.1} / {4:.1} | {5:.0} ({6:.0}–{7:.0}) | {8:.0} ({9:.0}–{10:.0}) | **{11:.2}×** ({12:.2}–{13:.2}) |",
+                row.rings_across, row.particles, row.threads, row.neighbours[0], row.neighbours[1],
+                a.median, a.min, a.max, b.median, b.min, b.max, q.median, q.min, q.max
+            );
+        }
+        let _ = writeln!(s, "\nTarget (issue 24): the r–z step at most 1.5× the 2D step of the same particle and neighbour count.\n");
     }
     if !r.unused_terms.is_empty() {
         let _ = writeln!(s, "## Cost of what a scene does not use (2D dam break, 1 thread)\n");
@@ -261,4 +295,41 @@ fn markdown(r: &Report) -> String {
         );
     }
     s
+}
+
+/// The section against DualSPHysics: its table when `--dualsphysics` ran it, and otherwise
+/// why no ratio is printed.
+fn peer_markdown(s: &mut String, r: &Report) {
+    if r.peers.is_empty() && r.throughput.is_empty() {
+        return;
+    }
+    let _ = writeln!(s, "## Against DualSPHysics (same machine, interleaved)\n");
+    if r.peers.is_empty() {
+        let why = match &r.dualsphysics {
+            Some(d) => format!("DualSPHysics at {d} was given, but no peer case was selected"),
+            None => "No DualSPHysics build was given (`--dualsphysics DIR`, built by `../shared/peers/build-dualsphysics.sh`)".into(),
+        };
+        let _ = writeln!(s, "{why}, so no ratio is printed: figures measured on another machine are not comparable.\n");
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "DualSPHysics at `{}`, its dam-break cases (DBC boundary particles, f32); ours the dam break of the throughput section at the same fluid count, kernel and h/dx (f64, ghost walls). Ratios are DualSPHysics' cost over ours per particle-step, the median of each round's pair of runs (run back to back), with their range; \"best\" is the ratio of the two codes' fastest rounds. Cost per step, not per physical second (DualSPHysics' cs0 = 20√(gH) and CFL 0.2 take more steps a second than ours).\n",
+        r.dualsphysics.as_deref().unwrap_or_default()
+    );
+    let _ = writeln!(
+        s,
+        "| case | threads | DualSPHysics fluid / total N | ours fluid N | DualSPHysics ms/step | ours ms/step | per fluid particle-step | best | per total particle-step |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
+    for p in &r.peers {
+        let (a, b, f, t) = (p.peer_ms_per_step, p.ours_ms_per_step, p.ratio_per_fluid, p.ratio_per_total);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} / {} | {} | {:.2} ({:.2}–{:.2}) | {:.2} ({:.2}–{:.2}) | **{:.2}×** ({:.2}–{:.2}) | {:.2}× | {:.2}× |",
+            p.case, p.threads, p.peer_fluid, p.peer_total, p.ours_fluid, a.median, a.min, a.max, b.median, b.min, b.max, f.median, f.min, f.max,
+            p.ratio_best_per_fluid, t.median
+        );
+    }
+    let _ = writeln!(s, "\nTargets (issue 24): f64 ≥ 4× per fluid particle-step in 2D and 3D, on 1 and on 2 threads.\n");
 }

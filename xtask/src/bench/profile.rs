@@ -5,13 +5,14 @@
 
 use super::measure::{neighbours_per_particle, pool};
 use super::throughput::{cases, dam_2d, dam_3d};
-use sph_core::eos::Tait;
+use sph_core::eos::EquationOfState;
 use sph_core::kernel::PairKernel;
 use sph_core::terms::PairTerm;
 use sph_core::{GhostSource, Solver, Vector};
 
 /// Runs `steps` steps of the throughput case whose name contains `case` (or of the unused-terms
-/// benchmark's `unused-lean` / `unused-morris` scene) on `threads` threads.
+/// benchmark's `unused-lean` / `unused-morris` scene, or the r–z step's `rz-fluid` /
+/// `rz-plane`) on `threads` threads.
 pub fn run(case: &str, steps: usize, threads: usize) -> Result<bool, String> {
     let pool = pool(threads)?;
     // The lean and lean + Morris scenes of the unused-terms benchmark (2D, quick size).
@@ -31,6 +32,13 @@ pub fn run(case: &str, steps: usize, threads: usize) -> Result<bool, String> {
             Ok(true)
         });
     }
+    // The r–z fluid and the 2D fluid on the same points and neighbours (`bench --only rz-step`).
+    if case == "rz-fluid" || case == "rz-plane" {
+        let (mut rz, mut pl) = super::rz::solvers(256)?;
+        return pool.install(|| {
+            if case == "rz-fluid" { steps_of(&mut rz, case, steps) } else { steps_of(&mut pl, case, steps) }
+        }).map(|()| true);
+    }
     let Some(c) = cases(false).into_iter().find(|c| c.name.contains(case)) else {
         return Err(format!("no throughput case matches `{case}`"));
     };
@@ -44,10 +52,11 @@ pub fn run(case: &str, steps: usize, threads: usize) -> Result<bool, String> {
     Ok(true)
 }
 
-fn steps_of<V, K, T, G>(s: &mut Solver<V, K, Tait, T, G>, name: &str, steps: usize) -> Result<(), String>
+fn steps_of<V, K, E, T, G>(s: &mut Solver<V, K, E, T, G>, name: &str, steps: usize) -> Result<(), String>
 where
     V: Vector,
     K: PairKernel<V>,
+    E: EquationOfState,
     T: PairTerm<V>,
     G: GhostSource<V>,
 {
@@ -106,10 +115,11 @@ fn fingerprint<V: Vector>(p: &sph_core::Particles<V>) -> u64 {
 /// The measured steps, in a function of their own so that
 /// `valgrind --tool=callgrind --toggle-collect='*measured_steps*'` counts only them.
 #[inline(never)]
-fn measured_steps<V, K, T, G>(s: &mut Solver<V, K, Tait, T, G>, steps: usize) -> Result<(), String>
+fn measured_steps<V, K, E, T, G>(s: &mut Solver<V, K, E, T, G>, steps: usize) -> Result<(), String>
 where
     V: Vector,
     K: PairKernel<V>,
+    E: EquationOfState,
     T: PairTerm<V>,
     G: GhostSource<V>,
 {

@@ -17,7 +17,9 @@
 //!   offset from that integer, by Estrin's scheme.
 //!
 //! The two polynomials of a piece share their variable, and their coefficients are stored
-//! interleaved, so they are evaluated as one two-lane vector.
+//! interleaved. Both regions are written over `sph_core::lanes::Real`: a pass evaluates four
+//! pairs at once, each lane loading its own piece's coefficients, with the bits of the
+//! one-lane (scalar) call.
 //!
 //! `1 − I1/I0` is carried as its own number ([`RingBessel::s1`]): far from the axis it is
 //! $\approx 1/(2\beta)$ and subtracting a rounded `I1/I0` from 1 would lose every digit of the radial
@@ -36,6 +38,7 @@
 pub mod reference;
 pub(crate) mod tables;
 
+use sph_core::lanes::{LANES, Real};
 use tables::{FAR, FAR_PIECES, FAR_SCALE, NEAR, NEAR_PIECES, TAYLOR_I0, TAYLOR_I1, TAYLOR_I2, TAYLOR_I3};
 
 /// Below this β the ratios `I1/I0`, `I2/I0`, `I3/I0` come from their Taylor series.
@@ -60,67 +63,43 @@ fn horner<const N: usize>(c: &[f64; N], u: f64) -> f64 {
     s
 }
 
-/// Two polynomials in the same variable, coefficients interleaved `[a_k, b_k]` (16-byte
-/// aligned): one two-lane Horner recurrence (SSE2, part of every x86-64 target).
-#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+/// Coefficient `n` of polynomial `m` of each lane's piece `k[l]`. A function, not a closure:
+/// a closure is compiled without the AVX2 copy's target features, so the vector operations
+/// inside it would be calls (docs page `benchmarks.md`, "The solid step").
 #[inline(always)]
-fn horner2<const N: usize>(c: &[[f64; 2]; N], u: f64) -> [f64; 2] {
-    use core::arch::x86_64::{_mm_add_pd, _mm_cvtsd_f64, _mm_mul_pd, _mm_set_pd, _mm_set1_pd, _mm_unpackhi_pd};
-    // SAFETY: these intrinsics need only SSE2, which every x86_64 target has (it is in the
-    // baseline ABI, `cfg(target_feature = "sse2")` always holds); they read and write
-    // registers only (the coefficients are passed by value, no pointer is dereferenced).
-    unsafe {
-        let uu = _mm_set1_pd(u);
-        let mut s = _mm_set_pd(c[N - 1][1], c[N - 1][0]);
-        let mut k = N - 1;
-        while k > 0 {
-            k -= 1;
-            s = _mm_add_pd(_mm_mul_pd(s, uu), _mm_set_pd(c[k][1], c[k][0]));
-        }
-        [_mm_cvtsd_f64(s), _mm_cvtsd_f64(_mm_unpackhi_pd(s, s))]
-    }
+fn coefficient<S: Real, const N: usize, const P: usize>(t: &PairTable<N, P>, k: &[usize; LANES], n: usize, m: usize) -> S {
+    S::from_fn(|l| t.0[k[l]][n][m])
 }
 
-/// Two polynomials in the same variable, coefficients interleaved `[a_k, b_k]`: the two
-/// Horner recurrences side by side.
-#[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+/// Two polynomials of a piece per lane, coefficients interleaved `[a_k, b_k]`, by Horner's
+/// rule: lane `l` reads the piece `k[l]` (the tables do not pack: each lane's coefficients
+/// are loaded on their own and then run as one vector per polynomial).
 #[inline(always)]
-fn horner2<const N: usize>(c: &[[f64; 2]; N], u: f64) -> [f64; 2] {
-    let mut s = c[N - 1];
-    let mut k = N - 1;
-    while k > 0 {
-        k -= 1;
-        s = [s[0] * u + c[k][0], s[1] * u + c[k][1]];
+fn horner2<S: Real, const N: usize, const P: usize>(t: &PairTable<N, P>, k: &[usize; LANES], u: S) -> [S; 2] {
+    let mut a: S = coefficient(t, k, N - 1, 0);
+    let mut b: S = coefficient(t, k, N - 1, 1);
+    let mut n = N - 1;
+    while n > 0 {
+        n -= 1;
+        a = a * u + coefficient(t, k, n, 0);
+        b = b * u + coefficient(t, k, n, 1);
     }
-    s
+    [a, b]
 }
 
-/// Two cubics in the same variable, coefficients interleaved (16-byte aligned), by Estrin's
-/// scheme `(c0 + c1 v) + v² (c2 + c3 v)` on two lanes: two levels of multiply–add instead of
-/// three (the far region is on the critical path of every pair).
-#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+/// Two cubics of a piece per lane by Estrin's scheme `(c0 + c1 v) + (c2 + c3 v) v²`: two
+/// levels of multiply–add instead of three (the far region is on the critical path of
+/// every pair).
 #[inline(always)]
-fn estrin2_cubic(c: &[[f64; 2]; 4], v: f64) -> [f64; 2] {
-    use core::arch::x86_64::{_mm_add_pd, _mm_cvtsd_f64, _mm_mul_pd, _mm_set_pd, _mm_set1_pd, _mm_unpackhi_pd};
-    // SAFETY: as in `horner2`: SSE2 only (always present on x86_64), registers only.
-    unsafe {
-        let vv = _mm_set1_pd(v);
-        let v2 = _mm_set1_pd(v * v);
-        let ld = |k: usize| _mm_set_pd(c[k][1], c[k][0]);
-        let lo = _mm_add_pd(ld(0), _mm_mul_pd(ld(1), vv));
-        let hi = _mm_add_pd(ld(2), _mm_mul_pd(ld(3), vv));
-        let s = _mm_add_pd(lo, _mm_mul_pd(hi, v2));
-        [_mm_cvtsd_f64(s), _mm_cvtsd_f64(_mm_unpackhi_pd(s, s))]
-    }
-}
-
-/// Two cubics in the same variable by Estrin's scheme (portable form).
-#[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
-#[inline(always)]
-fn estrin2_cubic(c: &[[f64; 2]; 4], v: f64) -> [f64; 2] {
+fn estrin2_cubic<S: Real, const P: usize>(t: &PairTable<4, P>, k: &[usize; LANES], v: S) -> [S; 2] {
     let v2 = v * v;
-    let e = |l: usize| (c[0][l] + c[1][l] * v) + v2 * (c[2][l] + c[3][l] * v);
-    [e(0), e(1)]
+    let mut out = [v2; 2];
+    for (m, o) in out.iter_mut().enumerate() {
+        let (c0, c1, c2, c3): (S, S, S, S) =
+            (coefficient(t, k, 0, m), coefficient(t, k, 1, m), coefficient(t, k, 2, m), coefficient(t, k, 3, m));
+        *o = (c0 + c1 * v) + (c2 + c3 * v) * v2;
+    }
+    out
 }
 
 /// A table of interleaved coefficient pairs, 16-byte aligned so that each pair is one
@@ -128,30 +107,39 @@ fn estrin2_cubic(c: &[[f64; 2]; 4], v: f64) -> [f64; 2] {
 #[repr(C, align(16))]
 pub(crate) struct PairTable<const N: usize, const P: usize>(pub(crate) [[[f64; 2]; N]; P]);
 
-/// `[i0e(β), 1 − I1/I0]` in the near region, `0 ≤ β < 32.25` (the tables hold up to β = 33).
-/// The piece is the binary exponent and top four mantissa bits of `b1 = 1 + β` (index
-/// `16 o + p`), the local variable the remaining 48 mantissa bits, `u = b1/2^o − 1 − p/16`,
-/// formed exactly. At β = 0 both values are exactly 1.
+/// `[i0e(β), 1 − I1/I0]` in the near region, `0 ≤ β < 32.25` (the tables hold up to β = 33),
+/// on every lane. The piece is the binary exponent and top four mantissa bits of `b1 = 1 + β`
+/// (index `16 o + p`), the local variable the remaining 48 mantissa bits, `u = b1/2^o − 1 −
+/// p/16`, formed exactly. At β = 0 both values are exactly 1. Lane `l` has the bits of the
+/// one-lane call at `β_l`.
 #[inline(always)]
-pub(crate) fn near(beta: f64) -> [f64; 2] {
-    let bits = (1.0 + beta).to_bits();
-    // (exponent, top 4 mantissa bits) − (1023, 0); NaN lands on the last piece (and stays NaN).
-    let k = ((bits >> 48) as usize).wrapping_sub(0x3FF0).min(NEAR_PIECES - 1);
-    let u = f64::from_bits((bits & ((1u64 << 48) - 1)) | (1023u64 << 52)) - 1.0;
-    horner2(&NEAR.0[k], u)
+pub(crate) fn near<S: Real>(beta: S) -> [S; 2] {
+    let b1 = (S::splat(1.0) + beta).to_lanes();
+    let (mut k, mut u) = ([0usize; LANES], [0.0; LANES]);
+    for l in 0..S::WIDTH {
+        let bits = b1[l].to_bits();
+        // (exponent, top 4 mantissa bits) − (1023, 0); NaN lands on the last piece (and stays NaN).
+        k[l] = ((bits >> 48) as usize).wrapping_sub(0x3FF0).min(NEAR_PIECES - 1);
+        u[l] = f64::from_bits((bits & ((1u64 << 48) - 1)) | (1023u64 << 52));
+    }
+    horner2(&NEAR, &k, S::from_lanes(&u) - S::splat(1.0))
 }
 
-/// `[√(2πβ) i0e(β), β (1 − I1/I0)]` in the far region from `y = 4096/β ∈ [0, 127.01]`: the
-/// piece is `k = round(y)`, the variable `v = y − k ∈ [−½, ½]`. `y + 1.5·2^52` holds `round(y)`
-/// in its low mantissa bits (the constant's are zero), so the index is their low seven bits:
-/// in range for any input, NaN included (whose result stays NaN).
+/// `[√(2πβ) i0e(β), β (1 − I1/I0)]` in the far region from `y = 4096/β ∈ [0, 127.01]`, on
+/// every lane: the piece is `k = round(y)`, the variable `v = y − k ∈ [−½, ½]`. `y + 1.5·2^52`
+/// holds `round(y)` in its low mantissa bits (the constant's are zero), so the index is their
+/// low seven bits: in range for any input, NaN included (whose result stays NaN).
 #[inline(always)]
-pub(crate) fn far(y: f64) -> [f64; 2] {
+pub(crate) fn far<S: Real>(y: S) -> [S; 2] {
     const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 · 2^52: y + SHIFT rounds y to an integer
     const _: () = assert!(FAR_PIECES == 128);
-    let t = y + SHIFT;
-    let k = (t.to_bits() & 127) as usize;
-    estrin2_cubic(&FAR.0[k], y - (t - SHIFT))
+    let t = y + S::splat(SHIFT);
+    let tl = t.to_lanes();
+    let mut k = [0usize; LANES];
+    for l in 0..S::WIDTH {
+        k[l] = (tl[l].to_bits() & 127) as usize;
+    }
+    estrin2_cubic(&FAR, &k, y - (t - S::splat(SHIFT)))
 }
 
 /// `y = 4096 x` of [`far`] from `x = 1/β`.
@@ -208,7 +196,7 @@ impl RingBessel {
     /// The near region, `β < 32.25`.
     #[inline]
     pub fn near(beta: f64) -> Self {
-        let [i0e, s1] = near(beta);
+        let [i0e, s1] = near::<f64>(beta);
         if beta < SERIES_END {
             let (r1, q2) = series_ratios(beta);
             // 1 − R1 ≥ 0.55 here: the subtraction keeps every digit, and R1 + S1 = 1 holds to
@@ -223,7 +211,7 @@ impl RingBessel {
     /// The far region (`β ≥ 32.25`) from `s = 1/√β` and `x = 1/β`.
     #[inline]
     pub fn far(s: f64, x: f64) -> Self {
-        let [g, sv] = far(FAR_Y * x);
+        let [g, sv] = far::<f64>(FAR_Y * x);
         let s1 = x * sv;
         let r1 = 1.0 - s1;
         let sin2 = r1 * x;
@@ -347,11 +335,11 @@ mod tests {
         assert_eq!(piece(31.0), (80, 0.0));
         assert_eq!(piece(32.99).0, 80);
         assert_eq!(piece(0.5), (8, 0.0));
-        assert_eq!(near(0.0), [1.0, 1.0]);
+        assert_eq!(near::<f64>(0.0), [1.0, 1.0]);
         // The far piece of y = 4096/β is round(y) ≤ 127 at β ≥ 32.25.
-        assert_eq!(far(0.0), FAR.0[0][0]);
+        assert_eq!(far::<f64>(0.0), FAR.0[0][0]);
         assert!(FAR_SCALE / ASYMPTOTIC_START < FAR_PIECES as f64 - 0.5);
-        assert!(far(f64::NAN)[0].is_nan());
+        assert!(far::<f64>(f64::NAN)[0].is_nan());
     }
 
     #[test]

@@ -134,6 +134,36 @@ pub trait PairKernel<V: Vector>: Copy + Default + Send + Sync + core::fmt::Debug
     fn pair_gradient_uniform<S: Real>(xi: V, x_ij: &[S; 3], r2: S, scale: &UniformScale) -> [S; 3] {
         Self::pair_gradient(xi, x_ij, r2, S::splat(scale.h))
     }
+    /// Both gradients of the pair, `[∇_i W_ij, ∇_j W_ij]` (the second with respect to the
+    /// neighbour's position): what the pair pass hands the terms ([`crate::terms::Pairs`]'s
+    /// `grad` and `grad_j`). For an [`PairKernel::ANTISYMMETRIC`] kernel the second is the
+    /// first negated (the default, which a term that does not read it leaves out of the
+    /// compiled loop); a kernel that is not antisymmetric must override it (checked when
+    /// the default is compiled for one). The ring kernel's `∂Wc/∂r_j` is not `−∂Wc/∂r_i`,
+    /// and the r–z continuity equation is `Σ m_j (v_i·∇_i Wc + v_j·∇_j Wc)`.
+    ///
+    /// Derivation: [docs: axisymmetric.md §6](sph-docs:axisymmetric.html#6-pair-terms-for-the-core-solver).
+    #[inline(always)]
+    fn pair_gradients<S: Real>(xi: V, x_ij: &[S; 3], r2: S, h: S) -> [[S; 3]; 2] {
+        const { assert!(Self::ANTISYMMETRIC, "a kernel that is not antisymmetric overrides pair_gradients") };
+        let g = Self::pair_gradient(xi, x_ij, r2, h);
+        [g, g.map(|c| -c)]
+    }
+    /// [`PairKernel::pair_gradients`] with every lane's smoothing length `scale.h`, as
+    /// [`PairKernel::pair_gradient_uniform`] is to [`PairKernel::pair_gradient`]: the same
+    /// bits. The default negates `pair_gradient_uniform` for an antisymmetric kernel and
+    /// calls `pair_gradients` otherwise.
+    ///
+    /// Explained in [docs: benchmarks.md, One smoothing length](sph-docs:benchmarks.html#one-smoothing-length).
+    #[inline(always)]
+    fn pair_gradients_uniform<S: Real>(xi: V, x_ij: &[S; 3], r2: S, scale: &UniformScale) -> [[S; 3]; 2] {
+        if Self::ANTISYMMETRIC {
+            let g = Self::pair_gradient_uniform(xi, x_ij, r2, scale);
+            [g, g.map(|c| -c)]
+        } else {
+            Self::pair_gradients(xi, x_ij, r2, S::splat(scale.h))
+        }
+    }
     /// Weight at separation `r` in the bulk around `x_i` (the `W(Δx)` of the shifting
     /// anti-clustering term).
     fn reference_value(xi: V, r: f64, h: f64) -> f64;

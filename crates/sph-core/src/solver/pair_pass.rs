@@ -129,12 +129,13 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
         let (mask, x_ij, r2, h) = (n.mask, n.x_ij, n.r2, n.h);
         // Zero on the invalid lanes (a non-radial kernel need not vanish at x_ij = 0), so
         // the terms need no masks there (see `Pairs`).
-        let mut grad = match &self.uniform {
-            Some(scale) => K::pair_gradient_uniform::<S>(f.x[i], &x_ij, r2, scale),
-            None => K::pair_gradient::<S>(f.x[i], &x_ij, r2, h),
+        let [mut grad, mut grad_j] = match &self.uniform {
+            Some(scale) => K::pair_gradients_uniform::<S>(f.x[i], &x_ij, r2, scale),
+            None => K::pair_gradients::<S>(f.x[i], &x_ij, r2, h),
         };
-        for g in grad.iter_mut().take(V::DIM) {
-            *g = mask.select(*g, S::splat(0.0));
+        for a in 0..V::DIM {
+            grad[a] = mask.select(grad[a], S::splat(0.0));
+            grad_j[a] = mask.select(grad_j[a], S::splat(0.0));
         }
         Pairs {
             i,
@@ -145,6 +146,7 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
             r2,
             h,
             grad,
+            grad_j,
             v_ij: vec(&v_ij),
             m_j: S::from_array(m_j),
             rho_j: S::from_array(rho_j),

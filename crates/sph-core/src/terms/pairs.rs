@@ -73,6 +73,9 @@ pub struct Pair<'a, V: Vector> {
     pub h: f64,
     /// `∇_i W(|x_ij|, h)`; antisymmetric in i, j.
     pub grad: V,
+    /// `∇_j W_ij`, the gradient with respect to the neighbour's position: `−grad` for a
+    /// radial kernel, not for the ring kernel (`PairKernel::pair_gradients`).
+    pub grad_j: V,
     /// `v_i − v_j`.
     pub v_ij: V,
     /// The fields.
@@ -127,6 +130,9 @@ pub struct Pairs<'a, V: Vector, S: Real> {
     pub h: S,
     /// `∇_i W_ij`.
     pub grad: [S; 3],
+    /// `∇_j W_ij` (`−grad` for a radial kernel; `PairKernel::pair_gradients`), zero on the
+    /// invalid lanes like `grad`.
+    pub grad_j: [S; 3],
     /// `v_i − v_j`.
     pub v_ij: [S; 3],
     /// `m_j`.
@@ -202,6 +208,7 @@ impl<'a, V: Vector, S: Real> Pairs<'a, V, S> {
             r2: self.r2.lane(l),
             h: self.h.lane(l),
             grad: vec(&self.grad),
+            grad_j: vec(&self.grad_j),
             v_ij: vec(&self.v_ij),
             f: self.f,
         }
@@ -222,6 +229,7 @@ impl<'a, V: Vector> Pairs<'a, V, f64> {
             r2: p.r2,
             h: p.h,
             grad: c(p.grad),
+            grad_j: c(p.grad_j),
             v_ij: c(p.v_ij),
             m_j: f.m[j],
             rho_j: f.rho[j],
@@ -302,7 +310,7 @@ pub fn each_lane<V: Vector, S: Real, T: OnePair<V>>(t: &T, p: &Pairs<'_, V, S>, 
     const { assert!(S::WIDTH <= LANES) };
     // Every field out of the vectors once, then the pairs one at a time from the arrays.
     let vec = |c: &[S; 3]| [c[0].to_lanes(), c[1].to_lanes(), c[2].to_lanes()];
-    let (x_ij, grad, v_ij) = (vec(&p.x_ij), vec(&p.grad), vec(&p.v_ij));
+    let (x_ij, grad, grad_j, v_ij) = (vec(&p.x_ij), vec(&p.grad), vec(&p.grad_j), vec(&p.v_ij));
     let (r2, h, mask) = (p.r2.to_lanes(), p.h.to_lanes(), p.mask.to_lanes());
     let (mut drho, mut dv, mut du) = (acc.drho.to_lanes(), vec(&acc.dv), acc.du.to_lanes());
     let j = p.j.as_ref();
@@ -312,7 +320,17 @@ pub fn each_lane<V: Vector, S: Real, T: OnePair<V>>(t: &T, p: &Pairs<'_, V, S>, 
         }
         let at = |c: &LaneVector| V::from_fn(|a| c[a][l]);
         let pair =
-            Pair { i: p.i, j: j[l], x_ij: at(&x_ij), r2: r2[l], h: h[l], grad: at(&grad), v_ij: at(&v_ij), f: p.f };
+            Pair {
+                i: p.i,
+                j: j[l],
+                x_ij: at(&x_ij),
+                r2: r2[l],
+                h: h[l],
+                grad: at(&grad),
+                grad_j: at(&grad_j),
+                v_ij: at(&v_ij),
+                f: p.f,
+            };
         let mut r = Rate { drho: drho[l], dv: at(&dv), du: du[l] };
         t.one_pair(&pair, &mut r);
         (drho[l], du[l]) = (r.drho, r.du);
