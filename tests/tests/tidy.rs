@@ -214,7 +214,7 @@ fn no_control_characters_or_swallowed_tex_escapes() {
 #[test]
 fn the_once_pass_is_compiled_only_where_it_can_run() {
     let solver = std::fs::read_to_string(workspace_root().join("crates/sph-core/src/solver/pair_pass.rs")).unwrap();
-    let guard = "if const { K::ANTISYMMETRIC && T::TWO_SIDED }\n        && let Some(scratch) = once\n    {";
+    let guard = "if const { T::TWO_SIDED && (K::ANTISYMMETRIC || T::BOTH_READS_GRAD_J) }\n        && let Some(scratch) = once\n    {";
     let call = "pairs_once(nb,";
     let (at_guard, at_call) = (solver.find(guard), solver.find(call));
     assert!(

@@ -27,7 +27,7 @@ use crate::bessel::{self, ASYMPTOTIC_START, FAR_Y, SERIES_END};
 use crate::error::{AxisymError, Result, positive, radius};
 use crate::fastexp::exp_neg;
 use glam::DVec2;
-use sph_core::kernel::PairKernel;
+use sph_core::kernel::{PairKernel, UniformScale};
 use sph_core::lanes::{LANES, Real};
 
 /// Cut-off of the meridional distance in units of h (docs page `axisymmetric.md`, §1).
@@ -114,8 +114,13 @@ struct Lanes<S> {
 /// where any lane needs it, then pick per lane: each lane has the bits of the one-lane call.
 #[inline(always)]
 fn core_lanes<S: Real>(ri: S, rj: S, h: S) -> Lanes<S> {
+    core_lanes_scaled(ri, rj, h, S::splat(1.0) / h)
+}
+
+/// [`core_lanes`] with `inv_h = 1/h` given (a pass with one smoothing length divides once).
+#[inline(always)]
+fn core_lanes_scaled<S: Real>(ri: S, rj: S, h: S, inv_h: S) -> Lanes<S> {
     let p2 = S::splat(2.0) * ri * rj;
-    let inv_h = S::splat(1.0) / h;
     let inv_h2 = inv_h * inv_h;
     // 1/β (∞ on the axis); the region test reads it, so the common path has no other.
     let x = (h * h) / p2;
@@ -234,7 +239,7 @@ pub fn ring_value(ri: f64, rj: f64, d2: f64, h: f64) -> f64 {
 #[inline(always)]
 pub fn ring_gradient(ri: f64, rj: f64, dz: f64, h: f64) -> DVec2 {
     let dr = ri - rj;
-    let [g, _] = gradients::<f64>(ri, rj, dr, dz, dr * dr + dz * dz, h);
+    let [g, _] = gradients::<f64>(ri, rj, dr, dz, dr * dr + dz * dz, (h, 1.0 / h));
     DVec2::new(g[0], g[1])
 }
 
@@ -242,8 +247,8 @@ pub fn ring_gradient(ri: f64, rj: f64, dz: f64, h: f64) -> DVec2 {
 /// `∂Wc/∂r_i = k (dr + r_j (1 − I1/I0))`, `∂Wc/∂r_j = k (r_i (1 − I1/I0) − dr)`,
 /// `∂Wc/∂z_i = −∂Wc/∂z_j = k dz` with `k = −(2/h²) Wc` (seed eqs. 154–155).
 #[inline(always)]
-fn gradients<S: Real>(ri: S, rj: S, dr: S, dz: S, d2: S, h: S) -> [[S; 3]; 2] {
-    let c = core_lanes(ri, rj, h);
+fn gradients<S: Real>(ri: S, rj: S, dr: S, dz: S, d2: S, (h, inv_h): (S, S)) -> [[S; 3]; 2] {
+    let c = core_lanes_scaled(ri, rj, h, inv_h);
     let (_, k) = value_and_k(c.pre, c.inv_h2, d2);
     let (gz, zero) = (k * dz, S::splat(0.0));
     [[k * (dr + rj * c.s1), gz, zero], [k * (ri * c.s1 - dr), -gz, zero]]
@@ -278,7 +283,14 @@ impl PairKernel<DVec2> for RingKernel {
     #[inline(always)]
     fn pair_gradients<S: Real>(xi: DVec2, x_ij: &[S; 3], r2: S, h: S) -> [[S; 3]; 2] {
         let ri = S::splat(xi.x);
-        gradients(ri, ri - x_ij[0], x_ij[0], x_ij[1], r2, h)
+        gradients(ri, ri - x_ij[0], x_ij[0], x_ij[1], r2, (h, S::splat(1.0) / h))
+    }
+    /// [`PairKernel::pair_gradients`] with `1/h` from the scale: one division less a chunk,
+    /// the same bits.
+    #[inline(always)]
+    fn pair_gradients_uniform<S: Real>(xi: DVec2, x_ij: &[S; 3], r2: S, scale: &UniformScale) -> [[S; 3]; 2] {
+        let ri = S::splat(xi.x);
+        gradients(ri, ri - x_ij[0], x_ij[0], x_ij[1], r2, (S::splat(scale.h), S::splat(scale.inv_h)))
     }
     const OUT_OF_PLANE: bool = true;
     /// The ring average of the 3D difference-form gradient (seed eqs. 182–185 corrected,
@@ -339,5 +351,24 @@ mod tests {
         assert!((p.w / w3 - 1.0).abs() < 1e-15);
         assert_eq!(p.grad_i.x, 0.0);
         assert_eq!((p.r1, p.q2, p.s1, p.sin2), (0.0, 0.0, 1.0, 0.5));
+    }
+}
+
+#[cfg(test)]
+mod uniform_tests {
+    use super::*;
+
+    #[test]
+    fn the_uniform_gradients_are_the_gradients() {
+        let h = 1.2 / 256.0;
+        let scale = <RingKernel as PairKernel<DVec2>>::uniform_scale(h);
+        for k in 0..1000 {
+            let xi = DVec2::new(0.001 * k as f64, 0.3);
+            let x_ij = [0.002 * ((k % 7) as f64 - 3.0), 0.001 * ((k % 5) as f64 - 2.0), 0.0];
+            let r2 = x_ij[0] * x_ij[0] + x_ij[1] * x_ij[1];
+            let a = RingKernel::pair_gradients::<f64>(xi, &x_ij, r2, h);
+            let b = RingKernel::pair_gradients_uniform::<f64>(xi, &x_ij, r2, &scale);
+            assert_eq!(a, b, "{k}");
+        }
     }
 }

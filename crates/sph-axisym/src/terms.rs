@@ -27,9 +27,16 @@ use sph_core::terms::{ArtificialConductivity, MonaghanViscosity, PairTerm, Pairs
 /// Derivation: [docs: axisymmetric.md §6](sph-docs:axisymmetric.html#6-pair-terms-for-the-core-solver).
 #[inline(always)]
 fn continuity_lanes<S: Real>(p: &Pairs<'_, DVec2, S>, vj: &[DVec2], dvz: S) -> S {
+    p.m_j * bracket(p, vj, dvz)
+}
+
+/// The bracket of [`continuity_lanes`], `⟨(v_i − v_j)·∇_i W3⟩` per unit `m_j`: symmetric in
+/// the pair, so a two-sided term gives it to both sides.
+#[inline(always)]
+fn bracket<S: Real>(p: &Pairs<'_, DVec2, S>, vj: &[DVec2], dvz: S) -> S {
     let j = p.j.as_ref();
     let vjr = S::from_fn(|l| vj[j[l]].x);
-    p.m_j * (S::splat(p.f.v[p.i].x) * p.grad[0] + vjr * p.grad_j[0] + dvz * p.grad[1])
+    S::splat(p.f.v[p.i].x) * p.grad[0] + vjr * p.grad_j[0] + dvz * p.grad[1]
 }
 
 /// The 3D continuity equation averaged over rings (σ = 2 form, seed eq. 47 in 3D):
@@ -43,10 +50,19 @@ pub struct RingContinuity;
 
 impl PairTerm<DVec2> for RingContinuity {
     const INTEGRATES_DENSITY: bool = true;
-    const TWO_SIDED: bool = false;
+    const TWO_SIDED: bool = true;
+    const BOTH_READS_GRAD_J: bool = true;
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
         acc.drho = acc.drho + continuity_lanes(p, p.f.v, p.v_ij[1]);
+    }
+    /// The bracket is the pair's own: `U^r_j ∂Wc/∂r_j + U^r_i ∂Wc/∂r_i + (U^z_j − U^z_i)
+    /// ∂Wc/∂z_j` is the same sum, so j gets `m_i` times it.
+    #[inline(always)]
+    fn pair_both<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
+        let c = bracket(p, p.f.v, p.v_ij[1]);
+        acc_i.drho = acc_i.drho + p.m_j * c;
+        acc_j.drho = acc_j.drho + S::splat(p.f.m[p.i]) * c;
     }
 }
 
@@ -60,7 +76,8 @@ impl PairTerm<DVec2> for RingContinuity {
 pub struct RingPressure<const ENERGY: bool>;
 
 impl<const ENERGY: bool> PairTerm<DVec2> for RingPressure<ENERGY> {
-    const TWO_SIDED: bool = false;
+    const TWO_SIDED: bool = true;
+    const BOTH_READS_GRAD_J: bool = true;
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
         let f = p.f;
@@ -71,6 +88,23 @@ impl<const ENERGY: bool> PairTerm<DVec2> for RingPressure<ENERGY> {
         acc.add_dv::<DVec2>(&p.grad, p.m_j * (ai + aj), true);
         if ENERGY {
             acc.du = acc.du + ai * continuity_lanes(p, f.v, p.v_ij[1]);
+        }
+    }
+    /// j's acceleration is `−m_i (P_j/ρ_j² + P_i/ρ_i²) ∇_j Wc` (its own gradient, not
+    /// `−∇_i Wc`); its work is `P_j/ρ_j²` times the pair's symmetric bracket.
+    #[inline(always)]
+    fn pair_both<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
+        let f = p.f;
+        let rho_i = f.rho[p.i];
+        let ai = S::splat(f.p[p.i] / (rho_i * rho_i));
+        let aj = p.p_j / (p.rho_j * p.rho_j);
+        let (m_i, a) = (S::splat(f.m[p.i]), ai + aj);
+        acc_i.add_dv::<DVec2>(&p.grad, p.m_j * a, true);
+        acc_j.add_dv::<DVec2>(&p.grad_j, m_i * a, true);
+        if ENERGY {
+            let c = bracket(p, f.v, p.v_ij[1]);
+            acc_i.du = acc_i.du + ai * (p.m_j * c);
+            acc_j.du = acc_j.du + aj * (m_i * c);
         }
     }
 }
@@ -96,7 +130,8 @@ impl<const ENERGY: bool> RingMonaghanViscosity<ENERGY> {
 }
 
 impl<const ENERGY: bool> PairTerm<DVec2> for RingMonaghanViscosity<ENERGY> {
-    const TWO_SIDED: bool = false;
+    const TWO_SIDED: bool = true;
+    const BOTH_READS_GRAD_J: bool = true;
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
         // The neighbours' viscous velocities (a no-slip ghost's no-slip image), as in `pi_ij`;
@@ -106,6 +141,21 @@ impl<const ENERGY: bool> PairTerm<DVec2> for RingMonaghanViscosity<ENERGY> {
         acc.add_dv::<DVec2>(&p.grad, p.m_j * pi_ij, true);
         if ENERGY {
             acc.du = acc.du + S::splat(0.5) * pi_ij * continuity_lanes(p, p.f.v_viscous, v_ij[1]);
+        }
+    }
+    /// `Π_ij` is symmetric: j gets `−m_i Π ∇_j Wc` and half of `Π` times the symmetric
+    /// bracket (fluid pairs only, whose viscous velocities are their velocities).
+    #[inline(always)]
+    fn pair_both<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
+        let v_ij = p.v_ij_viscous();
+        let pi_ij = self.cartesian.pi_ij(p, &v_ij);
+        let m_i = S::splat(p.f.m[p.i]);
+        acc_i.add_dv::<DVec2>(&p.grad, p.m_j * pi_ij, true);
+        acc_j.add_dv::<DVec2>(&p.grad_j, m_i * pi_ij, true);
+        if ENERGY {
+            let q = S::splat(0.5) * pi_ij * bracket(p, p.f.v_viscous, v_ij[1]);
+            acc_i.du = acc_i.du + p.m_j * q;
+            acc_j.du = acc_j.du + m_i * q;
         }
     }
     fn artificial_viscosity(&self) -> (f64, f64) {
@@ -162,7 +212,22 @@ impl RingFourtakasDiffusion {
 }
 
 impl PairTerm<DVec2> for RingFourtakasDiffusion {
-    const TWO_SIDED: bool = false;
+    const TWO_SIDED: bool = true;
+    const BOTH_READS_GRAD_J: bool = true;
+    /// `Wc` is symmetric; the hydrostatic reference flips with the pair (both roots from
+    /// one series, as in the Cartesian term).
+    #[inline(always)]
+    fn pair_both<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
+        let f = p.f;
+        let (rho_i, m_i, inv_i) = (f.rho[p.i], f.m[p.i], f.inv_rho[p.i]);
+        let w = p.mask.select(RingKernel::pair_value(f.x[p.i], &p.x_ij, p.r2, p.h), S::splat(0.0));
+        let (root_i, root_j) = self.root.roots_both(-S::splat(self.g_scaled) * p.x_ij[1]);
+        let h = p.h;
+        let k = S::splat(self.delta_c0) * h * S::splat(4.0) * w / (h * h);
+        let (rho0, diff) = (S::splat(self.rho0), p.rho_j - S::splat(rho_i));
+        acc_i.drho = acc_i.drho + k * (diff - rho0 * root_i) * (p.m_j / p.rho_j);
+        acc_j.drho = acc_j.drho + k * (-diff - rho0 * root_j) * S::splat(m_i * inv_i);
+    }
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
         let f = p.f;
@@ -197,14 +262,30 @@ impl RingArtificialConductivity {
 }
 
 impl PairTerm<DVec2> for RingArtificialConductivity {
-    const TWO_SIDED: bool = false;
+    const TWO_SIDED: bool = true;
+    const BOTH_READS_GRAD_J: bool = true;
+    /// The flux is antisymmetric: j gets `−m_i` times i's per unit mass.
+    #[inline(always)]
+    fn pair_both<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
+        let q = self.flux(p);
+        acc_i.du = acc_i.du - p.m_j * q;
+        acc_j.du = acc_j.du + S::splat(p.f.m[p.i]) * q;
+    }
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
+        acc.du = acc.du - p.m_j * self.flux(p);
+    }
+}
+
+impl RingArtificialConductivity {
+    /// `κ (u_i − u_j) (2/h²) Wc`, what i loses per unit `m_j` (zero on the padding lanes).
+    #[inline(always)]
+    fn flux<S: Real>(&self, p: &Pairs<'_, DVec2, S>) -> S {
         let f = p.f;
         let kappa = self.cartesian.coefficient(p);
         // Wc is not zero at x_ij = 0: the padding lanes are masked.
         let w = p.mask.select(RingKernel::pair_value(f.x[p.i], &p.x_ij, p.r2, p.h), S::splat(0.0));
         let du = S::splat(f.u[p.i]) - p.gather(f.u);
-        acc.du = acc.du - p.m_j * kappa * du * S::splat(2.0) * w / (p.h * p.h);
+        kappa * du * S::splat(2.0) * w / (p.h * p.h)
     }
 }

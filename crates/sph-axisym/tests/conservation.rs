@@ -102,6 +102,46 @@ fn solver_terms_conserve_z_momentum_and_energy() {
     assert!(e.abs() < 1e-14 * e_size, "dE/dt = {e:e} of {e_size:e}");
 }
 
+/// Each fluid pair once (the default pair pass, which the r–z terms take since they read the
+/// neighbour's own gradient `∂Wc/∂r_j`) gives the rates of the pass from both sides, to
+/// round-off, for every r–z term, with varying and with one smoothing length. Regression:
+/// the first once-pass over rings left out each ring's pair with itself (whose `∂Wc/∂r_i`
+/// is the hoop term, unlike a radial kernel's zero), and `a_r` of the ring nearest the axis
+/// moved by 18%.
+#[test]
+fn each_ring_pair_once_is_both_sides() {
+    use sph_axisym::RingFourtakasDiffusion;
+    use sph_core::PairPass;
+    for uniform in [false, true] {
+        let mut init = random_rings(150, 23);
+        if uniform {
+            init.iter_mut().for_each(|p| p.h = 0.1);
+        }
+        let rates = |pair_pass: PairPass| {
+            let config = SolverConfig { domain: axis_domain(), pair_pass, ..Default::default() };
+            let terms = (
+                RingContinuity,
+                RingPressure::<true>,
+                RingMonaghanViscosity::<true>::new(1.0, 2.0).unwrap(),
+                RingArtificialConductivity::new(1.0).unwrap(),
+                RingFourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, -1.0).unwrap(),
+            );
+            let eos = IdealGas::new(5.0 / 3.0).unwrap();
+            let mut s =
+                Solver::<DVec2, RingKernel, _, _, NoGhosts>::new(ring_particles(&init).unwrap(), config, eos, terms, NoGhosts)
+                    .unwrap();
+            s.evaluate().unwrap();
+            s.rates().to_vec()
+        };
+        let (once, both) = (rates(PairPass::Auto), rates(PairPass::BothSides));
+        for (k, (a, b)) in once.iter().zip(&both).enumerate() {
+            let scale = b.dv.length() + b.du.abs() + b.drho.abs();
+            let d = (a.dv - b.dv).length() + (a.du - b.du).abs() + (a.drho - b.drho).abs();
+            assert!(d < 1e-13 * scale, "uniform h {uniform}, ring {k}: {a:?} vs {b:?}");
+        }
+    }
+}
+
 #[test]
 fn continuity_is_the_time_derivative_of_summation_density() {
     let init = random_rings(40, 5);

@@ -28,7 +28,7 @@
 
 use crate::cpu::Simd;
 use crate::fill::once::{OnceBlocks, wraps_slowest};
-use crate::fill::{LANE_BLOCK, LaneBlock, NeighbourLanes};
+use crate::fill::{LANE_BLOCK, LaneBlock, NeighbourLanes, VALID_LANES};
 use crate::gather::{LanePair, Neighbourhood};
 use crate::lanes::{F64x4, LANES, Portable};
 use crate::neighbour::{CellGrid, RUN_PADDING, SUBDIVISION};
@@ -57,6 +57,11 @@ pub trait LanePairBoth<A: LaneSums>: LanePair<A> {
     /// to its neighbour `j_l` to lane `l` of `acc_j` (every valid lane is a fluid particle
     /// after `i` in the cell order).
     fn both<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc_i: &mut A, acc_j: &mut A);
+    /// True when a target's pair with itself adds something (a kernel whose gradient does
+    /// not vanish at `x_ij = 0`: the ring kernel's self-ring has `∂Wc/∂r_i ≠ 0`). The pass
+    /// then takes it one-sided, first, for every target; a radial kernel's is zero and is
+    /// left out, as the fill leaves out every pair not after the target.
+    const SELF_PAIR: bool = false;
 }
 
 /// Caller-owned scratch space of [`pairs_once`]: the sums by position in the cell order and
@@ -295,6 +300,7 @@ impl<V: Vector, A: LaneSums, P: LanePairBoth<A>> OncePass<'_, '_, V, A, P> {
         let r2grid = grid.radius() * grid.radius();
         let (xi, hi) = (nb.x[i], nb.h[i]);
         let mut acc = A::default();
+        self.self_pair::<S>(i, hi, &mut acc);
         b.fluid.n = 0;
         b.ghost.n = 0;
         #[cfg(target_arch = "x86_64")]
@@ -340,6 +346,7 @@ impl<V: Vector, A: LaneSums, P: LanePairBoth<A>> OncePass<'_, '_, V, A, P> {
         let r2grid = grid.radius() * grid.radius();
         let (xi, hi) = (self.nb.x[i], self.nb.h[i]);
         let mut acc = A::default();
+        self.self_pair::<Portable>(i, hi, &mut acc);
         b.fluid.n = 0;
         b.ghost.n = 0;
         let (xs, js) = (grid.sorted_x(), grid.cell_order());
@@ -363,6 +370,19 @@ impl<V: Vector, A: LaneSums, P: LanePairBoth<A>> OncePass<'_, '_, V, A, P> {
         self.flush_ghost::<Portable>(&mut b.ghost, i, hi, &mut acc);
         if let Some(own) = buf.get_mut(pos - base) {
             acc.add_to(own);
+        }
+    }
+
+    /// Target `i` with itself, one-sided, where that pair adds something
+    /// ([`LanePairBoth::SELF_PAIR`]): `x_ij = 0` on one lane, `h` the target's.
+    #[inline(always)]
+    fn self_pair<S: F64x4>(&self, i: usize, hi: f64, acc: &mut A) {
+        if P::SELF_PAIR {
+            let zero = S::splat(0.0);
+            let h = S::splat(self.pair.uniform_h().unwrap_or(hi));
+            let mask = S::from_bits(VALID_LANES[1]);
+            let n = NeighbourLanes { j: [i; LANES], mask, x_ij: [zero; 3], r2: zero, h };
+            self.pair.pair::<S>(i, &n, acc);
         }
     }
 

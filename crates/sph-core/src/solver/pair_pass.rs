@@ -13,9 +13,9 @@ use crate::terms::{Fields, PairTerm, Pairs, Rate, RateLanes};
 use crate::vector::Vector;
 
 /// The pair pass of the terms: `rates[i] = Σ_j terms(i, j)` (plus the body force on `dv`)
-/// over the fluid targets; with `once` scratch, an antisymmetric kernel gradient and
-/// two-sided terms, each pair of fluid particles once ([`crate::pairs_once`]), else from
-/// both sides.
+/// over the fluid targets; with `once` scratch and two-sided terms (over an antisymmetric
+/// kernel gradient, or reading the neighbour's own), each pair of fluid particles once
+/// ([`crate::pairs_once`]), else from both sides.
 ///
 /// Not inlined into [`Solver::evaluate`], so that profiles (callgrind) show it as one
 /// function: the cost of one call per evaluation is nothing next to the pass.
@@ -46,11 +46,13 @@ pub(super) fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
         }
         r
     };
-    // The once-pass needs an antisymmetric kernel gradient and two-sided terms. That is a
-    // constant condition, so a scene whose kernel or terms rule it out does not compile it:
-    // codegen skips the dead arm and everything only it calls (the two copies of the
-    // once-pass in a ring-kernel test binary had made it a 9-minute build).
-    if const { K::ANTISYMMETRIC && T::TWO_SIDED }
+    // The once-pass needs two-sided terms, and an antisymmetric kernel gradient unless the
+    // terms take the neighbour's side from its own gradient (`grad_j`). That is a constant
+    // condition, so a scene whose kernel or terms rule it out does not compile it: codegen
+    // skips the dead arm and everything only it calls (the two copies of the once-pass in a
+    // ring-kernel test binary, over terms written a pair at a time, had made it a 9-minute
+    // build).
+    if const { T::TWO_SIDED && (K::ANTISYMMETRIC || T::BOTH_READS_GRAD_J) }
         && let Some(scratch) = once
     {
         return pairs_once(nb, (K::CUTOFF, simd), scratch, &pass, rates, add_body_force);
@@ -84,6 +86,8 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes<V>> for Ter
 }
 
 impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePairBoth<RateLanes<V>> for TermPass<'_, V, K, T> {
+    // A radial kernel's gradient vanishes at x_ij = 0; a ring's with itself does not.
+    const SELF_PAIR: bool = !K::ANTISYMMETRIC;
     #[inline(always)]
     fn both<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc_i: &mut RateLanes<V>, acc_j: &mut RateLanes<V>) {
         // Fluid neighbours only: no kinds to read.

@@ -60,6 +60,14 @@ pub trait PairTerm<V: Vector>: Copy + Send + Sync + core::fmt::Debug {
     /// states it; a tuple is two-sided when all its terms are. A term that declares it must
     /// define `pair_both` (the default refuses to compile for it).
     const TWO_SIDED: bool;
+    /// True when [`PairTerm::pair_both`] takes the neighbour's side from the pair's second
+    /// gradient ([`Pairs::grad_j`], `∇_j W_ij`) and not from `∇_j W_ji = −∇_i W_ij`: then it
+    /// holds for a kernel whose gradient is not antisymmetric (the ring kernel), and the
+    /// solver visits each fluid pair once with such a kernel too. A tuple reads it when all
+    /// its terms do.
+    ///
+    /// Derivation: [docs: benchmarks.md, Each fluid pair once](sph-docs:benchmarks.html#each-fluid-pair-once).
+    const BOTH_READS_GRAD_J: bool = false;
     /// Adds the contributions of the [`Real::WIDTH`] pairs of `p` to the lane partial sums
     /// of particle `i`'s rates. Padding lanes must add nothing (see [`Pairs`]).
     fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>);
@@ -92,6 +100,7 @@ pub trait PairTerm<V: Vector>: Copy + Send + Sync + core::fmt::Debug {
 
 impl<V: Vector> PairTerm<V> for () {
     const TWO_SIDED: bool = true;
+    const BOTH_READS_GRAD_J: bool = true;
     #[inline(always)]
     fn pair<S: Real>(&self, _p: &Pairs<'_, V, S>, _acc: &mut Rates<S>) {}
     #[inline(always)]
@@ -106,6 +115,7 @@ macro_rules! tuple_terms {
             const INTEGRATES_DENSITY: bool = false $(|| $t::INTEGRATES_DENSITY)+;
             const NEEDS_ARTIFICIAL_STRESS: bool = false $(|| $t::NEEDS_ARTIFICIAL_STRESS)+;
             const TWO_SIDED: bool = true $(&& $t::TWO_SIDED)+;
+            const BOTH_READS_GRAD_J: bool = true $(&& $t::BOTH_READS_GRAD_J)+;
             #[inline(always)]
             fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
                 $(self.$n.pair(p, acc);)+
