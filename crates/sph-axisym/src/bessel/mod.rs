@@ -63,26 +63,27 @@ fn horner<const N: usize>(c: &[f64; N], u: f64) -> f64 {
     s
 }
 
-/// Coefficient `n` of polynomial `m` of each lane's piece `k[l]`. A function, not a closure:
-/// a closure is compiled without the AVX2 copy's target features, so the vector operations
-/// inside it would be calls (docs page `benchmarks.md`, "The solid step").
+/// Coefficient `n` of both polynomials of each lane's piece `k[l]`, as two vectors (one
+/// row load a lane, `Real::from_rows`). A function, not a closure: a closure is compiled
+/// without the AVX2 copy's target features, so the vector operations inside it would be
+/// calls (docs page `benchmarks.md`, "The solid step").
 #[inline(always)]
-fn coefficient<S: Real, const N: usize, const P: usize>(t: &PairTable<N, P>, k: &[usize; LANES], n: usize, m: usize) -> S {
-    S::from_fn(|l| t.0[k[l]][n][m])
+fn coefficients<S: Real, const N: usize, const P: usize>(t: &PairTable<N, P>, k: &[usize; LANES], n: usize) -> [S; 2] {
+    S::from_rows(&[&t.0[k[0]][n], &t.0[k[1]][n], &t.0[k[2]][n], &t.0[k[3]][n]])
 }
 
 /// Two polynomials of a piece per lane, coefficients interleaved `[a_k, b_k]`, by Horner's
-/// rule: lane `l` reads the piece `k[l]` (the tables do not pack: each lane's coefficients
-/// are loaded on their own and then run as one vector per polynomial).
+/// rule: lane `l` reads the piece `k[l]` (the tables do not pack: each lane loads its own
+/// row of coefficients, and then each polynomial runs as one vector).
 #[inline(always)]
 fn horner2<S: Real, const N: usize, const P: usize>(t: &PairTable<N, P>, k: &[usize; LANES], u: S) -> [S; 2] {
-    let mut a: S = coefficient(t, k, N - 1, 0);
-    let mut b: S = coefficient(t, k, N - 1, 1);
+    let [mut a, mut b] = coefficients::<S, N, P>(t, k, N - 1);
     let mut n = N - 1;
     while n > 0 {
         n -= 1;
-        a = a * u + coefficient(t, k, n, 0);
-        b = b * u + coefficient(t, k, n, 1);
+        let [ca, cb] = coefficients::<S, N, P>(t, k, n);
+        a = a * u + ca;
+        b = b * u + cb;
     }
     [a, b]
 }
@@ -93,13 +94,9 @@ fn horner2<S: Real, const N: usize, const P: usize>(t: &PairTable<N, P>, k: &[us
 #[inline(always)]
 fn estrin2_cubic<S: Real, const P: usize>(t: &PairTable<4, P>, k: &[usize; LANES], v: S) -> [S; 2] {
     let v2 = v * v;
-    let mut out = [v2; 2];
-    for (m, o) in out.iter_mut().enumerate() {
-        let (c0, c1, c2, c3): (S, S, S, S) =
-            (coefficient(t, k, 0, m), coefficient(t, k, 1, m), coefficient(t, k, 2, m), coefficient(t, k, 3, m));
-        *o = (c0 + c1 * v) + (c2 + c3 * v) * v2;
-    }
-    out
+    let ([a0, b0], [a1, b1]) = (coefficients::<S, 4, P>(t, k, 0), coefficients::<S, 4, P>(t, k, 1));
+    let ([a2, b2], [a3, b3]) = (coefficients::<S, 4, P>(t, k, 2), coefficients::<S, 4, P>(t, k, 3));
+    [(a0 + a1 * v) + (a2 + a3 * v) * v2, (b0 + b1 * v) + (b2 + b3 * v) * v2]
 }
 
 /// A table of interleaved coefficient pairs, 16-byte aligned so that each pair is one

@@ -117,6 +117,17 @@ impl Real for Avx2 {
     fn any(self) -> bool {
         unsafe { _mm256_movemask_pd(self.0) != 0 }
     }
+    /// One 128-bit load a row, then `[r0, r2] [r1, r3]` unpacked into the first and the
+    /// second entries (no closure: a closure would not get the copy's target features).
+    #[inline(always)]
+    fn from_rows(rows: &[&[f64; 2]; LANES]) -> [Self; 2] {
+        unsafe {
+            let (r0, r1) = (_mm_loadu_pd(rows[0].as_ptr()), _mm_loadu_pd(rows[1].as_ptr()));
+            let (r2, r3) = (_mm_loadu_pd(rows[2].as_ptr()), _mm_loadu_pd(rows[3].as_ptr()));
+            let (even, odd) = (_mm256_set_m128d(r2, r0), _mm256_set_m128d(r3, r1));
+            [Avx2(_mm256_unpacklo_pd(even, odd)), Avx2(_mm256_unpackhi_pd(even, odd))]
+        }
+    }
 }
 
 impl F64x4 for Avx2 {

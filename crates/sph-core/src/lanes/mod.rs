@@ -129,6 +129,14 @@ pub trait Real:
     fn map(self, f: impl Fn(f64) -> f64) -> Self {
         Self::from_fn(|l| f(self.lane(l)))
     }
+    /// Rows of a table of interleaved pairs, one a lane, as two vectors: lane `l` of the
+    /// first is `rows[l][0]`, of the second `rows[l][1]` (entries past `WIDTH` unread).
+    /// The AVX2 type loads each row whole and transposes, half the loads of two
+    /// [`Real::from_fn`] (the ring kernel's Bessel tables, docs page `benchmarks.md`).
+    #[inline(always)]
+    fn from_rows(rows: &[&[f64; 2]; LANES]) -> [Self; 2] {
+        [Self::from_fn(|l| rows[l][0]), Self::from_fn(|l| rows[l][1])]
+    }
     /// `s[j[l]]` per lane.
     #[inline(always)]
     fn gather(s: &[f64], j: &Self::Index) -> Self {
@@ -448,6 +456,23 @@ mod tests {
     fn portable_lanes_are_the_scalar_lanes() {
         for (a, b) in cases() {
             assert_eq!(ops::<Portable>(a, b), scalar_ops(a, b), "a = {a:?}, b = {b:?}");
+        }
+    }
+
+    /// The rows of a table as two vectors, on every lane type: the entries, in order.
+    #[test]
+    fn rows_are_read_lane_by_lane() {
+        let t = [[1.0, -1.0], [2.0, -2.0], [3.0, -3.0], [4.0, -4.0], [5.0, -5.0]];
+        let rows = [&t[3], &t[0], &t[4], &t[1]];
+        fn lanes<S: Real>(rows: &[&[f64; 2]; LANES]) -> [Vec<f64>; 2] {
+            let [a, b] = S::from_rows(rows);
+            [(0..S::WIDTH).map(|l| a.lane(l)).collect(), (0..S::WIDTH).map(|l| b.lane(l)).collect()]
+        }
+        assert_eq!(lanes::<Portable>(&rows), [vec![4.0, 1.0, 5.0, 2.0], vec![-4.0, -1.0, -5.0, -2.0]]);
+        assert_eq!(lanes::<f64>(&rows), [vec![4.0], vec![-4.0]]);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            assert_eq!(lanes::<Avx2>(&rows), lanes::<Portable>(&rows));
         }
     }
 
