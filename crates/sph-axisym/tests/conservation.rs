@@ -127,9 +127,14 @@ fn each_ring_pair_once_is_both_sides() {
                 RingFourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, -1.0).unwrap(),
             );
             let eos = IdealGas::new(5.0 / 3.0).unwrap();
-            let mut s =
-                Solver::<DVec2, RingKernel, _, _, NoGhosts>::new(ring_particles(&init).unwrap(), config, eos, terms, NoGhosts)
-                    .unwrap();
+            let mut s = Solver::<DVec2, RingKernel, _, _, NoGhosts>::new(
+                ring_particles(&init).unwrap(),
+                config,
+                eos,
+                terms,
+                NoGhosts,
+            )
+            .unwrap();
             s.evaluate().unwrap();
             s.rates().to_vec()
         };

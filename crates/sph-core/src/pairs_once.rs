@@ -2,7 +2,10 @@
 //!
 //! The lane pass of [`crate::gather`] visits every pair twice, once from each side. When the
 //! scene's terms have two-sided forms ([`crate::terms::PairTerm::TWO_SIDED`]) and the
-//! kernel's gradient is antisymmetric ([`crate::kernel::PairKernel::ANTISYMMETRIC`]), this
+//! kernel's gradient is antisymmetric ([`crate::kernel::PairKernel::ANTISYMMETRIC`]), or the
+//! terms take the neighbour's side from its own gradient
+//! ([`crate::terms::PairTerm::BOTH_READS_GRAD_J`]: the ring kernel's, where a target's pair
+//! with itself is taken one-sided too, [`LanePairBoth::SELF_PAIR`]), this
 //! pass visits each pair of fluid particles once, from the one that comes first in the cell
 //! order, and adds the other side's contribution to the later one; ghost neighbours (never
 //! targets) are visited one-sided, as before. The pair arithmetic is shared, so a fluid

@@ -50,7 +50,12 @@ impl Report {
 
 /// Runs the benchmark. Targets that are missed are reported (in the summary and the
 /// report), not turned into a failure: timings are not pass/fail on a shared machine.
-pub fn run(quick: bool, only: Option<&str>, out: Option<PathBuf>, dualsphysics: Option<PathBuf>) -> Result<bool, String> {
+pub fn run(
+    quick: bool,
+    only: Option<&str>,
+    out: Option<PathBuf>,
+    dualsphysics: Option<PathBuf>,
+) -> Result<bool, String> {
     let out = out.unwrap_or_else(|| crate::verify::workspace_root().join("target/bench"));
     std::fs::create_dir_all(&out).map_err(|e| format!("creating {}: {e}", out.display()))?;
     // `--only P` keeps the cases whose name (`section/case`) contains P.
@@ -210,18 +215,36 @@ fn markdown(r: &Report) -> String {
     }
     if !r.rz_step.is_empty() {
         let _ = writeln!(s, "## The r–z step against the 2D step (same points, same neighbours)\n");
-        let _ = writeln!(s, "| rings | threads | neighbours r–z / 2D | r–z ns/particle-step | 2D ns/particle-step | r–z / 2D |");
+        let _ = writeln!(
+            s,
+            "| rings | threads | neighbours r–z / 2D | r–z ns/particle-step | 2D ns/particle-step | r–z / 2D |"
+        );
         let _ = writeln!(s, "|---|---|---|---|---|---|");
         for row in &r.rz_step {
             let (a, b, q) = (row.rz_ns, row.plane_ns, row.ratio);
             let _ = writeln!(
                 s,
                 "| {0}×{0} ({1}) | {2} | {3:.1} / {4:.1} | {5:.0} ({6:.0}–{7:.0}) | {8:.0} ({9:.0}–{10:.0}) | **{11:.2}×** ({12:.2}–{13:.2}) |",
-                row.rings_across, row.particles, row.threads, row.neighbours[0], row.neighbours[1],
-                a.median, a.min, a.max, b.median, b.min, b.max, q.median, q.min, q.max
+                row.rings_across,
+                row.particles,
+                row.threads,
+                row.neighbours[0],
+                row.neighbours[1],
+                a.median,
+                a.min,
+                a.max,
+                b.median,
+                b.min,
+                b.max,
+                q.median,
+                q.min,
+                q.max
             );
         }
-        let _ = writeln!(s, "\nTarget (issue 24): the r–z step at most 1.5× the 2D step of the same particle and neighbour count.\n");
+        let _ = writeln!(
+            s,
+            "\nTarget (issue 24): the r–z step at most 1.5× the 2D step of the same particle and neighbour count.\n"
+        );
     }
     if !r.unused_terms.is_empty() {
         let _ = writeln!(s, "## Cost of what a scene does not use (2D dam break, 1 thread)\n");
@@ -327,9 +350,24 @@ fn peer_markdown(s: &mut String, r: &Report) {
         let _ = writeln!(
             s,
             "| {} | {} | {} / {} | {} | {:.2} ({:.2}–{:.2}) | {:.2} ({:.2}–{:.2}) | **{:.2}×** ({:.2}–{:.2}) | {:.2}× | {:.2}× |",
-            p.case, p.threads, p.peer_fluid, p.peer_total, p.ours_fluid, a.median, a.min, a.max, b.median, b.min, b.max, f.median, f.min, f.max,
-            p.ratio_best_per_fluid, t.median
+            p.case,
+            p.threads,
+            p.peer_fluid,
+            p.peer_total,
+            p.ours_fluid,
+            a.median,
+            a.min,
+            a.max,
+            b.median,
+            b.min,
+            b.max,
+            f.median,
+            f.min,
+            f.max,
+            p.ratio_best_per_fluid,
+            t.median
         );
     }
-    let _ = writeln!(s, "\nTargets (issue 24): f64 ≥ 4× per fluid particle-step in 2D and 3D, on 1 and on 2 threads.\n");
+    let _ =
+        writeln!(s, "\nTargets (issue 24): f64 ≥ 4× per fluid particle-step in 2D and 3D, on 1 and on 2 threads.\n");
 }

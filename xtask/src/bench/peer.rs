@@ -32,7 +32,10 @@ pub fn cases(quick: bool) -> Vec<PeerCase> {
         PeerCase { name: "peer/dualsphysics-3d", path: "cases/Dam3D_out/CaseDambreak", dim: 3, steps: 12 },
     ];
     if !quick {
-        v.insert(1, PeerCase { name: "peer/dualsphysics-2d-1e6", path: "cases/Big2D_out/CaseDambreakBig2D", dim: 2, steps: 12 });
+        v.insert(
+            1,
+            PeerCase { name: "peer/dualsphysics-2d-1e6", path: "cases/Big2D_out/CaseDambreakBig2D", dim: 2, steps: 12 },
+        );
     }
     v
 }
@@ -88,7 +91,12 @@ pub fn run(dir: &Path, quick: bool, rounds: usize, wanted: &dyn Fn(&str) -> bool
     for case in cases(quick).into_iter().filter(|c| wanted(c.name)) {
         let input = dir.join(case.path);
         if !input.with_extension("xml").is_file() {
-            return Err(format!("--dualsphysics {}: case {} missing ({}.xml)", dir.display(), case.name, input.display()));
+            return Err(format!(
+                "--dualsphysics {}: case {} missing ({}.xml)",
+                dir.display(),
+                case.name,
+                input.display()
+            ));
         }
         // A first, short run tells the case's particle counts (and warms the file cache).
         let probe = run_peer(&bin, dir, &input, &scratch, 1, 2)?;
@@ -170,7 +178,14 @@ where
 }
 
 /// One DualSPHysics run of `steps` steps on `threads` threads, no output files.
-fn run_peer(bin: &Path, dir: &Path, input: &Path, scratch: &Path, threads: usize, steps: usize) -> Result<PeerRun, String> {
+fn run_peer(
+    bin: &Path,
+    dir: &Path,
+    input: &Path,
+    scratch: &Path,
+    threads: usize,
+    steps: usize,
+) -> Result<PeerRun, String> {
     let out: PathBuf = scratch.join("out");
     let _ = std::fs::remove_dir_all(&out);
     std::fs::create_dir_all(&out).map_err(|e| format!("creating {}: {e}", out.display()))?;
@@ -197,7 +212,8 @@ fn run_peer(bin: &Path, dir: &Path, input: &Path, scratch: &Path, threads: usize
 fn count_after(text: &str, key: &str) -> Option<usize> {
     let rest = &text[text.find(key)? + key.len()..];
     let line = rest.lines().next()?;
-    let digits: String = line.chars().skip_while(|c| !c.is_ascii_digit()).filter(|c| c.is_ascii_digit() || *c == ',').collect();
+    let digits: String =
+        line.chars().skip_while(|c| !c.is_ascii_digit()).filter(|c| c.is_ascii_digit() || *c == ',').collect();
     digits.replace(',', "").parse().ok()
 }
 

@@ -35,9 +35,13 @@ pub fn run(case: &str, steps: usize, threads: usize) -> Result<bool, String> {
     // The r–z fluid and the 2D fluid on the same points and neighbours (`bench --only rz-step`).
     if case == "rz-fluid" || case == "rz-plane" {
         let (mut rz, mut pl) = super::rz::solvers(256)?;
-        return pool.install(|| {
-            if case == "rz-fluid" { steps_of(&mut rz, case, steps) } else { steps_of(&mut pl, case, steps) }
-        }).map(|()| true);
+        return pool
+            .install(
+                || {
+                    if case == "rz-fluid" { steps_of(&mut rz, case, steps) } else { steps_of(&mut pl, case, steps) }
+                },
+            )
+            .map(|()| true);
     }
     let Some(c) = cases(false).into_iter().find(|c| c.name.contains(case)) else {
         return Err(format!("no throughput case matches `{case}`"));

@@ -19,7 +19,8 @@ use std::time::Instant;
 /// The r–z fluid of the comparison.
 pub type RingFluid = Solver<DVec2, RingKernel, LinearEos, (RingContinuity, RingPressure<false>), NoGhosts>;
 /// The 2D fluid on the same points and neighbours.
-pub type PlaneFluid = Solver<DVec2, QuinticSpline, LinearEos, (Continuity<SigmaTwo>, Pressure<SigmaTwo, false>), NoGhosts>;
+pub type PlaneFluid =
+    Solver<DVec2, QuinticSpline, LinearEos, (Continuity<SigmaTwo>, Pressure<SigmaTwo, false>), NoGhosts>;
 
 /// One thread count's figures.
 #[derive(Clone, Debug, Serialize)]
@@ -98,8 +99,12 @@ pub fn run(quick: bool, reps: usize) -> Result<Vec<RzRow>, String> {
         let pool = pool(threads)?;
         let (mut a, mut b) = (Vec::new(), Vec::new());
         for rep in 0..=reps {
-            let ta = pool.install(|| ns_per_particle_step(particles, steps, || rz.step(dt).map(|_| ()).map_err(|e| e.to_string())))?;
-            let tb = pool.install(|| ns_per_particle_step(particles, steps, || pl.step(dt).map(|_| ()).map_err(|e| e.to_string())))?;
+            let ta = pool.install(|| {
+                ns_per_particle_step(particles, steps, || rz.step(dt).map(|_| ()).map_err(|e| e.to_string()))
+            })?;
+            let tb = pool.install(|| {
+                ns_per_particle_step(particles, steps, || pl.step(dt).map(|_| ()).map_err(|e| e.to_string()))
+            })?;
             if rep > 0 {
                 (a.push(ta), b.push(tb)); // the first repetition warms up
             }

@@ -319,18 +319,17 @@ pub fn each_lane<V: Vector, S: Real, T: OnePair<V>>(t: &T, p: &Pairs<'_, V, S>, 
             continue;
         }
         let at = |c: &LaneVector| V::from_fn(|a| c[a][l]);
-        let pair =
-            Pair {
-                i: p.i,
-                j: j[l],
-                x_ij: at(&x_ij),
-                r2: r2[l],
-                h: h[l],
-                grad: at(&grad),
-                grad_j: at(&grad_j),
-                v_ij: at(&v_ij),
-                f: p.f,
-            };
+        let pair = Pair {
+            i: p.i,
+            j: j[l],
+            x_ij: at(&x_ij),
+            r2: r2[l],
+            h: h[l],
+            grad: at(&grad),
+            grad_j: at(&grad_j),
+            v_ij: at(&v_ij),
+            f: p.f,
+        };
         let mut r = Rate { drho: drho[l], dv: at(&dv), du: du[l] };
         t.one_pair(&pair, &mut r);
         (drho[l], du[l]) = (r.drho, r.du);
