@@ -28,7 +28,7 @@ use crate::error::{AxisymError, Result, positive, radius};
 use crate::fastexp::exp_neg;
 use glam::DVec2;
 use sph_core::kernel::{PairKernel, UniformScale};
-use sph_core::lanes::{LANES, Real};
+use sph_core::lanes::Real;
 
 /// Cut-off of the meridional distance in units of h (docs page `axisymmetric.md`, §1).
 ///
@@ -73,21 +73,6 @@ pub struct RingPair {
     pub sin2: f64,
     /// `−(2/h²) Wc`, the common factor of every first-derivative term.
     pub k: f64,
-}
-
-/// The β-dependent part of one pair.
-#[derive(Clone, Copy)]
-struct Core {
-    /// `NORM_3D e^{−β}I0(β)/h³`.
-    pre: f64,
-    /// `1/h²`.
-    inv_h2: f64,
-    /// `1 − I1/I0`.
-    s1: f64,
-    /// `I1/I0`, `⟨sin²θ⟩`, `I2/I0` (zero unless `FULL`).
-    r1: f64,
-    sin2: f64,
-    q2: f64,
 }
 
 /// What the value and the gradients of a pair need, on every lane: `NORM_3D e^{−β}I0(β)/h³`,
@@ -142,29 +127,112 @@ fn core_lanes_scaled<S: Real>(ri: S, rj: S, h: S, inv_h: S) -> Lanes<S> {
     Lanes { pre, inv_h2, s1, x }
 }
 
-/// [`core_lanes`] on one pair; `FULL` adds `I1/I0`, `⟨sin²θ⟩`, `I2/I0` (the series below
-/// β = 1, the recurrence above).
+/// `I1/I0`, `⟨sin²θ⟩`, `I2/I0` on every lane from the core and `β = 2 r_i r_j/h²`: far from
+/// the axis `R1 = 1 − S1`, `⟨sin²θ⟩ = R1 x`; near it `⟨sin²θ⟩ = R1/β` for β ≥ 1 and the
+/// Taylor series below (where `I1/I0 ≈ β/2` must keep its relative accuracy); `I2/I0 = 1 −
+/// 2⟨sin²θ⟩` but in the series. A region's arithmetic runs only when a lane is in it.
 #[inline(always)]
-fn core<const FULL: bool>(ri: f64, rj: f64, h: f64) -> Core {
-    let Lanes { pre, inv_h2, s1, x } = core_lanes::<f64>(ri, rj, h);
-    let (r1, sin2, q2) = if !FULL {
-        (0.0, 0.0, 0.0)
-    } else if x > 1.0 / ASYMPTOTIC_START {
-        let beta = 2.0 * ri * rj * inv_h2;
-        if beta < SERIES_END {
-            let (r1, q2) = bessel::series_ratios(beta);
-            (r1, 0.5 - 0.5 * q2, q2)
-        } else {
-            let r1 = 1.0 - s1;
-            let sin2 = r1 / beta;
-            (r1, sin2, 1.0 - 2.0 * sin2)
+fn ratios_lanes<S: Real>(c: &Lanes<S>, beta: impl Fn() -> S) -> (S, S, S) {
+    let one = S::splat(1.0);
+    let mut r1 = one - c.s1;
+    let near = c.x.gt(S::splat(1.0 / ASYMPTOTIC_START));
+    let mut sin2 = r1 * c.x;
+    let mut q2;
+    if near.any() {
+        let beta = beta();
+        sin2 = near.select(r1 / beta, sin2);
+        q2 = one - S::splat(2.0) * sin2;
+        let series = near.and(beta.lt(S::splat(SERIES_END)));
+        if series.any() {
+            let (r1s, q2s) = bessel::series_ratios(beta);
+            r1 = series.select(r1s, r1);
+            sin2 = series.select(S::splat(0.5) - S::splat(0.5) * q2s, sin2);
+            q2 = series.select(q2s, q2);
         }
     } else {
-        let r1 = 1.0 - s1;
-        let sin2 = r1 * x;
-        (r1, sin2, 1.0 - 2.0 * sin2)
-    };
-    Core { pre, inv_h2, s1, r1, sin2, q2 }
+        q2 = one - S::splat(2.0) * sin2;
+    }
+    (r1, sin2, q2)
+}
+
+/// [`RingPair`] on every lane of `S`: the pair as a lane pass sees it (`x_i`, the lanes'
+/// `x_ij`, `r2`, `h`; `r_j = r_i − x_ij.x`), each lane with the bits of
+/// [`RingPair::from_neighbour`] (docs page `axisymmetric.md`, §1 and §3).
+///
+/// Derivation: [docs: axisymmetric.md §3](sph-docs:axisymmetric.html#3-angular-moments-and-derivative-identities).
+#[derive(Clone, Copy, Debug)]
+pub struct RingLanes<S> {
+    /// `r_i`, `r_j`, `dr = r_i − r_j`, `dz = z_i − z_j`.
+    pub ri: S,
+    /// `r_j`.
+    pub rj: S,
+    /// `r_i − r_j`.
+    pub dr: S,
+    /// `z_i − z_j`.
+    pub dz: S,
+    /// `Wc`.
+    pub w: S,
+    /// `(∂Wc/∂r_i, ∂Wc/∂z_i)`.
+    pub grad_i: [S; 2],
+    /// `∂Wc/∂r_j`.
+    pub dw_drj: S,
+    /// `I1/I0`.
+    pub r1: S,
+    /// `1 − I1/I0`.
+    pub s1: S,
+    /// `I2/I0`.
+    pub q2: S,
+    /// `⟨sin²θ⟩`.
+    pub sin2: S,
+    /// `−(2/h²) Wc`.
+    pub k: S,
+}
+
+impl<S: Real> RingLanes<S> {
+    /// The pairs from the lanes of a pass (see the type's docs).
+    #[inline(always)]
+    pub fn from_neighbours(xi: DVec2, x_ij: &[S; 3], r2: S, h: S) -> Self {
+        let ri = S::splat(xi.x);
+        Self::from_parts(ri, ri - x_ij[0], x_ij[0], x_ij[1], r2, h)
+    }
+
+    /// The same pairs seen from `j`: the radii and the separation swapped, `∇_j Wc` as the
+    /// first gradient and `∂Wc/∂r_i` as the other; `Wc`, `k` and the Bessel ratios (functions
+    /// of `β = 2 r_i r_j/h²`) are the pair's own. What a two-sided term gives `j` without a
+    /// second evaluation.
+    #[inline(always)]
+    pub fn swapped(&self) -> Self {
+        Self {
+            ri: self.rj,
+            rj: self.ri,
+            dr: -self.dr,
+            dz: -self.dz,
+            grad_i: [self.dw_drj, -self.grad_i[1]],
+            dw_drj: self.grad_i[0],
+            ..*self
+        }
+    }
+
+    #[inline(always)]
+    fn from_parts(ri: S, rj: S, dr: S, dz: S, d2: S, h: S) -> Self {
+        let c = core_lanes(ri, rj, h);
+        let (r1, sin2, q2) = ratios_lanes(&c, || S::splat(2.0) * ri * rj * c.inv_h2);
+        let (w, k) = value_and_k(c.pre, c.inv_h2, d2);
+        Self {
+            ri,
+            rj,
+            dr,
+            dz,
+            w,
+            grad_i: [k * (dr + rj * c.s1), k * dz],
+            dw_drj: k * (ri * c.s1 - dr),
+            r1,
+            s1: c.s1,
+            q2,
+            sin2,
+            k,
+        }
+    }
 }
 
 /// `Wc` and `k = −(2/h²) Wc` from the core's `pre`, `1/h²` and `d²`: the one exponential.
@@ -196,16 +264,25 @@ impl RingPair {
 
     #[inline(always)]
     fn from_parts(ri: f64, rj: f64, dr: f64, dz: f64, d2: f64, h: f64) -> Self {
-        let c = core::<true>(ri, rj, h);
-        let (w, k) = value_and_k(c.pre, c.inv_h2, d2);
-        Self {
+        RingLanes::<f64>::from_parts(ri, rj, dr, dz, d2, h).into()
+    }
+
+    /// The pair as one lane of [`RingLanes`], for the formulas written over lanes.
+    #[inline(always)]
+    pub fn lanes(&self, ri: f64, rj: f64, dz: f64) -> RingLanes<f64> {
+        let (w, k, r1, s1, q2, sin2) = (self.w, self.k, self.r1, self.s1, self.q2, self.sin2);
+        RingLanes {
+            ri,
+            rj,
+            dr: ri - rj,
+            dz,
             w,
-            grad_i: DVec2::new(k * (dr + rj * c.s1), k * dz),
-            dw_drj: k * (ri * c.s1 - dr),
-            r1: c.r1,
-            s1: c.s1,
-            q2: c.q2,
-            sin2: c.sin2,
+            grad_i: [self.grad_i.x, self.grad_i.y],
+            dw_drj: self.dw_drj,
+            r1,
+            s1,
+            q2,
+            sin2,
             k,
         }
     }
@@ -220,6 +297,14 @@ impl RingPair {
             return Err(AxisymError::InvalidParameter { field: "dz", value: dz, reason: "must be finite" });
         }
         Ok(Self::new(ri, rj, dz, h))
+    }
+}
+
+impl From<RingLanes<f64>> for RingPair {
+    #[inline(always)]
+    fn from(p: RingLanes<f64>) -> Self {
+        let RingLanes { w, grad_i, dw_drj, r1, s1, q2, sin2, k, .. } = p;
+        RingPair { w, grad_i: DVec2::new(grad_i[0], grad_i[1]), dw_drj, r1, s1, q2, sin2, k }
     }
 }
 
@@ -294,9 +379,9 @@ impl PairKernel<DVec2> for RingKernel {
     }
     const OUT_OF_PLANE: bool = true;
     /// The ring average of the 3D difference-form gradient (seed eqs. 182–185 corrected,
-    /// [`crate::strain::gradient_pair`]), one pair at a time: `[[∂U^r/∂r, ∂U^r/∂z],
-    /// [∂U^z/∂r, ∂U^z/∂z]]` and the hoop entry `U^r/r`. The volume `vol` is 0 on padding
-    /// lanes, and so is every entry there.
+    /// [`crate::strain::gradient_pair`]), in lanes: `[[∂U^r/∂r, ∂U^r/∂z], [∂U^z/∂r,
+    /// ∂U^z/∂z]]` and the hoop entry `U^r/r`. The volume `vol` is 0 on padding lanes, and so
+    /// is every entry there.
     #[inline(always)]
     fn velocity_gradient_pair<S: Real>(
         xi: DVec2,
@@ -304,21 +389,14 @@ impl PairKernel<DVec2> for RingKernel {
         (_, vol): (&[S; 3], S),
         (vi, vj): (&[S; 3], &[S; 3]),
     ) -> ([[S; 3]; 3], S) {
-        let (dr, dz, r2, h, vol) =
-            (x_ij[0].to_lanes(), x_ij[1].to_lanes(), r2.to_lanes(), h.to_lanes(), vol.to_lanes());
-        let (vi, vjr, vjz) = (DVec2::new(vi[0].lane(0), vi[1].lane(0)), vj[0].to_lanes(), vj[1].to_lanes());
-        let mut e = [[0.0; LANES]; 5];
-        for l in 0..S::WIDTH {
-            if vol[l] == 0.0 {
-                continue;
-            }
-            let p = RingPair::from_neighbour(xi, DVec2::new(dr[l], dz[l]), r2[l], h[l]);
-            let g = crate::strain::gradient_pair(&p, xi.x, xi.x - dr[l], dz[l], vi, DVec2::new(vjr[l], vjz[l]), vol[l]);
-            (e[0][l], e[1][l], e[2][l], e[3][l], e[4][l]) = (g.rr, g.rz, g.zr, g.zz, g.tt);
-        }
-        let z = S::splat(0.0);
-        let m = |k: usize| S::from_lanes(&e[k]);
-        ([[m(0), m(1), z], [m(2), m(3), z], [z, z, z]], m(4))
+        let p = RingLanes::from_neighbours(xi, x_ij, r2, h);
+        let g = crate::strain::gradient_pair_lanes(&p, [vi[0], vi[1]], [vj[0], vj[1]], vol);
+        // No closure over lanes (it would miss the pass's target features).
+        let (z, valid) = (S::splat(0.0), vol.ne(S::splat(0.0)));
+        let [rr, rz, zr, zz, tt] = g;
+        let (rr, rz, zr, zz, tt) =
+            (valid.select(rr, z), valid.select(rz, z), valid.select(zr, z), valid.select(zz, z), valid.select(tt, z));
+        ([[rr, rz, z], [zr, zz, z], [z, z, z]], tt)
     }
     /// A neighbour at the same radius, displaced axially by `r`.
     #[inline(always)]

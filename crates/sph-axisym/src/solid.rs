@@ -12,12 +12,12 @@
 //! the discrete adjoint of the ring stress divergence: the stress's power and the kinetic
 //! energy trade pair by pair, as in 3D.
 
-use crate::kernel::RingPair;
-use crate::strain::gradient_pair;
-use crate::stress::{AxiStress, stress_pair};
+use crate::kernel::RingLanes;
+use crate::strain::gradient_pair_lanes;
+use crate::stress::{AxiStress, stress_pair_lanes};
 use glam::{DMat2, DVec2};
 use sph_core::lanes::Real;
-use sph_core::terms::{Fields, OnePair, Pair, PairTerm, Pairs, Rate, Rates, each_lane};
+use sph_core::terms::{Fields, PairTerm, Pairs, Rates};
 
 /// The full axisymmetric stress of particle `k`: its meridional block from
 /// `Fields::stress` and the hoop component `σ_θθ = −3p − (σ_rr + σ_zz)` (module docs; a
@@ -37,7 +37,8 @@ fn scaled_stress(f: &Fields<'_, DVec2>, k: usize) -> AxiStress {
 }
 
 /// `dU_i/dt = Σ_j m_j ⟨(σ_i/ρ_i² + σ_j/ρ_j²)·∇_i W3⟩`, the ring-averaged stress divergence
-/// of the material's stress (seed §3.5.1 corrected, [`crate::stress::stress_pair`]), `σ_θθ`
+/// of the material's stress (seed §3.5.1 corrected, [`crate::stress::stress_pair`], in
+/// lanes), `σ_θθ`
 /// from [`axi_stress`]. With `ENERGY = true` it adds the stress's work
 /// `du_i/dt = (σ_i/ρ_i²) : Σ_j m_j ⟨(v_j − v_i) ⊗ ∇_i W3⟩` (the ring gradient of
 /// [`crate::strain::gradient_pair`] with the hoop entry), so `Σ m (½|U|² + u)` is conserved
@@ -49,28 +50,82 @@ pub struct RingStressDivergence<const ENERGY: bool>;
 
 impl<const ENERGY: bool> PairTerm<DVec2> for RingStressDivergence<ENERGY> {
     const NEEDS_STRESS: bool = true;
-    const TWO_SIDED: bool = false;
+    const TWO_SIDED: bool = true;
+    const BOTH_READS_GRAD_J: bool = true;
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
-        // The ring arithmetic does not pack: one pair at a time.
-        each_lane(self, p, acc);
+        let f = p.f;
+        let rp = RingLanes::from_neighbours(f.x[p.i], &p.x_ij, p.r2, p.h);
+        let (si, sj) = (scaled_stress_splat(f, p.i), scaled_stress_lanes(p));
+        let (vi, vj) = (velocity_splat(f, p.i), velocity_lanes(p));
+        // A ring's pair with itself (the padding lanes) is not zero: masked.
+        add_side::<S, ENERGY>(&rp, (&si, &sj), (vi, vj), p.m_j, p.mask, acc);
+    }
+    /// j's side is the same formula on the swapped pair ([`RingLanes::swapped`]): its own
+    /// stress and velocity first, `m_i`, one evaluation of the ring pair for both.
+    #[inline(always)]
+    fn pair_both<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
+        let f = p.f;
+        let rp = RingLanes::from_neighbours(f.x[p.i], &p.x_ij, p.r2, p.h);
+        let (si, sj) = (scaled_stress_splat(f, p.i), scaled_stress_lanes(p));
+        let (vi, vj) = (velocity_splat(f, p.i), velocity_lanes(p));
+        add_side::<S, ENERGY>(&rp, (&si, &sj), (vi, vj), p.m_j, p.mask, acc_i);
+        add_side::<S, ENERGY>(&rp.swapped(), (&sj, &si), (vj, vi), S::splat(f.m[p.i]), p.mask, acc_j);
     }
 }
 
-impl<const ENERGY: bool> OnePair<DVec2> for RingStressDivergence<ENERGY> {
-    #[inline(always)]
-    fn one_pair(&self, p: &Pair<'_, DVec2>, acc: &mut Rate<DVec2>) {
-        let f = p.f;
-        let (xi, mj) = (f.x[p.i], f.m[p.j]);
-        let rp = RingPair::from_neighbour(xi, p.x_ij, p.r2, p.h);
-        let (ri, rj, dz) = (xi.x, xi.x - p.x_ij.x, p.x_ij.y);
-        let si = scaled_stress(f, p.i);
-        acc.dv += stress_pair(&rp, ri, rj, dz, si, scaled_stress(f, p.j), mj);
-        if ENERGY {
-            let g = gradient_pair(&rp, ri, rj, dz, f.v[p.i], f.v[p.j], mj);
-            acc.du += si.rr * g.rr + si.rz * (g.rz + g.zr) + si.zz * g.zz + si.tt * g.tt;
-        }
+/// One side of a pair: `a += m_j ⟨(σ_a/ρ_a² + σ_b/ρ_b²)·∇W3⟩` and, with `ENERGY`, the work
+/// `(σ_a/ρ_a²) : m_j ⟨(v_b − v_a) ⊗ ∇W3⟩`, zero off the `mask`.
+#[inline(always)]
+fn add_side<S: Real, const ENERGY: bool>(
+    rp: &RingLanes<S>,
+    (sa, sb): (&[S; 4], &[S; 4]),
+    (va, vb): ([S; 2], [S; 2]),
+    m_b: S,
+    mask: S,
+    acc: &mut Rates<S>,
+) {
+    let zero = S::splat(0.0);
+    let [ar, az] = stress_pair_lanes(rp, sa, sb, m_b);
+    acc.dv[0] = acc.dv[0] + mask.select(ar, zero);
+    acc.dv[1] = acc.dv[1] + mask.select(az, zero);
+    if ENERGY {
+        let [rr, rz, zr, zz, tt] = gradient_pair_lanes(rp, va, vb, m_b);
+        let work = sa[0] * rr + sa[3] * (rz + zr) + sa[2] * zz + sa[1] * tt;
+        acc.du = acc.du + mask.select(work, zero);
     }
+}
+
+/// [`scaled_stress`] of particle `k` on every lane, `[σ_rr, σ_θθ, σ_zz, σ_rz]/ρ²`.
+#[inline(always)]
+fn scaled_stress_splat<S: Real>(f: &Fields<'_, DVec2>, k: usize) -> [S; 4] {
+    let s = scaled_stress(f, k);
+    [S::splat(s.rr), S::splat(s.tt), S::splat(s.zz), S::splat(s.rz)]
+}
+
+/// The velocity of particle `k` on every lane.
+#[inline(always)]
+fn velocity_splat<S: Real>(f: &Fields<'_, DVec2>, k: usize) -> [S; 2] {
+    [S::splat(f.v[k].x), S::splat(f.v[k].y)]
+}
+
+/// The lanes' neighbours' velocities.
+#[inline(always)]
+fn velocity_lanes<S: Real>(p: &Pairs<'_, DVec2, S>) -> [S; 2] {
+    let (v, j) = (p.f.v, p.j.as_ref());
+    [S::from_fn(|l| v[j[l]].x), S::from_fn(|l| v[j[l]].y)]
+}
+
+/// [`scaled_stress`] of the lanes' neighbours: `[σ_rr, σ_θθ, σ_zz, σ_rz]/ρ_j²`.
+#[inline(always)]
+fn scaled_stress_lanes<S: Real>(p: &Pairs<'_, DVec2, S>) -> [S; 4] {
+    let (stress, j) = (p.f.stress, p.j.as_ref());
+    let rr = S::from_fn(|l| stress[j[l]].x_axis.x);
+    let rz = S::from_fn(|l| stress[j[l]].y_axis.x);
+    let zz = S::from_fn(|l| stress[j[l]].y_axis.y);
+    let tt = S::splat(-3.0) * p.p_j - (rr + zz);
+    let s = S::splat(1.0) / (p.rho_j * p.rho_j);
+    [rr * s, tt * s, zz * s, rz * s]
 }
 
 #[cfg(test)]

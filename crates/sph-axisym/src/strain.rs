@@ -19,9 +19,10 @@
 //! a particle on the axis gets `ε̇_θθ = ε̇_rr`, finite. The velocity divergence is the trace,
 //! and `dρ_i/dt = −ρ_i (ε̇_rr + ε̇_θθ + ε̇_zz)`.
 
-use crate::kernel::{KAPPA, RingPair};
+use crate::kernel::{KAPPA, RingLanes, RingPair};
 use glam::DVec2;
 use sph_core::gather::{Neighbourhood, gather};
+use sph_core::lanes::Real;
 
 /// The strain-rate components and hoop vorticity of one ring. Docs page `axisymmetric.md`,
 /// §5; seed eqs. 182–185 and 191.
@@ -104,18 +105,28 @@ impl From<RingGradient> for StrainRate {
 /// Derivation: [docs: axisymmetric.md §5](sph-docs:axisymmetric.html#5-strain-rates-the-density-rate-and-the-hoop-vorticity).
 #[inline(always)]
 pub fn gradient_pair(p: &RingPair, ri: f64, rj: f64, dz: f64, vi: DVec2, vj: DVec2, vol_j: f64) -> RingGradient {
-    let dr = ri - rj;
+    let [rr, rz, zr, zz, tt] = gradient_pair_lanes(&p.lanes(ri, rj, dz), [vi.x, vi.y], [vj.x, vj.y], vol_j);
+    RingGradient { rr, rz, zr, zz, tt }
+}
+
+/// [`gradient_pair`] on every lane, as `[∂U^r/∂r, ∂U^r/∂z, ∂U^z/∂r, ∂U^z/∂z, U^r/r]` (the
+/// same operations, so each lane has the bits of the one-pair call).
+///
+/// Derivation: [docs: axisymmetric.md §5](sph-docs:axisymmetric.html#5-strain-rates-the-density-rate-and-the-hoop-vorticity).
+#[inline(always)]
+pub fn gradient_pair_lanes<S: Real>(p: &RingLanes<S>, vi: [S; 2], vj: [S; 2], vol_j: S) -> [S; 5] {
+    let (ri, rj, dr, dz) = (p.ri, p.rj, p.dr, p.dz);
     let k2 = -p.k * vol_j;
     let gr = dr + rj * p.s1; // r_i − r_j R1
-    let a = (vi.x - vj.x) + vj.x * p.s1; // U^r_i − U^r_j R1
-    let dvz = vi.y - vj.y;
-    RingGradient {
-        rr: k2 * (vi.x * gr - vj.x * (dr - ri * p.s1 + rj * p.sin2)),
-        rz: k2 * a * dz,
-        zr: k2 * dvz * gr,
-        zz: k2 * dvz * dz,
-        tt: k2 * vj.x * rj * p.sin2,
-    }
+    let a = (vi[0] - vj[0]) + vj[0] * p.s1; // U^r_i − U^r_j R1
+    let dvz = vi[1] - vj[1];
+    [
+        k2 * (vi[0] * gr - vj[0] * (dr - ri * p.s1 + rj * p.sin2)),
+        k2 * a * dz,
+        k2 * dvz * gr,
+        k2 * dvz * dz,
+        k2 * vj[0] * rj * p.sin2,
+    ]
 }
 
 /// The pair contribution of ring `j` to the strain rates of ring `i` (module docs; seed eqs.

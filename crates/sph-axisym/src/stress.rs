@@ -21,9 +21,10 @@
 //! `⟨cos³θ⟩` part of the `σ_rr` term. The z-part is antisymmetric in i ↔ j, so
 //! `Σ m_i a_z,i = 0` to round-off; `a_r` is not (radial momentum is not conserved in r–z).
 
-use crate::kernel::{KAPPA, RingPair};
+use crate::kernel::{KAPPA, RingLanes, RingPair};
 use glam::DVec2;
 use sph_core::gather::{Neighbourhood, gather};
+use sph_core::lanes::Real;
 
 /// The axisymmetric stress components (no swirl: `σ_rθ = σ_θz = 0`), Cauchy convention
 /// (tension positive). Seed eq. 138. Docs page `axisymmetric.md`, §4.
@@ -63,13 +64,24 @@ impl AxiStress {
 /// Derivation: [docs: axisymmetric.md §4](sph-docs:axisymmetric.html#4-accelerations-from-the-stress-tensor).
 #[inline(always)]
 pub fn stress_pair(p: &RingPair, ri: f64, rj: f64, dz: f64, si: AxiStress, sj: AxiStress, mj: f64) -> DVec2 {
-    let dr = ri - rj;
+    let [ar, az] = stress_pair_lanes(&p.lanes(ri, rj, dz), &si.to_array(), &sj.to_array(), mj);
+    DVec2::new(ar, az)
+}
+
+/// [`stress_pair`] on every lane: `si`, `sj` as `[σ_rr, σ_θθ, σ_zz, σ_rz]/ρ²` (the same
+/// operations, so each lane has the bits of the one-pair call).
+///
+/// Derivation: [docs: axisymmetric.md §4](sph-docs:axisymmetric.html#4-accelerations-from-the-stress-tensor).
+#[inline(always)]
+pub fn stress_pair_lanes<S: Real>(p: &RingLanes<S>, si: &[S; 4], sj: &[S; 4], mj: S) -> [S; 2] {
+    let ([rr_i, _, zz_i, rz_i], [rr_j, tt_j, zz_j, rz_j]) = (*si, *sj);
+    let (ri, rj, dr, dz) = (p.ri, p.rj, p.dr, p.dz);
     let g = p.grad_i;
-    let ar_i = si.rr * g.x + si.rz * g.y;
-    let az_i = si.rz * g.x + si.zz * g.y;
-    let ar_j = p.k * (sj.rr * (dr + rj * p.s1 - ri * p.sin2) + sj.tt * (ri * p.sin2) + sj.rz * (dz * p.r1));
-    let az_j = p.k * (sj.rz * (dr - ri * p.s1) + sj.zz * dz);
-    DVec2::new(ar_i + ar_j, az_i + az_j) * mj
+    let ar_i = rr_i * g[0] + rz_i * g[1];
+    let az_i = rz_i * g[0] + zz_i * g[1];
+    let ar_j = p.k * (rr_j * (dr + rj * p.s1 - ri * p.sin2) + tt_j * (ri * p.sin2) + rz_j * (dz * p.r1));
+    let az_j = p.k * (rz_j * (dr - ri * p.s1) + zz_j * dz);
+    [(ar_i + ar_j) * mj, (az_i + az_j) * mj]
 }
 
 /// `(a_r, a_z) = (∇·σ/ρ)` (seed §3.5.1 corrected; docs page `axisymmetric.md`, §4, eq. 2)

@@ -94,9 +94,23 @@ fn the_material_stage_reads_the_ring_strain_rates() {
     assert!(worst < 1e-13);
 }
 
-fn solid_solver(
+fn solid_solver(n: usize, seed: u64) -> SolidSolver {
+    solid_solver_with(n, seed, sph_core::PairPass::Auto)
+}
+
+type SolidSolver = Solver<
+    DVec2,
+    RingKernel,
+    SolidEos<sph_core::eos::LinearEos>,
+    (RingContinuity, RingStressDivergence<true>),
+    NoGhosts,
+    Elastic,
+>;
+
+fn solid_solver_with(
     n: usize,
     seed: u64,
+    pair_pass: sph_core::PairPass,
 ) -> Solver<
     DVec2,
     RingKernel,
@@ -107,7 +121,7 @@ fn solid_solver(
 > {
     let init = random_rings(n, seed);
     let particles = ring_particles(&init).unwrap();
-    let config = SolverConfig { domain: axis_domain(), ..Default::default() };
+    let config = SolverConfig { domain: axis_domain(), pair_pass, ..Default::default() };
     let moduli = sph_core::eos::ElasticModuli::from_young_poisson(3.0, 0.3).unwrap();
     let eos = SolidEos::linear(1.0, moduli).unwrap();
     let material = Elastic::new(moduli.shear, sph_core::material::NoYield).unwrap();
@@ -119,6 +133,23 @@ fn solid_solver(
         s.deviator = DMat2::from_cols(DVec2::new(a, b), DVec2::new(b, c));
     }
     solver
+}
+
+/// The solid's stress divergence visits each pair of fluid rings once, its j side from the
+/// swapped pair (`RingLanes::swapped`): the rates of the pass from both sides, to round-off.
+#[test]
+fn each_solid_ring_pair_once_is_both_sides() {
+    for seed in [4, 41] {
+        let mut once = solid_solver_with(150, seed, sph_core::PairPass::Auto);
+        let mut both = solid_solver_with(150, seed, sph_core::PairPass::BothSides);
+        once.evaluate().unwrap();
+        both.evaluate().unwrap();
+        for (k, (a, b)) in once.rates().iter().zip(both.rates()).enumerate() {
+            let scale = b.dv.length() + b.du.abs() + b.drho.abs();
+            let d = (a.dv - b.dv).length() + (a.du - b.du).abs() + (a.drho - b.drho).abs();
+            assert!(d < 1e-13 * scale, "seed {seed}, ring {k}: {a:?} vs {b:?}");
+        }
+    }
 }
 
 #[test]

@@ -145,10 +145,25 @@ pub(crate) const FAR_Y: f64 = FAR_SCALE;
 /// `(I1/I0, I2/I0)` from the Taylor series, `β < 1`: `I1/I0 = (β/2)·(2I1/β)/I0`,
 /// `I2/I0 = (β²/8)·(8I2/β²)/I0`, each with its exact small-β factor.
 #[inline(always)]
-pub(crate) fn series_ratios(beta: f64) -> (f64, f64) {
-    let y = 0.25 * beta * beta;
-    let inv = 1.0 / horner(&TAYLOR_I0, y);
-    (0.5 * beta * horner(&TAYLOR_I1, y) * inv, 0.125 * beta * beta * horner(&TAYLOR_I2, y) * inv)
+pub(crate) fn series_ratios<S: Real>(beta: S) -> (S, S) {
+    let y = S::splat(0.25) * beta * beta;
+    let inv = S::splat(1.0) / horner_lanes(&TAYLOR_I0, y);
+    (
+        S::splat(0.5) * beta * horner_lanes(&TAYLOR_I1, y) * inv,
+        S::splat(0.125) * beta * beta * horner_lanes(&TAYLOR_I2, y) * inv,
+    )
+}
+
+/// [`horner`] on every lane (the same coefficients on each).
+#[inline(always)]
+fn horner_lanes<S: Real, const N: usize>(c: &[f64; N], u: S) -> S {
+    let mut s = S::splat(c[N - 1]);
+    let mut k = N - 1;
+    while k > 0 {
+        k -= 1;
+        s = s * u + S::splat(c[k]);
+    }
+    s
 }
 
 /// `e^{−β} I0(β)` for `β ≥ 0`: 1 at 0, `≈ 1/√(2πβ)` for large β; never overflows (the ring
@@ -195,7 +210,7 @@ impl RingBessel {
     pub fn near(beta: f64) -> Self {
         let [i0e, s1] = near::<f64>(beta);
         if beta < SERIES_END {
-            let (r1, q2) = series_ratios(beta);
+            let (r1, q2) = series_ratios::<f64>(beta);
             // 1 − R1 ≥ 0.55 here: the subtraction keeps every digit, and R1 + S1 = 1 holds to
             // rounding.
             Self { i0e, r1, s1: 1.0 - r1, q2, sin2: 0.5 - 0.5 * q2 }
