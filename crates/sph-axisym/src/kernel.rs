@@ -98,13 +98,13 @@ struct Lanes<S> {
 /// One lane takes one region; several take the far one on every lane and the near one
 /// where any lane needs it, then pick per lane: each lane has the bits of the one-lane call.
 #[inline(always)]
-fn core_lanes<S: Real>(ri: S, rj: S, h: S) -> Lanes<S> {
-    core_lanes_scaled(ri, rj, h, S::splat(1.0) / h)
+fn bessel_core<S: Real>(ri: S, rj: S, h: S) -> Lanes<S> {
+    bessel_core_scaled(ri, rj, h, S::splat(1.0) / h)
 }
 
-/// [`core_lanes`] with `inv_h = 1/h` given (a pass with one smoothing length divides once).
+/// [`bessel_core`] with `inv_h = 1/h` given (a pass with one smoothing length divides once).
 #[inline(always)]
-fn core_lanes_scaled<S: Real>(ri: S, rj: S, h: S, inv_h: S) -> Lanes<S> {
+fn bessel_core_scaled<S: Real>(ri: S, rj: S, h: S, inv_h: S) -> Lanes<S> {
     let p2 = S::splat(2.0) * ri * rj;
     let inv_h2 = inv_h * inv_h;
     // 1/β (∞ on the axis); the region test reads it, so the common path has no other.
@@ -132,7 +132,7 @@ fn core_lanes_scaled<S: Real>(ri: S, rj: S, h: S, inv_h: S) -> Lanes<S> {
 /// Taylor series below (where `I1/I0 ≈ β/2` must keep its relative accuracy); `I2/I0 = 1 −
 /// 2⟨sin²θ⟩` but in the series. A region's arithmetic runs only when a lane is in it.
 #[inline(always)]
-fn ratios_lanes<S: Real>(c: &Lanes<S>, beta: impl Fn() -> S) -> (S, S, S) {
+fn bessel_ratios<S: Real>(c: &Lanes<S>, beta: impl Fn() -> S) -> (S, S, S) {
     let one = S::splat(1.0);
     let mut r1 = one - c.s1;
     let near = c.x.gt(S::splat(1.0 / ASYMPTOTIC_START));
@@ -215,8 +215,8 @@ impl<S: Real> RingLanes<S> {
 
     #[inline(always)]
     fn from_parts(ri: S, rj: S, dr: S, dz: S, d2: S, h: S) -> Self {
-        let c = core_lanes(ri, rj, h);
-        let (r1, sin2, q2) = ratios_lanes(&c, || S::splat(2.0) * ri * rj * c.inv_h2);
+        let c = bessel_core(ri, rj, h);
+        let (r1, sin2, q2) = bessel_ratios(&c, || S::splat(2.0) * ri * rj * c.inv_h2);
         let (w, k) = value_and_k(c.pre, c.inv_h2, d2);
         Self {
             ri,
@@ -314,7 +314,7 @@ impl From<RingLanes<f64>> for RingPair {
 /// Derivation: [docs: axisymmetric.md §1](sph-docs:axisymmetric.html#1-the-ring-kernel-from-the-3d-gaussian).
 #[inline(always)]
 pub fn ring_value(ri: f64, rj: f64, d2: f64, h: f64) -> f64 {
-    let c = core_lanes::<f64>(ri, rj, h);
+    let c = bessel_core::<f64>(ri, rj, h);
     value_and_k(c.pre, c.inv_h2, d2).0
 }
 
@@ -333,7 +333,7 @@ pub fn ring_gradient(ri: f64, rj: f64, dz: f64, h: f64) -> DVec2 {
 /// `∂Wc/∂z_i = −∂Wc/∂z_j = k dz` with `k = −(2/h²) Wc` (seed eqs. 154–155).
 #[inline(always)]
 fn gradients<S: Real>(ri: S, rj: S, dr: S, dz: S, d2: S, (h, inv_h): (S, S)) -> [[S; 3]; 2] {
-    let c = core_lanes_scaled(ri, rj, h, inv_h);
+    let c = bessel_core_scaled(ri, rj, h, inv_h);
     let (_, k) = value_and_k(c.pre, c.inv_h2, d2);
     let (gz, zero) = (k * dz, S::splat(0.0));
     [[k * (dr + rj * c.s1), gz, zero], [k * (ri * c.s1 - dr), -gz, zero]]
@@ -345,7 +345,7 @@ impl RingKernel {
     #[inline(always)]
     pub fn value_gradient(xi: DVec2, x_ij: DVec2, r2: f64, h: f64) -> (f64, DVec2) {
         let rj = xi.x - x_ij.x;
-        let c = core_lanes::<f64>(xi.x, rj, h);
+        let c = bessel_core::<f64>(xi.x, rj, h);
         let (w, k) = value_and_k(c.pre, c.inv_h2, r2);
         (w, DVec2::new(k * (x_ij.x + rj * c.s1), k * x_ij.y))
     }
@@ -353,11 +353,11 @@ impl RingKernel {
 
 impl PairKernel<DVec2> for RingKernel {
     const CUTOFF: f64 = KAPPA;
-    /// Four pairs at once in the passes (the Bessel tables per lane, [`core_lanes`]).
+    /// Four pairs at once in the passes (the Bessel tables per lane, [`bessel_core`]).
     #[inline(always)]
     fn pair_value<S: Real>(xi: DVec2, x_ij: &[S; 3], r2: S, h: S) -> S {
         let ri = S::splat(xi.x);
-        let c = core_lanes(ri, ri - x_ij[0], h);
+        let c = bessel_core(ri, ri - x_ij[0], h);
         value_and_k(c.pre, c.inv_h2, r2).0
     }
     #[inline(always)]
@@ -390,7 +390,7 @@ impl PairKernel<DVec2> for RingKernel {
         (vi, vj): (&[S; 3], &[S; 3]),
     ) -> ([[S; 3]; 3], S) {
         let p = RingLanes::from_neighbours(xi, x_ij, r2, h);
-        let g = crate::strain::gradient_pair_lanes(&p, [vi[0], vi[1]], [vj[0], vj[1]], vol);
+        let g = crate::strain::gradient_pair_real(&p, [vi[0], vi[1]], [vj[0], vj[1]], vol);
         // No closure over lanes (it would miss the pass's target features).
         let (z, valid) = (S::splat(0.0), vol.ne(S::splat(0.0)));
         let [rr, rz, zr, zz, tt] = g;

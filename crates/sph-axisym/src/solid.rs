@@ -13,8 +13,8 @@
 //! energy trade pair by pair, as in 3D.
 
 use crate::kernel::RingLanes;
-use crate::strain::gradient_pair_lanes;
-use crate::stress::{AxiStress, stress_pair_lanes};
+use crate::strain::gradient_pair_real;
+use crate::stress::{AxiStress, stress_pair_real};
 use glam::{DMat2, DVec2};
 use sph_core::lanes::Real;
 use sph_core::terms::{Fields, PairTerm, Pairs, Rates};
@@ -56,8 +56,8 @@ impl<const ENERGY: bool> PairTerm<DVec2> for RingStressDivergence<ENERGY> {
     fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
         let f = p.f;
         let rp = RingLanes::from_neighbours(f.x[p.i], &p.x_ij, p.r2, p.h);
-        let (si, sj) = (scaled_stress_splat(f, p.i), scaled_stress_lanes(p));
-        let (vi, vj) = (velocity_splat(f, p.i), velocity_lanes(p));
+        let (si, sj) = (scaled_stress_splat(f, p.i), neighbour_scaled_stress(p));
+        let (vi, vj) = (velocity_splat(f, p.i), neighbour_velocities(p));
         // A ring's pair with itself (the padding lanes) is not zero: masked.
         add_side::<S, ENERGY>(&rp, (&si, &sj), (vi, vj), p.m_j, p.mask, acc);
     }
@@ -67,8 +67,8 @@ impl<const ENERGY: bool> PairTerm<DVec2> for RingStressDivergence<ENERGY> {
     fn pair_both<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
         let f = p.f;
         let rp = RingLanes::from_neighbours(f.x[p.i], &p.x_ij, p.r2, p.h);
-        let (si, sj) = (scaled_stress_splat(f, p.i), scaled_stress_lanes(p));
-        let (vi, vj) = (velocity_splat(f, p.i), velocity_lanes(p));
+        let (si, sj) = (scaled_stress_splat(f, p.i), neighbour_scaled_stress(p));
+        let (vi, vj) = (velocity_splat(f, p.i), neighbour_velocities(p));
         add_side::<S, ENERGY>(&rp, (&si, &sj), (vi, vj), p.m_j, p.mask, acc_i);
         add_side::<S, ENERGY>(&rp.swapped(), (&sj, &si), (vj, vi), S::splat(f.m[p.i]), p.mask, acc_j);
     }
@@ -86,11 +86,11 @@ fn add_side<S: Real, const ENERGY: bool>(
     acc: &mut Rates<S>,
 ) {
     let zero = S::splat(0.0);
-    let [ar, az] = stress_pair_lanes(rp, sa, sb, m_b);
+    let [ar, az] = stress_pair_real(rp, sa, sb, m_b);
     acc.dv[0] = acc.dv[0] + mask.select(ar, zero);
     acc.dv[1] = acc.dv[1] + mask.select(az, zero);
     if ENERGY {
-        let [rr, rz, zr, zz, tt] = gradient_pair_lanes(rp, va, vb, m_b);
+        let [rr, rz, zr, zz, tt] = gradient_pair_real(rp, va, vb, m_b);
         let work = sa[0] * rr + sa[3] * (rz + zr) + sa[2] * zz + sa[1] * tt;
         acc.du = acc.du + mask.select(work, zero);
     }
@@ -111,14 +111,14 @@ fn velocity_splat<S: Real>(f: &Fields<'_, DVec2>, k: usize) -> [S; 2] {
 
 /// The lanes' neighbours' velocities.
 #[inline(always)]
-fn velocity_lanes<S: Real>(p: &Pairs<'_, DVec2, S>) -> [S; 2] {
+fn neighbour_velocities<S: Real>(p: &Pairs<'_, DVec2, S>) -> [S; 2] {
     let (v, j) = (p.f.v, p.j.as_ref());
     [S::from_fn(|l| v[j[l]].x), S::from_fn(|l| v[j[l]].y)]
 }
 
 /// [`scaled_stress`] of the lanes' neighbours: `[σ_rr, σ_θθ, σ_zz, σ_rz]/ρ_j²`.
 #[inline(always)]
-fn scaled_stress_lanes<S: Real>(p: &Pairs<'_, DVec2, S>) -> [S; 4] {
+fn neighbour_scaled_stress<S: Real>(p: &Pairs<'_, DVec2, S>) -> [S; 4] {
     let (stress, j) = (p.f.stress, p.j.as_ref());
     let rr = S::from_fn(|l| stress[j[l]].x_axis.x);
     let rz = S::from_fn(|l| stress[j[l]].y_axis.x);

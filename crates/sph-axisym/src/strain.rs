@@ -105,7 +105,7 @@ impl From<RingGradient> for StrainRate {
 /// Derivation: [docs: axisymmetric.md §5](sph-docs:axisymmetric.html#5-strain-rates-the-density-rate-and-the-hoop-vorticity).
 #[inline(always)]
 pub fn gradient_pair(p: &RingPair, ri: f64, rj: f64, dz: f64, vi: DVec2, vj: DVec2, vol_j: f64) -> RingGradient {
-    let [rr, rz, zr, zz, tt] = gradient_pair_lanes(&p.lanes(ri, rj, dz), [vi.x, vi.y], [vj.x, vj.y], vol_j);
+    let [rr, rz, zr, zz, tt] = gradient_pair_real(&p.lanes(ri, rj, dz), [vi.x, vi.y], [vj.x, vj.y], vol_j);
     RingGradient { rr, rz, zr, zz, tt }
 }
 
@@ -114,7 +114,7 @@ pub fn gradient_pair(p: &RingPair, ri: f64, rj: f64, dz: f64, vi: DVec2, vj: DVe
 ///
 /// Derivation: [docs: axisymmetric.md §5](sph-docs:axisymmetric.html#5-strain-rates-the-density-rate-and-the-hoop-vorticity).
 #[inline(always)]
-pub fn gradient_pair_lanes<S: Real>(p: &RingLanes<S>, vi: [S; 2], vj: [S; 2], vol_j: S) -> [S; 5] {
+pub fn gradient_pair_real<S: Real>(p: &RingLanes<S>, vi: [S; 2], vj: [S; 2], vol_j: S) -> [S; 5] {
     let (ri, rj, dr, dz) = (p.ri, p.rj, p.dr, p.dz);
     let k2 = -p.k * vol_j;
     let gr = dr + rj * p.s1; // r_i − r_j R1

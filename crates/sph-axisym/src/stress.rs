@@ -64,7 +64,7 @@ impl AxiStress {
 /// Derivation: [docs: axisymmetric.md §4](sph-docs:axisymmetric.html#4-accelerations-from-the-stress-tensor).
 #[inline(always)]
 pub fn stress_pair(p: &RingPair, ri: f64, rj: f64, dz: f64, si: AxiStress, sj: AxiStress, mj: f64) -> DVec2 {
-    let [ar, az] = stress_pair_lanes(&p.lanes(ri, rj, dz), &si.to_array(), &sj.to_array(), mj);
+    let [ar, az] = stress_pair_real(&p.lanes(ri, rj, dz), &si.to_array(), &sj.to_array(), mj);
     DVec2::new(ar, az)
 }
 
@@ -73,7 +73,7 @@ pub fn stress_pair(p: &RingPair, ri: f64, rj: f64, dz: f64, si: AxiStress, sj: A
 ///
 /// Derivation: [docs: axisymmetric.md §4](sph-docs:axisymmetric.html#4-accelerations-from-the-stress-tensor).
 #[inline(always)]
-pub fn stress_pair_lanes<S: Real>(p: &RingLanes<S>, si: &[S; 4], sj: &[S; 4], mj: S) -> [S; 2] {
+pub fn stress_pair_real<S: Real>(p: &RingLanes<S>, si: &[S; 4], sj: &[S; 4], mj: S) -> [S; 2] {
     let ([rr_i, _, zz_i, rz_i], [rr_j, tt_j, zz_j, rz_j]) = (*si, *sj);
     let (ri, rj, dr, dz) = (p.ri, p.rj, p.dr, p.dz);
     let g = p.grad_i;

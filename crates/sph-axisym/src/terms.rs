@@ -26,11 +26,11 @@ use sph_core::terms::{ArtificialConductivity, MonaghanViscosity, PairTerm, Pairs
 ///
 /// Derivation: [docs: axisymmetric.md §6](sph-docs:axisymmetric.html#6-pair-terms-for-the-core-solver).
 #[inline(always)]
-fn continuity_lanes<S: Real>(p: &Pairs<'_, DVec2, S>, vj: &[DVec2], dvz: S) -> S {
+fn continuity_rate<S: Real>(p: &Pairs<'_, DVec2, S>, vj: &[DVec2], dvz: S) -> S {
     p.m_j * bracket(p, vj, dvz)
 }
 
-/// The bracket of [`continuity_lanes`], `⟨(v_i − v_j)·∇_i W3⟩` per unit `m_j`: symmetric in
+/// The bracket of [`continuity_rate`], `⟨(v_i − v_j)·∇_i W3⟩` per unit `m_j`: symmetric in
 /// the pair, so a two-sided term gives it to both sides.
 #[inline(always)]
 fn bracket<S: Real>(p: &Pairs<'_, DVec2, S>, vj: &[DVec2], dvz: S) -> S {
@@ -54,7 +54,7 @@ impl PairTerm<DVec2> for RingContinuity {
     const BOTH_READS_GRAD_J: bool = true;
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, DVec2, S>, acc: &mut Rates<S>) {
-        acc.drho = acc.drho + continuity_lanes(p, p.f.v, p.v_ij[1]);
+        acc.drho = acc.drho + continuity_rate(p, p.f.v, p.v_ij[1]);
     }
     /// The bracket is the pair's own: `U^r_j ∂Wc/∂r_j + U^r_i ∂Wc/∂r_i + (U^z_j − U^z_i)
     /// ∂Wc/∂z_j` is the same sum, so j gets `m_i` times it.
@@ -87,7 +87,7 @@ impl<const ENERGY: bool> PairTerm<DVec2> for RingPressure<ENERGY> {
         // Zero on the padding lanes: the gradient is.
         acc.add_dv::<DVec2>(&p.grad, p.m_j * (ai + aj), true);
         if ENERGY {
-            acc.du = acc.du + ai * continuity_lanes(p, f.v, p.v_ij[1]);
+            acc.du = acc.du + ai * continuity_rate(p, f.v, p.v_ij[1]);
         }
     }
     /// j's acceleration is `−m_i (P_j/ρ_j² + P_i/ρ_i²) ∇_j Wc` (its own gradient, not
@@ -140,7 +140,7 @@ impl<const ENERGY: bool> PairTerm<DVec2> for RingMonaghanViscosity<ENERGY> {
         let pi_ij = self.cartesian.pi_ij(p, &v_ij);
         acc.add_dv::<DVec2>(&p.grad, p.m_j * pi_ij, true);
         if ENERGY {
-            acc.du = acc.du + S::splat(0.5) * pi_ij * continuity_lanes(p, p.f.v_viscous, v_ij[1]);
+            acc.du = acc.du + S::splat(0.5) * pi_ij * continuity_rate(p, p.f.v_viscous, v_ij[1]);
         }
     }
     /// `Π_ij` is symmetric: j gets `−m_i Π ∇_j Wc` and half of `Π` times the symmetric

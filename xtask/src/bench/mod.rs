@@ -92,11 +92,11 @@ pub fn run(
         eprintln!("the r–z step against the 2D step, same points and neighbours (1 and 2 threads):");
         report.rz_step = rz::run(quick, reps)?;
     }
-    if let Some(dir) = &dualsphysics {
-        if peer::cases(quick).iter().any(|c| wanted(c.name)) {
-            eprintln!("against DualSPHysics, interleaved (1 and 2 threads):");
-            report.peers = peer::run(dir, quick, if quick { 2 } else { 3 }, &wanted)?;
-        }
+    if let Some(dir) = &dualsphysics
+        && peer::cases(quick).iter().any(|c| wanted(c.name))
+    {
+        eprintln!("against DualSPHysics, interleaved (1 and 2 threads):");
+        report.peers = peer::run(dir, quick, if quick { 2 } else { 3 }, &wanted)?;
     }
     if report.is_empty() {
         return Err(format!(

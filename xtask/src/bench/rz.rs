@@ -106,7 +106,9 @@ pub fn run(quick: bool, reps: usize) -> Result<Vec<RzRow>, String> {
                 ns_per_particle_step(particles, steps, || pl.step(dt).map(|_| ()).map_err(|e| e.to_string()))
             })?;
             if rep > 0 {
-                (a.push(ta), b.push(tb)); // the first repetition warms up
+                // The first repetition warms up.
+                a.push(ta);
+                b.push(tb);
             }
         }
         let ratios: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x / y).collect();

@@ -147,16 +147,16 @@ pub(crate) const FAR_Y: f64 = FAR_SCALE;
 #[inline(always)]
 pub(crate) fn series_ratios<S: Real>(beta: S) -> (S, S) {
     let y = S::splat(0.25) * beta * beta;
-    let inv = S::splat(1.0) / horner_lanes(&TAYLOR_I0, y);
+    let inv = S::splat(1.0) / horner_splat(&TAYLOR_I0, y);
     (
-        S::splat(0.5) * beta * horner_lanes(&TAYLOR_I1, y) * inv,
-        S::splat(0.125) * beta * beta * horner_lanes(&TAYLOR_I2, y) * inv,
+        S::splat(0.5) * beta * horner_splat(&TAYLOR_I1, y) * inv,
+        S::splat(0.125) * beta * beta * horner_splat(&TAYLOR_I2, y) * inv,
     )
 }
 
 /// [`horner`] on every lane (the same coefficients on each).
 #[inline(always)]
-fn horner_lanes<S: Real, const N: usize>(c: &[f64; N], u: S) -> S {
+fn horner_splat<S: Real, const N: usize>(c: &[f64; N], u: S) -> S {
     let mut s = S::splat(c[N - 1]);
     let mut k = N - 1;
     while k > 0 {
