@@ -89,8 +89,12 @@ fn bounding_box<V: Vector>(x: &[V]) -> ([f64; 3], [f64; 3]) {
 }
 
 /// Below this many particles the counting sort runs as one part (thread start-up and the
-/// moves between the cores' caches dominate; see [`BUILD_CHUNK`]).
-const PARALLEL_SORT_MIN: usize = 1 << 16;
+/// moves between the cores' caches dominate; see [`BUILD_CHUNK`]). It was 2^16; at 2^12 the
+/// neighbour phase of the 2D dam break on two threads went 0.058 → 0.050 ms a step at 10^4
+/// particles and 0.125 → 0.113 ms at 2 · 10^4 (`cargo xtask profile 2d-1e4 | 2d-peer
+/// --threads 2`, three alternating runs each, 2026-12-24); the sort's result does not
+/// depend on the parts.
+const PARALLEL_SORT_MIN: usize = 1 << 12;
 
 /// Most parts of the parallel counting sort (each keeps one count per cell).
 const MAX_SORT_PARTS: usize = 16;
