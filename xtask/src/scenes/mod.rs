@@ -5,6 +5,7 @@
 //! A run that fails (a diverging state) stops with the error; everything written before it
 //! stays readable, and the state at the last output time is written as `last_good.csv`.
 
+mod column_collapse;
 mod dam_break;
 pub mod dam_setup;
 mod flap;
@@ -41,7 +42,7 @@ pub struct Scene {
 
 /// Every scene.
 pub fn all() -> Vec<Scene> {
-    vec![dam_break::DAM_BREAK_2D, dam_break::DAM_BREAK_3D, flap::FLAP_2D]
+    vec![dam_break::DAM_BREAK_2D, dam_break::DAM_BREAK_3D, flap::FLAP_2D, column_collapse::COLUMN_COLLAPSE_RZ]
 }
 
 /// `cargo xtask run`: lists the scenes or runs one.
