@@ -93,13 +93,14 @@ where
 
 /// Mean number of neighbours (within the kernel support, the particle itself included)
 /// per fluid particle at the solver's last evaluation, ghosts counted.
-pub fn neighbours_per_particle<V, K, E, T, G>(solver: &Solver<V, K, E, T, G>) -> f64
+pub fn neighbours_per_particle<V, K, E, T, G, M>(solver: &Solver<V, K, E, T, G, M>) -> f64
 where
     V: Vector,
     K: PairKernel<V>,
     E: EquationOfState,
     T: PairTerm<V>,
     G: GhostSource<V>,
+    M: sph_core::material::Material<V>,
 {
     let p = solver.particles();
     let nb = Neighbourhood { grid: solver.grid(), x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };

@@ -12,7 +12,7 @@ use sph_core::{GhostSource, Solver, Vector};
 
 /// Runs `steps` steps of the throughput case whose name contains `case` (or of the unused-terms
 /// benchmark's `unused-lean` / `unused-morris` scene, or the r–z step's `rz-fluid` /
-/// `rz-plane`) on `threads` threads.
+/// `rz-plane` / `rz-solid`) on `threads` threads.
 pub fn run(case: &str, steps: usize, threads: usize) -> Result<bool, String> {
     let pool = pool(threads)?;
     // The lean and lean + Morris scenes of the unused-terms benchmark (2D, quick size).
@@ -33,6 +33,10 @@ pub fn run(case: &str, steps: usize, threads: usize) -> Result<bool, String> {
         });
     }
     // The r–z fluid and the 2D fluid on the same points and neighbours (`bench --only rz-step`).
+    if case == "rz-solid" {
+        let mut s = super::rz::solid(256)?;
+        return pool.install(|| steps_of(&mut s, case, steps)).map(|()| true);
+    }
     if case == "rz-fluid" || case == "rz-plane" {
         let (mut rz, mut pl) = super::rz::solvers(256)?;
         return pool
@@ -56,13 +60,14 @@ pub fn run(case: &str, steps: usize, threads: usize) -> Result<bool, String> {
     Ok(true)
 }
 
-fn steps_of<V, K, E, T, G>(s: &mut Solver<V, K, E, T, G>, name: &str, steps: usize) -> Result<(), String>
+fn steps_of<V, K, E, T, G, M>(s: &mut Solver<V, K, E, T, G, M>, name: &str, steps: usize) -> Result<(), String>
 where
     V: Vector,
     K: PairKernel<V>,
     E: EquationOfState,
     T: PairTerm<V>,
     G: GhostSource<V>,
+    M: sph_core::material::Material<V>,
 {
     // One step first, so the buffers are sized before the measured ones.
     s.step(None).map_err(|e| e.to_string())?;
@@ -119,13 +124,14 @@ fn fingerprint<V: Vector>(p: &sph_core::Particles<V>) -> u64 {
 /// The measured steps, in a function of their own so that
 /// `valgrind --tool=callgrind --toggle-collect='*measured_steps*'` counts only them.
 #[inline(never)]
-fn measured_steps<V, K, E, T, G>(s: &mut Solver<V, K, E, T, G>, steps: usize) -> Result<(), String>
+fn measured_steps<V, K, E, T, G, M>(s: &mut Solver<V, K, E, T, G, M>, steps: usize) -> Result<(), String>
 where
     V: Vector,
     K: PairKernel<V>,
     E: EquationOfState,
     T: PairTerm<V>,
     G: GhostSource<V>,
+    M: sph_core::material::Material<V>,
 {
     for _ in 0..steps {
         s.step(None).map_err(|e| e.to_string())?;

@@ -80,6 +80,46 @@ pub fn solvers(n: usize) -> Result<(RingFluid, PlaneFluid), String> {
     Ok((rz, pl))
 }
 
+/// The r–z elastic solid on the same rings (`ElasticPlastic` without yield on the ring strain
+/// rates, `RingContinuity` + `RingStressDivergence`), for `cargo xtask profile rz-solid`.
+pub type RingSolid = Solver<
+    DVec2,
+    RingKernel,
+    sph_core::eos::SolidEos<LinearEos>,
+    (RingContinuity, sph_axisym::RingStressDivergence<false>),
+    NoGhosts,
+    sph_core::material::Elastic,
+>;
+
+/// [`RingSolid`] on `n × n` rings.
+pub fn solid(n: usize) -> Result<RingSolid, String> {
+    let ea = |e: sph_axisym::AxisymError| e.to_string();
+    let e = |e: sph_core::SphError| e.to_string();
+    let dx = 1.0 / n as f64;
+    let lattice = RingLattice { r_max: 1.0, z_min: 0.0, z_max: 1.0, dx, eta: 1.2, rho0: 1.0, u0: 0.0 };
+    let mut rings = lattice.build().map_err(ea)?;
+    for p in &mut rings {
+        p.v = DVec2::new(1e-4 * p.x.x, 0.0);
+    }
+    let config = SolverConfig {
+        domain: sph_axisym::axis_domain_periodic_z(0.0, 1.0).map_err(ea)?,
+        timestep: TimeStepControl::default(),
+        ..Default::default()
+    };
+    let moduli = sph_core::eos::ElasticModuli::from_young_poisson(1.0, 0.3).map_err(e)?;
+    let eos = sph_core::eos::SolidEos::linear(1.0, moduli).map_err(e)?;
+    let material = sph_core::material::Elastic::new(moduli.shear, sph_core::material::NoYield).map_err(e)?;
+    Solver::with_material(
+        sph_axisym::ring_particles(&rings).map_err(ea)?,
+        config,
+        eos,
+        (RingContinuity, sph_axisym::RingStressDivergence::<false>),
+        NoGhosts,
+        material,
+    )
+    .map_err(e)
+}
+
 fn ns_per_particle_step<S: FnMut() -> Result<(), String>>(n: usize, steps: usize, mut step: S) -> Result<f64, String> {
     let t0 = Instant::now();
     for _ in 0..steps {
