@@ -353,7 +353,8 @@ impl RingKernel {
 
 impl PairKernel<DVec2> for RingKernel {
     const CUTOFF: f64 = KAPPA;
-    /// Four pairs at once in the passes (the Bessel tables per lane, [`bessel_core`]).
+    /// Four pairs at once in the passes (the Bessel tables per lane; docs page
+    /// `axisymmetric.md`, §2).
     #[inline(always)]
     fn pair_value<S: Real>(xi: DVec2, x_ij: &[S; 3], r2: S, h: S) -> S {
         let ri = S::splat(xi.x);

@@ -120,10 +120,10 @@ pub struct SolverConfig<V: Vector> {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum PairPass {
     /// Each pair of fluid particles once ([`crate::pairs_once`]) when every term has a
-    /// two-sided form ([`PairTerm::TWO_SIDED`]) and the kernel's gradient is antisymmetric
-    /// ([`PairKernel::ANTISYMMETRIC`]) or the terms read the neighbour's own gradient
-    /// ([`PairTerm::BOTH_READS_GRAD_J`], the r–z terms), periodic axes included; otherwise
-    /// from both sides.
+    /// two-sided form ([`crate::terms::PairTerm::TWO_SIDED`]) and the kernel's gradient is
+    /// antisymmetric ([`crate::kernel::PairKernel::ANTISYMMETRIC`]) or the terms read the
+    /// neighbour's own gradient ([`crate::terms::PairTerm::BOTH_READS_GRAD_J`], the r–z
+    /// terms), periodic axes included; otherwise from both sides.
     #[default]
     Auto,
     /// Every pair from both sides ([`crate::gather::gather_lanes`]), whatever the terms.

@@ -3,7 +3,7 @@
 //! Each target particle `i` sums over its neighbours `j` and writes only its own output
 //! slot: no writes to `j`, no atomics, no locks. The neighbour order is fixed by the cell
 //! list, so the result is bitwise identical for any number of rayon threads. The candidate
-//! blocks and fills these passes run on live in [`crate::fill`]; which copy of a lane pass
+//! blocks and fills these passes run on live in `crate::fill`; which copy of a lane pass
 //! runs is the caller's [`Simd`] choice.
 
 use crate::cpu::Simd;

@@ -122,7 +122,7 @@ const CLEAR_CHUNK: usize = 8192;
 /// [`LanePair::pair`], and those of each pair of fluid particles once, through
 /// [`LanePairBoth::both`], from the pair's particle that comes first in the cell order; then
 /// `out[i] = finish(sum)`; a pair that is an image across a periodic slowest axis is taken
-/// one-sided from both particles ([`wraps_slowest`]). Panics when the grid, `h` and the
+/// one-sided from both particles (`fill::once::wraps_slowest`). Panics when the grid, `h` and the
 /// targets do not cover the same particles (as [`crate::gather::gather_lanes`]).
 ///
 /// Explained in [docs: benchmarks.md, Each fluid pair once](sph-docs:benchmarks.html#each-fluid-pair-once).

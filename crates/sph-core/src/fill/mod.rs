@@ -63,7 +63,7 @@ impl<V: Vector> Block<V> {
 }
 
 /// [`LANES`] consecutive neighbours of one target, component-wise, as seen by a
-/// [`LanePair`].
+/// [`LanePair`](crate::gather::LanePair).
 ///
 /// Invalid lanes (past the target's last neighbour, or outside `support · h_ij`) have
 /// `j = i`, `x_ij = 0` and `r2 = 0`: a pair of the target with itself at zero separation,
@@ -76,7 +76,7 @@ pub struct NeighbourLanes<S: F64x4> {
     /// Neighbour indices.
     pub j: [usize; LANES],
     /// All ones on the valid lanes, zero on the padding lanes: a mask for
-    /// [`F64x4::select`].
+    /// [`Real::select`](crate::lanes::Real::select).
     pub mask: S,
     /// `x_i − x_j` (nearest image), component-wise (components beyond `V::DIM` are zero).
     pub x_ij: [S; 3],

@@ -168,7 +168,7 @@ impl TaitRoot {
     /// order `γ Ma² h/H ≪ 0.02`, where the binomial series `Σ_k C(1/γ, k) u^k` (Horner, ten
     /// terms, no `powf`) is exact to round-off and also free of the cancellation of
     /// `powf(1 + u) − 1`; it runs on every lane (branch-free, packed), and the rare lanes
-    /// beyond its range are redone by [`TaitRoot::far`].
+    /// beyond its range are redone by `TaitRoot::far`.
     #[inline(always)]
     pub fn root_minus_one<S: Real>(&self, u: S) -> S {
         let mut acc = S::splat(self.series[SERIES_TERMS - 1]);

@@ -24,7 +24,7 @@
 //! particles whose foot point lies on it, so no ghost lands in the fluid at convex corners.
 //!
 //! A generation runs in three stages: the contacts of the fluid with the walls
-//! ([`contacts`]), the mirror images of each chunk of fluid particles ([`mirror`]), and the
+//! (`contacts`), the mirror images of each chunk of fluid particles (`mirror`), and the
 //! append of the ghosts to the particles in chunk order (here).
 
 mod contacts;
