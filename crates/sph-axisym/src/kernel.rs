@@ -300,6 +300,18 @@ impl RingPair {
     }
 }
 
+/// The ring gradient `[rr, rz, zr, zz, tt]` as the core's velocity-gradient block and hoop
+/// entry, zero where the volume is (the padding lanes). No closure over lanes: it would not
+/// get the pass's target features.
+#[inline(always)]
+fn masked_gradient<S: Real>(g: [S; 5], vol: S) -> ([[S; 3]; 3], S) {
+    let (z, valid) = (S::splat(0.0), vol.ne(S::splat(0.0)));
+    let [rr, rz, zr, zz, tt] = g;
+    let (rr, rz, zr, zz, tt) =
+        (valid.select(rr, z), valid.select(rz, z), valid.select(zr, z), valid.select(zz, z), valid.select(tt, z));
+    ([[rr, rz, z], [zr, zz, z], [z, z, z]], tt)
+}
+
 impl From<RingLanes<f64>> for RingPair {
     #[inline(always)]
     fn from(p: RingLanes<f64>) -> Self {
@@ -391,13 +403,23 @@ impl PairKernel<DVec2> for RingKernel {
         (vi, vj): (&[S; 3], &[S; 3]),
     ) -> ([[S; 3]; 3], S) {
         let p = RingLanes::from_neighbours(xi, x_ij, r2, h);
-        let g = crate::strain::gradient_pair_real(&p, [vi[0], vi[1]], [vj[0], vj[1]], vol);
-        // No closure over lanes (it would miss the pass's target features).
-        let (z, valid) = (S::splat(0.0), vol.ne(S::splat(0.0)));
-        let [rr, rz, zr, zz, tt] = g;
-        let (rr, rz, zr, zz, tt) =
-            (valid.select(rr, z), valid.select(rz, z), valid.select(zr, z), valid.select(zz, z), valid.select(tt, z));
-        ([[rr, rz, z], [zr, zz, z], [z, z, z]], tt)
+        masked_gradient(crate::strain::gradient_pair_real(&p, [vi[0], vi[1]], [vj[0], vj[1]], vol), vol)
+    }
+    const VELOCITY_GRADIENT_BOTH: bool = true;
+    /// Both sides from one evaluation of the ring pair: `j`'s share is the same ring sum on
+    /// the pair seen from `j` ([`RingLanes::swapped`]).
+    #[inline(always)]
+    fn velocity_gradient_pair_both<S: Real>(
+        xi: DVec2,
+        (x_ij, r2, h): (&[S; 3], S, S),
+        (_, vol_i, vol_j): (&[S; 3], S, S),
+        (vi, vj): (&[S; 3], &[S; 3]),
+    ) -> [([[S; 3]; 3], S); 2] {
+        let p = RingLanes::from_neighbours(xi, x_ij, r2, h);
+        let (vi, vj) = ([vi[0], vi[1]], [vj[0], vj[1]]);
+        let gi = crate::strain::gradient_pair_real(&p, vi, vj, vol_j);
+        let gj = crate::strain::gradient_pair_real(&p.swapped(), vj, vi, vol_i);
+        [masked_gradient(gi, vol_j), masked_gradient(gj, vol_i)]
     }
     /// A neighbour at the same radius, displaced axially by `r`.
     #[inline(always)]

@@ -13,6 +13,7 @@ use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather_lanes};
 use crate::kernel::{PairKernel, UniformScale};
 use crate::lanes::{F64x4, LANES, Lane, LaneVector, powi};
 use crate::neighbour::CellGrid;
+use crate::pairs_once::{LanePairBoth, LaneSums, PairsOnceScratch, pairs_once};
 use crate::particles::Particles;
 use crate::shifting::ParticleShifting;
 use crate::vector::{Matrix, Vector};
@@ -75,6 +76,14 @@ impl<V: Vector> Sums<V> {
 pub(crate) struct SumsScratch<V: Vector> {
     pub sums: Vec<Sums<V>>,
     volume: Vec<f64>,
+    /// The once-pass's sums by position, for the velocity gradient alone.
+    once: PairsOnceScratch<Sums<V>>,
+}
+
+impl<V: Vector> Default for Sums<V> {
+    fn default() -> Self {
+        Self::zero()
+    }
 }
 
 /// The wanted sums of targets `0..targets` into `scratch.sums`, over the neighbours the cell
@@ -88,7 +97,7 @@ pub(crate) fn neighbour_sums<V: Vector, K: PairKernel<V>>(
     (uniform_h, simd): (Option<f64>, Simd),
     scratch: &mut SumsScratch<V>,
 ) {
-    let SumsScratch { sums, volume } = scratch;
+    let SumsScratch { sums, volume, once } = scratch;
     // The neighbours' volumes m/ρ once a particle (fluid and ghosts), not a division a pair:
     // the same quotients, so the same bits.
     volume.clear();
@@ -102,6 +111,14 @@ pub(crate) fn neighbour_sums<V: Vector, K: PairKernel<V>>(
         uniform: uniform_h.map(|h| (h, K::uniform_scale(h))),
         _kernel: core::marker::PhantomData,
     };
+    // The velocity gradient alone (a solid's material stage): each pair of fluid particles
+    // once, j's share from the same evaluation (`PairKernel::velocity_gradient_pair_both`).
+    let velocity_only =
+        wanted.velocity.is_some() && wanted.concentration.is_none() && !wanted.matrix && !wanted.density;
+    if const { K::VELOCITY_GRADIENT_BOTH } && velocity_only && targets == p.n_fluid() {
+        pairs_once(&nb, (K::CUTOFF, simd), once, &pair, &mut sums[..], |s| s);
+        return;
+    }
     let init = |i: usize| SumLanes::new(wanted.concentration.map_or(0.0, |s| pair.reference(&s, i, p.h[i])));
     gather_lanes(&nb, K::CUTOFF, simd, &mut sums[..], init, &pair, |a| a.sum::<V>());
 }
@@ -240,6 +257,82 @@ impl<V: Vector, K: PairKernel<V>> LanePair<SumLanes> for SumsPair<'_, V, K> {
     }
 }
 
+impl Default for SumLanes {
+    fn default() -> Self {
+        Self::new(0.0)
+    }
+}
+
+impl<V: Vector> LaneSums for SumLanesOf<V> {
+    type Total = Sums<V>;
+    #[inline(always)]
+    fn add_to(&self, r: &mut Sums<V>) {
+        let s = self.0.sum::<V>();
+        r.grad_c += s.grad_c;
+        r.l += s.l;
+        r.grad_v += s.grad_v;
+        r.out_of_plane_v += s.out_of_plane_v;
+        r.grad_rho += s.grad_rho;
+    }
+    #[inline(always)]
+    fn add_lane_to(&self, l: usize, r: &mut Sums<V>) {
+        let s = &self.0;
+        r.grad_v += V::Matrix::from_fn(|a, b| s.grad_v[a][b][l]);
+        r.out_of_plane_v += s.out_of_plane_v[l];
+    }
+}
+
+/// [`SumLanes`] with its dimension, the sums of the once-pass (velocity gradient alone).
+#[derive(Default)]
+struct SumLanesOf<V>(SumLanes, core::marker::PhantomData<V>);
+
+impl<V: Vector, K: PairKernel<V>> LanePair<SumLanesOf<V>> for SumsPair<'_, V, K> {
+    #[inline(always)]
+    fn pair<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc: &mut SumLanesOf<V>) {
+        <Self as LanePair<SumLanes>>::pair(self, i, n, &mut acc.0);
+    }
+    fn uniform_h(&self) -> Option<f64> {
+        self.uniform.map(|(h, _)| h)
+    }
+}
+
+impl<V: Vector, K: PairKernel<V>> LanePairBoth<SumLanesOf<V>> for SumsPair<'_, V, K> {
+    // A ring's pair with itself has a hoop entry; a radial kernel's is zero.
+    const SELF_PAIR: bool = !K::ANTISYMMETRIC;
+    /// The velocity gradient's two shares of the lanes' pairs (the only sum the once-pass
+    /// runs for): padding lanes have both volumes 0.
+    #[inline(always)]
+    fn both<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc_i: &mut SumLanesOf<V>, acc_j: &mut SumLanesOf<V>) {
+        let Some(v) = self.wanted.velocity else { return };
+        let p = self.p;
+        let xi = p.x[i];
+        let grad = match &self.uniform {
+            Some((_, scale)) => K::pair_gradient_uniform(xi, &n.x_ij, n.r2, scale),
+            None => K::pair_gradient(xi, &n.x_ij, n.r2, n.h),
+        };
+        let vol_j = n.mask.and(S::gather(self.volume, &n.j));
+        let vol_i = n.mask.and(S::splat(self.volume[i]));
+        let zero = S::splat(0.0);
+        let (mut v_i, mut v_j) = ([zero; 3], [zero; 3]);
+        for r in 0..V::DIM {
+            v_i[r] = S::splat(v[i].get(r));
+            v_j[r] = S::from_array(n.j.map(|j| v[j].get(r)));
+        }
+        let [(gi, hoop_i), (gj, hoop_j)] =
+            K::velocity_gradient_pair_both(xi, (&n.x_ij, n.r2, n.h), (&grad, vol_i, vol_j), (&v_i, &v_j));
+        for r in 0..V::DIM {
+            for c in 0..V::DIM {
+                add_lanes(&mut acc_i.0.grad_v[r][c], gi[r][c]);
+                add_lanes(&mut acc_j.0.grad_v[r][c], gj[r][c]);
+            }
+        }
+        if K::OUT_OF_PLANE {
+            add_lanes(&mut acc_i.0.out_of_plane_v, hoop_i);
+            add_lanes(&mut acc_j.0.out_of_plane_v, hoop_j);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::{SumsScratch, Wanted, neighbour_sums, powi_signed};
@@ -268,6 +361,10 @@ mod tests {
             let mut scratch = SumsScratch::default();
             let wanted = Wanted { concentration: Some(s), matrix: true, velocity: Some(&p.v), density: true };
             neighbour_sums::<V, K>(&grid, &p, n, wanted, ((!varied_h).then_some(h0), Simd::Auto), &mut scratch);
+            // The velocity gradient alone runs each pair once (a solid's pre-pass).
+            let mut once = SumsScratch::default();
+            let velocity = Wanted { concentration: None, matrix: false, velocity: Some(&p.v), density: false };
+            neighbour_sums::<V, K>(&grid, &p, n, velocity, ((!varied_h).then_some(h0), Simd::Auto), &mut once);
             for i in 0..n {
                 let (mut gc, mut l, mut gv, mut gr) = (V::zero(), V::Matrix::zero(), V::Matrix::zero(), V::zero());
                 let mut scale = 0.0;
@@ -302,6 +399,7 @@ mod tests {
                     for c in 0..V::DIM {
                         close(a.l.get(r, c), l.get(r, c), "L");
                         close(a.grad_v.get(r, c), gv.get(r, c), "∇v");
+                        close(once.sums[i].grad_v.get(r, c), gv.get(r, c), "∇v, each pair once");
                     }
                 }
             }

@@ -199,6 +199,45 @@ pub trait PairKernel<V: Vector>: Copy + Default + Send + Sync + core::fmt::Debug
         }
         (g, S::splat(0.0))
     }
+    /// True when [`PairKernel::velocity_gradient_pair_both`] holds for the kernel: every
+    /// antisymmetric kernel (the default), and a kernel that overrides it (the ring kernel).
+    /// Then the velocity-gradient pre-pass visits each pair of fluid particles once.
+    ///
+    /// Explained in [docs: solids.md §10](sph-docs:solids.html#10-the-rz-solid).
+    const VELOCITY_GRADIENT_BOTH: bool = Self::ANTISYMMETRIC;
+    /// Both sides of [`PairKernel::velocity_gradient_pair`] from one evaluation of the pair:
+    /// `i`'s share from `j` and `j`'s share from `i`, given `∇_i W_ij` (`grad`, unscaled) and
+    /// the volumes `V_i`, `V_j` (0 on padding lanes). The default, for an antisymmetric
+    /// kernel: `i`'s share is `velocity_gradient_pair` with `V_j ∇_i W`, `j`'s the outer
+    /// product `V_i (v_i − v_j) ⊗ ∇_j W` with `∇_j W = −∇_i W` (the bits of `j`'s own
+    /// pair); a kernel that is not antisymmetric overrides it and sets
+    /// [`PairKernel::VELOCITY_GRADIENT_BOTH`].
+    ///
+    /// Explained in [docs: solids.md §10](sph-docs:solids.html#10-the-rz-solid).
+    #[inline(always)]
+    fn velocity_gradient_pair_both<S: Real>(
+        xi: V,
+        neighbour: (&[S; 3], S, S),
+        (grad, vol_i, vol_j): (&[S; 3], S, S),
+        (vi, vj): (&[S; 3], &[S; 3]),
+    ) -> [([[S; 3]; 3], S); 2] {
+        const { assert!(Self::ANTISYMMETRIC, "a kernel that is not antisymmetric overrides velocity_gradient_pair_both") };
+        let zero = S::splat(0.0);
+        let (mut gi, mut gj) = ([zero; 3], [zero; 3]);
+        for a in 0..V::DIM {
+            gi[a] = grad[a] * vol_j;
+            gj[a] = -grad[a] * vol_i;
+        }
+        let i_side = Self::velocity_gradient_pair(xi, neighbour, (&gi, vol_j), (vi, vj));
+        let mut j_side = [[zero; 3]; 3];
+        for (r, row) in j_side.iter_mut().enumerate().take(V::DIM) {
+            let dv = vi[r] - vj[r];
+            for (c, e) in row.iter_mut().enumerate().take(V::DIM) {
+                *e = dv * gj[c];
+            }
+        }
+        [i_side, (j_side, zero)]
+    }
     /// [`PairKernel::pair_value`] of one pair in vector form.
     #[inline(always)]
     fn pair_value_at(xi: V, x_ij: V, r2: f64, h: f64) -> f64 {
