@@ -107,18 +107,7 @@ type SolidSolver = Solver<
     Elastic,
 >;
 
-fn solid_solver_with(
-    n: usize,
-    seed: u64,
-    pair_pass: sph_core::PairPass,
-) -> Solver<
-    DVec2,
-    RingKernel,
-    SolidEos<sph_core::eos::LinearEos>,
-    (RingContinuity, RingStressDivergence<true>),
-    NoGhosts,
-    Elastic,
-> {
+fn solid_solver_with(n: usize, seed: u64, pair_pass: sph_core::PairPass) -> SolidSolver {
     let init = random_rings(n, seed);
     let particles = ring_particles(&init).unwrap();
     let config = SolverConfig { domain: axis_domain(), pair_pass, ..Default::default() };

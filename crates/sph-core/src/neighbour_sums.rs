@@ -187,6 +187,29 @@ impl<V: Vector, K: PairKernel<V>> SumsPair<'_, V, K> {
     fn reference(&self, s: &ParticleShifting, i: usize, h: f64) -> f64 {
         K::reference_value(self.p.x[i], s.dx_over_h * h, h)
     }
+
+    /// `∇_i W` of the lanes' pairs (with the one length's factors where every h is one).
+    #[inline(always)]
+    fn gradient<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>) -> [S; 3] {
+        match &self.uniform {
+            Some((_, scale)) => K::pair_gradient_uniform(self.p.x[i], &n.x_ij, n.r2, scale),
+            None => K::pair_gradient(self.p.x[i], &n.x_ij, n.r2, n.h),
+        }
+    }
+}
+
+/// The target's velocity and the lanes' neighbours' velocities from `v`, component-wise (zero
+/// past the dimension). A loop, not a closure over lanes: a closure would not get the pass's
+/// target features.
+#[inline(always)]
+fn velocities<V: Vector, S: F64x4>(v: &[V], i: usize, n: &NeighbourLanes<S>) -> ([S; 3], [S; 3]) {
+    let zero = S::splat(0.0);
+    let (mut v_i, mut v_j) = ([zero; 3], [zero; 3]);
+    for r in 0..V::DIM {
+        v_i[r] = S::splat(v[i].get(r));
+        v_j[r] = S::from_array(n.j.map(|j| v[j].get(r)));
+    }
+    (v_i, v_j)
 }
 
 impl<V: Vector, K: PairKernel<V>> LanePair<SumLanes> for SumsPair<'_, V, K> {
@@ -194,10 +217,7 @@ impl<V: Vector, K: PairKernel<V>> LanePair<SumLanes> for SumsPair<'_, V, K> {
     fn pair<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc: &mut SumLanes) {
         let p = self.p;
         let xi = p.x[i];
-        let grad = match &self.uniform {
-            Some((_, scale)) => K::pair_gradient_uniform(xi, &n.x_ij, n.r2, scale),
-            None => K::pair_gradient(xi, &n.x_ij, n.r2, n.h),
-        };
+        let grad = self.gradient(i, n);
         // The padding lanes are the target itself at x_ij = 0: a radial kernel's ∇W is 0
         // there, a ring kernel's is not (the ring of i sees itself, and the real self pair is
         // already among the valid lanes). Their volume is masked to 0, so every sum below
@@ -229,11 +249,7 @@ impl<V: Vector, K: PairKernel<V>> LanePair<SumLanes> for SumsPair<'_, V, K> {
             }
         }
         if let Some(v) = self.wanted.velocity {
-            let v_i: [S; 3] = core::array::from_fn(|r| S::splat(if r < V::DIM { v[i].get(r) } else { 0.0 }));
-            let v_j: [S; 3] =
-                core::array::from_fn(
-                    |r| if r < V::DIM { S::from_array(n.j.map(|j| v[j].get(r))) } else { S::splat(0.0) },
-                );
+            let (v_i, v_j) = velocities(v, i, n);
             let (gv, hoop) = K::velocity_gradient_pair(xi, (&n.x_ij, n.r2, n.h), (&g, vj), (&v_i, &v_j));
             for r in 0..V::DIM {
                 for c in 0..V::DIM {
@@ -304,22 +320,12 @@ impl<V: Vector, K: PairKernel<V>> LanePairBoth<SumLanesOf<V>> for SumsPair<'_, V
     #[inline(always)]
     fn both<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc_i: &mut SumLanesOf<V>, acc_j: &mut SumLanesOf<V>) {
         let Some(v) = self.wanted.velocity else { return };
-        let p = self.p;
-        let xi = p.x[i];
-        let grad = match &self.uniform {
-            Some((_, scale)) => K::pair_gradient_uniform(xi, &n.x_ij, n.r2, scale),
-            None => K::pair_gradient(xi, &n.x_ij, n.r2, n.h),
-        };
+        let grad = self.gradient(i, n);
         let vol_j = n.mask.and(S::gather(self.volume, &n.j));
         let vol_i = n.mask.and(S::splat(self.volume[i]));
-        let zero = S::splat(0.0);
-        let (mut v_i, mut v_j) = ([zero; 3], [zero; 3]);
-        for r in 0..V::DIM {
-            v_i[r] = S::splat(v[i].get(r));
-            v_j[r] = S::from_array(n.j.map(|j| v[j].get(r)));
-        }
+        let (v_i, v_j) = velocities(v, i, n);
         let [(gi, hoop_i), (gj, hoop_j)] =
-            K::velocity_gradient_pair_both(xi, (&n.x_ij, n.r2, n.h), (&grad, vol_i, vol_j), (&v_i, &v_j));
+            K::velocity_gradient_pair_both(self.p.x[i], (&n.x_ij, n.r2, n.h), (&grad, vol_i, vol_j), (&v_i, &v_j));
         for r in 0..V::DIM {
             for c in 0..V::DIM {
                 add_lanes(&mut acc_i.0.grad_v[r][c], gi[r][c]);

@@ -22,6 +22,10 @@ pub struct Stats {
 }
 
 impl Stats {
+    /// `median (min–max)` with `d` decimals, as the report's tables print a figure.
+    pub fn show(&self, d: usize) -> String {
+        format!("{:.d$} ({:.d$}–{:.d$})", self.median, self.min, self.max)
+    }
     /// Statistics of `v` (non-empty).
     pub fn of(v: &[f64]) -> Stats {
         let mut s = v.to_vec();

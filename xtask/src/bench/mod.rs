@@ -221,24 +221,19 @@ fn markdown(r: &Report) -> String {
         );
         let _ = writeln!(s, "|---|---|---|---|---|---|");
         for row in &r.rz_step {
-            let (a, b, q) = (row.rz_ns, row.plane_ns, row.ratio);
             let _ = writeln!(
                 s,
-                "| {0}×{0} ({1}) | {2} | {3:.1} / {4:.1} | {5:.0} ({6:.0}–{7:.0}) | {8:.0} ({9:.0}–{10:.0}) | **{11:.2}×** ({12:.2}–{13:.2}) |",
+                "| {0}×{0} ({1}) | {2} | {3:.1} / {4:.1} | {5} | {6} | **{7:.2}×** ({8:.2}–{9:.2}) |",
                 row.rings_across,
                 row.particles,
                 row.threads,
                 row.neighbours[0],
                 row.neighbours[1],
-                a.median,
-                a.min,
-                a.max,
-                b.median,
-                b.min,
-                b.max,
-                q.median,
-                q.min,
-                q.max
+                row.rz_ns.show(0),
+                row.plane_ns.show(0),
+                row.ratio.median,
+                row.ratio.min,
+                row.ratio.max
             );
         }
         let _ = writeln!(
@@ -346,26 +341,21 @@ fn peer_markdown(s: &mut String, r: &Report) {
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
     for p in &r.peers {
-        let (a, b, f, t) = (p.peer_ms_per_step, p.ours_ms_per_step, p.ratio_per_fluid, p.ratio_per_total);
         let _ = writeln!(
             s,
-            "| {} | {} | {} / {} | {} | {:.2} ({:.2}–{:.2}) | {:.2} ({:.2}–{:.2}) | **{:.2}×** ({:.2}–{:.2}) | {:.2}× | {:.2}× |",
+            "| {} | {} | {} / {} | {} | {} | {} | **{:.2}×** ({:.2}–{:.2}) | {:.2}× | {:.2}× |",
             p.case,
             p.threads,
             p.peer_fluid,
             p.peer_total,
             p.ours_fluid,
-            a.median,
-            a.min,
-            a.max,
-            b.median,
-            b.min,
-            b.max,
-            f.median,
-            f.min,
-            f.max,
+            p.peer_ms_per_step.show(2),
+            p.ours_ms_per_step.show(2),
+            p.ratio_per_fluid.median,
+            p.ratio_per_fluid.min,
+            p.ratio_per_fluid.max,
             p.ratio_best_per_fluid,
-            t.median
+            p.ratio_per_total.median
         );
     }
     let _ =

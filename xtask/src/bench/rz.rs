@@ -41,29 +41,38 @@ pub struct RzRow {
     pub ratio: Stats,
 }
 
-/// The two solvers on `n × n` rings (r ∈ (0, 1), z periodic over the same length).
-pub fn solvers(n: usize) -> Result<(RingFluid, PlaneFluid), String> {
-    let ea = |e: sph_axisym::AxisymError| e.to_string();
-    let e = |e: sph_core::SphError| e.to_string();
-    let dx = 1.0 / n as f64;
-    let lattice = RingLattice { r_max: 1.0, z_min: 0.0, z_max: 1.0, dx, eta: 1.2, rho0: 1.0, u0: 0.0 };
-    let mut rings = lattice.build().map_err(ea)?;
+fn axisym_error(e: sph_axisym::AxisymError) -> String {
+    e.to_string()
+}
+
+/// `n × n` rings on r ∈ (0, 1), z ∈ (0, 1) (h = 1.2 Δ) with a small radial velocity, and the
+/// axis mirror with periodic z: what every case of this section steps.
+fn rings(n: usize) -> Result<(Vec<ParticleInit<DVec2>>, SolverConfig<DVec2>), String> {
+    let lattice = RingLattice { r_max: 1.0, z_min: 0.0, z_max: 1.0, dx: 1.0 / n as f64, eta: 1.2, rho0: 1.0, u0: 0.0 };
+    let mut rings = lattice.build().map_err(axisym_error)?;
     for p in &mut rings {
         p.v = DVec2::new(1e-4 * p.x.x, 0.0);
     }
+    let config = SolverConfig {
+        domain: sph_axisym::axis_domain_periodic_z(0.0, 1.0).map_err(axisym_error)?,
+        timestep: TimeStepControl::default(),
+        ..Default::default()
+    };
+    Ok((rings, config))
+}
+
+/// The two solvers on `n × n` rings (r ∈ (0, 1), z periodic over the same length).
+pub fn solvers(n: usize) -> Result<(RingFluid, PlaneFluid), String> {
+    let ea = axisym_error;
+    let e = |e: sph_core::SphError| e.to_string();
+    let dx = 1.0 / n as f64;
+    let (rings, config) = rings(n)?;
     let plane: Vec<ParticleInit<DVec2>> =
         rings.iter().map(|p| ParticleInit { m: dx * dx, h: 1.6 * dx, ..*p }).collect();
-    let config = || -> Result<SolverConfig<DVec2>, String> {
-        Ok(SolverConfig {
-            domain: sph_axisym::axis_domain_periodic_z(0.0, 1.0).map_err(ea)?,
-            timestep: TimeStepControl::default(),
-            ..Default::default()
-        })
-    };
     let eos = LinearEos::new(1.0, 1.0, 0.0).map_err(e)?;
     let rz = Solver::new(
         sph_axisym::ring_particles(&rings).map_err(ea)?,
-        config()?,
+        config,
         eos,
         (RingContinuity, RingPressure::<false>),
         NoGhosts,
@@ -71,7 +80,7 @@ pub fn solvers(n: usize) -> Result<(RingFluid, PlaneFluid), String> {
     .map_err(e)?;
     let pl = Solver::new(
         Particles::from_init(&plane).map_err(e)?,
-        config()?,
+        config,
         eos,
         (Continuity(SigmaTwo), Pressure::<_, false>(SigmaTwo)),
         NoGhosts,
@@ -93,24 +102,13 @@ pub type RingSolid = Solver<
 
 /// [`RingSolid`] on `n × n` rings.
 pub fn solid(n: usize) -> Result<RingSolid, String> {
-    let ea = |e: sph_axisym::AxisymError| e.to_string();
     let e = |e: sph_core::SphError| e.to_string();
-    let dx = 1.0 / n as f64;
-    let lattice = RingLattice { r_max: 1.0, z_min: 0.0, z_max: 1.0, dx, eta: 1.2, rho0: 1.0, u0: 0.0 };
-    let mut rings = lattice.build().map_err(ea)?;
-    for p in &mut rings {
-        p.v = DVec2::new(1e-4 * p.x.x, 0.0);
-    }
-    let config = SolverConfig {
-        domain: sph_axisym::axis_domain_periodic_z(0.0, 1.0).map_err(ea)?,
-        timestep: TimeStepControl::default(),
-        ..Default::default()
-    };
+    let (rings, config) = rings(n)?;
     let moduli = sph_core::eos::ElasticModuli::from_young_poisson(1.0, 0.3).map_err(e)?;
     let eos = sph_core::eos::SolidEos::linear(1.0, moduli).map_err(e)?;
     let material = sph_core::material::Elastic::new(moduli.shear, sph_core::material::NoYield).map_err(e)?;
     Solver::with_material(
-        sph_axisym::ring_particles(&rings).map_err(ea)?,
+        sph_axisym::ring_particles(&rings).map_err(axisym_error)?,
         config,
         eos,
         (RingContinuity, sph_axisym::RingStressDivergence::<false>),

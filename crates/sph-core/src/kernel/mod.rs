@@ -147,7 +147,7 @@ pub trait PairKernel<V: Vector>: Copy + Default + Send + Sync + core::fmt::Debug
     fn pair_gradients<S: Real>(xi: V, x_ij: &[S; 3], r2: S, h: S) -> [[S; 3]; 2] {
         const { assert!(Self::ANTISYMMETRIC, "a kernel that is not antisymmetric overrides pair_gradients") };
         let g = Self::pair_gradient(xi, x_ij, r2, h);
-        [g, g.map(|c| -c)]
+        [g, negated(&g)]
     }
     /// [`PairKernel::pair_gradients`] with every lane's smoothing length `scale.h`, as
     /// [`PairKernel::pair_gradient_uniform`] is to [`PairKernel::pair_gradient`]: the same
@@ -159,7 +159,7 @@ pub trait PairKernel<V: Vector>: Copy + Default + Send + Sync + core::fmt::Debug
     fn pair_gradients_uniform<S: Real>(xi: V, x_ij: &[S; 3], r2: S, scale: &UniformScale) -> [[S; 3]; 2] {
         if Self::ANTISYMMETRIC {
             let g = Self::pair_gradient_uniform(xi, x_ij, r2, scale);
-            [g, g.map(|c| -c)]
+            [g, negated(&g)]
         } else {
             Self::pair_gradients(xi, x_ij, r2, S::splat(scale.h))
         }
@@ -249,6 +249,13 @@ pub trait PairKernel<V: Vector>: Copy + Default + Send + Sync + core::fmt::Debug
         let g = Self::pair_gradient::<f64>(xi, &components(x_ij), r2, h);
         V::from_fn(|a| g[a])
     }
+}
+
+/// `−g` component by component (a loop, not a closure over lanes: a closure would not get
+/// the pass's target features).
+#[inline(always)]
+fn negated<S: Real>(g: &[S; 3]) -> [S; 3] {
+    [-g[0], -g[1], -g[2]]
 }
 
 /// The components of `v`, zero beyond its dimension (the lanes' layout of a vector).

@@ -139,7 +139,9 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
         };
         for a in 0..V::DIM {
             grad[a] = mask.select(grad[a], S::splat(0.0));
-            grad_j[a] = mask.select(grad_j[a], S::splat(0.0));
+            // An antisymmetric kernel's second gradient is the first negated: from the masked
+            // one, so no select more (and nothing at all where no term reads it).
+            grad_j[a] = if K::ANTISYMMETRIC { -grad[a] } else { mask.select(grad_j[a], S::splat(0.0)) };
         }
         Pairs {
             i,
