@@ -23,8 +23,9 @@ use sph_core::lattice::{self, SplitMix64};
 use sph_core::material::{Inviscid, Material, Newtonian};
 use sph_core::solver::total_force;
 use sph_core::terms::{
-    ArtificialConductivity, Continuity, MonaghanViscosity, MorrisViscosity, PairTerm, Pressure, Rate, Sigma, SigmaForm,
-    SigmaOne, SigmaTwo, StressDivergence, StressDivergenceWithWork,
+    ArtificialConductivity, Continuity, MonaghanViscosity, MorrisViscosity, PairTerm, Pressure, Rate,
+    RiemannContinuity, RiemannPressure, Sigma, SigmaForm, SigmaOne, SigmaTwo, StressDivergence,
+    StressDivergenceWithWork,
 };
 use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, Vector};
 
@@ -226,6 +227,29 @@ proptest! {
         check_energy::<DVec2, _>(n, h, eos, seed, (Pressure::<_, true>(SigmaTwo), MonaghanViscosity::<true>::new(1.0, 2.0).unwrap(), ac));
         check_energy::<DVec3, _>(n + 20, 1.5 * h, eos, seed, (Pressure::<_, true>(SigmaTwo), ac));
         check_energy::<DVec2, _>(n, h, eos, seed, (ac,));
+    }
+
+    /// Riemann-solver SPH (docs shocks.md §3): `P*` is symmetric in i ↔ j, so momentum is
+    /// conserved with and without the limiter (with its continuity, Tait); the star state's
+    /// work `2P*(v_i − v*)·∇W` returns the kinetic power as internal energy (ideal gas,
+    /// `v*` symmetric). Without relative motion the star pressure is the mean pressure: the
+    /// momentum equation is then the σ = 1 pressure term.
+    #[test]
+    fn prop_riemann_sph_conserves_momentum_and_energy(
+        n in 10usize..80, h in 0.08f64..0.15, c0 in 1.0f64..50.0, gamma in 1.1f64..1.7, eta in 0.5f64..6.0,
+        seed in any::<u64>()
+    ) {
+        let low = RiemannPressure::<false>::low_dissipation(eta).unwrap();
+        check_momentum::<DVec2, WendlandC2, _, _>(n, h, c0, seed, (RiemannContinuity, low), Inviscid);
+        check_momentum::<DVec3, CubicSpline, _, _>(n + 20, 1.5 * h, c0, seed, (RiemannContinuity, RiemannPressure::<false>::full()), Inviscid);
+        let eos = IdealGas::new(gamma).unwrap();
+        check_energy::<DVec2, _>(n, h, eos, seed, (RiemannPressure::<true>::full(),));
+        check_energy::<DVec3, _>(n + 20, 1.5 * h, eos, seed, (RiemannPressure::<true>::low_dissipation(eta).unwrap(),));
+        let mut p = random_particles::<DVec2>(n, h, 1.0, seed);
+        p.v.iter_mut().for_each(|v| *v = DVec2::ZERO);
+        let a = evaluate::<DVec2, CubicSpline, _, _, _>(p.clone(), eos, (RiemannPressure::<true>::full(),), Inviscid);
+        let b = evaluate::<DVec2, CubicSpline, _, _, _>(p, eos, (Pressure::<_, true>(SigmaOne),), Inviscid);
+        assert_rates_close(a.rates(), b.rates(), "RiemannPressure at rest vs Pressure<SigmaOne>");
     }
 
     /// `StressDivergenceWithWork` returns the power of a full stress tensor (here a Newtonian

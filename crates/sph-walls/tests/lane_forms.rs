@@ -20,7 +20,8 @@ use sph_core::lanes::Real;
 use sph_core::lattice;
 use sph_core::terms::{
     Continuity, FourtakasDiffusion, MolteniColagrossiDiffusion, MonaghanViscosity, MorrisViscosity, OnePair, Pair,
-    PairTerm, Pairs, Pressure, Rate, Rates, SigmaOne, SigmaTwo, add_pair, each_lane,
+    PairTerm, Pairs, Pressure, Rate, Rates, RiemannContinuity, RiemannPressure, SigmaOne, SigmaTwo, add_pair,
+    each_lane,
 };
 use sph_core::{Domain, PairPass, ParticleInit, Particles, Solver, SolverConfig, Vector};
 use sph_walls::{GhostDensity, Motion, NoWallTension, Segment, Slip, WallBody, Walls};
@@ -227,6 +228,12 @@ fn four_lane_chunks_match_the_one_lane_form() {
     assert_same_bits(&rates(tension), &rates((ScalarOnly(tension),)), "no wall tension");
     let antuono = sph_core::terms::AntuonoDiffusion::new(0.1, 10.0).unwrap();
     assert_same_bits(&rates((antuono,)), &rates((ScalarOnly(antuono),)), "Antuono");
+    // Riemann-solver SPH, with and without the limiter (its 1/r guard on the padding lanes).
+    let rc = RiemannContinuity;
+    assert_same_bits(&rates((rc,)), &rates((ScalarOnly(rc),)), "Riemann continuity");
+    for rp in [RiemannPressure::<true>::low_dissipation(3.0).unwrap(), RiemannPressure::<true>::full()] {
+        assert_same_bits(&rates((rp,)), &rates((ScalarOnly(rp),)), "Riemann pressure");
+    }
 }
 
 /// Each fluid pair once (`PairPass::Auto` with two-sided terms) gives
@@ -248,6 +255,8 @@ fn pairs_once_matches_both_sides() {
     check((MonaghanViscosity::<true>::new(0.5, 1.0).unwrap(),), "Monaghan with heating");
     check((MorrisViscosity::new(0.02).unwrap(),), "Morris");
     check((MolteniColagrossiDiffusion::new(0.1, 10.0).unwrap(),), "Molteni–Colagrossi");
+    check((RiemannContinuity, RiemannPressure::<true>::low_dissipation(3.0).unwrap()), "Riemann SPH, η = 3");
+    check((RiemannPressure::<true>::full(),), "Riemann SPH, β = 1");
     // The second g puts some pairs beyond the series (the exact roots of both sides).
     for g in [1.0, 40.0] {
         check((FourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, DVec2::new(0.0, -g)).unwrap(),), "Fourtakas");

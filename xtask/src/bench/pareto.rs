@@ -139,6 +139,9 @@ fn sod_sweep(quick: bool) -> Problem {
             one!(QuinticSpline, "quintic", SigmaTwo, "σ=2");
             one!(WendlandC2, "wendland-c2", SigmaTwo, "σ=2");
             one!(WendlandC4, "wendland-c4", SigmaTwo, "σ=2");
+            // Riemann-solver SPH (docs shocks.md §3) in place of the pressure and viscosity.
+            let r = sod::run_sod_riemann::<CubicSpline>(n, 1.2, integ).map(|r| (r.wall_s, r.l1));
+            push(&mut points, format!("cubic riemann {}", integ.name()), n, r);
         }
     }
     finish("core/sod", "L1 density error at t = 0.2", points)
@@ -161,6 +164,16 @@ fn tgv_sweep(quick: bool) -> Problem {
             one!(QuinticSpline, "quintic", SigmaOne, "σ=1");
             one!(QuinticSpline, "quintic", SigmaTwo, "σ=2");
             one!(WendlandC4, "wendland-c4", SigmaOne, "σ=1");
+            // Riemann-solver SPH with the low-dissipation limiter η = 3 in place of the σ = 1
+            // continuity and pressure and δ-SPH (docs shocks.md §3).
+            // η = 0.3 for a tenth of its dissipation below c̄/η.
+            if integ == Integrator::Leapfrog {
+                for eta in [3.0, 0.3] {
+                    let r = taylor_green::run_tgv_riemann::<QuinticSpline>(n, 10.0, eta)
+                        .map(|r| (r.wall_s, r.signed_error.abs()));
+                    push(&mut points, format!("quintic riemann η={eta} leapfrog"), n, r);
+                }
+            }
         }
     }
     finish("core/taylor-green", "|relative decay-rate error|", points)

@@ -3,15 +3,16 @@
 
 use super::scenes::{DamSpec, TankSpec, run_dam, run_tank};
 use super::{Case, Ctx, Outcome, Plot, Table};
-use crate::studies::sod::run_sod_cfl;
+use crate::studies::sod::{SodRun, run_sod_cfl, run_sod_terms};
 use crate::verify::Check;
 use crate::verify::plot::Line;
 use sph_core::kernel::CubicSpline;
+use sph_core::terms::RiemannPressure;
 use sph_core::{Integrator, TimeStepControl};
 
 pub const CASE: Case = Case {
     id: "timestep",
-    description: "Largest stable acoustic CFL coefficient, leapfrog and predictor–corrector, on the hydrostatic tank (ghost walls), the 2D dam break and the Sod tube: a grid scan upwards from the default 0.25 to the first unstable value, then bisection. Stable: the run reaches its end time with every value finite and the density within its band (tank |ρ/ρ_exact − 1| ≤ 0.3 %, dam break |ρ/ρ0 − 1| ≤ 50 %, the lower edge of the scene’s own health band 0.5–2 ρ0, Sod 0.8·0.125 ≤ ρ ≤ 1.2); particles through a wall are counted separately and asserted zero at the default CFL. Asserted: the limit is at least 1.25 × the default CFL.",
+    description: "Largest stable acoustic CFL coefficient, leapfrog and predictor–corrector, on the hydrostatic tank (ghost walls), the 2D dam break and the Sod tube (with the Monaghan viscosity and with Riemann-solver SPH, β = 1): a grid scan upwards from the default 0.25 to the first unstable value, then bisection. Stable: the run reaches its end time with every value finite and the density within its band (tank |ρ/ρ_exact − 1| ≤ 0.3 %, dam break |ρ/ρ0 − 1| ≤ 50 %, the lower edge of the scene’s own health band 0.5–2 ρ0, Sod 0.8·0.125 ≤ ρ ≤ 1.2); particles through a wall are counted separately and asserted zero at the default CFL. Asserted: the limit is at least 1.25 × the default CFL.",
     run,
 };
 
@@ -67,6 +68,27 @@ fn scan(grid: &[f64], bisections: usize, probe: &mut dyn FnMut(f64) -> Probe) ->
     }
     seen.sort_by(|a, b| a.0.total_cmp(&b.0));
     (last_ok, first_bad, seen)
+}
+
+/// A Sod run as a probe: stable when its density stays within 0.8·0.125 ≤ ρ ≤ 1.2.
+fn sod_probe(run: Result<SodRun, String>) -> Probe {
+    match run {
+        Ok(r) => {
+            let ok = r.rho_range.0 >= 0.8 * 0.125 && r.rho_range.1 <= 1.2 && r.l1.is_finite();
+            Probe {
+                stable: ok,
+                penetrations: 0,
+                steps: r.steps,
+                figure: r.l1,
+                why: if ok {
+                    String::new()
+                } else {
+                    format!("density range [{:.3}, {:.3}]", r.rho_range.0, r.rho_range.1)
+                },
+            }
+        }
+        Err(e) => Probe { stable: false, penetrations: 0, steps: 0, figure: f64::NAN, why: e },
+    }
 }
 
 fn run(ctx: &Ctx) -> Result<Outcome, String> {
@@ -136,22 +158,14 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
             (
                 "Sod",
                 "L1 density error",
-                Box::new(move |cfl| match run_sod_cfl::<CubicSpline>(sod_n, 2.0, integrator, cfl) {
-                    Ok(r) => {
-                        let ok = r.rho_range.0 >= 0.8 * 0.125 && r.rho_range.1 <= 1.2 && r.l1.is_finite();
-                        Probe {
-                            stable: ok,
-                            penetrations: 0,
-                            steps: r.steps,
-                            figure: r.l1,
-                            why: if ok {
-                                String::new()
-                            } else {
-                                format!("density range [{:.3}, {:.3}]", r.rho_range.0, r.rho_range.1)
-                            },
-                        }
-                    }
-                    Err(e) => Probe { stable: false, penetrations: 0, steps: 0, figure: f64::NAN, why: e },
+                Box::new(move |cfl| sod_probe(run_sod_cfl::<CubicSpline>(sod_n, 2.0, integrator, cfl))),
+            ),
+            (
+                "Sod, Riemann",
+                "L1 density error",
+                Box::new(move |cfl| {
+                    let terms = (RiemannPressure::<true>::full(),);
+                    sod_probe(run_sod_terms::<CubicSpline, _>(sod_n, 2.0, integrator, cfl, terms))
                 }),
             ),
         ];

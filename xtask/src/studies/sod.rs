@@ -4,7 +4,9 @@ use crate::exact::riemann::{Riemann, State};
 use crate::verify::{Check, Ctx, Outcome, Series, Study};
 use sph_core::eos::IdealGas;
 use sph_core::kernel::{CubicSpline, Kernel};
-use sph_core::terms::{ArtificialConductivity, MonaghanViscosity, PairTerm, Pressure, SigmaForm, SigmaTwo};
+use sph_core::terms::{
+    ArtificialConductivity, MonaghanViscosity, PairTerm, Pressure, RiemannPressure, SigmaForm, SigmaTwo,
+};
 use sph_core::{
     GhostSource, Integrator, ParticleInit, Particles, SmoothingLength, Solver, SolverConfig, TimeStepControl,
 };
@@ -68,7 +70,7 @@ pub fn run_sod_conductive<K: Kernel>(
 
 /// [`run_sod`] with the momentum and energy equations in the σ-form `sigma` (the run time
 /// against error sweep of `cargo xtask bench`).
-pub fn run_sod_with<K: Kernel, S: SigmaForm>(
+pub fn run_sod_with<K: Kernel, S: SigmaForm + 'static>(
     n: usize,
     eta: f64,
     integrator: Integrator,
@@ -84,13 +86,32 @@ pub fn run_sod_cfl<K: Kernel>(n: usize, eta: f64, integrator: Integrator, cfl: f
 
 /// Sod with every choice explicit: kernel, σ-form, integrator, CFL coefficient, and a term
 /// added to the pressure and the viscosity (`()` for none).
-pub fn run_sod_general<K: Kernel, S: SigmaForm, X: PairTerm<f64> + 'static>(
+pub fn run_sod_general<K: Kernel, S: SigmaForm + 'static, X: PairTerm<f64> + 'static>(
     n: usize,
     eta: f64,
     integrator: Integrator,
     sigma: S,
     cfl: f64,
     extra: X,
+) -> Result<SodRun, String> {
+    let terms =
+        (Pressure::<S, true>(sigma), MonaghanViscosity::<true>::new(1.0, 2.0).map_err(|e| e.to_string())?, extra);
+    run_sod_terms::<K, _>(n, eta, integrator, cfl, terms)
+}
+
+/// Sod with Riemann-solver SPH (docs `shocks.md` §3) in place of the pressure and the
+/// viscosity: `RiemannPressure::<true>::full()`, summation density.
+pub fn run_sod_riemann<K: Kernel>(n: usize, eta: f64, integrator: Integrator) -> Result<SodRun, String> {
+    run_sod_terms::<K, _>(n, eta, integrator, 0.5, (RiemannPressure::<true>::full(),))
+}
+
+/// Sod with the scene's whole term tuple given (it must carry the energy equation).
+pub fn run_sod_terms<K: Kernel, T: PairTerm<f64> + 'static>(
+    n: usize,
+    eta: f64,
+    integrator: Integrator,
+    cfl: f64,
+    terms: T,
 ) -> Result<SodRun, String> {
     let nl = 8 * n / 9;
     let nr = n - nl;
@@ -114,8 +135,6 @@ pub fn run_sod_general<K: Kernel, S: SigmaForm, X: PairTerm<f64> + 'static>(
         timestep: TimeStepControl { cfl, ..Default::default() },
         ..Default::default()
     };
-    let terms =
-        (Pressure::<S, true>(sigma), MonaghanViscosity::<true>::new(1.0, 2.0).map_err(|e| e.to_string())?, extra);
     let mut solver = Solver::<f64, K, _, _, FixedBuffer>::new(particles, config, eos, terms, FixedBuffer(buffer))
         .map_err(|e| e.to_string())?;
     let t0 = Instant::now();
@@ -167,6 +186,17 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
         ));
         errs_ac.push(r.l1);
     }
+    // Riemann-solver SPH (Inutsuka's first-order scheme, β = 1): the star pressure in place
+    // of P_i + P_j and the viscosity, its work in the energy equation.
+    let mut errs_riemann = Vec::new();
+    for &n in &ns {
+        let r = run_sod_riemann::<CubicSpline>(n, 2.0, Integrator::Leapfrog)?;
+        notes.push(format!(
+            "Riemann-solver SPH (full acoustic dissipation), N = {n}: L1 = {:.4e}, {} steps, {:.3} s",
+            r.l1, r.steps, r.wall_s
+        ));
+        errs_riemann.push(r.l1);
+    }
     let res: Vec<f64> = ns.iter().map(|&n| n as f64).collect();
     let finest_1600 = ns.iter().position(|&n| n == 1600).map(|k| errs[k]).unwrap_or(f64::NAN);
     Ok(Outcome {
@@ -174,7 +204,8 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
             Series::ordered("cubic spline, η = 2, leapfrog", res.clone(), errs, 1.0, 0.7),
             // Reported: conductivity diffuses u across the shock and the rarefaction and widens
             // the contact's density jump (docs shocks.md §1).
-            Series::informational("the same with artificial conductivity α_u = 1", res, errs_ac),
+            Series::informational("the same with artificial conductivity α_u = 1", res.clone(), errs_ac),
+            Series::informational("Riemann-solver SPH, β = 1 (docs shocks.md §3)", res, errs_riemann),
         ],
         checks: vec![
             Check::at_most("L1 density error at N = 1600", finest_1600, 2.5e-3),

@@ -6,7 +6,8 @@ use sph_core::eos::LinearEos;
 use sph_core::kernel::{Kernel, QuinticSpline};
 use sph_core::shifting::ParticleShifting;
 use sph_core::terms::{
-    Continuity, MolteniColagrossiDiffusion, MorrisViscosity, PairTerm, Pressure, SigmaForm, SigmaOne,
+    Continuity, MolteniColagrossiDiffusion, MorrisViscosity, PairTerm, Pressure, RiemannContinuity, RiemannPressure,
+    SigmaForm, SigmaOne,
 };
 use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, lattice};
 use std::f64::consts::PI;
@@ -62,6 +63,19 @@ pub fn run_tgv_perturbed<K: Kernel>(nx: usize, c0: f64, jitter: f64, seed: u64) 
     run_tgv_general::<K, SigmaOne>(nx, c0, SigmaOne, Integrator::Leapfrog, jitter, seed)
 }
 
+/// [`run_tgv`] with Riemann-solver SPH (docs `shocks.md` §3): `RiemannContinuity` and
+/// `RiemannPressure::low_dissipation(eta_limiter)` in place of the σ = 1 continuity and
+/// pressure and the δ-SPH diffusion (Morris viscosity and shifting as in the study).
+pub fn run_tgv_riemann<K: Kernel>(nx: usize, c0: f64, eta_limiter: f64) -> Result<TgvRun, String> {
+    let (particles, config, eos) = setup(nx, c0, Integrator::Leapfrog, 0.0, 0)?;
+    let terms = (
+        RiemannContinuity,
+        RiemannPressure::<false>::low_dissipation(eta_limiter).map_err(|e| e.to_string())?,
+        MorrisViscosity::new(U / RE).map_err(|e| e.to_string())?,
+    );
+    finish::<K, _>(particles, config, eos, terms)
+}
+
 /// Taylor–Green with every choice explicit.
 pub fn run_tgv_general<K: Kernel, S: SigmaForm>(
     nx: usize,
@@ -71,9 +85,27 @@ pub fn run_tgv_general<K: Kernel, S: SigmaForm>(
     jitter: f64,
     seed: u64,
 ) -> Result<TgvRun, String> {
+    let (particles, config, eos) = setup(nx, c0, integrator, jitter, seed)?;
+    let visc = MorrisViscosity::new(U / RE).map_err(|e| e.to_string())?;
+    let terms = (
+        Continuity(sigma),
+        Pressure::<S, false>(sigma),
+        visc,
+        MolteniColagrossiDiffusion::new(DELTA, c0).map_err(|e| e.to_string())?,
+    );
+    finish::<K, _>(particles, config, eos, terms)
+}
+
+/// The vortex's particles, configuration (periodic box, shifting) and equation of state.
+fn setup(
+    nx: usize,
+    c0: f64,
+    integrator: Integrator,
+    jitter: f64,
+    seed: u64,
+) -> Result<(Particles<DVec2>, SolverConfig<DVec2>, LinearEos), String> {
     let dx = 1.0 / nx as f64;
-    let (h_over_dx, p0, delta, shift_a) = (H_OVER_DX, 0.0, DELTA, SHIFT_A);
-    let nu = U * 1.0 / RE;
+    let (h_over_dx, p0, shift_a) = (H_OVER_DX, 0.0, SHIFT_A);
     let k = 2.0 * PI;
     let eos = LinearEos::new(1.0, c0, p0).map_err(|e| e.to_string())?;
     let mut pts = lattice::regular(DVec2::ZERO, DVec2::ONE, dx).map_err(|e| e.to_string())?;
@@ -97,13 +129,16 @@ pub fn run_tgv_general<K: Kernel, S: SigmaForm>(
         shifting: Some(ParticleShifting::new(shift_a, 1.0 / h_over_dx).map_err(|e| e.to_string())?),
         ..Default::default()
     };
-    let visc = MorrisViscosity::new(nu).map_err(|e| e.to_string())?;
-    let terms = (
-        Continuity(sigma),
-        Pressure::<S, false>(sigma),
-        visc,
-        MolteniColagrossiDiffusion::new(delta, c0).map_err(|e| e.to_string())?,
-    );
+    Ok((particles, config, eos))
+}
+
+/// Runs the vortex with `terms` and measures the decay rate's error.
+fn finish<K: Kernel, T: PairTerm<DVec2>>(
+    particles: Particles<DVec2>,
+    config: SolverConfig<DVec2>,
+    eos: LinearEos,
+    terms: T,
+) -> Result<TgvRun, String> {
     let (slope, wall_s, steps) = simulate::<K, _>(particles, config, eos, terms)?;
     let exact = -8.0 * PI * PI / RE;
     Ok(TgvRun { signed_error: (slope - exact) / exact.abs(), wall_s, steps })
@@ -157,6 +192,20 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
         ));
         errs.push(r.signed_error.abs());
     }
+    // Riemann-solver SPH with the low-dissipation limiter (η = 3) in place of the σ = 1
+    // continuity and pressure and δ-SPH; nx = 100 only with --full (22 s).
+    let ns_riemann: Vec<usize> = ns.iter().copied().filter(|&n| ctx.full || n <= 50).collect();
+    let mut errs_riemann = Vec::new();
+    for &n in &ns_riemann {
+        let r = run_tgv_riemann::<QuinticSpline>(n, C0, 3.0)?;
+        notes.push(format!(
+            "Riemann-solver SPH (η = 3), nx = {n}: decay-rate error {:+.3}%, {} steps, {:.2} s",
+            100.0 * r.signed_error,
+            r.steps,
+            r.wall_s
+        ));
+        errs_riemann.push(r.signed_error.abs());
+    }
     let mut checks = vec![];
     let at50 = ns.iter().position(|&n| n == 50).map(|k| errs[k]).unwrap_or(f64::NAN);
     checks.push(Check::at_most("decay-rate error at nx = 50", at50, 0.01));
@@ -180,11 +229,18 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     );
     let res: Vec<f64> = ns.iter().map(|&n| n as f64).collect();
     Ok(Outcome {
-        series: vec![Series::informational(
-            "quintic spline, h = 1.2 dx, c0 = 10U, δ = 0.1, shifting A = 4 (Sun et al. 2017)",
-            res,
-            errs,
-        )],
+        series: vec![
+            Series::informational(
+                "quintic spline, h = 1.2 dx, c0 = 10U, δ = 0.1, shifting A = 4 (Sun et al. 2017)",
+                res,
+                errs,
+            ),
+            Series::informational(
+                "Riemann-solver SPH, η = 3 (docs shocks.md §3)",
+                ns_riemann.iter().map(|&n| n as f64).collect(),
+                errs_riemann,
+            ),
+        ],
         checks,
         notes,
         resolution_label: "nx".into(),

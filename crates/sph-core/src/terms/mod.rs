@@ -23,6 +23,7 @@ mod morris1997_viscosity;
 mod pairs;
 mod price2008_conductivity;
 mod stress_divergence;
+mod zhang2017_riemann;
 
 pub use continuity::Continuity;
 pub use delta_sph::{AntuonoDiffusion, FourtakasDiffusion, MolteniColagrossiDiffusion, TaitRoot};
@@ -35,6 +36,7 @@ pub use pairs::{
 };
 pub use price2008_conductivity::ArtificialConductivity;
 pub use stress_divergence::{StressDivergence, StressDivergenceWithWork};
+pub use zhang2017_riemann::{RiemannContinuity, RiemannPressure};
 
 use crate::lanes::Real;
 use crate::vector::Vector;
