@@ -29,6 +29,8 @@ pub(crate) struct Wanted<'a, V> {
     pub velocity: Option<&'a [V]>,
     /// `Σ_j V_j (ρ_j − ρ_i) ∇_i W_ij`.
     pub density: bool,
+    /// `Σ_j V_j (P_j − P_i) ∇_i W_ij`.
+    pub pressure: bool,
 }
 
 /// The sums of one target (zero where not wanted).
@@ -40,6 +42,7 @@ pub(crate) struct Sums<V: Vector> {
     /// The out-of-plane entry of the velocity gradient ([`PairKernel::OUT_OF_PLANE`]).
     pub out_of_plane_v: f64,
     pub grad_rho: V,
+    pub grad_p: V,
 }
 
 impl<V: Vector> Sums<V> {
@@ -50,6 +53,7 @@ impl<V: Vector> Sums<V> {
             grad_v: V::Matrix::zero(),
             out_of_plane_v: 0.0,
             grad_rho: V::zero(),
+            grad_p: V::zero(),
         }
     }
 
@@ -68,6 +72,11 @@ impl<V: Vector> Sums<V> {
     /// The renormalised density gradient `Bᵀ Σ_j V_j (ρ_j − ρ_i) ∇_i W_ij`.
     pub fn density_gradient(&self, b: &V::Matrix) -> V {
         b.transpose().mul_vec(self.grad_rho)
+    }
+
+    /// The renormalised pressure gradient `Bᵀ Σ_j V_j (P_j − P_i) ∇_i W_ij`.
+    pub fn pressure_gradient(&self, b: &V::Matrix) -> V {
+        b.transpose().mul_vec(self.grad_p)
     }
 }
 
@@ -113,8 +122,11 @@ pub(crate) fn neighbour_sums<V: Vector, K: PairKernel<V>>(
     };
     // The velocity gradient alone (a solid's material stage): each pair of fluid particles
     // once, j's share from the same evaluation (`PairKernel::velocity_gradient_pair_both`).
-    let velocity_only =
-        wanted.velocity.is_some() && wanted.concentration.is_none() && !wanted.matrix && !wanted.density;
+    let velocity_only = wanted.velocity.is_some()
+        && wanted.concentration.is_none()
+        && !wanted.matrix
+        && !wanted.density
+        && !wanted.pressure;
     if const { K::VELOCITY_GRADIENT_BOTH } && velocity_only && targets == p.n_fluid() {
         pairs_once(&nb, (K::CUTOFF, simd), once, &pair, &mut sums[..], |s| s);
         return;
@@ -140,6 +152,7 @@ struct SumLanes {
     grad_v: [LaneVector; 3],
     out_of_plane_v: Lane,
     grad_rho: LaneVector,
+    grad_p: LaneVector,
     w_ref: f64,
 }
 
@@ -147,7 +160,7 @@ impl SumLanes {
     #[inline(always)]
     fn new(w_ref: f64) -> Self {
         let z = [[0.0; LANES]; 3];
-        Self { grad_c: z, l: [z; 3], grad_v: [z; 3], out_of_plane_v: [0.0; LANES], grad_rho: z, w_ref }
+        Self { grad_c: z, l: [z; 3], grad_v: [z; 3], out_of_plane_v: [0.0; LANES], grad_rho: z, grad_p: z, w_ref }
     }
 
     /// The totals, `((l0 + l1) + (l2 + l3))` for every entry (as `RateLanes::sum`).
@@ -160,6 +173,7 @@ impl SumLanes {
             grad_v: V::Matrix::from_fn(|r, c| s(&self.grad_v[r][c])),
             out_of_plane_v: s(&self.out_of_plane_v),
             grad_rho: V::from_fn(|a| s(&self.grad_rho[a])),
+            grad_p: V::from_fn(|a| s(&self.grad_p[a])),
         }
     }
 }
@@ -266,6 +280,12 @@ impl<V: Vector, K: PairKernel<V>> LanePair<SumLanes> for SumsPair<'_, V, K> {
                 add_lanes(&mut acc.grad_rho[a], g[a] * drho);
             }
         }
+        if self.wanted.pressure {
+            let dp = S::gather(&p.p, &n.j) - S::splat(p.p[i]);
+            for a in 0..V::DIM {
+                add_lanes(&mut acc.grad_p[a], g[a] * dp);
+            }
+        }
     }
 
     fn uniform_h(&self) -> Option<f64> {
@@ -289,6 +309,7 @@ impl<V: Vector> LaneSums for SumLanesOf<V> {
         r.grad_v += s.grad_v;
         r.out_of_plane_v += s.out_of_plane_v;
         r.grad_rho += s.grad_rho;
+        r.grad_p += s.grad_p;
     }
     #[inline(always)]
     fn add_lane_to(&self, l: usize, r: &mut Sums<V>) {
@@ -361,18 +382,24 @@ mod tests {
         fn check<V: Vector, K: Kernel>(varied_h: bool) {
             let (n, h0) = (700, 0.12);
             let seed = 11 + V::DIM as u64 + u64::from(varied_h);
-            let (p, grid) = random_cloud::<V>(seed, n, (h0, if varied_h { 0.5 } else { 0.0 }), K::SUPPORT);
+            let (mut p, grid) = random_cloud::<V>(seed, n, (h0, if varied_h { 0.5 } else { 0.0 }), K::SUPPORT);
+            for (k, q) in p.p.iter_mut().enumerate() {
+                *q = 2.0 + (0.37 * k as f64).sin();
+            }
             let mut s = ParticleShifting::new(2.0, 1.0 / 1.3).unwrap();
             s.n = 3;
             let mut scratch = SumsScratch::default();
-            let wanted = Wanted { concentration: Some(s), matrix: true, velocity: Some(&p.v), density: true };
+            let wanted =
+                Wanted { concentration: Some(s), matrix: true, velocity: Some(&p.v), density: true, pressure: true };
             neighbour_sums::<V, K>(&grid, &p, n, wanted, ((!varied_h).then_some(h0), Simd::Auto), &mut scratch);
             // The velocity gradient alone runs each pair once (a solid's pre-pass).
             let mut once = SumsScratch::default();
-            let velocity = Wanted { concentration: None, matrix: false, velocity: Some(&p.v), density: false };
+            let velocity =
+                Wanted { concentration: None, matrix: false, velocity: Some(&p.v), density: false, pressure: false };
             neighbour_sums::<V, K>(&grid, &p, n, velocity, ((!varied_h).then_some(h0), Simd::Auto), &mut once);
             for i in 0..n {
                 let (mut gc, mut l, mut gv, mut gr) = (V::zero(), V::Matrix::zero(), V::Matrix::zero(), V::zero());
+                let mut gp = V::zero();
                 let mut scale = 0.0;
                 for j in 0..n {
                     let x_ij = p.x[i] - p.x[j];
@@ -387,8 +414,9 @@ mod tests {
                     l += (-x_ij).outer(g);
                     gv += (p.v[j] - p.v[i]).outer(g);
                     gr += g * (p.rho[j] - p.rho[i]);
+                    gp += g * (p.p[j] - p.p[i]);
                     scale += g.norm() * (1.0 + s.r * w.powi(s.n) + x_ij.norm() + (p.v[j] - p.v[i]).norm())
-                        + g.norm() * (p.rho[j] - p.rho[i]).abs();
+                        + g.norm() * ((p.rho[j] - p.rho[i]).abs() + (p.p[j] - p.p[i]).abs());
                 }
                 let a = scratch.sums[i];
                 let tol = 1e-13 * scale.max(1e-300);
@@ -402,6 +430,7 @@ mod tests {
                 for r in 0..V::DIM {
                     close(a.grad_c.get(r), gc.get(r), "∇C");
                     close(a.grad_rho.get(r), gr.get(r), "∇ρ");
+                    close(a.grad_p.get(r), gp.get(r), "∇P");
                     for c in 0..V::DIM {
                         close(a.l.get(r, c), l.get(r, c), "L");
                         close(a.grad_v.get(r, c), gv.get(r, c), "∇v");
@@ -452,7 +481,7 @@ mod tests {
         let mut gr = vec![DVec2::ZERO; n];
         gradient::<DVec2, WendlandC2>(&nb, &p.rho, GradientKind::Renormalised, &b, &mut gr);
         let mut scratch = SumsScratch::default();
-        let wanted = Wanted { concentration: None, matrix: true, velocity: Some(&p.v), density: true };
+        let wanted = Wanted { concentration: None, matrix: true, velocity: Some(&p.v), density: true, pressure: false };
         neighbour_sums::<DVec2, WendlandC2>(&grid, &p, n, wanted, (None, Simd::Auto), &mut scratch);
         for i in 0..n {
             let s = &scratch.sums[i];

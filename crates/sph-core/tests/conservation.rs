@@ -232,7 +232,7 @@ proptest! {
     /// Riemann-solver SPH (docs shocks.md §3): `P*` is symmetric in i ↔ j, so momentum is
     /// conserved with and without the limiter (with its continuity, Tait); the star state's
     /// work `2P*(v_i − v*)·∇W` returns the kinetic power as internal energy (ideal gas,
-    /// `v*` symmetric). Without relative motion the star pressure is the mean pressure: the
+    /// `v*` symmetric), also with the left and right states reconstructed. Without relative motion the star pressure is the mean pressure: the
     /// momentum equation is then the σ = 1 pressure term.
     #[test]
     fn prop_riemann_sph_conserves_momentum_and_energy(
@@ -245,6 +245,10 @@ proptest! {
         let eos = IdealGas::new(gamma).unwrap();
         check_energy::<DVec2, _>(n, h, eos, seed, (RiemannPressure::<true>::full(),));
         check_energy::<DVec3, _>(n + 20, 1.5 * h, eos, seed, (RiemannPressure::<true>::low_dissipation(eta).unwrap(),));
+        // The reconstructed (MUSCL) states keep both.
+        let muscl = RiemannPressure::<true>::full().reconstructed();
+        check_energy::<DVec2, _>(n, h, eos, seed, (muscl,));
+        check_momentum::<DVec3, CubicSpline, _, _>(n + 20, 1.5 * h, c0, seed, (RiemannContinuity, muscl), Inviscid);
         let mut p = random_particles::<DVec2>(n, h, 1.0, seed);
         p.v.iter_mut().for_each(|v| *v = DVec2::ZERO);
         let a = evaluate::<DVec2, CubicSpline, _, _, _>(p.clone(), eos, (RiemannPressure::<true>::full(),), Inviscid);

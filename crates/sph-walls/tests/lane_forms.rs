@@ -35,6 +35,7 @@ impl<V: Vector, T: PairTerm<V>> PairTerm<V> for ScalarOnly<T> {
     const INTEGRATES_DENSITY: bool = T::INTEGRATES_DENSITY;
     const NEEDS_DENSITY_GRADIENT: bool = T::NEEDS_DENSITY_GRADIENT;
     const NEEDS_STRESS: bool = T::NEEDS_STRESS;
+    const NEEDS_RECONSTRUCTION: bool = T::NEEDS_RECONSTRUCTION;
     const TWO_SIDED: bool = false;
     fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
         each_lane(self, p, acc);
@@ -233,6 +234,8 @@ fn four_lane_chunks_match_the_one_lane_form() {
     assert_same_bits(&rates((rc,)), &rates((ScalarOnly(rc),)), "Riemann continuity");
     for rp in [RiemannPressure::<true>::low_dissipation(3.0).unwrap(), RiemannPressure::<true>::full()] {
         assert_same_bits(&rates((rp,)), &rates((ScalarOnly(rp),)), "Riemann pressure");
+        let muscl = rp.reconstructed();
+        assert_same_bits(&rates((muscl,)), &rates((ScalarOnly(muscl),)), "Riemann pressure, reconstructed");
     }
 }
 
@@ -257,6 +260,7 @@ fn pairs_once_matches_both_sides() {
     check((MolteniColagrossiDiffusion::new(0.1, 10.0).unwrap(),), "Molteni–Colagrossi");
     check((RiemannContinuity, RiemannPressure::<true>::low_dissipation(3.0).unwrap()), "Riemann SPH, η = 3");
     check((RiemannPressure::<true>::full(),), "Riemann SPH, β = 1");
+    check((RiemannPressure::<true>::full().reconstructed(),), "Riemann SPH, reconstructed");
     // The second g puts some pairs beyond the series (the exact roots of both sides).
     for g in [1.0, 40.0] {
         check((FourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, DVec2::new(0.0, -g)).unwrap(),), "Fourtakas");

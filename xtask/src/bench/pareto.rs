@@ -8,7 +8,7 @@ use crate::studies::{axisym_hydrostatic, axisym_interpolation, axisym_noh, sod, 
 use serde::Serialize;
 use sph_core::Integrator;
 use sph_core::kernel::{CubicSpline, QuinticSpline, WendlandC2, WendlandC4};
-use sph_core::terms::{SigmaOne, SigmaTwo};
+use sph_core::terms::{RiemannPressure, SigmaOne, SigmaTwo};
 use std::time::Instant;
 
 /// One run of one configuration.
@@ -142,6 +142,11 @@ fn sod_sweep(quick: bool) -> Problem {
             // Riemann-solver SPH (docs shocks.md §3) in place of the pressure and viscosity.
             let r = sod::run_sod_riemann::<CubicSpline>(n, 1.2, integ).map(|r| (r.wall_s, r.l1));
             push(&mut points, format!("cubic riemann {}", integ.name()), n, r);
+            let muscl = (RiemannPressure::<true>::full().reconstructed(),);
+            let r = sod::run_sod_terms::<CubicSpline, _>(n, 1.2, integ, 0.5, muscl).map(|r| (r.wall_s, r.l1));
+            push(&mut points, format!("cubic riemann-muscl {}", integ.name()), n, r);
+            let r = sod::run_sod_terms::<QuinticSpline, _>(n, 1.2, integ, 0.5, muscl).map(|r| (r.wall_s, r.l1));
+            push(&mut points, format!("quintic riemann-muscl {}", integ.name()), n, r);
         }
     }
     finish("core/sod", "L1 density error at t = 0.2", points)

@@ -197,6 +197,17 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
         ));
         errs_riemann.push(r.l1);
     }
+    // The same with the left and right states reconstructed (MUSCL, minmod-limited).
+    let mut errs_muscl = Vec::new();
+    for &n in &ns {
+        let terms = (RiemannPressure::<true>::full().reconstructed(),);
+        let r = run_sod_terms::<CubicSpline, _>(n, 2.0, Integrator::Leapfrog, 0.5, terms)?;
+        notes.push(format!(
+            "Riemann-solver SPH, MUSCL reconstruction, N = {n}: L1 = {:.4e}, {} steps, {:.3} s",
+            r.l1, r.steps, r.wall_s
+        ));
+        errs_muscl.push(r.l1);
+    }
     let res: Vec<f64> = ns.iter().map(|&n| n as f64).collect();
     let finest_1600 = ns.iter().position(|&n| n == 1600).map(|k| errs[k]).unwrap_or(f64::NAN);
     Ok(Outcome {
@@ -205,7 +216,8 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
             // Reported: conductivity diffuses u across the shock and the rarefaction and widens
             // the contact's density jump (docs shocks.md §1).
             Series::informational("the same with artificial conductivity α_u = 1", res.clone(), errs_ac),
-            Series::informational("Riemann-solver SPH, β = 1 (docs shocks.md §3)", res, errs_riemann),
+            Series::informational("Riemann-solver SPH, β = 1 (docs shocks.md §3)", res.clone(), errs_riemann),
+            Series::informational("Riemann-solver SPH, MUSCL reconstruction", res, errs_muscl),
         ],
         checks: vec![
             Check::at_most("L1 density error at N = 1600", finest_1600, 2.5e-3),

@@ -83,14 +83,17 @@ where
 
         let needs = Needs {
             density_gradient: T::NEEDS_DENSITY_GRADIENT,
+            reconstruction: T::NEEDS_RECONSTRUCTION,
             material: T::NEEDS_STRESS || Self::HAS_STATE,
             artificial_stress: T::NEEDS_ARTIFICIAL_STRESS.then(|| self.terms.artificial_stress_epsilon()),
         };
-        if needs.density_gradient || needs.material {
+        if needs.density_gradient || needs.reconstruction || needs.material {
             let s = &mut self.scratch;
             let out = PrePassOut {
                 sums: &mut s.sums,
                 grad_rho: &mut s.grad_rho,
+                grad_p: &mut s.grad_p,
+                grad_v: &mut s.grad_v,
                 stress: &mut s.stress,
                 artificial_stress: &mut s.artificial_stress,
                 state_rates: &mut self.state_rates,
@@ -115,6 +118,8 @@ where
             h: &p.h,
             inv_rho: &self.scratch.inv_rho,
             grad_rho: &self.scratch.grad_rho,
+            grad_p: &self.scratch.grad_p,
+            grad_v: &self.scratch.grad_v,
             stress: &self.scratch.stress,
             artificial_stress: &self.scratch.artificial_stress,
             kind: &p.kind,

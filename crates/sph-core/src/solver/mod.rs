@@ -45,6 +45,9 @@ struct Scratch<V: Vector, S> {
     /// The material state's start-of-step (or half-kicked) copy.
     state0: Vec<S>,
     grad_rho: Vec<V>,
+    /// The reconstruction's pressure and velocity gradients (`PairTerm::NEEDS_RECONSTRUCTION`).
+    grad_p: Vec<V>,
+    grad_v: Vec<V::Matrix>,
     stress: Vec<V::Matrix>,
     artificial_stress: Vec<V::Matrix>,
     /// The neighbour sums of shifting and of the renormalised pre-passes.
@@ -67,6 +70,8 @@ impl<V: Vector, S> Default for Scratch<V, S> {
             u0: Vec::new(),
             state0: Vec::new(),
             grad_rho: Vec::new(),
+            grad_p: Vec::new(),
+            grad_v: Vec::new(),
             stress: Vec::new(),
             artificial_stress: Vec::new(),
             sums: SumsScratch::default(),

@@ -20,6 +20,8 @@ const STAGE_CHUNK: usize = 512;
 pub(super) struct Needs {
     /// A term reads the renormalised density gradient.
     pub(super) density_gradient: bool,
+    /// A term reads the renormalised pressure and velocity gradients (a reconstruction).
+    pub(super) reconstruction: bool,
     /// The material's stage runs: a term reads the stress, or the material has state.
     pub(super) material: bool,
     /// A term reads the artificial stress, with this ε (then `material` is true too).
@@ -31,6 +33,8 @@ pub(super) struct Needs {
 pub(super) struct PrePassOut<'a, V: Vector, S> {
     pub(super) sums: &'a mut SumsScratch<V>,
     pub(super) grad_rho: &'a mut Vec<V>,
+    pub(super) grad_p: &'a mut Vec<V>,
+    pub(super) grad_v: &'a mut Vec<V::Matrix>,
     pub(super) stress: &'a mut Vec<V::Matrix>,
     pub(super) artificial_stress: &'a mut Vec<V::Matrix>,
     pub(super) state_rates: &'a mut Vec<S>,
@@ -52,15 +56,17 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
     out: PrePassOut<'_, V, M::State>,
 ) {
     let (n_all, nf) = (p.len(), p.n_fluid());
-    let velocity = needs.material && M::NEEDS_VELOCITY_GRADIENT;
+    let velocity = (needs.material && M::NEEDS_VELOCITY_GRADIENT) || needs.reconstruction;
     let density = needs.density_gradient || (needs.material && M::NEEDS_DENSITY_GRADIENT);
     let summed = density || velocity;
-    // B = M⁻¹ only where something reads it: a density gradient, or a material that reads
-    // the renormalised velocity gradient (a solid reads the plain one and needs no matrix).
-    let renormalised = density || (velocity && M::RENORMALISED_VELOCITY_GRADIENT);
+    // B = M⁻¹ only where something reads it: a density gradient, a reconstruction, or a
+    // material that reads the renormalised velocity gradient (a solid reads the plain one and
+    // needs no matrix).
+    let renormalised = density || needs.reconstruction || (velocity && M::RENORMALISED_VELOCITY_GRADIENT);
     if summed {
         let velocities = velocity.then(|| p.viscous_velocities());
-        let wanted = Wanted { concentration: None, matrix: renormalised, velocity: velocities, density };
+        let pressure = needs.reconstruction;
+        let wanted = Wanted { concentration: None, matrix: renormalised, velocity: velocities, density, pressure };
         neighbour_sums::<V, K>(grid, p, n_all, wanted, (uniform_h, simd), out.sums);
     }
     // Every particle's values are its own (no sums across particles here), so the passes run
@@ -83,6 +89,19 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
                 *o = density_gradient(s, &b);
             }
         });
+    }
+    if needs.reconstruction {
+        out.grad_p.resize(n_all, V::zero());
+        out.grad_v.resize(n_all, V::Matrix::zero());
+        out.grad_p.par_chunks_mut(STAGE_CHUNK).zip(out.grad_v.par_chunks_mut(STAGE_CHUNK)).enumerate().for_each(
+            |(c, (gp, gv))| {
+                for (l, (p, v)) in gp.iter_mut().zip(gv.iter_mut()).enumerate() {
+                    if let (Some(s), Some(b)) = at_k(c * STAGE_CHUNK + l) {
+                        (*p, *v) = (s.pressure_gradient(&b), s.velocity_gradient(&b));
+                    }
+                }
+            },
+        );
     }
     if !needs.material {
         return;

@@ -122,6 +122,7 @@ pub(crate) fn shift_particles<V: Vector, K: PairKernel<V>>(
         matrix: need_l,
         velocity: correct.then_some(&p.v[..]),
         density: correct && density,
+        pressure: false,
     };
     neighbour_sums::<V, K>(grid, p, nf, wanted, (uniform_h, simd), scratch);
     let acc_buf = &scratch.sums;

@@ -54,6 +54,10 @@ pub trait PairTerm<V: Vector>: Copy + Send + Sync + core::fmt::Debug {
     /// True when the term reads [`Fields::artificial_stress`] (the solver then computes it
     /// from the material's stress with [`PairTerm::artificial_stress_epsilon`]).
     const NEEDS_ARTIFICIAL_STRESS: bool = false;
+    /// True when the term reads [`Fields::grad_p`] and [`Fields::grad_v`], the renormalised
+    /// pressure and velocity gradients of every particle (a reconstruction of the pair's
+    /// left and right states: the solver then computes them in its pre-pass).
+    const NEEDS_RECONSTRUCTION: bool = false;
     /// True when the term integrates density (a continuity equation); with none, the solver
     /// uses summation density.
     const INTEGRATES_DENSITY: bool = false;
@@ -116,6 +120,7 @@ macro_rules! tuple_terms {
             const NEEDS_STRESS: bool = false $(|| $t::NEEDS_STRESS)+;
             const INTEGRATES_DENSITY: bool = false $(|| $t::INTEGRATES_DENSITY)+;
             const NEEDS_ARTIFICIAL_STRESS: bool = false $(|| $t::NEEDS_ARTIFICIAL_STRESS)+;
+            const NEEDS_RECONSTRUCTION: bool = false $(|| $t::NEEDS_RECONSTRUCTION)+;
             const TWO_SIDED: bool = true $(&& $t::TWO_SIDED)+;
             const BOTH_READS_GRAD_J: bool = true $(&& $t::BOTH_READS_GRAD_J)+;
             #[inline(always)]

@@ -46,6 +46,12 @@ pub struct Fields<'a, V: Vector> {
     pub inv_rho: &'a [f64],
     /// Renormalised density gradients (empty unless a term asks for them).
     pub grad_rho: &'a [V],
+    /// Renormalised pressure gradients `Bᵀ Σ_j V_j (P_j − P_i) ∇_i W_ij` of every particle,
+    /// fluid and ghosts (empty unless a term asks, [`super::PairTerm::NEEDS_RECONSTRUCTION`]).
+    pub grad_p: &'a [V],
+    /// Renormalised velocity gradients `∂v_a/∂x_b` of every particle, of the viscous
+    /// velocities (empty unless a term asks, [`super::PairTerm::NEEDS_RECONSTRUCTION`]).
+    pub grad_v: &'a [V::Matrix],
     /// Stress tensors (empty unless a term asks for them), from the scene's material.
     pub stress: &'a [V::Matrix],
     /// The Gray–Monaghan–Swift artificial stress of every particle (empty unless a term asks,

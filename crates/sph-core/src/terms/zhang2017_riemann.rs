@@ -17,7 +17,7 @@
 use super::{PairTerm, Pairs, Rates};
 use crate::error::{Result, SphError};
 use crate::lanes::Real;
-use crate::vector::Vector;
+use crate::vector::{Matrix, Vector};
 
 /// The pair's star state, shared by [`RiemannContinuity`] and [`RiemannPressure`]: one body.
 struct Star<S> {
@@ -54,12 +54,61 @@ impl<S: Real> Star<S> {
         }
     }
 
-    /// `(P_i − P_j)/Z · x_ij·∇W/r`: the pressure-difference part of `2 (v_i − v*)·∇_i W_ij`
+    /// `(P_L − P_R)/Z · x_ij·∇W/r`: the pressure-difference part of `2 (v_i − v*)·∇_i W_ij`
     /// (the whole is `v_ij·∇W` plus this; j's side has it with the opposite sign).
     #[inline(always)]
-    fn pressure_flux<V: Vector>(&self, p: &Pairs<'_, V, S>) -> S {
-        (S::splat(p.f.p[p.i]) - p.p_j) * self.inv_z * self.xg_over_r
+    fn pressure_flux(&self, p_diff: S) -> S {
+        p_diff * self.inv_z * self.xg_over_r
     }
+}
+
+/// `minmod(a, b)`: the one of smaller magnitude where both have one sign, else 0 (the slope
+/// limiter of the reconstruction), lane by lane.
+#[inline(always)]
+fn minmod<S: Real>(a: S, b: S) -> S {
+    let zero = S::splat(0.0);
+    let m = a.abs().min_of(b.abs());
+    let signed = a.gt(zero).select(m, zero - m);
+    (a * b).gt(zero).select(signed, zero)
+}
+
+/// The pair's left and right states along `n`: `(U_L − U_R, P_L + P_R, P_L − P_R)`.
+///
+/// Without reconstruction they are i's and j's own values. With it (MUSCL, van Leer 1979),
+/// each side moves half way towards the other along its own limited gradient: with
+/// `d = x_j − x_i`, `U_L = U_i + ½ minmod(d·∇v_i·d/r, U_j − U_i)`,
+/// `U_R = U_j − ½ minmod(d·∇v_j·d/r, U_j − U_i)`, and `P` the same with `∇P·d`. In a linear
+/// field both meet at the midpoint (`U_L = U_R`: no dissipation), at a jump the slopes
+/// vanish (the first-order scheme). Swapping i and j swaps the sides, so `U_L − U_R` and
+/// `P_L + P_R` stay symmetric and `P_L − P_R` antisymmetric: the conservation holds.
+#[inline(always)]
+fn states<V: Vector, S: Real, const RECONSTRUCT: bool>(p: &Pairs<'_, V, S>, st: &Star<S>) -> (S, S, S) {
+    let f = p.f;
+    let (p_i, p_j) = (S::splat(f.p[p.i]), p.p_j);
+    // U_j − U_i = v_ij·x_ij/r (zero on the padding lanes).
+    let w = Pairs::<V, S>::dot(&p.v_ij, &p.x_ij) * st.inv_r;
+    let zero = S::splat(0.0);
+    if !RECONSTRUCT {
+        return (zero - w, p_i + p_j, p_i - p_j);
+    }
+    let j = p.j.as_ref();
+    let (gv_i, gp_i) = (f.grad_v[p.i], f.grad_p[p.i]);
+    let (mut su_i, mut su_j, mut sp_i, mut sp_j) = (zero, zero, zero, zero);
+    for a in 0..V::DIM {
+        for b in 0..V::DIM {
+            // d_a d_b = x_a x_b: d·G·d with d = −x_ij.
+            let dd = p.x_ij[a] * p.x_ij[b];
+            su_i = su_i + S::splat(gv_i.get(a, b)) * dd;
+            su_j = su_j + S::from_fn(|l| f.grad_v[j[l]].get(a, b)) * dd;
+        }
+        sp_i = sp_i - S::splat(gp_i.get(a)) * p.x_ij[a];
+        sp_j = sp_j - S::from_fn(|l| f.grad_p[j[l]].get(a)) * p.x_ij[a];
+    }
+    let dp = p_j - p_i;
+    let (mu_i, mu_j) = (minmod(su_i * st.inv_r, w), minmod(su_j * st.inv_r, w));
+    let (mp_i, mp_j) = (minmod(sp_i, dp), minmod(sp_j, dp));
+    let half = S::splat(0.5);
+    (zero - w + half * (mu_i + mu_j), p_i + p_j + half * (mp_i - mp_j), p_i - p_j + half * (mp_i + mp_j))
 }
 
 /// $$\frac{d\rho_i}{dt} = 2\rho_i \sum_j \frac{m_j}{\rho_j} (\mathbf v_i - \mathbf v_{ij}^{\ast})
@@ -81,7 +130,8 @@ impl<V: Vector> PairTerm<V> for RiemannContinuity {
     fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
         let st = Star::of(p);
         let w = S::splat(p.f.rho[p.i]) * p.m_j * p.inv_rho_j;
-        acc.drho = acc.drho + w * (st.vg + st.pressure_flux(p));
+        let q = st.pressure_flux(S::splat(p.f.p[p.i]) - p.p_j);
+        acc.drho = acc.drho + w * (st.vg + q);
     }
     /// `v_ji·∇_j W_ji = v_ij·∇_i W_ij` and `x_ji·∇_j W_ji = x_ij·∇_i W_ij`: j gets
     /// `ρ_j m_i/ρ_i` times the same bracket with the pressure difference reversed.
@@ -89,7 +139,7 @@ impl<V: Vector> PairTerm<V> for RiemannContinuity {
     fn pair_both<S: Real>(&self, p: &Pairs<'_, V, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
         let f = p.f;
         let st = Star::of(p);
-        let q = st.pressure_flux(p);
+        let q = st.pressure_flux(S::splat(f.p[p.i]) - p.p_j);
         let wi = S::splat(f.rho[p.i]) * p.m_j * p.inv_rho_j;
         let wj = p.rho_j * S::splat(f.m[p.i] * f.inv_rho[p.i]);
         acc_i.drho = acc_i.drho + wi * (st.vg + q);
@@ -109,11 +159,11 @@ impl<V: Vector> PairTerm<V> for RiemannContinuity {
 ///
 /// Derivation: [docs: shocks.md §3](sph-docs:shocks.html#3-riemann-solver-sph).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RiemannPressure<const ENERGY: bool = false> {
+pub struct RiemannPressure<const ENERGY: bool = false, const RECONSTRUCT: bool = false> {
     eta: f64,
 }
 
-impl<const ENERGY: bool> RiemannPressure<ENERGY> {
+impl<const ENERGY: bool> RiemannPressure<ENERGY, false> {
     /// The low-dissipation limiter `β = min(η (U_L − U_R)₊/c̄, 1)` (Zhang, Hu & Adams 2017
     /// take η = 3): validated, `η` finite and > 0.
     pub fn low_dissipation(eta: f64) -> Result<Self> {
@@ -130,31 +180,44 @@ impl<const ENERGY: bool> RiemannPressure<ENERGY> {
         // a second body.
         Self { eta: f64::MAX }
     }
+    /// The same with the left and right states reconstructed from the limited pressure and
+    /// velocity gradients (MUSCL; the module's `states`): second order where the flow is
+    /// smooth, the first-order scheme at a jump. The solver then computes the gradients in
+    /// its pre-pass ([`PairTerm::NEEDS_RECONSTRUCTION`]).
+    pub fn reconstructed(self) -> RiemannPressure<ENERGY, true> {
+        RiemannPressure { eta: self.eta }
+    }
+}
+
+impl<const ENERGY: bool, const RECONSTRUCT: bool> RiemannPressure<ENERGY, RECONSTRUCT> {
     /// `η` (`f64::MAX` for [`RiemannPressure::full`]).
     pub fn eta(&self) -> f64 {
         self.eta
     }
-    /// `2P*/(ρ_i ρ_j)` on every lane (not zero on the padding lanes: `∇W = 0` there).
+    /// `2P*/(ρ_i ρ_j)` and `P_L − P_R` on every lane (the bracket is not zero on the padding
+    /// lanes: `∇W = 0` there).
     #[inline(always)]
-    fn bracket<V: Vector, S: Real>(&self, p: &Pairs<'_, V, S>, st: &Star<S>) -> S {
+    fn bracket<V: Vector, S: Real>(&self, p: &Pairs<'_, V, S>, st: &Star<S>) -> (S, S) {
         let f = p.f;
-        // (U_L − U_R)₊ = max(−w, 0), w = v_ij·x_ij/r: approaching pairs only.
-        let approach = (S::splat(0.0) - Pairs::<V, S>::dot(&p.v_ij, &p.x_ij) * st.inv_r).max_of(S::splat(0.0));
+        let (u_lr, p_sum, p_diff) = states::<V, S, RECONSTRUCT>(p, st);
+        // (U_L − U_R)₊: approaching pairs only.
+        let approach = u_lr.max_of(S::splat(0.0));
         // β Z (U_L − U_R)₊ = ρ̄ (U_L − U_R)₊ min(η (U_L − U_R)₊, c̄).
         let dissipation = st.rho_bar * approach * (S::splat(self.eta) * approach).min_of(st.c_bar);
-        (S::splat(f.p[p.i]) + p.p_j + dissipation) * S::splat(f.inv_rho[p.i]) * p.inv_rho_j
+        ((p_sum + dissipation) * S::splat(f.inv_rho[p.i]) * p.inv_rho_j, p_diff)
     }
 }
 
-impl<V: Vector, const ENERGY: bool> PairTerm<V> for RiemannPressure<ENERGY> {
+impl<V: Vector, const ENERGY: bool, const RECONSTRUCT: bool> PairTerm<V> for RiemannPressure<ENERGY, RECONSTRUCT> {
     const TWO_SIDED: bool = true;
+    const NEEDS_RECONSTRUCTION: bool = RECONSTRUCT;
     #[inline(always)]
     fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
         let st = Star::of(p);
-        let b = self.bracket(p, &st);
+        let (b, p_diff) = self.bracket(p, &st);
         acc.add_dv::<V>(&p.grad, p.m_j * b, true);
         if ENERGY {
-            acc.du = acc.du + S::splat(0.5) * p.m_j * b * (st.vg + st.pressure_flux(p));
+            acc.du = acc.du + S::splat(0.5) * p.m_j * b * (st.vg + st.pressure_flux(p_diff));
         }
     }
     /// `P*` is symmetric and `∇_j W_ji = −∇_i W_ij`: j gets `+m_i (2P*/ρ_iρ_j) ∇_i W_ij`, and
@@ -162,12 +225,12 @@ impl<V: Vector, const ENERGY: bool> PairTerm<V> for RiemannPressure<ENERGY> {
     #[inline(always)]
     fn pair_both<S: Real>(&self, p: &Pairs<'_, V, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
         let st = Star::of(p);
-        let b = self.bracket(p, &st);
+        let (b, p_diff) = self.bracket(p, &st);
         let m_i = S::splat(p.f.m[p.i]);
         acc_i.add_dv::<V>(&p.grad, p.m_j * b, true);
         acc_j.add_dv::<V>(&p.grad, m_i * b, false);
         if ENERGY {
-            let (half_b, q) = (S::splat(0.5) * b, st.pressure_flux(p));
+            let (half_b, q) = (S::splat(0.5) * b, st.pressure_flux(p_diff));
             acc_i.du = acc_i.du + p.m_j * half_b * (st.vg + q);
             acc_j.du = acc_j.du + m_i * half_b * (st.vg - q);
         }
