@@ -24,8 +24,8 @@ use sph_core::material::{Inviscid, Material, Newtonian};
 use sph_core::solver::total_force;
 use sph_core::terms::{
     ArtificialConductivity, Continuity, MonaghanViscosity, MorrisViscosity, PairTerm, Pressure, Rate,
-    RiemannContinuity, RiemannPressure, Sigma, SigmaForm, SigmaOne, SigmaTwo, StressDivergence,
-    StressDivergenceWithWork,
+    RiemannContinuity, RiemannContinuityReconstructed, RiemannPressure, Sigma, SigmaForm, SigmaOne, SigmaTwo,
+    StressDivergence, StressDivergenceWithWork,
 };
 use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, Vector};
 
@@ -248,7 +248,7 @@ proptest! {
         // The reconstructed (MUSCL) states keep both.
         let muscl = RiemannPressure::<true>::full().reconstructed();
         check_energy::<DVec2, _>(n, h, eos, seed, (muscl,));
-        check_momentum::<DVec3, CubicSpline, _, _>(n + 20, 1.5 * h, c0, seed, (RiemannContinuity, muscl), Inviscid);
+        check_momentum::<DVec3, CubicSpline, _, _>(n + 20, 1.5 * h, c0, seed, (RiemannContinuityReconstructed, muscl), Inviscid);
         let mut p = random_particles::<DVec2>(n, h, 1.0, seed);
         p.v.iter_mut().for_each(|v| *v = DVec2::ZERO);
         let a = evaluate::<DVec2, CubicSpline, _, _, _>(p.clone(), eos, (RiemannPressure::<true>::full(),), Inviscid);

@@ -232,6 +232,8 @@ fn four_lane_chunks_match_the_one_lane_form() {
     // Riemann-solver SPH, with and without the limiter (its 1/r guard on the padding lanes).
     let rc = RiemannContinuity;
     assert_same_bits(&rates((rc,)), &rates((ScalarOnly(rc),)), "Riemann continuity");
+    let rcr = sph_core::terms::RiemannContinuityReconstructed;
+    assert_same_bits(&rates((rcr,)), &rates((ScalarOnly(rcr),)), "Riemann continuity, reconstructed");
     for rp in [RiemannPressure::<true>::low_dissipation(3.0).unwrap(), RiemannPressure::<true>::full()] {
         assert_same_bits(&rates((rp,)), &rates((ScalarOnly(rp),)), "Riemann pressure");
         let muscl = rp.reconstructed();
@@ -261,6 +263,7 @@ fn pairs_once_matches_both_sides() {
     check((RiemannContinuity, RiemannPressure::<true>::low_dissipation(3.0).unwrap()), "Riemann SPH, η = 3");
     check((RiemannPressure::<true>::full(),), "Riemann SPH, β = 1");
     check((RiemannPressure::<true>::full().reconstructed(),), "Riemann SPH, reconstructed");
+    check((sph_core::terms::RiemannContinuityReconstructed,), "Riemann continuity, reconstructed");
     // The second g puts some pairs beyond the series (the exact roots of both sides).
     for g in [1.0, 40.0] {
         check((FourtakasDiffusion::new(0.1, 10.0, 1.0, 7.0, DVec2::new(0.0, -g)).unwrap(),), "Fourtakas");

@@ -173,10 +173,16 @@ fn tgv_sweep(quick: bool) -> Problem {
             // continuity and pressure and δ-SPH (docs shocks.md §3).
             // η = 0.3 for a tenth of its dissipation below c̄/η.
             if integ == Integrator::Leapfrog {
-                for eta in [3.0, 0.3] {
-                    let r = taylor_green::run_tgv_riemann::<QuinticSpline>(n, 10.0, eta)
+                use taylor_green::Reconstruction;
+                for (eta, states, name) in [
+                    (3.0, Reconstruction::None, "riemann"),
+                    (0.3, Reconstruction::None, "riemann"),
+                    (3.0, Reconstruction::Pressure, "riemann-muscl"),
+                    (3.0, Reconstruction::Both, "riemann-muscl-both"),
+                ] {
+                    let r = taylor_green::run_tgv_riemann::<QuinticSpline>(n, 10.0, eta, states)
                         .map(|r| (r.wall_s, r.signed_error.abs()));
-                    push(&mut points, format!("quintic riemann η={eta} leapfrog"), n, r);
+                    push(&mut points, format!("quintic {name} η={eta} leapfrog"), n, r);
                 }
             }
         }

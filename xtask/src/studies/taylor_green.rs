@@ -6,8 +6,8 @@ use sph_core::eos::LinearEos;
 use sph_core::kernel::{Kernel, QuinticSpline};
 use sph_core::shifting::ParticleShifting;
 use sph_core::terms::{
-    Continuity, MolteniColagrossiDiffusion, MorrisViscosity, PairTerm, Pressure, RiemannContinuity, RiemannPressure,
-    SigmaForm, SigmaOne,
+    Continuity, MolteniColagrossiDiffusion, MorrisViscosity, PairTerm, Pressure, RiemannContinuity,
+    RiemannContinuityReconstructed, RiemannPressure, SigmaForm, SigmaOne,
 };
 use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, lattice};
 use std::f64::consts::PI;
@@ -15,7 +15,7 @@ use std::time::Instant;
 
 pub const STUDY: Study = Study {
     id: "core/taylor-green",
-    description: "2D Taylor–Green vortex, Re = 100, periodic unit box, weakly compressible (c0 = 10U) with Morris viscosity, δ-SPH density diffusion and particle shifting: error of the decay rate of the Taylor–Green mode against −8π²/Re at nx = 25, 50, 100: ≤ 1% at every resolution (the issue's target is ≤ 1% at nx = 50).",
+    description: "2D Taylor–Green vortex, Re = 100, periodic unit box, weakly compressible (c0 = 10U) with Morris viscosity, δ-SPH density diffusion and particle shifting: error of the decay rate of the Taylor–Green mode against −8π²/Re at nx = 25, 50 (and 100, 200 with --full): ≤ 1% at every resolution (the issue's target is ≤ 1% at nx = 50).",
     full_only: false,
     run,
 };
@@ -63,17 +63,40 @@ pub fn run_tgv_perturbed<K: Kernel>(nx: usize, c0: f64, jitter: f64, seed: u64) 
     run_tgv_general::<K, SigmaOne>(nx, c0, SigmaOne, Integrator::Leapfrog, jitter, seed)
 }
 
+/// Which states the Riemann-solver SPH of [`run_tgv_riemann`] takes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Reconstruction {
+    /// i's and j's own (first order).
+    None,
+    /// Reconstructed (MUSCL) in the momentum equation's star pressure.
+    Pressure,
+    /// Reconstructed in the momentum equation and in the continuity's pressure diffusion.
+    Both,
+}
+
 /// [`run_tgv`] with Riemann-solver SPH (docs `shocks.md` §3): `RiemannContinuity` and
 /// `RiemannPressure::low_dissipation(eta_limiter)` in place of the σ = 1 continuity and
-/// pressure and the δ-SPH diffusion (Morris viscosity and shifting as in the study).
-pub fn run_tgv_riemann<K: Kernel>(nx: usize, c0: f64, eta_limiter: f64) -> Result<TgvRun, String> {
+/// pressure and the δ-SPH diffusion (Morris viscosity and shifting as in the study), with
+/// the left and right states `states`.
+pub fn run_tgv_riemann<K: Kernel>(
+    nx: usize,
+    c0: f64,
+    eta_limiter: f64,
+    states: Reconstruction,
+) -> Result<TgvRun, String> {
     let (particles, config, eos) = setup(nx, c0, Integrator::Leapfrog, 0.0, 0)?;
-    let terms = (
-        RiemannContinuity,
-        RiemannPressure::<false>::low_dissipation(eta_limiter).map_err(|e| e.to_string())?,
-        MorrisViscosity::new(U / RE).map_err(|e| e.to_string())?,
-    );
-    finish::<K, _>(particles, config, eos, terms)
+    let visc = MorrisViscosity::new(U / RE).map_err(|e| e.to_string())?;
+    let pressure = RiemannPressure::<false>::low_dissipation(eta_limiter).map_err(|e| e.to_string())?;
+    match states {
+        Reconstruction::None => finish::<K, _>(particles, config, eos, (RiemannContinuity, pressure, visc)),
+        Reconstruction::Pressure => {
+            finish::<K, _>(particles, config, eos, (RiemannContinuity, pressure.reconstructed(), visc))
+        }
+        Reconstruction::Both => {
+            let terms = (RiemannContinuityReconstructed, pressure.reconstructed(), visc);
+            finish::<K, _>(particles, config, eos, terms)
+        }
+    }
 }
 
 /// Taylor–Green with every choice explicit.
@@ -179,7 +202,9 @@ fn simulate<K: Kernel, T: PairTerm<DVec2>>(
 }
 
 fn run(ctx: &Ctx) -> Result<Outcome, String> {
-    let ns: Vec<usize> = if ctx.full { vec![25, 50, 100, 200] } else { vec![25, 50, 100] };
+    // nx = 100 (28 s, a third of the quick studies' CI time spent on one reported point) only
+    // with --full; the asserted bound is at nx = 50.
+    let ns: Vec<usize> = if ctx.full { vec![25, 50, 100, 200] } else { vec![25, 50] };
     let mut errs = Vec::new();
     let mut notes = Vec::new();
     for &n in &ns {
@@ -193,18 +218,36 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
         errs.push(r.signed_error.abs());
     }
     // Riemann-solver SPH with the low-dissipation limiter (η = 3) in place of the σ = 1
-    // continuity and pressure and δ-SPH; nx = 100 only with --full (22 s).
+    // continuity and pressure and δ-SPH: the states reconstructed in the momentum equation,
+    // and in the continuity too; the first-order scheme and nx = 100 only with --full.
     let ns_riemann: Vec<usize> = ns.iter().copied().filter(|&n| ctx.full || n <= 50).collect();
-    let mut errs_riemann = Vec::new();
-    for &n in &ns_riemann {
-        let r = run_tgv_riemann::<QuinticSpline>(n, C0, 3.0)?;
-        notes.push(format!(
-            "Riemann-solver SPH (η = 3), nx = {n}: decay-rate error {:+.3}%, {} steps, {:.2} s",
-            100.0 * r.signed_error,
-            r.steps,
-            r.wall_s
+    let mut riemann_series = Vec::new();
+    let schemes: &[(Reconstruction, &str)] = if ctx.full {
+        &[
+            (Reconstruction::Pressure, "P* reconstructed"),
+            (Reconstruction::Both, "P* and continuity reconstructed"),
+            (Reconstruction::None, "first order"),
+        ]
+    } else {
+        &[(Reconstruction::Pressure, "P* reconstructed"), (Reconstruction::Both, "P* and continuity reconstructed")]
+    };
+    for &(states, name) in schemes {
+        let mut errs_riemann = Vec::new();
+        for &n in &ns_riemann {
+            let r = run_tgv_riemann::<QuinticSpline>(n, C0, 3.0, states)?;
+            notes.push(format!(
+                "Riemann-solver SPH (η = 3, {name}), nx = {n}: decay-rate error {:+.3}%, {} steps, {:.2} s",
+                100.0 * r.signed_error,
+                r.steps,
+                r.wall_s
+            ));
+            errs_riemann.push(r.signed_error.abs());
+        }
+        riemann_series.push(Series::informational(
+            format!("Riemann-solver SPH, η = 3, {name} (docs shocks.md §3)"),
+            ns_riemann.iter().map(|&n| n as f64).collect(),
+            errs_riemann,
         ));
-        errs_riemann.push(r.signed_error.abs());
     }
     let mut checks = vec![];
     let at50 = ns.iter().position(|&n| n == 50).map(|k| errs[k]).unwrap_or(f64::NAN);
@@ -229,18 +272,14 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     );
     let res: Vec<f64> = ns.iter().map(|&n| n as f64).collect();
     Ok(Outcome {
-        series: vec![
-            Series::informational(
-                "quintic spline, h = 1.2 dx, c0 = 10U, δ = 0.1, shifting A = 4 (Sun et al. 2017)",
-                res,
-                errs,
-            ),
-            Series::informational(
-                "Riemann-solver SPH, η = 3 (docs shocks.md §3)",
-                ns_riemann.iter().map(|&n| n as f64).collect(),
-                errs_riemann,
-            ),
-        ],
+        series: vec![Series::informational(
+            "quintic spline, h = 1.2 dx, c0 = 10U, δ = 0.1, shifting A = 4 (Sun et al. 2017)",
+            res,
+            errs,
+        )]
+        .into_iter()
+        .chain(riemann_series)
+        .collect(),
         checks,
         notes,
         resolution_label: "nx".into(),

@@ -36,7 +36,7 @@ pub use pairs::{
 };
 pub use price2008_conductivity::ArtificialConductivity;
 pub use stress_divergence::{StressDivergence, StressDivergenceWithWork};
-pub use zhang2017_riemann::{RiemannContinuity, RiemannPressure};
+pub use zhang2017_riemann::{RiemannContinuity, RiemannContinuityReconstructed, RiemannPressure};
 
 use crate::lanes::Real;
 use crate::vector::Vector;

@@ -123,29 +123,53 @@ fn states<V: Vector, S: Real, const RECONSTRUCT: bool>(p: &Pairs<'_, V, S>, st: 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RiemannContinuity;
 
-impl<V: Vector> PairTerm<V> for RiemannContinuity {
-    const INTEGRATES_DENSITY: bool = true;
-    const TWO_SIDED: bool = true;
-    #[inline(always)]
-    fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
-        let st = Star::of(p);
-        let w = S::splat(p.f.rho[p.i]) * p.m_j * p.inv_rho_j;
-        let q = st.pressure_flux(S::splat(p.f.p[p.i]) - p.p_j);
-        acc.drho = acc.drho + w * (st.vg + q);
-    }
-    /// `v_ji·∇_j W_ji = v_ij·∇_i W_ij` and `x_ji·∇_j W_ji = x_ij·∇_i W_ij`: j gets
-    /// `ρ_j m_i/ρ_i` times the same bracket with the pressure difference reversed.
-    #[inline(always)]
-    fn pair_both<S: Real>(&self, p: &Pairs<'_, V, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
-        let f = p.f;
-        let st = Star::of(p);
-        let q = st.pressure_flux(S::splat(f.p[p.i]) - p.p_j);
-        let wi = S::splat(f.rho[p.i]) * p.m_j * p.inv_rho_j;
-        let wj = p.rho_j * S::splat(f.m[p.i] * f.inv_rho[p.i]);
-        acc_i.drho = acc_i.drho + wi * (st.vg + q);
-        acc_j.drho = acc_j.drho + wj * (st.vg - q);
-    }
+/// [`RiemannContinuity`] with the pressure difference of its diffusion taken between the
+/// reconstructed left and right states, `P_L − P_R` (MUSCL, as in
+/// [`RiemannPressure::reconstructed`]): the diffusion then vanishes at second order where the
+/// pressure is smooth and stays where it jumps. The solver computes the gradients in its
+/// pre-pass ([`PairTerm::NEEDS_RECONSTRUCTION`]).
+///
+/// Derivation: [docs: shocks.md §3](sph-docs:shocks.html#3-riemann-solver-sph).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RiemannContinuityReconstructed;
+
+/// `v_ij·∇_i W_ij` and the pressure diffusion `(P_L − P_R)/Z · x_ij·∇W/r` of a pair: the
+/// continuity of either form, one body.
+#[inline(always)]
+fn continuity_parts<V: Vector, S: Real, const RECONSTRUCT: bool>(p: &Pairs<'_, V, S>) -> (S, S) {
+    let st = Star::of(p);
+    let p_diff = if RECONSTRUCT { states::<V, S, true>(p, &st).2 } else { S::splat(p.f.p[p.i]) - p.p_j };
+    (st.vg, st.pressure_flux(p_diff))
 }
+
+macro_rules! riemann_continuity {
+    ($t:ty, $reconstruct:expr) => {
+        impl<V: Vector> PairTerm<V> for $t {
+            const INTEGRATES_DENSITY: bool = true;
+            const NEEDS_RECONSTRUCTION: bool = $reconstruct;
+            const TWO_SIDED: bool = true;
+            #[inline(always)]
+            fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
+                let (vg, q) = continuity_parts::<V, S, { $reconstruct }>(p);
+                let w = S::splat(p.f.rho[p.i]) * p.m_j * p.inv_rho_j;
+                acc.drho = acc.drho + w * (vg + q);
+            }
+            /// `v_ji·∇_j W_ji = v_ij·∇_i W_ij` and `x_ji·∇_j W_ji = x_ij·∇_i W_ij`: j gets
+            /// `ρ_j m_i/ρ_i` times the same bracket with the pressure difference reversed.
+            #[inline(always)]
+            fn pair_both<S: Real>(&self, p: &Pairs<'_, V, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
+                let f = p.f;
+                let (vg, q) = continuity_parts::<V, S, { $reconstruct }>(p);
+                let wi = S::splat(f.rho[p.i]) * p.m_j * p.inv_rho_j;
+                let wj = p.rho_j * S::splat(f.m[p.i] * f.inv_rho[p.i]);
+                acc_i.drho = acc_i.drho + wi * (vg + q);
+                acc_j.drho = acc_j.drho + wj * (vg - q);
+            }
+        }
+    };
+}
+riemann_continuity!(RiemannContinuity, false);
+riemann_continuity!(RiemannContinuityReconstructed, true);
 
 /// $$\frac{d\mathbf v_i}{dt} = -\sum_j m_j \frac{2P_{ij}^{\ast}}{\rho_i\rho_j} \nabla_i W_{ij}$$
 ///
