@@ -158,6 +158,22 @@ pub fn run_sod_terms<K: Kernel, T: PairTerm<f64> + 'static>(
     Ok(SodRun { l1, wall_s, steps: solver.step_count(), particles: p.n_fluid(), rho_range })
 }
 
+/// The L1 errors of a reported series, one run per resolution, each noted under `label`.
+fn reported(
+    ns: &[usize],
+    notes: &mut Vec<String>,
+    label: &str,
+    run: impl Fn(usize) -> Result<SodRun, String>,
+) -> Result<Vec<f64>, String> {
+    ns.iter()
+        .map(|&n| {
+            let r = run(n)?;
+            notes.push(format!("{label}, N = {n}: L1 = {:.4e}, {} steps, {:.3} s", r.l1, r.steps, r.wall_s));
+            Ok(r.l1)
+        })
+        .collect()
+}
+
 fn run(ctx: &Ctx) -> Result<Outcome, String> {
     let ns: Vec<usize> = if ctx.full { vec![200, 400, 800, 1600, 3200, 6400] } else { vec![200, 400, 800, 1600] };
     let mut errs = Vec::new();
@@ -177,37 +193,19 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     }
     // The same with Price's artificial conductivity (α_u = 1): it smooths u across the contact,
     // where the pressure blip of the plain scheme sits.
-    let mut errs_ac = Vec::new();
-    for &n in &ns {
-        let r = run_sod_conductive::<CubicSpline>(n, 2.0, Integrator::Leapfrog, 1.0)?;
-        notes.push(format!(
-            "with artificial conductivity α_u = 1, N = {n}: L1 = {:.4e}, {} steps, {:.3} s",
-            r.l1, r.steps, r.wall_s
-        ));
-        errs_ac.push(r.l1);
-    }
+    let errs_ac = reported(&ns, &mut notes, "with artificial conductivity α_u = 1", |n| {
+        run_sod_conductive::<CubicSpline>(n, 2.0, Integrator::Leapfrog, 1.0)
+    })?;
     // Riemann-solver SPH (Inutsuka's first-order scheme, β = 1): the star pressure in place
     // of P_i + P_j and the viscosity, its work in the energy equation.
-    let mut errs_riemann = Vec::new();
-    for &n in &ns {
-        let r = run_sod_riemann::<CubicSpline>(n, 2.0, Integrator::Leapfrog)?;
-        notes.push(format!(
-            "Riemann-solver SPH (full acoustic dissipation), N = {n}: L1 = {:.4e}, {} steps, {:.3} s",
-            r.l1, r.steps, r.wall_s
-        ));
-        errs_riemann.push(r.l1);
-    }
+    let errs_riemann = reported(&ns, &mut notes, "Riemann-solver SPH (full acoustic dissipation)", |n| {
+        run_sod_riemann::<CubicSpline>(n, 2.0, Integrator::Leapfrog)
+    })?;
     // The same with the left and right states reconstructed (MUSCL, minmod-limited).
-    let mut errs_muscl = Vec::new();
-    for &n in &ns {
+    let errs_muscl = reported(&ns, &mut notes, "Riemann-solver SPH, MUSCL reconstruction", |n| {
         let terms = (RiemannPressure::<true>::full().reconstructed(),);
-        let r = run_sod_terms::<CubicSpline, _>(n, 2.0, Integrator::Leapfrog, 0.5, terms)?;
-        notes.push(format!(
-            "Riemann-solver SPH, MUSCL reconstruction, N = {n}: L1 = {:.4e}, {} steps, {:.3} s",
-            r.l1, r.steps, r.wall_s
-        ));
-        errs_muscl.push(r.l1);
-    }
+        run_sod_terms::<CubicSpline, _>(n, 2.0, Integrator::Leapfrog, 0.5, terms)
+    })?;
     let res: Vec<f64> = ns.iter().map(|&n| n as f64).collect();
     let finest_1600 = ns.iter().position(|&n| n == 1600).map(|k| errs[k]).unwrap_or(f64::NAN);
     Ok(Outcome {

@@ -83,17 +83,16 @@ fn minmod<S: Real>(a: S, b: S) -> S {
 /// `P_L + P_R` stay symmetric and `P_L − P_R` antisymmetric: the conservation holds.
 #[inline(always)]
 fn states<V: Vector, S: Real, const RECONSTRUCT: bool>(p: &Pairs<'_, V, S>, st: &Star<S>) -> (S, S, S) {
-    let f = p.f;
-    let (p_i, p_j) = (S::splat(f.p[p.i]), p.p_j);
+    let (p_sum, p_diff) = pressure_states::<V, S, RECONSTRUCT>(p);
     // U_j − U_i = v_ij·x_ij/r (zero on the padding lanes).
     let w = Pairs::<V, S>::dot(&p.v_ij, &p.x_ij) * st.inv_r;
     let zero = S::splat(0.0);
     if !RECONSTRUCT {
-        return (zero - w, p_i + p_j, p_i - p_j);
+        return (zero - w, p_sum, p_diff);
     }
-    let j = p.j.as_ref();
-    let (gv_i, gp_i) = (f.grad_v[p.i], f.grad_p[p.i]);
-    let (mut su_i, mut su_j, mut sp_i, mut sp_j) = (zero, zero, zero, zero);
+    let (f, j) = (p.f, p.j.as_ref());
+    let gv_i = f.grad_v[p.i];
+    let (mut su_i, mut su_j) = (zero, zero);
     for a in 0..V::DIM {
         for b in 0..V::DIM {
             // d_a d_b = x_a x_b: d·G·d with d = −x_ij.
@@ -101,14 +100,29 @@ fn states<V: Vector, S: Real, const RECONSTRUCT: bool>(p: &Pairs<'_, V, S>, st: 
             su_i = su_i + S::splat(gv_i.get(a, b)) * dd;
             su_j = su_j + S::from_fn(|l| f.grad_v[j[l]].get(a, b)) * dd;
         }
+    }
+    let (mu_i, mu_j) = (minmod(su_i * st.inv_r, w), minmod(su_j * st.inv_r, w));
+    (zero - w + S::splat(0.5) * (mu_i + mu_j), p_sum, p_diff)
+}
+
+/// `(P_L + P_R, P_L − P_R)` of [`states`], alone (what the continuity reads).
+#[inline(always)]
+fn pressure_states<V: Vector, S: Real, const RECONSTRUCT: bool>(p: &Pairs<'_, V, S>) -> (S, S) {
+    let f = p.f;
+    let (p_i, p_j) = (S::splat(f.p[p.i]), p.p_j);
+    if !RECONSTRUCT {
+        return (p_i + p_j, p_i - p_j);
+    }
+    let (j, gp_i, zero) = (p.j.as_ref(), f.grad_p[p.i], S::splat(0.0));
+    let (mut sp_i, mut sp_j) = (zero, zero);
+    for a in 0..V::DIM {
         sp_i = sp_i - S::splat(gp_i.get(a)) * p.x_ij[a];
         sp_j = sp_j - S::from_fn(|l| f.grad_p[j[l]].get(a)) * p.x_ij[a];
     }
     let dp = p_j - p_i;
-    let (mu_i, mu_j) = (minmod(su_i * st.inv_r, w), minmod(su_j * st.inv_r, w));
     let (mp_i, mp_j) = (minmod(sp_i, dp), minmod(sp_j, dp));
     let half = S::splat(0.5);
-    (zero - w + half * (mu_i + mu_j), p_i + p_j + half * (mp_i - mp_j), p_i - p_j + half * (mp_i + mp_j))
+    (p_i + p_j + half * (mp_i - mp_j), p_i - p_j + half * (mp_i + mp_j))
 }
 
 /// $$\frac{d\rho_i}{dt} = 2\rho_i \sum_j \frac{m_j}{\rho_j} (\mathbf v_i - \mathbf v_{ij}^{\ast})
@@ -138,7 +152,7 @@ pub struct RiemannContinuityReconstructed;
 #[inline(always)]
 fn continuity_parts<V: Vector, S: Real, const RECONSTRUCT: bool>(p: &Pairs<'_, V, S>) -> (S, S) {
     let st = Star::of(p);
-    let p_diff = if RECONSTRUCT { states::<V, S, true>(p, &st).2 } else { S::splat(p.f.p[p.i]) - p.p_j };
+    let p_diff = pressure_states::<V, S, RECONSTRUCT>(p).1;
     (st.vg, st.pressure_flux(p_diff))
 }
 
