@@ -223,6 +223,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
             let cp: RunCheckpoint<V> = checkpoint::read(&out.join("checkpoint.bin")).map_err(RunError::Io)?;
             self.solver.restore(&cp.solver).map_err(|e| RunError::Io(e.to_string()))?;
             self.frames = cp.frames;
+            self.check_interval(&out)?;
             for k in 0..self.frames {
                 self.pvd.extend(self.entries(k, k as f64 * self.interval()));
             }
@@ -335,6 +336,27 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
         )
         .map_err(io(&out))?;
         Ok(Outcome::Finished { steps: self.solver.step_count(), frames: self.frames, seconds })
+    }
+
+    /// On resume: the checkpoint's time must follow the last snapshot at the interval of
+    /// the folder's `scene.toml` (snapshot `k` at `k × interval`). An edited interval would
+    /// otherwise rename the written snapshots' times and, made smaller, write a snapshot for
+    /// every missed output time at the checkpoint's time (tens of thousands of files); the
+    /// end time may change, the output times may not (regression test
+    /// `resume_refuses_a_changed_output_interval`).
+    fn check_interval(&self, out: &Path) -> Result<(), RunError> {
+        let (t, interval, k) = (self.solver.time(), self.interval(), self.frames as f64);
+        let tol = 1e-9 * t.abs().max(interval);
+        let last = (k - 1.0).max(0.0) * interval;
+        if t + tol >= last && t < k * interval + tol {
+            return Ok(());
+        }
+        Err(RunError::Io(format!(
+            "cannot resume: `output.interval` = {interval} in {}, but the checkpoint at t = {t} follows snapshot {} of the run, which was written at a different interval (about {:.6}); restore `output.interval` (the end time may change, the output times may not)",
+            out.join("scene.toml").display(),
+            self.frames.saturating_sub(1),
+            t / (k - 1.0).max(1.0),
+        )))
     }
 
     /// The collection's entries of snapshot `k` at time `t`.

@@ -108,6 +108,25 @@ fn a_resumed_run_is_bitwise_the_uninterrupted_one() {
     assert_eq!(read(&whole, "dam-break-2d.pvd"), read(&cut, "dam-break-2d.pvd"));
 }
 
+/// A resume after the folder's `output.interval` was made 100 times smaller wrote a
+/// snapshot for every output time it had "missed", all at the checkpoint's time; now it is
+/// refused with the field named, and a longer end time alone still resumes.
+#[test]
+fn resume_refuses_a_changed_output_interval() {
+    let scene = coarse_dam_break(0.15);
+    let cut = out_dir("resume-interval");
+    let Outcome::Interrupted { .. } = run(&scene, Mode::Run, &cut, Some(70)) else { panic!("not interrupted") };
+    let text = std::fs::read_to_string(cut.join("scene.toml")).unwrap();
+    let edited = load_str(&text, "scene.toml", &cut, &["output.interval=0.0005".into()]).unwrap();
+    let options = RunOptions { out: cut.clone(), progress: false, interrupt: Default::default(), stop_after: None };
+    let said = run_scene(&edited, Mode::Resume, options).unwrap().unwrap_err().to_string();
+    assert!(said.contains("`output.interval` = 0.0005") && said.contains("restore"), "{said}");
+    let files = std::fs::read_dir(&cut).unwrap().count();
+    assert!(files < 20, "the refused resume wrote files: {files}");
+    let longer = load_str(&text, "scene.toml", &cut, &["scene.end_time=0.2".into()]).unwrap();
+    assert!(matches!(run(&longer, Mode::Resume, &cut, None), Outcome::Finished { .. }));
+}
+
 #[test]
 fn every_example_scene_runs_a_few_steps() {
     for (name, text) in examples::ALL {

@@ -146,6 +146,10 @@ impl<V: Vector> Walls<V> {
                 let b = c.body as usize;
                 let st = self.states[b];
                 let image = self.mirror(self.bodies[b].slip, &st, &c.proj, xi, vi, vi, (xi, vi));
+                if self.past_a_convex_corner(c, &st, image.x) {
+                    stats.corner_cut += 1;
+                    continue;
+                }
                 ghosts.push(self.ghost(i, &base, &image));
             }
             // Corner images: compose the mirrors of two (and in 3D three) non-parallel walls.
@@ -175,6 +179,40 @@ impl<V: Vector> Walls<V> {
             }
             k = end;
         }
+    }
+
+    /// Whether the image `x` of contact `c` lies past a convex corner of its body: nearer
+    /// another wall `o` of the body than the wall it was mirrored through, behind both, and
+    /// with the fluid's side of `o` open there. Past the corner of a block (its top and its
+    /// front face), the image of a particle above the top lands just inside the front face,
+    /// a fraction of a spacing from the fluid on the front face, which sees it through the
+    /// wrong wall (docs `walls.md` §7: the dam break onto a block threw particles off the
+    /// block's front face at 20–100 times the flow's speed; regression test
+    /// `a_ghost_does_not_leak_past_a_convex_corner`). Such an image is dropped: the particle
+    /// near the corner has fewer ghosts, as the fluid in the corner's own quadrant has none.
+    /// Kept are the images of a tank's (concave) corners, which lie behind one wall and in
+    /// front of the others, and those near a face no fluid reaches (the block's underside on
+    /// the floor: the floor covers the side of it the fluid would be on).
+    fn past_a_convex_corner(&self, c: &Contact<V>, st: &MotionState<V>, x: V) -> bool {
+        let (b, w) = (c.body as usize, c.wall as usize);
+        let depth = c.proj.distance;
+        (0..self.bodies[b].walls.len()).filter(|&o| o != w).any(|o| match self.project(b, o, st, x, true) {
+            Some(p) if p.distance < 0.0 && -p.distance < depth => {
+                let front = p.point + p.normal * (-p.distance);
+                !self.covered(front, (b, o), depth)
+            }
+            _ => false,
+        })
+    }
+
+    /// Whether `x` lies behind some wall other than `except`, by at most `within` (a wall's
+    /// signed distance is that of its whole slab, so only near walls count).
+    fn covered(&self, x: V, except: (usize, usize), within: f64) -> bool {
+        self.bodies.iter().enumerate().any(|(b, body)| {
+            (0..body.walls.len()).filter(|&w| (b, w) != except).any(|w| {
+                self.project(b, w, &self.states[b], x, true).is_some_and(|p| p.distance < 0.0 && -p.distance <= within)
+            })
+        })
     }
 
     /// The ghost of particle `i` (state `base`) at `image`: its density extrapolated along

@@ -200,6 +200,8 @@ pub struct GhostStats {
     pub ghosts: usize,
     /// Of which corner (composed) images.
     pub corner_images: usize,
+    /// Images dropped past a convex corner (nearer another wall of the body than their own).
+    pub corner_cut: usize,
     /// Fluid particles found on the wrong side of a wall (penetrations), among those within
     /// a kernel support of the wall's bounding box (deeper ones are not looked for).
     pub penetrations: usize,
@@ -413,6 +415,7 @@ impl<V: Vector> Walls<V> {
         for chunk in chunks {
             self.stats.penetrations += chunk.stats.penetrations;
             self.stats.corner_images += chunk.stats.corner_images;
+            self.stats.corner_cut += chunk.stats.corner_cut;
             for g in &chunk.ghosts {
                 let id = particles.id[g.source as usize];
                 if self.no_slip {

@@ -115,3 +115,47 @@ fn free_slip_drum_with_fluid_turning_at_its_own_rate() {
     let exact = (omega * omega * (r_g * r_g - r_i * r_i) / (2.0 * c0 * c0)).exp();
     assert!((p.rho[1] - exact).abs() < 1e-12, "{} vs {exact}", p.rho[1]);
 }
+
+/// A block on the floor of a tank (the dam break onto an obstacle): the image of a particle
+/// above the block's top, just past its front edge, would land a hair inside the front face,
+/// half a spacing from the fluid climbing that face, and threw it off at 20–100 times the
+/// flow's speed. Such an image is dropped; the images of the front face near the floor (a
+/// concave corner of the fluid, the block's underside covered by the floor) and above the
+/// middle of the top stay.
+#[test]
+fn a_ghost_does_not_leak_past_a_convex_corner() {
+    use crate::geometry::Segment;
+    let (x, y) = (DVec2::X, DVec2::Y);
+    let seg = |n: &str, a: (f64, f64), b: (f64, f64), normal: DVec2| {
+        Segment::new(n, DVec2::new(a.0, a.1), DVec2::new(b.0, b.1), normal).unwrap()
+    };
+    let mut walls = Walls::new(2.0, DVec2::new(0.0, -1.0), GhostDensity::Mirror)
+        .unwrap()
+        .with_body(
+            WallBody::new("tank", Motion::fixed(), Slip::FreeSlip)
+                .with_wall(seg("floor", (0.0, 0.0), (4.0, 0.0), y))
+                .with_wall(seg("left", (0.0, 0.0), (0.0, 3.0), x)),
+        )
+        .with_body(
+            WallBody::new("block", Motion::fixed(), Slip::FreeSlip)
+                .with_wall(seg("bottom", (2.5, 0.0), (2.7, 0.0), -y))
+                .with_wall(seg("right", (2.7, 0.0), (2.7, 0.4), x))
+                .with_wall(seg("top", (2.5, 0.4), (2.7, 0.4), y))
+                .with_wall(seg("left", (2.5, 0.0), (2.5, 0.4), -x)),
+        );
+    let h = 0.0325;
+    let at = |px: f64, py: f64| ParticleInit { x: DVec2::new(px, py), v: DVec2::ZERO, m: 1.0, rho: 1.0, h, u: 0.0 };
+    // Just past the front edge, above the top; above the middle of the top; on the front face
+    // near the floor.
+    let init = [at(2.50018, 0.464), at(2.6, 0.43), at(2.49, 0.005)];
+    let mut p = Particles::from_init(&init).unwrap();
+    walls.generate(0.0, &mut p).unwrap();
+    let ghosts: Vec<(usize, DVec2)> =
+        (p.n_fluid()..p.len()).map(|k| ((p.id[k] & !(1u64 << 63)) as usize, p.x[k])).collect();
+    let of = |i: usize| ghosts.iter().filter(|g| g.0 == i).map(|g| g.1).collect::<Vec<_>>();
+    assert!(of(0).is_empty(), "the image past the corner was kept: {:?}", of(0));
+    assert!(of(1).len() == 1 && (of(1)[0] - DVec2::new(2.6, 0.37)).length() < 1e-12, "{:?}", of(1));
+    // The front face's image, the floor's, and their corner image.
+    assert_eq!(of(2).len(), 3, "{:?}", of(2));
+    assert!(walls.stats().corner_cut >= 1);
+}
