@@ -465,3 +465,21 @@ fn figures_and_pages_refer_to_each_other() {
         }
     }
 }
+
+/// The gallery page shows a picture of every scene `sph examples` ships (`cargo xtask figures
+/// --only gallery` draws them), and names its file, so a new example scene cannot be shipped
+/// without one.
+#[test]
+fn the_gallery_shows_every_shipped_scene() {
+    let root = workspace_root();
+    let page = std::fs::read_to_string(root.join("docs/src/gallery.md")).unwrap();
+    let shown = figure_refs(&page);
+    let scenes = files_with_ext(&root.join("crates/sph/scenes"), ".toml");
+    assert!(scenes.len() >= 6, "{scenes:?}");
+    for s in scenes {
+        let name = s.file_stem().unwrap().to_string_lossy().into_owned();
+        let picture = format!("figures/gallery/{name}.png");
+        assert!(shown.contains(&picture), "docs/src/gallery.md does not show {picture}");
+        assert!(page.contains(&format!("`{name}.toml`")), "docs/src/gallery.md does not name {name}.toml");
+    }
+}

@@ -4,7 +4,8 @@
 //! into `docs/src/figures/SECTION/`, with a footer naming the command, the commit and the
 //! date (the caption on the page says where to read it). `verify`: one convergence plot per
 //! study (the quick set); `bench`: the run-time-against-error fronts and the throughput
-//! scaling of `cargo xtask bench --quick`; `stress`: the plots of `cargo xtask stress --quick`. The tidy test `figures_and_pages_refer_to_each_other`
+//! scaling of `cargo xtask bench --quick`; `stress`: the plots of `cargo xtask stress --quick`;
+//! `gallery`: the pictures and animations of the shipped scenes (see `gallery`). The tidy test `figures_and_pages_refer_to_each_other`
 //! fails when a page refers to a figure that does not exist or a figure no page uses.
 
 use crate::verify::workspace_root;
@@ -12,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The sections, in order: name, what it runs.
-const SECTIONS: [&str; 3] = ["verify", "bench", "stress"];
+const SECTIONS: [&str; 4] = ["verify", "bench", "stress", "gallery"];
 
 /// Runs the sections whose name contains `only` (all by default). Ok(false) when a run it
 /// drew from failed its own checks (the figures are written all the same).
@@ -27,6 +28,7 @@ pub fn run(only: Option<&str>) -> Result<bool, String> {
         ok &= match *section {
             "verify" => crate::verify::run(None, false, false, Some(scratch.clone()))?,
             "stress" => crate::stress::run(true, None, Some(scratch.clone()))?,
+            "gallery" => crate::gallery::run(&scratch, &stamp).map(|()| true)?,
             // The fronts, then the throughput (its scaling plot; the second run draws no front).
             _ => {
                 crate::bench::run(true, Some("pareto"), Some(scratch.clone()), None)?
@@ -35,24 +37,29 @@ pub fn run(only: Option<&str>) -> Result<bool, String> {
         };
         let dest = root.join("docs/src/figures").join(section);
         let n = publish(&scratch, &dest, &stamp)?;
-        eprintln!("figures: {n} SVG files into {}", dest.display());
+        eprintln!("figures: {n} files into {}", dest.display());
     }
     Ok(ok)
 }
 
-/// Copies every `*.svg` of `from` into `to` (replacing what was there) with the footer.
+/// Copies every `*.svg` of `from` into `to` (replacing what was there) with the footer, and
+/// every `*.png` and `*.gif` as it is (the gallery draws the stamp into its pictures).
 fn publish(from: &Path, to: &Path, stamp: &str) -> Result<usize, String> {
     let _ = std::fs::remove_dir_all(to);
     std::fs::create_dir_all(to).map_err(|e| format!("{}: {e}", to.display()))?;
     let mut names: Vec<PathBuf> = std::fs::read_dir(from)
         .map_err(|e| format!("{}: {e}", from.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "svg"))
+        .filter(|p| p.extension().is_some_and(|x| x == "svg" || x == "png" || x == "gif"))
         .collect();
     names.sort();
     for p in &names {
-        let svg = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
         let out = to.join(p.file_name().ok_or("no file name")?);
+        if p.extension().is_some_and(|x| x != "svg") {
+            std::fs::copy(p, &out).map_err(|e| format!("{}: {e}", p.display()))?;
+            continue;
+        }
+        let svg = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
         std::fs::write(&out, with_footer(&svg, stamp)).map_err(|e| format!("{}: {e}", out.display()))?;
     }
     Ok(names.len())

@@ -15,8 +15,10 @@
 mod bench;
 mod doc_links;
 mod docs;
+mod docs_render;
 mod exact;
 mod figures;
+mod gallery;
 mod proptest_runner;
 mod scenes;
 mod stress;
@@ -55,6 +57,10 @@ enum Cmd {
         /// Check without building.
         #[arg(long)]
         check: bool,
+        /// Build, then open pages in headless Chromium: no missing image, no KaTeX error;
+        /// screenshots in target/docs-render/.
+        #[arg(long, conflicts_with = "check")]
+        render: bool,
     },
     /// Run a built-in scene (`--list` lists them).
     Run {
@@ -115,7 +121,8 @@ enum Cmd {
         seed: Option<u64>,
     },
     /// Regenerate the book's figures from quick runs into docs/src/figures (sections
-    /// `verify`: a convergence plot per study; `bench`: Pareto fronts and scaling).
+    /// `verify`: a convergence plot per study; `bench`: Pareto fronts and scaling; `stress`;
+    /// `gallery`: pictures and animations of the shipped scenes).
     Figures {
         /// Only sections whose name contains this pattern.
         #[arg(long)]
@@ -158,7 +165,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.cmd {
         Cmd::Verify { only, full, list, out } => verify::run(only.as_deref(), full, list, out),
-        Cmd::Docs { check } => docs::run(check),
+        Cmd::Docs { check, render } => docs::run(check)
+            .and_then(|ok| if render && ok { docs_render::run(&verify::workspace_root()) } else { Ok(ok) }),
         Cmd::Run { scene, list, resolution, out, t_end } => scenes::run(scene.as_deref(), list, resolution, out, t_end),
         Cmd::Bench { quick, only, out, dualsphysics } => bench::run(quick, only.as_deref(), out, dualsphysics),
         Cmd::Profile { case, steps, threads } => bench::profile::run(&case, steps, threads),

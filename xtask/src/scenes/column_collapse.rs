@@ -60,12 +60,15 @@ fn run(opts: &SceneOptions) -> Result<(), String> {
     }
     // ANCHOR_END: rings
     // ANCHOR: terms
-    // The r–z terms: continuity, pressure, Monaghan viscosity α = 0.02 and δ-SPH (δ = 0.1).
+    // The r–z terms: continuity, pressure, Monaghan viscosity α = 0.02, δ-SPH (δ = 0.1) and
+    // the wall guard force (range Δ, strength c0²/100, the scene files' default): without it,
+    // rings at the thin front slipped through the floor (31 of 800 below it by t = 2).
     let terms = (
         RingContinuity,
         RingPressure::<false>,
         RingMonaghanViscosity::<false>::new(0.02, 0.0).map_err(ec)?,
         RingFourtakasDiffusion::new(0.1, eos.c0(), eos.rho0(), eos.gamma(), -g).map_err(ea)?,
+        sph_walls::WallRepulsion::new(dx, 0.01 * eos.c0() * eos.c0()).map_err(ew)?,
     );
     // ANCHOR_END: terms
     // ANCHOR: walls
