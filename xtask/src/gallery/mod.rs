@@ -241,7 +241,19 @@ fn grid(panels: &[Canvas], label: &str, range: (f64, f64), stamp: &str) -> Canva
     let cols = panels.len().min(2);
     let rows = panels.len().div_ceil(cols);
     let gap = 6;
-    let mut c = Canvas::new(cols * pw + (cols - 1) * gap, rows * ph + (rows - 1) * gap + 34);
+    let width = cols * pw + (cols - 1) * gap;
+    // The stamp on as many lines as the width needs, broken after a " · ".
+    let mut lines = vec![String::new()];
+    for (k, part) in stamp.split(" · ").enumerate() {
+        let last = lines.len() - 1;
+        let joined = if k == 0 { part.to_string() } else { format!("{} · {part}", lines[last]) };
+        if k > 0 && 8 * joined.chars().count() + 12 > width {
+            lines.push(part.to_string());
+        } else {
+            lines[last] = joined;
+        }
+    }
+    let mut c = Canvas::new(width, rows * ph + (rows - 1) * gap + 24 + 10 * lines.len());
     for (k, p) in panels.iter().enumerate() {
         let (x, y) = ((k % cols) * (pw + gap), (k / cols) * (ph + gap));
         c.blit(p, x, y);
@@ -250,7 +262,9 @@ fn grid(panels: &[Canvas], label: &str, range: (f64, f64), stamp: &str) -> Canva
     }
     let y = (rows * ph + (rows - 1) * gap) as i64 + 4;
     c.colour_bar((6, y), (120, 10), label, range);
-    c.text(6, y + 16, stamp, GREY, 1);
+    for (k, line) in lines.iter().enumerate() {
+        c.text(6, y + 16 + 10 * k as i64, line, GREY, 1);
+    }
     c
 }
 
@@ -371,6 +385,14 @@ mod tests {
         vtk::walls(&vtp, &[vec![o, x]], &[vec![o, x, y]]).unwrap();
         assert_eq!(read_walls(&vtp).unwrap(), [vec![o, x], vec![o, x, y, o]]);
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_narrow_picture_breaks_its_stamp_over_lines() {
+        let one = grid(&[Canvas::new(100, 50)], "v", (0.0, 1.0), "aaaa · bbbb · cccc");
+        assert_eq!(one.height, 50 + 24 + 20);
+        let wide = grid(&[Canvas::new(300, 50)], "v", (0.0, 1.0), "aaaa · bbbb · cccc");
+        assert_eq!(wide.height, 50 + 24 + 10);
     }
 
     #[test]
