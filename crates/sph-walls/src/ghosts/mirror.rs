@@ -197,7 +197,9 @@ impl<V: Vector> Walls<V> {
         let (b, w) = (c.body as usize, c.wall as usize);
         let depth = c.proj.distance;
         (0..self.bodies[b].walls.len()).filter(|&o| o != w).any(|o| match self.project(b, o, st, x, true) {
-            Some(p) if p.distance < 0.0 && -p.distance < depth => {
+            // Nearer by more than round-off: an image on the corner's bisector (the step's
+            // `convex_corner_mirrors_through_the_wall_under_the_foot_point`) stays.
+            Some(p) if p.distance < 0.0 && -p.distance < depth * (1.0 - 1e-9) => {
                 let front = p.point + p.normal * (-p.distance);
                 !self.covered(front, (b, o), depth)
             }
