@@ -195,8 +195,20 @@ impl<V: Vector> Walls<V> {
     /// the floor: the floor covers the side of it the fluid would be on).
     fn past_a_convex_corner(&self, c: &Contact<V>, st: &MotionState<V>, x: V) -> bool {
         let (b, w) = (c.body as usize, c.wall as usize);
+        if !self.convex[b] {
+            return false;
+        }
         let depth = c.proj.distance;
-        (0..self.bodies[b].walls.len()).filter(|&o| o != w).any(|o| match self.project(b, o, st, x, true) {
+        let body = &self.bodies[b];
+        // Only a wall whose box, grown by the image's depth, holds the image can be nearer
+        // than its own: a box test in the body's frame first (a tank's images pass it only
+        // at its corners), the projection after.
+        let local = body.motion.reference() + st.rotation.transpose().mul_vec(x - st.centre);
+        let near = |o: usize| {
+            let (lo, hi) = body.walls[o].bounds();
+            (0..V::DIM).all(|a| local.get(a) >= lo.get(a) - depth && local.get(a) <= hi.get(a) + depth)
+        };
+        (0..body.walls.len()).filter(|&o| o != w && near(o)).any(|o| match self.project(b, o, st, x, true) {
             // Nearer by more than round-off: an image on the corner's bisector (the step's
             // `convex_corner_mirrors_through_the_wall_under_the_foot_point`) stays.
             Some(p) if p.distance < 0.0 && -p.distance < depth * (1.0 - 1e-9) => {

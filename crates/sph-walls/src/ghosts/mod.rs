@@ -102,6 +102,24 @@ impl GhostDensity {
     }
 }
 
+/// Whether some wall of `body` lies behind another where their boxes touch (a block's front
+/// face behind its top): a convex corner. A tank's walls all lie in front of each other.
+fn has_convex_corner<V: Vector>(body: &WallBody<V>) -> bool {
+    let ws = &body.walls;
+    let boxes: Vec<(V, V)> = ws.iter().map(|w| w.bounds()).collect();
+    let size = boxes
+        .iter()
+        .fold(1.0f64, |m, (lo, hi)| (0..V::DIM).fold(m, |m, a| m.max(lo.get(a).abs()).max(hi.get(a).abs())));
+    let tol = 1e-9 * size;
+    (0..ws.len()).any(|w| {
+        (0..ws.len()).filter(|&o| o != w).any(|o| {
+            let ((lw, hw), (lo, ho)) = (boxes[w], boxes[o]);
+            let touch = (0..V::DIM).all(|a| lo.get(a) <= hw.get(a) + tol && lw.get(a) <= ho.get(a) + tol);
+            touch && ws[w].project_unbounded((lo + ho) * 0.5).distance < -tol
+        })
+    })
+}
+
 /// A rigid group of walls with one motion and one slip condition (a tank, a paddle).
 ///
 /// Derivation: [docs: walls.md §2](sph-docs:walls.html#2-rigid-wall-kinematics-motionrs).
@@ -231,6 +249,9 @@ pub struct Walls<V: Vector> {
     stats: GhostStats,
     /// Some body is no-slip: ghosts then carry a separate viscous velocity.
     no_slip: bool,
+    /// Per body: it has a convex corner, where images are tested against its other walls
+    /// (`past_a_convex_corner`); a tank has none and pays nothing for the test.
+    convex: Vec<bool>,
     /// Most walls for which the contact search scans the fluid instead of building a cell
     /// list ([`SCAN_MAX_WALLS`]; a field so that a test can run both searches).
     scan_max_walls: usize,
@@ -292,6 +313,7 @@ impl<V: Vector> Walls<V> {
             record_images: false,
             stats: GhostStats::default(),
             no_slip: false,
+            convex: Vec::new(),
             scan_max_walls: SCAN_MAX_WALLS,
         })
     }
@@ -303,6 +325,7 @@ impl<V: Vector> Walls<V> {
     /// Adds a body.
     pub fn with_body(mut self, body: WallBody<V>) -> Self {
         self.no_slip |= body.slip == Slip::NoSlip;
+        self.convex.push(has_convex_corner(&body));
         self.bodies.push(body);
         self
     }

@@ -158,4 +158,6 @@ fn a_ghost_does_not_leak_past_a_convex_corner() {
     // The front face's image, the floor's, and their corner image.
     assert_eq!(of(2).len(), 3, "{:?}", of(2));
     assert!(walls.stats().corner_cut >= 1);
+    // The block has convex corners, the tank none (its images skip the test).
+    assert_eq!(walls.convex, [false, true]);
 }
