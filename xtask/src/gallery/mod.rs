@@ -72,35 +72,28 @@ pub fn run(out: &Path, stamp: &str) -> Result<(), String> {
         let label = shot.field;
         let range = range(&picked, label);
         let three_d = frames[0].points.iter().any(|p| p[2] != 0.0);
-        let panels: Vec<Canvas> = if three_d {
+        let stills: Vec<Canvas> = if three_d {
             let camera = Camera { az: 0.35, el: 0.45 };
-            picked.iter().map(|f| panel3(f, camera, range)).collect()
+            panels(&picked, (PANEL, 3 * PANEL / 4), |c, f| {
+                let pts: Vec<([f64; 3], f64)> = f.points.iter().copied().zip(f.value.iter().copied()).collect();
+                view::draw3(c, camera, &pts, f.dx, &f.walls, range);
+                c.text(6, 6, &format!("t = {:.2}", f.time), BLACK, 1);
+            })
         } else {
             let (lo, hi) = view::bounds2(&picked);
             let map_size = panel_size(lo, hi);
             let map = Map2::fit(lo, hi, map_size, 16.0);
-            picked
-                .iter()
-                .map(|f| {
-                    let mut c = Canvas::new(map_size.0, map_size.1);
-                    view::draw2(&mut c, &map, f, range);
-                    c
-                })
-                .collect()
+            panels(&picked, map_size, |c, f| view::draw2(c, &map, f, range))
         };
-        write(&out.join(format!("{name}.png")), &grid(&panels, label, range, stamp).png()?)?;
+        write(&out.join(format!("{name}.png")), &grid(&stills, label, range, stamp).png()?)?;
         if let Some(every) = shot.animate {
             let all: Vec<&Frame> = frames.iter().step_by(every).collect();
             let (lo, hi) = view::bounds2(&all);
             let size = panel_size(lo, hi);
             let map = Map2::fit(lo, hi, size, 16.0);
-            let gif_frames: Vec<Canvas> = all
-                .iter()
-                .map(|f| {
-                    let mut c = Canvas::new(size.0, size.1);
-                    view::draw2(&mut c, &map, f, range);
-                    grid(&[c], label, range, stamp)
-                })
+            let gif_frames: Vec<Canvas> = panels(&all, size, |c, f| view::draw2(c, &map, f, range))
+                .into_iter()
+                .map(|c| grid(&[c], label, range, stamp))
                 .collect();
             write(&out.join(format!("{name}.gif")), &raster::gif(&gif_frames, 10 * every as u16)?)?;
         }
@@ -226,13 +219,16 @@ fn panel_size(lo: [f64; 2], hi: [f64; 2]) -> (usize, usize) {
     (PANEL, ((PANEL as f64 - 32.0) * aspect + 32.0).round().min(0.75 * PANEL as f64) as usize)
 }
 
-/// A 3D frame through `camera`.
-fn panel3(f: &Frame, camera: Camera, range: (f64, f64)) -> Canvas {
-    let mut c = Canvas::new(PANEL, 3 * PANEL / 4);
-    let pts: Vec<([f64; 3], f64)> = f.points.iter().copied().zip(f.value.iter().copied()).collect();
-    view::draw3(&mut c, camera, &pts, f.dx, &f.walls, range);
-    c.text(6, 6, &format!("t = {:.2}", f.time), BLACK, 1);
-    c
+/// One `size` canvas per frame, drawn by `draw`.
+fn panels(frames: &[&Frame], size: (usize, usize), draw: impl Fn(&mut Canvas, &Frame)) -> Vec<Canvas> {
+    frames
+        .iter()
+        .map(|f| {
+            let mut c = Canvas::new(size.0, size.1);
+            draw(&mut c, f);
+            c
+        })
+        .collect()
 }
 
 /// Panels two to a row, then the colour bar and the stamp.
@@ -342,26 +338,14 @@ fn column_collapse(out: &Path, stamp: &str) -> Result<(), String> {
     let (lo, hi) = ([-4.0 * a, 0.0], [4.0 * a, 2.0 * a]);
     let size = (PANEL, 140);
     let map = Map2::fit(lo, hi, size, 12.0);
-    let section: Vec<Canvas> = frames
-        .iter()
-        .map(|f| {
-            let mut c = Canvas::new(size.0, size.1);
-            view::draw_meridional(&mut c, &map, f, range);
-            c
-        })
-        .collect();
+    let section = panels(&picked, size, |c, f| view::draw_meridional(c, &map, f, range));
     write(&out.join("column-collapse-rz-section.png"), &grid(&section, "speed", range, stamp).png()?)?;
     let camera = Camera { az: 0.25, el: 0.5 };
-    let revolved: Vec<Canvas> = frames
-        .iter()
-        .map(|f| {
-            let mut c = Canvas::new(PANEL, 3 * PANEL / 5);
-            let pts = view::revolve(f, 0.0, 1.5 * std::f64::consts::PI);
-            view::draw3(&mut c, camera, &pts, dx, &[view::circle(4.0 * a, 0.0)], range);
-            c.text(6, 6, &format!("t = {:.2}", f.time), BLACK, 1);
-            c
-        })
-        .collect();
+    let revolved = panels(&picked, (PANEL, 3 * PANEL / 5), |c, f| {
+        let pts = view::revolve(f, 0.0, 1.5 * std::f64::consts::PI);
+        view::draw3(c, camera, &pts, dx, &[view::circle(4.0 * a, 0.0)], range);
+        c.text(6, 6, &format!("t = {:.2}", f.time), BLACK, 1);
+    });
     write(&out.join("column-collapse-rz-revolved.png"), &grid(&revolved, "speed", range, stamp).png()?)?;
     Ok(())
 }
