@@ -102,6 +102,9 @@ pub enum RunError {
     /// Writing or reading the output failed.
     #[error("{0}")]
     Io(String),
+    /// The output folder's scene no longer matches its checkpoint (`sph resume`).
+    #[error("{0}")]
+    Resume(String),
     /// The solver stopped (a divergence names the particle and the field); the last
     /// checkpoint is left for `sph resume`.
     #[error(
@@ -351,7 +354,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
         if t + tol >= last && t < k * interval + tol {
             return Ok(());
         }
-        Err(RunError::Io(format!(
+        Err(RunError::Resume(format!(
             "cannot resume: `output.interval` = {interval} in {}, but the checkpoint at t = {t} follows snapshot {} of the run, which was written at a different interval (about {:.6}); restore `output.interval` (the end time may change, the output times may not)",
             out.join("scene.toml").display(),
             self.frames.saturating_sub(1),

@@ -177,6 +177,27 @@ pub fn collection(path: &Path, entries: &[(f64, String, usize)]) -> std::io::Res
     write_atomic(path, x.as_bytes())
 }
 
+/// The value of attribute `name` in the XML `tag` text.
+fn attr(tag: &str, name: &str) -> Option<String> {
+    let k = tag.find(&format!("{name}=\""))? + name.len() + 2;
+    Some(tag[k..k + tag[k..].find('"')?].to_string())
+}
+
+/// Reads back what [`collection`] wrote: its `(time, file, part)` entries.
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
+pub fn read_collection(path: &Path) -> Result<Vec<(f64, String, usize)>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut out = Vec::new();
+    for tag in text.split("<DataSet").skip(1) {
+        let bad = || format!("{}: a DataSet without timestep, part or file", path.display());
+        let t = attr(tag, "timestep").and_then(|v| v.parse().ok()).ok_or_else(bad)?;
+        let part = attr(tag, "part").and_then(|v| v.parse().ok()).ok_or_else(bad)?;
+        out.push((t, attr(tag, "file").ok_or_else(bad)?, part));
+    }
+    Ok(out)
+}
+
 /// Named arrays read back: name, components, the flat values.
 ///
 /// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
@@ -192,10 +213,6 @@ pub fn read_particles(path: &Path) -> Result<(usize, Arrays), String> {
     let at = bytes.windows(marker.len()).position(|w| w == marker).ok_or("no appended data")?;
     let head = std::str::from_utf8(&bytes[..at]).map_err(|e| e.to_string())?;
     let data = &bytes[at + marker.len()..];
-    let attr = |tag: &str, name: &str| -> Option<String> {
-        let k = tag.find(&format!("{name}=\""))? + name.len() + 2;
-        Some(tag[k..k + tag[k..].find('"')?].to_string())
-    };
     let n: usize = attr(head, "NumberOfPoints").and_then(|v| v.parse().ok()).ok_or("no NumberOfPoints")?;
     let mut out = Vec::new();
     for tag in head.split("<DataArray").skip(1) {

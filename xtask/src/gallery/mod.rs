@@ -77,7 +77,6 @@ pub fn run(out: &Path, stamp: &str) -> Result<(), String> {
             panels(&picked, (PANEL, 3 * PANEL / 4), |c, f| {
                 let pts: Vec<([f64; 3], f64)> = f.points.iter().copied().zip(f.value.iter().copied()).collect();
                 view::draw3(c, camera, &pts, f.dx, &f.walls, range);
-                c.text(6, 6, &format!("t = {:.2}", f.time), BLACK, 1);
             })
         } else {
             let (lo, hi) = view::bounds2(&picked);
@@ -122,23 +121,6 @@ fn write(path: &Path, bytes: &[u8]) -> Result<(), String> {
     std::fs::write(path, bytes).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// The `(time, part, file)` entries of a `.pvd` collection.
-fn collection(path: &Path) -> Result<Vec<(f64, usize, String)>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let attr = |tag: &str, name: &str| -> Option<String> {
-        let k = tag.find(&format!("{name}=\""))? + name.len() + 2;
-        Some(tag[k..k + tag[k..].find('"')?].to_string())
-    };
-    let mut out = Vec::new();
-    for tag in text.split("<DataSet").skip(1) {
-        let bad = || format!("{}: a DataSet without timestep, part or file", path.display());
-        let t = attr(tag, "timestep").and_then(|v| v.parse().ok()).ok_or_else(bad)?;
-        let part = attr(tag, "part").and_then(|v| v.parse().ok()).ok_or_else(bad)?;
-        out.push((t, part, attr(tag, "file").ok_or_else(bad)?));
-    }
-    Ok(out)
-}
-
 /// The named array of `arrays`, or an error naming the file.
 fn array<'a>(arrays: &'a vtk::Arrays, name: &str, path: &Path) -> Result<&'a [f64], String> {
     arrays
@@ -150,9 +132,9 @@ fn array<'a>(arrays: &'a vtk::Arrays, name: &str, path: &Path) -> Result<&'a [f6
 
 /// Every output time of the run in `dir`: particles, `field` and the walls.
 fn read_run(dir: &Path, name: &str, field: &str) -> Result<Vec<Frame>, String> {
-    let entries = collection(&dir.join(format!("{name}.pvd")))?;
+    let entries = vtk::read_collection(&dir.join(format!("{name}.pvd")))?;
     let mut frames = Vec::new();
-    for (t, part, file) in entries.iter().filter(|e| e.1 == 0) {
+    for (t, file, part) in entries.iter().filter(|e| e.2 == 0) {
         let path = dir.join(file);
         let (_, arrays) = vtk::read_particles(&path)?;
         let pts = array(&arrays, "Points", &path)?;
@@ -160,8 +142,8 @@ fn read_run(dir: &Path, name: &str, field: &str) -> Result<Vec<Frame>, String> {
         let points: Vec<[f64; 3]> = pts.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
         let dim = if points.iter().any(|p| p[2] != 0.0) { 3.0 } else { 2.0 };
         let dx = m.first().zip(rho.first()).map_or(0.0, |(m, r)| (m / r).powf(1.0 / dim));
-        let walls = match entries.iter().find(|e| e.1 == part + 1 && e.0 == *t) {
-            Some((_, _, w)) => read_walls(&dir.join(w))?,
+        let walls = match entries.iter().find(|e| e.2 == part + 1 && e.0 == *t) {
+            Some((_, w, _)) => read_walls(&dir.join(w))?,
             None => Vec::new(),
         };
         frames.push(Frame { time: *t, points, value: array(&arrays, field, &path)?.to_vec(), dx, walls });
@@ -219,13 +201,14 @@ fn panel_size(lo: [f64; 2], hi: [f64; 2]) -> (usize, usize) {
     (PANEL, ((PANEL as f64 - 32.0) * aspect + 32.0).round().min(0.75 * PANEL as f64) as usize)
 }
 
-/// One `size` canvas per frame, drawn by `draw`.
+/// One `size` canvas per frame, drawn by `draw`, with the frame's time top left.
 fn panels(frames: &[&Frame], size: (usize, usize), draw: impl Fn(&mut Canvas, &Frame)) -> Vec<Canvas> {
     frames
         .iter()
         .map(|f| {
             let mut c = Canvas::new(size.0, size.1);
             draw(&mut c, f);
+            c.text(6, 6, &format!("t = {:.2}", f.time), BLACK, 1);
             c
         })
         .collect()
@@ -318,8 +301,10 @@ fn front_plot(dir: &Path, path: &Path) -> Result<(), String> {
 /// The r–z column collapse: its meridional section and the same rings revolved.
 fn column_collapse(out: &Path, stamp: &str) -> Result<(), String> {
     let dir = out.join("run/column-collapse-rz");
-    crate::scenes::run(Some("column-collapse-rz"), false, None, Some(dir.clone()), None)?;
-    let (a, dx) = (1.0, 1.0 / 20.0);
+    // Rings across the column's radius a = 1 (the scene's default), so the spacing is 1/RINGS.
+    const RINGS: usize = 20;
+    crate::scenes::run(Some("column-collapse-rz"), false, Some(RINGS), Some(dir.clone()), None)?;
+    let (a, dx) = (1.0, 1.0 / RINGS as f64);
     let mut frames = Vec::new();
     for k in [0, 6, 12, 20] {
         let snap = crate::scenes::read_snapshot(&dir.join(format!("snap_{k:04}.csv")))?;
@@ -344,7 +329,6 @@ fn column_collapse(out: &Path, stamp: &str) -> Result<(), String> {
     let revolved = panels(&picked, (PANEL, 3 * PANEL / 5), |c, f| {
         let pts = view::revolve(f, 0.0, 1.5 * std::f64::consts::PI);
         view::draw3(c, camera, &pts, dx, &[view::circle(4.0 * a, 0.0)], range);
-        c.text(6, 6, &format!("t = {:.2}", f.time), BLACK, 1);
     });
     write(&out.join("column-collapse-rz-revolved.png"), &grid(&revolved, "speed", range, stamp).png()?)?;
     Ok(())
@@ -361,8 +345,8 @@ mod tests {
         let pvd = dir.join("x.pvd");
         vtk::collection(&pvd, &[(0.0, "p0.vtu".into(), 0), (0.0, "w0.vtp".into(), 1), (0.5, "p1.vtu".into(), 0)])
             .unwrap();
-        let c = collection(&pvd).unwrap();
-        assert_eq!(c, [(0.0, 0, "p0.vtu".to_string()), (0.0, 1, "w0.vtp".into()), (0.5, 0, "p1.vtu".into())]);
+        let c = vtk::read_collection(&pvd).unwrap();
+        assert_eq!(c, [(0.0, "p0.vtu".to_string(), 0), (0.0, "w0.vtp".into(), 1), (0.5, "p1.vtu".into(), 0)]);
         // Walls: a line of two points and a closed triangle.
         let vtp = dir.join("w.vtp");
         let (o, x, y) = ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]);

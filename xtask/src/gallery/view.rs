@@ -3,7 +3,7 @@
 //! the corner; a 3D scene seen from above and in front, depth-sorted and shaded; an r–z scene
 //! as its meridional section and revolved about its axis).
 
-use super::raster::{BLACK, Canvas, LIGHT, SHADES, WALL, colour};
+use super::raster::{Canvas, LIGHT, SHADES, WALL, colour};
 
 /// One output time of a scene: particle positions, the field that colours them, the spacing
 /// and the walls (each a polyline; a polygon repeats its first point).
@@ -77,7 +77,7 @@ fn unit(v: f64, (lo, hi): (f64, f64)) -> f64 {
 /// continuum (a radius of dx/2 leaves the square lattice's corners white).
 const RADIUS: f64 = 0.62;
 
-/// A 2D frame: walls in grey, particles as discs about `dx` across, the time top left.
+/// A 2D frame: walls in grey, particles as discs about `dx` across.
 pub fn draw2(c: &mut Canvas, map: &Map2, f: &Frame, range: (f64, f64)) {
     let r = RADIUS * f.dx * map.scale();
     for (p, v) in f.points.iter().zip(&f.value) {
@@ -89,7 +89,6 @@ pub fn draw2(c: &mut Canvas, map: &Map2, f: &Frame, range: (f64, f64)) {
             c.line(map.px([s[0][0], s[0][1]]), map.px([s[1][0], s[1][1]]), 2.0, WALL);
         }
     }
-    c.text(6, 6, &format!("t = {:.2}", f.time), BLACK, 1);
 }
 
 /// An r–z frame as the meridional section through the axis: each ring at (±r, z), the axis

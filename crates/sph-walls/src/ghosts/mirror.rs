@@ -203,7 +203,7 @@ impl<V: Vector> Walls<V> {
         // Only a wall whose box, grown by the image's depth, holds the image can be nearer
         // than its own: a box test in the body's frame first (a tank's images pass it only
         // at its corners), the projection after.
-        let local = body.motion.reference() + st.rotation.transpose().mul_vec(x - st.centre);
+        let local = self.to_body(b, st, x);
         let near = |o: usize| {
             let (lo, hi) = body.walls[o].bounds();
             (0..V::DIM).all(|a| local.get(a) >= lo.get(a) - depth && local.get(a) <= hi.get(a) + depth)

@@ -349,6 +349,11 @@ impl<V: Vector> Walls<V> {
         self.records.iter().map(|r| r.source as usize)
     }
 
+    /// World point `x` in the frame of body `b` at state `st` (where its walls are given).
+    pub(super) fn to_body(&self, b: usize, st: &MotionState<V>, x: V) -> V {
+        self.bodies[b].motion.reference() + st.rotation.transpose().mul_vec(x - st.centre)
+    }
+
     /// World-frame projection of `x` on wall `w` of body `b` in state `st`.
     pub(super) fn project(
         &self,
@@ -360,7 +365,7 @@ impl<V: Vector> Walls<V> {
     ) -> Option<Projection<V>> {
         let body = &self.bodies[b];
         let reference = body.motion.reference();
-        let local = reference + st.rotation.transpose().mul_vec(x - st.centre);
+        let local = self.to_body(b, st, x);
         let wall = &body.walls[w];
         let p = if bounded { wall.project(local)? } else { wall.project_unbounded(local) };
         Some(Projection {
