@@ -53,7 +53,7 @@ pub mod vector;
 pub use error::{Result, SphError};
 pub use glam;
 pub use liquid::Liquid;
-pub use neighbour::{CellGrid, Domain};
+pub use neighbour::{CellGrid, Domain, GridFrame};
 pub use particles::{ParticleInit, ParticleKind, Particles};
 pub use solver::{
     Checkpoint, GhostImage, GhostSource, HealthLimits, Integrator, NoGhosts, PairPass, PhaseTimes, SmoothingLength,

@@ -22,6 +22,10 @@ pub enum ParticleKind {
     /// and integrated like a fluid particle (density, energy, a material's state), but its
     /// acceleration is zero and its velocity stays zero ([`Particles::clamp`]).
     Clamped = 2,
+    /// A particle another part of a distributed set integrates (a rank's halo): after the
+    /// fluid like a ghost, a neighbour in every sum as the fluid particle it is there, never
+    /// integrated here ([`Particles::push_halo`]).
+    Halo = 3,
 }
 
 /// The initial state of one particle.
@@ -171,6 +175,51 @@ impl<V: Vector> Particles<V> {
         if !self.v_viscous.is_empty() {
             self.v_viscous.push(state.v);
         }
+    }
+
+    /// Appends a fluid particle that another part of a distributed set integrates (kind
+    /// [`ParticleKind::Halo`], after the fluid; [`Particles::clear_ghosts`] removes it). Its
+    /// id is its own, so the health report and the output name it as its owner does.
+    ///
+    /// Explained in [docs: distributed.md §3](sph-docs:distributed.html#3-the-halo-is-a-ghost-source).
+    pub fn push_halo(&mut self, id: u64, state: &ParticleInit<V>) {
+        self.push(id, ParticleKind::Halo, state, 0.0, 0.0);
+        if !self.v_viscous.is_empty() {
+            self.v_viscous.push(state.v);
+        }
+    }
+
+    /// Appends a fluid particle (kind [`ParticleKind::Fluid`] or [`ParticleKind::Clamped`])
+    /// with its id: how a distributed run receives the particles that move to its part.
+    /// Refused while ghosts are present (the fluid comes first).
+    ///
+    /// Explained in [docs: distributed.md §4](sph-docs:distributed.html#4-migration-and-the-global-order).
+    pub fn push_fluid(&mut self, id: u64, kind: ParticleKind, state: &ParticleInit<V>) -> Result<()> {
+        if self.len() != self.n_fluid || !matches!(kind, ParticleKind::Fluid | ParticleKind::Clamped) {
+            return Err(bad(id, "kind", kind as u8 as f64, "only fluid or clamped particles, before any ghost"));
+        }
+        check_vec(id, "x", state.x)?;
+        check_vec(id, "v", state.v)?;
+        check_pos(id, "m", state.m)?;
+        check_pos(id, "rho", state.rho)?;
+        check_pos(id, "h", state.h)?;
+        self.push(id, kind, state, 0.0, 0.0);
+        self.n_fluid += 1;
+        self.n_clamped += usize::from(kind == ParticleKind::Clamped);
+        Ok(())
+    }
+
+    /// Removes every particle, fluid included (capacity is kept).
+    pub fn clear(&mut self) {
+        self.n_fluid = 0;
+        self.n_clamped = 0;
+        self.clear_ghosts();
+    }
+
+    /// The state of particle `k` as a [`ParticleInit`] (what [`Particles::push_fluid`] and
+    /// [`Particles::push_halo`] take).
+    pub fn init_of(&self, k: usize) -> ParticleInit<V> {
+        ParticleInit { x: self.x[k], v: self.v[k], m: self.m[k], rho: self.rho[k], h: self.h[k], u: self.u[k] }
     }
 
     /// Appends a ghost (as [`Particles::push_ghost`]) whose velocity in the viscous terms,

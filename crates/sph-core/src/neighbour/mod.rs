@@ -10,11 +10,13 @@
 //! threads. Docs page `neighbours.md`.
 
 mod domain;
+mod frame;
 #[cfg(test)]
 mod tests;
 mod walk;
 
 pub use domain::Domain;
+pub use frame::GridFrame;
 
 use crate::error::{Result, SphError};
 use crate::vector::Vector;
@@ -200,6 +202,11 @@ impl<V: Vector> CellGrid<V> {
         if self.sorted_x.is_empty() { 0 } else { self.dims[V::DIM - 1] }
     }
 
+    /// The layer (see [`CellGrid::layers`]) of the cell a particle at `x` falls in.
+    pub fn layer_of(&self, x: V) -> usize {
+        self.axis_cell(V::DIM - 1, x.get(V::DIM - 1))
+    }
+
     /// Where layer `layer` (see [`CellGrid::layers`]) starts in the cell order; `layers()`
     /// (or more) gives its length.
     pub fn layer_start(&self, layer: usize) -> usize {
@@ -210,6 +217,17 @@ impl<V: Vector> CellGrid<V> {
 
     /// Builds the cell list for positions `x` and search radius `radius` (> 0).
     pub fn build(&mut self, x: &[V], radius: f64, domain: &Domain) -> Result<()> {
+        self.build_in(x, radius, domain, GridFrame::OWN)
+    }
+
+    /// [`CellGrid::build`] in a given frame: the cells counted from `frame.origin` (on the
+    /// axes that are not periodic) rather than from the bounding box of `x`, and, within a
+    /// cell, the particles ordered by `frame.groups` before their index. A part of a larger
+    /// set built in the whole set's frame lists every neighbour of its particles in the
+    /// order the whole set's grid does (what a rank of a distributed run needs).
+    ///
+    /// Explained in [docs: distributed.md §2](sph-docs:distributed.html#2-one-order-for-every-sum).
+    pub fn build_in(&mut self, x: &[V], radius: f64, domain: &Domain, frame: GridFrame<'_>) -> Result<()> {
         if !(radius.is_finite() && radius > 0.0) {
             return Err(SphError::InvalidParameter {
                 name: "search radius",
@@ -220,7 +238,11 @@ impl<V: Vector> CellGrid<V> {
         self.radius = radius;
         let n = x.len();
         // Bounding box of the non-periodic axes.
-        let (lo, hi) = bounding_box(x);
+        let (mut lo, hi) = bounding_box(x);
+        if let Some(origin) = frame.origin {
+            lo = core::array::from_fn(|a| if origin[a] < lo[a] { origin[a] } else { lo[a] });
+        }
+        let groups = frame.checked_groups(n)?;
         let mut total: u64 = 1;
         for a in 0..3 {
             if a >= V::DIM {
@@ -284,7 +306,31 @@ impl<V: Vector> CellGrid<V> {
         });
         self.cell_of = cell_of;
 
-        self.counting_sort(x, ncells);
+        match groups {
+            None => self.counting_sort(x, ncells),
+            Some((group, count)) => {
+                // Sorted by (cell, group), then each cell starts where its first group does.
+                let g = count as usize;
+                if ncells.checked_mul(g).is_none_or(|b| b >= u32::MAX as usize) {
+                    return Err(SphError::DomainTooSparse {
+                        cells: total,
+                        limit: u32::MAX as u64 / g as u64,
+                        extent: vec![],
+                    });
+                }
+                for (c, &k) in self.cell_of.iter_mut().zip(group) {
+                    *c = *c * count as u32 + k as u32;
+                }
+                self.counting_sort(x, ncells * g);
+                for c in 0..=ncells {
+                    self.cell_start[c] = self.cell_start[c * g];
+                }
+                self.cell_start.truncate(ncells + 1);
+                for c in &mut self.cell_of {
+                    *c /= count as u32;
+                }
+            }
+        }
         Ok(())
     }
 

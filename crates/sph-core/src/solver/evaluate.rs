@@ -57,15 +57,15 @@ where
             // worker when there is one (2D peer on 2 threads: it took 0.08 ms a step after
             // the build). Element-wise, so the same bits.
             let (grid, p, inv) = (&mut self.grid, &mut self.particles, &mut self.scratch.inv_rho);
-            let (domain, eos) = (&self.config.domain, self.eos);
+            let (domain, eos, frame) = (&self.config.domain, self.eos, self.ghosts.grid_frame());
             let (built, ()) = rayon::join(
-                || grid.build(&p.x, radius, domain),
+                || grid.build_in(&p.x, radius, domain, frame),
                 || step_phases::equation_of_state(eos, (&p.rho, &p.u), (&mut p.p, &mut p.c), inv),
             );
             built?;
             self.times.neighbours += lap(&mut clock);
         } else {
-            self.grid.build(&self.particles.x, radius, &self.config.domain)?;
+            self.grid.build_in(&self.particles.x, radius, &self.config.domain, self.ghosts.grid_frame())?;
             self.times.neighbours += lap(&mut clock);
             let mut rho = core::mem::take(&mut self.scratch.rho_tmp);
             rho.resize(nf, 0.0);

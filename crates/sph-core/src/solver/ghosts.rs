@@ -1,6 +1,7 @@
 //! The ghost-source seam: how walls (or any boundary) give the core "more particles".
 
 use crate::error::Result;
+use crate::neighbour::GridFrame;
 use crate::particles::Particles;
 use crate::vector::{Matrix, Vector};
 
@@ -29,6 +30,15 @@ pub trait GhostSource<V: Vector>: Send + Sync {
     /// `n_fluid + g`), when [`GhostSource::record_images`] was asked for.
     fn images(&self) -> &[GhostImage<V>] {
         &[]
+    }
+    /// The frame the cell lists of an evaluation are built in, for the particles as the
+    /// last [`GhostSource::generate`] left them: the set's own (the default), or, for a
+    /// source that adds a part of a larger set (a distributed run's halo), the whole set's
+    /// ([`GridFrame`]).
+    ///
+    /// Explained in [docs: distributed.md §2](sph-docs:distributed.html#2-one-order-for-every-sum).
+    fn grid_frame(&self) -> GridFrame<'_> {
+        GridFrame::OWN
     }
 }
 

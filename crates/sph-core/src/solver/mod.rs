@@ -12,6 +12,7 @@ mod checkpoint;
 mod evaluate;
 mod ghosts;
 mod pair_pass;
+mod parts;
 mod pre_pass;
 
 pub use crate::config::{HealthLimits, Integrator, PairPass, SmoothingLength, SolverConfig, TimeStepControl};
@@ -431,11 +432,24 @@ where
     /// Re-orders the fluid by cell for memory locality (rates and state travel with the
     /// particles).
     fn resort(&mut self) -> Result<()> {
+        self.resort_in(None)
+    }
+
+    /// Re-orders the fluid by cell as the re-sort does, with the cells counted from
+    /// `origin` where given (see [`crate::GridFrame`]): a part of a distributed set sorted in
+    /// the whole set's frame takes the order the whole set's sort gives its particles.
+    ///
+    /// Explained in [docs: distributed.md §4](sph-docs:distributed.html#4-migration-and-the-global-order).
+    pub fn resort_in(&mut self, origin: Option<[f64; 3]>) -> Result<()> {
         let nf = self.particles.n_fluid();
         self.particles.clear_ghosts();
         self.state.truncate(if Self::HAS_STATE { nf } else { 0 });
+        if nf == 0 {
+            return Ok(()); // (a part of a distributed set may hold none for a while)
+        }
         let h_max = Lengths::of(&self.particles.h).max;
-        self.grid.build(&self.particles.x, K::CUTOFF * h_max, &self.config.domain)?;
+        let frame = crate::GridFrame { origin, groups: None };
+        self.grid.build_in(&self.particles.x, K::CUTOFF * h_max, &self.config.domain, frame)?;
         let s = &mut self.scratch;
         s.perm.clear();
         s.perm.extend_from_slice(self.grid.cell_order());
@@ -505,7 +519,8 @@ where
                 self.particles.clear_ghosts();
                 self.ghosts.generate(self.time, &mut self.particles)?;
                 let lengths = Lengths::of(&self.particles.h);
-                self.grid.build(&self.particles.x, K::CUTOFF * lengths.max, &self.config.domain)?;
+                let frame = self.ghosts.grid_frame();
+                self.grid.build_in(&self.particles.x, K::CUTOFF * lengths.max, &self.config.domain, frame)?;
                 lengths
             }
         };

@@ -1,0 +1,145 @@
+//! `mpirun -np N sph-mpi …`: a distributed run of a scene file or of the Taylor–Green case.
+
+use clap::{Parser, Subcommand};
+use sph_core::eos::EquationOfState;
+use sph_core::kernel::PairKernel;
+use sph_core::material::Material;
+use sph_core::terms::PairTerm;
+use sph_core::{GhostSource, Particles, Vector};
+use sph_mpi::{Comm, DistError, Distributed, Mpi, agree, cases};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+
+#[derive(Parser)]
+#[command(name = "sph-mpi", version, about = "A distributed sph run: mpirun -np N sph-mpi run SCENE.toml")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Runs a scene file (2D, the shipped dam breaks' choices).
+    Run {
+        /// The scene file.
+        scene: PathBuf,
+        /// Override a key of the file: `--set scheme.dx=0.01` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Runs the periodic Taylor–Green vortex on `side²` particles.
+    TaylorGreen {
+        /// Particles per side.
+        #[arg(long, default_value_t = 40)]
+        side: usize,
+        #[command(flatten)]
+        common: Common,
+    },
+}
+
+#[derive(clap::Args)]
+struct Common {
+    /// Stop after this many steps (else at the scene's end time).
+    #[arg(long)]
+    steps: Option<u64>,
+    /// Write the final fluid (id, x, v, ρ, P of every particle in id order, as the bits of
+    /// each value) to this file, from rank 0.
+    #[arg(long)]
+    dump: Option<PathBuf>,
+    /// Test hook: this rank reads a scene file that does not exist.
+    #[arg(long, hide = true)]
+    test_bad_input_rank: Option<usize>,
+    /// Test hook: this rank's first particle gets a non-finite velocity before the run.
+    #[arg(long, hide = true)]
+    test_diverge_rank: Option<usize>,
+}
+
+fn main() -> ExitCode {
+    let Some((universe, _)) = mpi::initialize_with_threading(mpi::Threading::Funneled) else {
+        eprintln!("sph-mpi: MPI could not be initialised");
+        return ExitCode::from(2);
+    };
+    let comm = Arc::new(Mpi::world(universe.world()));
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Run { scene, sets, common } => {
+            let path =
+                if common.test_bad_input_rank == Some(comm.rank()) { scene.with_extension("missing") } else { scene };
+            let loaded = agree(&*comm, sph::load_file(&path, &sets));
+            let built =
+                loaded.and_then(|s| agree(&*comm, cases::scene(&s).map(|solver| (solver, s.file.scene.end_time))));
+            built.and_then(|(solver, end)| drive(solver, &comm, end, &common))
+        }
+        Command::TaylorGreen { side, common } => {
+            agree(&*comm, cases::taylor_green(side)).and_then(|solver| drive(solver, &comm, 1.0, &common))
+        }
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("sph-mpi: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// Runs `solver` distributed to `end` (or for `--steps`), then writes the dump.
+fn drive<V, K, E, T, G, M>(
+    solver: sph_core::Solver<V, K, E, T, G, M>,
+    comm: &Arc<Mpi>,
+    end: f64,
+    common: &Common,
+) -> Result<(), DistError>
+where
+    V: Vector,
+    K: PairKernel<V>,
+    E: EquationOfState,
+    T: PairTerm<V>,
+    G: GhostSource<V>,
+    M: Material<V>,
+{
+    let mut dist = Distributed::new(solver, comm.clone())?;
+    let me = comm.rank();
+    if common.test_diverge_rank == Some(me) {
+        dist.poison_first_particle();
+    }
+    let start = std::time::Instant::now();
+    let mut steps = 0u64;
+    while common.steps.is_none_or(|n| steps < n) && dist.step_towards(end)?.is_some() {
+        steps += 1;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let n = dist.solver().particles().n_fluid();
+    let halo = dist.solver().ghosts().stats();
+    let all = dist.gather();
+    if me == 0 {
+        println!(
+            "sph-mpi: {} ranks, {steps} steps to t = {:.6}, {:.3} s; rank 0 holds {n} fluid particles, received {} halo particles",
+            comm.size(),
+            dist.solver().time(),
+            wall,
+            halo.received
+        );
+    }
+    if let (Some(path), Some(all)) = (&common.dump, all) {
+        std::fs::write(path, dump(&all, dist.solver().time(), steps))
+            .map_err(|e| DistError::Rank { rank: 0, message: format!("{}: {e}", path.display()) })?;
+    }
+    Ok(())
+}
+
+/// The dump's bytes: time, steps, count, then id, x, v, ρ, P per particle (little-endian).
+fn dump<V: Vector>(p: &Particles<V>, time: f64, steps: u64) -> Vec<u8> {
+    let mut w = vec![time.to_bits(), steps, p.n_fluid() as u64];
+    for k in 0..p.n_fluid() {
+        w.push(p.id[k]);
+        for a in 0..V::DIM {
+            w.extend([p.x[k].get(a).to_bits(), p.v[k].get(a).to_bits()]);
+        }
+        w.extend([p.rho[k].to_bits(), p.p[k].to_bits()]);
+    }
+    w.iter().flat_map(|x| x.to_le_bytes()).collect()
+}

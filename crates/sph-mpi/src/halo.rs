@@ -1,0 +1,194 @@
+//! The halo as a ghost source: the particles of other ranks within reach of this rank's, put
+//! after its fluid (and its walls' ghosts) like any other ghost, so the core sees "more
+//! particles" and knows nothing of ranks.
+
+use crate::comm::{Comm, gather_all};
+use crate::wire;
+use sph_core::{Domain, GhostSource, GridFrame, Particles, Vector};
+use std::sync::Arc;
+
+/// The halo of one rank around an inner ghost source `G` (the walls, or none).
+///
+/// Each generation: the inner source's ghosts of this rank's fluid; the whole set's frame
+/// (the lower corner of every rank's fluid and ghosts, and the largest smoothing length);
+/// then every particle (fluid or ghost) within two search radii of another rank's fluid
+/// along the slab axis goes to that rank, and what the others send arrives after this
+/// rank's own ghosts. Two radii: a halo particle within one radius of this rank's fluid
+/// must have its own neighbours here, for the pre-pass's sums at it (density gradients,
+/// the velocity gradient) to be the owner's. After summation density the owners send the
+/// new densities of what they sent ([`GhostSource::refresh`]).
+///
+/// Explained in [docs: distributed.md §3](sph-docs:distributed.html#3-the-halo-is-a-ghost-source).
+pub struct Halo<G, C> {
+    inner: G,
+    comm: Arc<C>,
+    /// The kernel's support in smoothing lengths (the search radius is `cutoff · h_max`).
+    cutoff: f64,
+    /// The slab axis's periodic bounds, if it is periodic.
+    periodic: Option<(f64, f64)>,
+    origin: [f64; 3],
+    groups: Vec<u8>,
+    group_count: u8,
+    /// Per rank: the local indices sent there at the last generation, in record order.
+    sent: Vec<Vec<u32>>,
+    /// Per rank: where its records landed here, in record order.
+    landed: Vec<Vec<u32>>,
+    send: Vec<Vec<u64>>,
+    recv: Vec<Vec<u64>>,
+    stats: HaloStats,
+}
+
+/// What the last generation exchanged.
+///
+/// Explained in [docs: distributed.md §3](sph-docs:distributed.html#3-the-halo-is-a-ghost-source).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct HaloStats {
+    /// Particles (fluid and ghosts) received from other ranks.
+    pub received: usize,
+    /// Particles sent to other ranks (a particle sent to two ranks counts twice).
+    pub sent: usize,
+}
+
+impl<G, C: Comm> Halo<G, C> {
+    /// The halo around `inner` for a kernel whose support is `cutoff` smoothing lengths, in
+    /// the solver's `domain`.
+    pub fn new<V: Vector>(inner: G, comm: Arc<C>, cutoff: f64, domain: &Domain) -> Self {
+        let ranks = comm.size();
+        Self {
+            inner,
+            comm,
+            cutoff,
+            periodic: domain.periodic[V::DIM - 1],
+            origin: [0.0; 3],
+            groups: Vec::new(),
+            group_count: 1,
+            sent: vec![Vec::new(); ranks],
+            landed: vec![Vec::new(); ranks],
+            send: vec![Vec::new(); ranks],
+            recv: vec![Vec::new(); ranks],
+            stats: HaloStats::default(),
+        }
+    }
+
+    /// The inner ghost source.
+    pub fn inner(&self) -> &G {
+        &self.inner
+    }
+
+    /// What the last generation exchanged.
+    pub fn stats(&self) -> HaloStats {
+        self.stats
+    }
+}
+
+/// Whether coordinate `z` lies within `w` of `[a, b]` along the slab axis (through the
+/// periodic bounds `periodic` where the axis is periodic).
+fn near(periodic: Option<(f64, f64)>, z: f64, (a, b): (f64, f64), w: f64) -> bool {
+    let within = |z: f64| z >= a - w && z <= b + w;
+    match periodic {
+        Some((lo, hi)) => within(z) || within(z + (hi - lo)) || within(z - (hi - lo)),
+        None => within(z),
+    }
+}
+
+impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
+    fn generate(&mut self, time: f64, particles: &mut Particles<V>) -> sph_core::Result<()> {
+        let axis = V::DIM - 1;
+        let nf = particles.n_fluid();
+        self.inner.generate(time, particles)?;
+        let own = particles.len();
+        // The whole set's frame: its lower corner and largest smoothing length.
+        let mut frame = [f64::INFINITY; 4];
+        for (x, h) in particles.x.iter().zip(&particles.h) {
+            for a in 0..V::DIM {
+                frame[a] = frame[a].min(x.get(a));
+            }
+            frame[3] = frame[3].min(-h);
+        }
+        self.comm.min(&mut frame);
+        self.origin = core::array::from_fn(|a| if a < V::DIM { frame[a] } else { 0.0 });
+        let reach = 2.0 * self.cutoff * -frame[3];
+        // Every rank's fluid extent along the slab axis.
+        let (lo, hi) = particles.x[..nf].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+            let z = x.get(axis);
+            (l.min(z), h.max(z))
+        });
+        let (lows, highs) = (gather_all(&*self.comm, lo), gather_all(&*self.comm, -hi));
+        let (me, ranks) = (self.comm.rank(), self.comm.size());
+        self.stats = HaloStats::default();
+        for q in 0..ranks {
+            let (send, sent) = (&mut self.send[q], &mut self.sent[q]);
+            send.clear();
+            sent.clear();
+            if q == me || lows[q] > -highs[q] {
+                continue; // itself, or a rank without fluid
+            }
+            let extent = (lows[q], -highs[q]);
+            for k in 0..own {
+                if near(self.periodic, particles.x[k].get(axis), extent, reach) {
+                    wire::put_halo(send, particles, k);
+                    sent.push(k as u32);
+                }
+            }
+            self.stats.sent += sent.len();
+        }
+        self.comm.exchange(&self.send, &mut self.recv);
+        // What arrives goes after this rank's ghosts, each rank's records in their order.
+        let words = wire::halo_words(V::DIM);
+        let mut present: Vec<usize> = vec![me];
+        for q in 0..ranks {
+            let landed = &mut self.landed[q];
+            landed.clear();
+            for record in self.recv[q].chunks_exact(words) {
+                landed.push(particles.len() as u32);
+                wire::push_halo(particles, record);
+            }
+            if q != me && !landed.is_empty() {
+                present.push(q);
+            }
+            self.stats.received += landed.len();
+        }
+        // Within a cell, the whole set's order: the fluid of the ranks in rank order, then
+        // the ghosts (generated from the fluid in its order) in rank order.
+        present.sort_unstable();
+        let slot = |q: usize| present.iter().position(|&r| r == q).unwrap_or(0) as u8;
+        let count = present.len();
+        if 2 * count > u8::MAX as usize {
+            return Err(sph_core::SphError::InvalidParameter {
+                name: "halo ranks",
+                value: count as f64,
+                reason: "a rank's halo may come from at most 127 ranks",
+            });
+        }
+        self.group_count = 2 * count as u8;
+        self.groups.clear();
+        let ghost_group = |q: usize, ghost: bool| slot(q) + if ghost { count as u8 } else { 0 };
+        self.groups.extend((0..own).map(|k| ghost_group(me, k >= nf)));
+        for q in 0..ranks {
+            for (landed, record) in self.landed[q].iter().zip(self.recv[q].chunks_exact(words)) {
+                debug_assert_eq!(*landed as usize, self.groups.len());
+                self.groups.push(ghost_group(q, record[1] & wire::GHOST != 0));
+            }
+        }
+        Ok(())
+    }
+
+    fn refresh(&mut self, time: f64, particles: &mut Particles<V>) -> sph_core::Result<()> {
+        self.inner.refresh(time, particles)?;
+        for (send, sent) in self.send.iter_mut().zip(&self.sent) {
+            send.clear();
+            send.extend(sent.iter().map(|&k| particles.rho[k as usize].to_bits()));
+        }
+        self.comm.exchange(&self.send, &mut self.recv);
+        for (landed, recv) in self.landed.iter().zip(&self.recv) {
+            for (&k, &w) in landed.iter().zip(recv) {
+                particles.rho[k as usize] = f64::from_bits(w);
+            }
+        }
+        Ok(())
+    }
+
+    fn grid_frame(&self) -> GridFrame<'_> {
+        GridFrame { origin: Some(self.origin), groups: Some((&self.groups, self.group_count)) }
+    }
+}
