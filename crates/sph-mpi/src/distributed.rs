@@ -113,12 +113,17 @@ where
         &self.comm
     }
 
-    /// Gives this rank's first fluid particle a non-finite velocity: how the tests make one
-    /// rank diverge (the health check at the end of the next step then stops every rank).
+    /// Gives this rank's first fluid particle a non-finite velocity, its cached rates kept:
+    /// how the tests make one rank diverge (the health check at the end of the next step
+    /// then stops every rank).
     pub fn poison_first_particle(&mut self) {
-        if let Some(v) = self.solver.particles_mut().v.first_mut() {
-            *v = V::from_fn(|_| f64::NAN);
-        }
+        let poisoned = self.solver.migrate(|p, _| {
+            if let Some(v) = p.v.first_mut() {
+                *v = V::from_fn(|_| f64::NAN);
+            }
+            Ok(())
+        });
+        debug_assert!(poisoned.is_ok(), "a stateless material migrates");
     }
 
     /// The layers each rank owns since the last partition.

@@ -80,7 +80,10 @@ fn main() -> ExitCode {
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("sph-mpi: {e}");
+            // Every rank has the agreed error; one reports it.
+            if comm.rank() == 0 {
+                eprintln!("sph-mpi: {e}");
+            }
             ExitCode::from(1)
         }
     }
@@ -103,13 +106,13 @@ where
 {
     let mut dist = Distributed::new(solver, comm.clone())?;
     let me = comm.rank();
-    if common.test_diverge_rank == Some(me) {
-        dist.poison_first_particle();
-    }
     let start = std::time::Instant::now();
     let mut steps = 0u64;
     while common.steps.is_none_or(|n| steps < n) && dist.step_towards(end)?.is_some() {
         steps += 1;
+        if steps == 1 && common.test_diverge_rank == Some(me) {
+            dist.poison_first_particle();
+        }
     }
     let wall = start.elapsed().as_secs_f64();
     let n = dist.solver().particles().n_fluid();

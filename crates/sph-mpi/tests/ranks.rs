@@ -1,0 +1,94 @@
+//! Runs on 1, 2, 3 and 4 ranks under `mpirun` (feature `mpi`): the periodic Taylor–Green
+//! vortex and the shipped dam break give the one-rank run's bits after hundreds of steps
+//! with a partition and migration every few; a rank that fails stops every rank with its
+//! error, without a hang.
+#![cfg(feature = "mpi")]
+
+use std::path::PathBuf;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_sph-mpi");
+
+/// `mpirun -np ranks sph-mpi args…`, killed (and the test failed) after `limit`.
+fn mpirun(ranks: usize, args: &[&str], limit: Duration) -> Output {
+    let mut child = Command::new("mpirun")
+        .args(["--oversubscribe", "-np", &ranks.to_string(), BIN])
+        .args(args)
+        // Containers and CI machines run as root, which Open MPI refuses unless told.
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        // Two cores, up to four ranks: one rayon thread each.
+        .env("RAYON_NUM_THREADS", "1")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("mpirun (Open MPI's openmpi-bin) is on the PATH");
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > limit {
+            child.kill().ok();
+            panic!("mpirun -np {ranks} {args:?} still running after {limit:?}: a hang");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    child.wait_with_output().unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("ranks");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn dam_break() -> String {
+    concat!(env!("CARGO_MANIFEST_DIR"), "/../sph/scenes/dam-break-2d.toml").to_string()
+}
+
+/// The dump of a run on each rank count; all must be the one-rank run's bytes.
+fn same_bits_on_1_to_4_ranks(name: &str, args: &[&str]) {
+    let mut dumps = Vec::new();
+    for ranks in 1..=4 {
+        let path = scratch(&format!("{name}-{ranks}.bin"));
+        let path_s = path.display().to_string();
+        let mut a: Vec<&str> = args.to_vec();
+        a.extend(["--dump", &path_s]);
+        let out = mpirun(ranks, &a, Duration::from_secs(300));
+        assert!(out.status.success(), "{ranks} ranks: {}", String::from_utf8_lossy(&out.stderr));
+        dumps.push(std::fs::read(&path).unwrap());
+    }
+    let steps = u64::from_le_bytes(dumps[0][8..16].try_into().unwrap());
+    assert!(steps >= 100, "{steps} steps");
+    for (r, d) in dumps.iter().enumerate().skip(1) {
+        assert!(d == &dumps[0], "{name}: {} ranks differ from one", r + 1);
+    }
+}
+
+#[test]
+fn the_periodic_taylor_green_vortex_has_the_one_rank_bits_on_2_3_and_4_ranks() {
+    same_bits_on_1_to_4_ranks("taylor-green", &["taylor-green", "--side", "24", "--steps", "120"]);
+}
+
+#[test]
+fn the_shipped_dam_break_has_the_one_rank_bits_on_2_3_and_4_ranks() {
+    let scene = dam_break();
+    same_bits_on_1_to_4_ranks("dam-break", &["run", &scene, "--set", "scheme.dx=0.05", "--steps", "250"]);
+}
+
+#[test]
+fn bad_input_on_one_rank_stops_every_rank_with_its_error() {
+    let scene = dam_break();
+    let out = mpirun(3, &["run", &scene, "--steps", "5", "--test-bad-input-rank", "1"], Duration::from_secs(60));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("rank 1:") && err.contains("dam-break-2d.missing"), "{err}");
+}
+
+#[test]
+fn divergence_on_one_rank_stops_every_rank_with_its_error() {
+    let args = ["taylor-green", "--side", "24", "--steps", "20", "--test-diverge-rank", "2"];
+    let out = mpirun(3, &args, Duration::from_secs(60));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("rank 2:") && err.contains("diverged"), "{err}");
+}
