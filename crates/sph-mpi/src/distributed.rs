@@ -9,7 +9,9 @@ use sph_core::eos::EquationOfState;
 use sph_core::kernel::PairKernel;
 use sph_core::material::Material;
 use sph_core::terms::{PairTerm, Rate};
-use sph_core::{CellGrid, GhostSource, GridFrame, PairPass, Particles, SmoothingLength, Solver, SphError, Vector};
+use sph_core::{
+    CellGrid, Checkpoint, GhostSource, GridFrame, PairPass, Particles, SmoothingLength, Solver, SphError, Vector,
+};
 use std::sync::Arc;
 
 /// Why a distributed run stopped.
@@ -247,29 +249,85 @@ where
         Ok(origin)
     }
 
-    /// The whole set's fluid on rank 0, in id order (`None` on the other ranks): for output
-    /// and for comparing runs.
-    pub fn gather(&mut self) -> Option<Particles<V>> {
-        let p = self.solver.particles();
+    /// The whole set's fluid and cached rates on rank 0 in the whole set's order (rank by
+    /// rank, each in its order; `None` on the other ranks). Collective.
+    fn gather_in_order(&mut self) -> Option<(Particles<V>, Vec<Rate<V>>)> {
+        let (p, rates) = (self.solver.particles(), self.solver.rates());
         for s in &mut self.send {
             s.clear();
         }
         for k in 0..p.n_fluid() {
-            wire::put_migrant(&mut self.send[0], p, &Rate::default(), k);
+            wire::put_migrant(&mut self.send[0], p, rates.get(k).unwrap_or(&Rate::default()), k);
         }
         self.comm.exchange(&self.send, &mut self.recv);
         if self.comm.rank() != 0 {
             return None;
         }
         let words = wire::migrant_words(V::DIM);
-        let mut records: Vec<&[u64]> = self.recv.iter().flat_map(|r| r.chunks_exact(words)).collect();
-        records.sort_by_key(|r| r[0]);
         let (mut all, mut rates) = (Particles::default(), Vec::new());
-        for r in records {
+        for r in self.recv.iter().flat_map(|r| r.chunks_exact(words)) {
             // The records came from valid particles: push_migrant cannot refuse them.
             wire::push_migrant(&mut all, &mut rates, r).ok()?;
         }
-        Some(all)
+        Some((all, rates))
+    }
+
+    /// The whole set's fluid on rank 0, in id order (`None` on the other ranks): for output
+    /// and for comparing runs. Collective.
+    pub fn gather(&mut self) -> Option<Particles<V>> {
+        let (all, _) = self.gather_in_order()?;
+        let mut order: Vec<usize> = (0..all.n_fluid()).collect();
+        order.sort_by_key(|&k| all.id[k]);
+        let mut sorted = Particles::default();
+        for k in order {
+            sorted.push_fluid(all.id[k], all.kind[k], &all.init_of(k)).ok()?;
+            let last = sorted.n_fluid() - 1;
+            (sorted.p[last], sorted.c[last]) = (all.p[k], all.c[k]);
+        }
+        Some(sorted)
+    }
+
+    /// The run's checkpoint on rank 0 (`None` elsewhere): the whole set in its order, the
+    /// cached rates where valid, the clock. Restarts on any number of ranks
+    /// ([`Distributed::restore`]). Collective.
+    ///
+    /// Explained in [docs: distributed.md §5](sph-docs:distributed.html#5-determinism-and-failures).
+    pub fn checkpoint(&mut self) -> Option<Checkpoint<V, M::State>> {
+        let valid = self.solver.rates_valid();
+        let (particles, rates) = self.gather_in_order()?;
+        let (time, step) = (self.solver.time(), self.solver.step_count());
+        Some(Checkpoint { particles, rates: valid.then_some(rates), state: Vec::new(), state_rates: None, time, step })
+    }
+
+    /// Continues from `cp` (every rank reads the same checkpoint, written on any number of
+    /// ranks): each rank takes a contiguous run of its order, so that the concatenation of
+    /// the ranks' particles is the checkpoint's order, which is the order the uninterrupted
+    /// run's sums follow; the next re-sort makes the partition geometric again. Collective.
+    ///
+    /// Explained in [docs: distributed.md §5](sph-docs:distributed.html#5-determinism-and-failures).
+    pub fn restore(&mut self, cp: &Checkpoint<V, M::State>) -> Result<(), DistError> {
+        let r = self.solver.restore(cp);
+        agree(&*self.comm, r)?;
+        let (me, ranks) = (self.comm.rank(), self.comm.size());
+        let keep = &mut self.send[0];
+        let r = self.solver.migrate(|p, rates| {
+            let n = p.n_fluid();
+            keep.clear();
+            for k in n * me / ranks..n * (me + 1) / ranks {
+                wire::put_migrant(keep, p, rates.get(k).unwrap_or(&Rate::default()), k);
+            }
+            let valid = rates.len() == n;
+            p.clear();
+            rates.clear();
+            for record in keep.chunks_exact(wire::migrant_words(V::DIM)) {
+                wire::push_migrant(p, rates, record)?;
+            }
+            if !valid {
+                rates.clear();
+            }
+            Ok(())
+        });
+        self.settle(r)
     }
 }
 

@@ -92,3 +92,34 @@ fn divergence_on_one_rank_stops_every_rank_with_its_error() {
     assert!(!out.status.success());
     assert!(err.contains("rank 2:") && err.contains("diverged"), "{err}");
 }
+
+/// `args` for `steps` on one rank, against `first` steps on `a` ranks, a checkpoint, and
+/// the rest on `b` ranks from it: the same bits.
+fn restart_on_another_rank_count(name: &str, args: &[&str], (steps, first): (u64, u64), (a, b): (usize, usize)) {
+    let path = |what: &str| scratch(&format!("{name}-{what}")).display().to_string();
+    let (whole, cp, resumed) = (path("whole.bin"), path("checkpoint"), path("resumed.bin"));
+    let run = |ranks: usize, extra: &[&str]| {
+        let mut all: Vec<&str> = args.to_vec();
+        all.extend(extra);
+        let out = mpirun(ranks, &all, Duration::from_secs(300));
+        assert!(out.status.success(), "{ranks} ranks {extra:?}: {}", String::from_utf8_lossy(&out.stderr));
+    };
+    let (steps, first, rest) = (steps.to_string(), first.to_string(), (steps - first).to_string());
+    run(1, &["--steps", &steps, "--dump", &whole]);
+    run(a, &["--steps", &first, "--checkpoint", &cp]);
+    run(b, &["--steps", &rest, "--restart", &cp, "--dump", &resumed]);
+    assert!(std::fs::read(&whole).unwrap() == std::fs::read(&resumed).unwrap(), "{name}: the resumed run differs");
+}
+
+#[test]
+fn a_checkpoint_written_on_three_ranks_continues_on_two_with_the_same_bits() {
+    // 37 is between two re-sorts (every 5 steps): the restart's ranks are not slabs yet.
+    restart_on_another_rank_count("taylor-green", &["taylor-green", "--side", "24"], (90, 37), (3, 2));
+}
+
+#[test]
+fn a_dam_break_checkpoint_written_on_four_ranks_continues_on_three_with_the_same_bits() {
+    let scene = dam_break();
+    let args = ["run", &scene, "--set", "scheme.dx=0.05"];
+    restart_on_another_rank_count("dam-break", &args, (160, 83), (4, 3));
+}

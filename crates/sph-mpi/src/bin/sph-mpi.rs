@@ -49,6 +49,13 @@ struct Common {
     /// each value) to this file, from rank 0.
     #[arg(long)]
     dump: Option<PathBuf>,
+    /// Write a checkpoint of the whole run here at the end (from rank 0; `--restart` takes
+    /// it on any number of ranks).
+    #[arg(long)]
+    checkpoint: Option<PathBuf>,
+    /// Continue from this checkpoint (written by `--checkpoint` on any number of ranks).
+    #[arg(long)]
+    restart: Option<PathBuf>,
     /// Test hook: this rank reads a scene file that does not exist.
     #[arg(long, hide = true)]
     test_bad_input_rank: Option<usize>,
@@ -102,9 +109,13 @@ where
     E: EquationOfState,
     T: PairTerm<V>,
     G: GhostSource<V>,
-    M: Material<V>,
+    M: Material<V, State = ()>,
 {
     let mut dist = Distributed::new(solver, comm.clone())?;
+    if let Some(path) = &common.restart {
+        let cp = agree(&**comm, sph::checkpoint::read::<V>(path).map_err(|e| format!("{}: {e}", path.display())))?;
+        dist.restore(&cp.solver)?;
+    }
     let me = comm.rank();
     let start = std::time::Instant::now();
     let mut steps = 0u64;
@@ -117,6 +128,11 @@ where
     let wall = start.elapsed().as_secs_f64();
     let n = dist.solver().particles().n_fluid();
     let halo = dist.solver().ghosts().stats();
+    if let Some(path) = &common.checkpoint {
+        let cp = dist.checkpoint().map(|solver| sph::checkpoint::RunCheckpoint { solver, frames: 0 });
+        let written = cp.map_or(Ok(()), |cp| sph::checkpoint::write(path, &cp));
+        agree(&**comm, written.map_err(|e| format!("{}: {e}", path.display())))?;
+    }
     let all = dist.gather();
     if me == 0 {
         println!(
@@ -128,13 +144,13 @@ where
         );
     }
     if let (Some(path), Some(all)) = (&common.dump, all) {
-        std::fs::write(path, dump(&all, dist.solver().time(), steps))
+        std::fs::write(path, dump(&all, dist.solver().time(), dist.solver().step_count()))
             .map_err(|e| DistError::Rank { rank: 0, message: format!("{}: {e}", path.display()) })?;
     }
     Ok(())
 }
 
-/// The dump's bytes: time, steps, count, then id, x, v, ρ, P per particle (little-endian).
+/// The dump's bytes: time, the run's step count, particle count, then id, x, v, ρ, P per particle (little-endian).
 fn dump<V: Vector>(p: &Particles<V>, time: f64, steps: u64) -> Vec<u8> {
     let mut w = vec![time.to_bits(), steps, p.n_fluid() as u64];
     for k in 0..p.n_fluid() {
