@@ -14,6 +14,7 @@ pub mod cases;
 mod comm;
 mod distributed;
 mod halo;
+mod output;
 mod partition;
 mod wire;
 
@@ -22,4 +23,5 @@ pub use comm::Mpi;
 pub use comm::{Comm, Solo};
 pub use distributed::{DistError, Distributed, agree};
 pub use halo::{Halo, HaloStats};
+pub use output::ParallelVtk;
 pub use partition::Slabs;

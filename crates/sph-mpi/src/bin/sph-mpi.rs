@@ -6,7 +6,7 @@ use sph_core::kernel::PairKernel;
 use sph_core::material::Material;
 use sph_core::terms::PairTerm;
 use sph_core::{GhostSource, Particles, Vector};
-use sph_mpi::{Comm, DistError, Distributed, Mpi, agree, cases};
+use sph_mpi::{Comm, DistError, Distributed, Mpi, ParallelVtk, agree, cases};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -49,6 +49,10 @@ struct Common {
     /// each value) to this file, from rank 0.
     #[arg(long)]
     dump: Option<PathBuf>,
+    /// Write parallel VTK here (per-rank `.vtu` pieces, a `.pvtu` per output time and a
+    /// `.pvd` collection for ParaView), at the scene's output interval.
+    #[arg(long)]
+    out: Option<PathBuf>,
     /// Write a checkpoint of the whole run here at the end (from rank 0; `--restart` takes
     /// it on any number of ranks).
     #[arg(long)]
@@ -76,12 +80,17 @@ fn main() -> ExitCode {
             let path =
                 if common.test_bad_input_rank == Some(comm.rank()) { scene.with_extension("missing") } else { scene };
             let loaded = agree(&*comm, sph::load_file(&path, &sets));
-            let built =
-                loaded.and_then(|s| agree(&*comm, cases::scene(&s).map(|solver| (solver, s.file.scene.end_time))));
-            built.and_then(|(solver, end)| drive(solver, &comm, end, &common))
+            let built = loaded.and_then(|s| {
+                let end = s.file.scene.end_time;
+                let output =
+                    Output { name: s.file.scene.name.clone(), interval: s.file.output.interval.unwrap_or(end / 50.0) };
+                agree(&*comm, cases::scene(&s).map(|solver| (solver, end, output)))
+            });
+            built.and_then(|(solver, end, output)| drive(solver, &comm, (end, output), &common))
         }
         Command::TaylorGreen { side, common } => {
-            agree(&*comm, cases::taylor_green(side)).and_then(|solver| drive(solver, &comm, 1.0, &common))
+            let output = Output { name: "taylor-green".into(), interval: 0.02 };
+            agree(&*comm, cases::taylor_green(side)).and_then(|solver| drive(solver, &comm, (1.0, output), &common))
         }
     };
     match outcome {
@@ -96,11 +105,18 @@ fn main() -> ExitCode {
     }
 }
 
-/// Runs `solver` distributed to `end` (or for `--steps`), then writes the dump.
+/// What `--out` writes: the collection's name and the simulated time between snapshots.
+struct Output {
+    name: String,
+    interval: f64,
+}
+
+/// Runs `solver` distributed to `end` (or for `--steps`), writing the snapshots of `--out`,
+/// then the checkpoint and the dump.
 fn drive<V, K, E, T, G, M>(
     solver: sph_core::Solver<V, K, E, T, G, M>,
     comm: &Arc<Mpi>,
-    end: f64,
+    (end, output): (f64, Output),
     common: &Common,
 ) -> Result<(), DistError>
 where
@@ -117,12 +133,32 @@ where
         dist.restore(&cp.solver)?;
     }
     let me = comm.rank();
+    let mut vtk = match &common.out {
+        Some(dir) => Some(ParallelVtk::create(&**comm, dir, &output.name)?),
+        None => None,
+    };
+    // The next snapshot's index (the first at the start of a fresh run); snapshot `k` is
+    // at `k · interval`, the last at the end time.
+    let t0 = dist.solver().time();
+    let mut frame = if t0 == 0.0 { 0 } else { (t0 / output.interval + 1e-9).floor() as u64 + 1 };
+    let at_end = |t: f64| t >= end * (1.0 - 1e-12);
     let start = std::time::Instant::now();
     let mut steps = 0u64;
-    while common.steps.is_none_or(|n| steps < n) && dist.step_towards(end)?.is_some() {
-        steps += 1;
-        if steps == 1 && common.test_diverge_rank == Some(me) {
-            dist.poison_first_particle();
+    while common.steps.is_none_or(|n| steps < n) {
+        let t_frame = frame as f64 * output.interval;
+        let target = if vtk.is_some() && !at_end(t_frame) { t_frame } else { end };
+        if dist.step_towards(target)?.is_some() {
+            steps += 1;
+            if steps == 1 && common.test_diverge_rank == Some(me) {
+                dist.poison_first_particle();
+            }
+            continue;
+        }
+        let Some(vtk) = &mut vtk else { break };
+        vtk.snapshot(&**comm, dist.solver().particles(), dist.solver().time())?;
+        frame += 1;
+        if at_end(target) {
+            break;
         }
     }
     let wall = start.elapsed().as_secs_f64();

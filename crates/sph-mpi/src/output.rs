@@ -1,0 +1,105 @@
+//! Parallel VTK: each rank writes its own particles (`particles_K_rR.vtu`), rank 0 the
+//! `.pvtu` that names the pieces and the `.pvd` collection of every output time, which is
+//! what ParaView opens.
+
+use crate::comm::Comm;
+use crate::distributed::{DistError, agree};
+use sph::vtk::{self, Array};
+use sph_core::{Particles, Vector};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The point arrays of a piece, with their VTK types and components (the `.pvtu` names the
+/// same), as the `sph` command writes them, and the rank.
+const ARRAYS: [(&str, &str, usize); 7] = [
+    ("id", "Int64", 1),
+    ("rank", "Int64", 1),
+    ("velocity", "Float64", 3),
+    ("speed", "Float64", 1),
+    ("density", "Float64", 1),
+    ("pressure", "Float64", 1),
+    ("mass", "Float64", 1),
+];
+
+/// A run's parallel VTK output in a folder.
+///
+/// Explained in [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
+#[derive(Debug)]
+pub struct ParallelVtk {
+    dir: PathBuf,
+    name: String,
+    entries: Vec<(f64, String, usize)>,
+}
+
+impl ParallelVtk {
+    /// Output named `name` (the `.pvd`'s stem) in `dir`, which rank 0 creates. Collective.
+    pub fn create<C: Comm + ?Sized>(comm: &C, dir: &Path, name: &str) -> Result<Self, DistError> {
+        let made = if comm.rank() == 0 { std::fs::create_dir_all(dir) } else { Ok(()) };
+        agree(comm, made.map_err(|e| format!("{}: {e}", dir.display())))?;
+        Ok(Self { dir: dir.to_path_buf(), name: name.to_string(), entries: Vec::new() })
+    }
+
+    /// Writes this rank's fluid at `time` as piece `rank` of the next snapshot; once every
+    /// rank has written its piece, rank 0 writes the `.pvtu` and the `.pvd` (so a run that
+    /// fails later leaves every snapshot it listed readable). Collective.
+    pub fn snapshot<C: Comm + ?Sized, V: Vector>(
+        &mut self,
+        comm: &C,
+        p: &Particles<V>,
+        time: f64,
+    ) -> Result<(), DistError> {
+        let (k, rank) = (self.entries.len(), comm.rank());
+        let piece = |r: usize| format!("particles_{k:05}_r{r}.vtu");
+        let path = self.dir.join(piece(rank));
+        let written = write_piece(&path, p, rank);
+        agree(comm, written.map_err(|e| format!("{}: {e}", path.display())))?;
+        let index = if rank == 0 {
+            let pvtu = format!("particles_{k:05}.pvtu");
+            self.entries.push((time, pvtu.clone(), 0));
+            let pieces: Vec<String> = (0..comm.size()).map(piece).collect();
+            let collection = self.dir.join(format!("{}.pvd", self.name));
+            vtk::write_atomic(&self.dir.join(&pvtu), pvtu_text(&pieces).as_bytes())
+                .and_then(|()| vtk::collection(&collection, &self.entries))
+                .map_err(|e| format!("{}: {e}", self.dir.display()))
+        } else {
+            self.entries.push((time, String::new(), 0));
+            Ok(())
+        };
+        agree(comm, index)
+    }
+}
+
+/// One rank's piece: its fluid particles and their fields.
+fn write_piece<V: Vector>(path: &Path, p: &Particles<V>, rank: usize) -> std::io::Result<()> {
+    let n = p.n_fluid();
+    let c3 = |v: V| -> [f64; 3] { core::array::from_fn(|a| if a < V::DIM { v.get(a) } else { 0.0 }) };
+    let fields = [
+        Array::I64("id", p.id[..n].iter().map(|&i| i as i64).collect()),
+        Array::I64("rank", vec![rank as i64; n]),
+        Array::Vec3("velocity", p.v[..n].iter().map(|&v| c3(v)).collect()),
+        Array::F64("speed", p.v[..n].iter().map(|v| v.norm()).collect()),
+        Array::F64("density", p.rho[..n].to_vec()),
+        Array::F64("pressure", p.p[..n].to_vec()),
+        Array::F64("mass", p.m[..n].to_vec()),
+    ];
+    let points: Vec<[f64; 3]> = p.x[..n].iter().map(|&x| c3(x)).collect();
+    vtk::particles(path, &points, &fields)
+}
+
+/// The `.pvtu` naming `pieces`, with the arrays every piece holds.
+fn pvtu_text(pieces: &[String]) -> String {
+    let mut x = String::from("<?xml version=\"1.0\"?>\n");
+    x.push_str(
+        "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n",
+    );
+    x.push_str("<PUnstructuredGrid GhostLevel=\"0\">\n<PPointData>\n");
+    for (name, ty, comps) in ARRAYS {
+        let _ = writeln!(x, "<PDataArray type=\"{ty}\" Name=\"{name}\" NumberOfComponents=\"{comps}\"/>");
+    }
+    x.push_str("</PPointData>\n<PPoints>\n<PDataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"/>\n</PPoints>\n");
+    for piece in pieces {
+        let _ = writeln!(x, "<Piece Source=\"{piece}\"/>");
+    }
+    x.push_str("</PUnstructuredGrid>\n</VTKFile>\n");
+    x
+}
