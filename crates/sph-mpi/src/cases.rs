@@ -5,7 +5,7 @@
 use sph::dispatch::{SceneSolver, scene_solver};
 use sph::{Scene, SceneError};
 use sph_core::eos::Tait;
-use sph_core::glam::DVec2;
+use sph_core::glam::{DVec2, DVec3};
 use sph_core::kernel::WendlandC2;
 use sph_core::terms::{AntuonoDiffusion, Continuity, FourtakasDiffusion, MonaghanViscosity, Pressure, SigmaTwo};
 use sph_core::{Domain, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, lattice};
@@ -52,21 +52,29 @@ pub fn taylor_green(side: usize) -> sph_core::Result<TaylorGreen> {
     Solver::new(Particles::from_init(&init)?, config, eos, terms, NoGhosts)
 }
 
-/// The solver of a 2D scene file with the choices of the shipped dam breaks (Wendland C2,
-/// Monaghan's viscosity alone, Fourtakas's δ-SPH): the distributed runner compiles these
-/// (each further choice is another solver to compile), and refuses the others by name.
-pub type DamBreak2d = SceneSolver<DVec2, WendlandC2, MonaghanViscosity<false>, (), FourtakasDiffusion<DVec2>>;
+/// The solver of a scene file with the choices of the shipped dam breaks (Wendland C2,
+/// Monaghan's viscosity alone, Fourtakas's δ-SPH) in dimension `V`: the distributed runner
+/// compiles these (each further choice is another solver to compile), and refuses the
+/// others by name.
+pub type DamBreak<V> = SceneSolver<V, WendlandC2, MonaghanViscosity<false>, (), FourtakasDiffusion<V>>;
 
-/// The solver of `scene`, if it makes the choices of [`DamBreak2d`].
+/// A scene's solver, in its dimension.
+pub enum SceneRun {
+    /// A 2D scene.
+    Two(DamBreak<DVec2>),
+    /// A 3D scene.
+    Three(DamBreak<DVec3>),
+}
+
+/// The solver of `scene`, if it makes the choices of [`DamBreak`].
 ///
 /// Explained in [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
-pub fn scene(scene: &Scene) -> Result<DamBreak2d, SceneError> {
+pub fn scene(scene: &Scene) -> Result<SceneRun, SceneError> {
     use sph::spec::{DiffusionModel, Dimension, KernelName};
     use sph::validate::{Invalid, PathSeg};
     let s = &scene.file;
     let v = &s.scheme.viscosity;
     let refused = [
-        (!matches!(s.scene.dimension, Dimension::Two), ["scene", "dimension"], "\"2d\""),
         (!matches!(s.scheme.kernel, KernelName::WendlandC2), ["scheme", "kernel"], "\"wendland-c2\""),
         (v.alpha.is_none() || v.nu.is_some(), ["scheme", "viscosity"], "{ alpha = … } alone"),
         (
@@ -81,5 +89,12 @@ pub fn scene(scene: &Scene) -> Result<DamBreak2d, SceneError> {
             message: format!("sph-mpi runs the shipped dam breaks' choices so far; this key must be {wanted}"),
         }));
     }
-    scene_solver::<DVec2, WendlandC2, MonaghanViscosity<false>, (), FourtakasDiffusion<DVec2>>(scene).map(|(s, _)| s)
+    Ok(match s.scene.dimension {
+        Dimension::Two => SceneRun::Two(solver::<DVec2>(scene)?),
+        Dimension::Three => SceneRun::Three(solver::<DVec3>(scene)?),
+    })
+}
+
+fn solver<V: sph::build::WallDim>(scene: &Scene) -> Result<DamBreak<V>, SceneError> {
+    scene_solver::<V, WendlandC2, MonaghanViscosity<false>, (), FourtakasDiffusion<V>>(scene).map(|(s, _)| s)
 }

@@ -1,5 +1,5 @@
 //! Runs on 1, 2, 3 and 4 ranks under `mpirun` (feature `mpi`): the periodic Taylor–Green
-//! vortex and the shipped dam break give the one-rank run's bits after hundreds of steps
+//! vortex and the shipped 2D and 3D dam breaks give the one-rank run's bits after hundreds of steps
 //! with a partition and migration every few; a rank that fails stops every rank with its
 //! error, without a hang.
 #![cfg(feature = "mpi")]
@@ -73,6 +73,12 @@ fn the_periodic_taylor_green_vortex_has_the_one_rank_bits_on_2_3_and_4_ranks() {
 fn the_shipped_dam_break_has_the_one_rank_bits_on_2_3_and_4_ranks() {
     let scene = dam_break();
     same_bits_on_1_to_4_ranks("dam-break", &["run", &scene, "--set", "scheme.dx=0.05", "--steps", "250"]);
+}
+
+#[test]
+fn the_shipped_3d_dam_break_has_the_one_rank_bits_on_2_3_and_4_ranks() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../sph/scenes/dam-break-3d.toml");
+    same_bits_on_1_to_4_ranks("dam-break-3d", &["run", scene, "--set", "scheme.dx=0.125", "--steps", "110"]);
 }
 
 #[test]

@@ -50,8 +50,12 @@ fn one_rank_is_the_plain_run_of_the_periodic_taylor_green_vortex() {
 fn one_rank_is_the_plain_run_of_the_shipped_dam_break() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../sph/scenes/dam-break-2d.toml");
     let scene = sph::load_file(path.as_ref(), &["scheme.dx=0.05".into()]).unwrap();
-    let mut plain = both_sides(cases::scene(&scene).unwrap());
-    let mut dist = Distributed::new(cases::scene(&scene).unwrap(), Arc::new(Solo)).unwrap();
+    let two = |s: cases::SceneRun| match s {
+        cases::SceneRun::Two(s) => s,
+        cases::SceneRun::Three(_) => panic!("a 2D scene"),
+    };
+    let mut plain = both_sides(two(cases::scene(&scene).unwrap()));
+    let mut dist = Distributed::new(two(cases::scene(&scene).unwrap()), Arc::new(Solo)).unwrap();
     for _ in 0..45 {
         plain.step_towards(4.0).unwrap();
         dist.step_towards(4.0).unwrap();

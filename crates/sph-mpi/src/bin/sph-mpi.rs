@@ -86,7 +86,10 @@ fn main() -> ExitCode {
                     Output { name: s.file.scene.name.clone(), interval: s.file.output.interval.unwrap_or(end / 50.0) };
                 agree(&*comm, cases::scene(&s).map(|solver| (solver, end, output)))
             });
-            built.and_then(|(solver, end, output)| drive(solver, &comm, (end, output), &common))
+            built.and_then(|(solver, end, output)| match solver {
+                cases::SceneRun::Two(solver) => drive(solver, &comm, (end, output), &common),
+                cases::SceneRun::Three(solver) => drive(solver, &comm, (end, output), &common),
+            })
         }
         Command::TaylorGreen { side, common } => {
             let output = Output { name: "taylor-green".into(), interval: 0.02 };
