@@ -380,8 +380,9 @@ fn every_formula_has_one_body() {
     assert!(copies.is_empty(), "a second body of a formula (write it once over `lanes::Real`): {copies:#?}");
 }
 
-/// The layering of ARCHITECTURE.md: sph-core knows nothing of walls or axisymmetry; sph-walls
-/// depends on sph-core only; sph-axisym on sph-core and sph-walls; no library crate does file
+/// The layering of ARCHITECTURE.md: sph-core knows nothing of walls, axisymmetry or MPI;
+/// sph-walls depends on sph-core only; sph-axisym on sph-core and sph-walls; sph-mpi on the
+/// libraries and the runner, with MPI behind its feature; no library crate does file
 /// I/O (xtask is the only crate that writes files) or keeps a process-global switch (a
 /// pass's choices are configuration, passed in).
 #[test]
@@ -399,13 +400,22 @@ fn the_crates_keep_their_layers() {
     assert!(deps("sph-core").is_empty(), "sph-core depends on {:?}", deps("sph-core"));
     assert_eq!(deps("sph-walls"), BTreeSet::from(["sph-core".to_string()]));
     assert_eq!(deps("sph-axisym"), BTreeSet::from(["sph-core".to_string(), "sph-walls".to_string()]));
+    // The distributed run sits beside the runner, on the libraries; no crate needs MPI but
+    // sph-mpi, and it only with its feature `mpi` (the workspace builds without MPI).
+    assert_eq!(deps("sph-mpi"), BTreeSet::from(["sph-core".to_string(), "sph-walls".to_string()]));
+    for c in ["sph-core", "sph-walls", "sph-axisym", "sph", "sph-mpi"] {
+        let toml = std::fs::read_to_string(root.join("crates").join(c).join("Cargo.toml")).unwrap();
+        let mpi: Vec<&str> = toml.lines().filter(|l| l.trim_start().starts_with("mpi ") && l.contains("version")).collect();
+        let optional = mpi.iter().all(|l| l.contains("optional = true"));
+        assert!(c == "sph-mpi" && optional || mpi.is_empty(), "{c} depends on MPI: {mpi:?}");
+    }
     let mut bad = Vec::new();
     for f in library_files() {
         let path = f.display().to_string();
         let text = std::fs::read_to_string(&f).unwrap_or_default();
         for (k, line) in code_lines(&text) {
             let core = path.contains("sph-core");
-            if core && (line.contains("sph_walls") || line.contains("sph_axisym")) {
+            if core && (line.contains("sph_walls") || line.contains("sph_axisym") || line.contains("mpi::")) {
                 bad.push(format!("{path}:{k}: sph-core names a crate above it: {}", line.trim()));
             }
             for io in ["std::fs", "File::create", "OpenOptions"] {

@@ -13,10 +13,14 @@ use sph_core::{Domain, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, 
 /// The Taylor–Green case's terms: continuity, the σ = 2 pressure gradient, Monaghan's
 /// viscosity and Antuono's δ-SPH (which reads the renormalised density gradients, so the
 /// halo's pre-pass values are tested too).
+///
+/// Explained in [docs: distributed.md §5](sph-docs:distributed.html#5-determinism-and-failures).
 pub type TaylorGreenTerms =
     (Continuity<SigmaTwo>, Pressure<SigmaTwo, false>, MonaghanViscosity<false>, AntuonoDiffusion);
 
 /// The Taylor–Green case's solver.
+///
+/// Explained in [docs: distributed.md §5](sph-docs:distributed.html#5-determinism-and-failures).
 pub type TaylorGreen = Solver<DVec2, WendlandC2, Tait, TaylorGreenTerms, NoGhosts>;
 
 /// A Taylor–Green vortex (`u = sin 2πx cos 2πy`, `v = −cos 2πx sin 2πy`) on `side²`
@@ -56,9 +60,13 @@ pub fn taylor_green(side: usize) -> sph_core::Result<TaylorGreen> {
 /// Monaghan's viscosity alone, Fourtakas's δ-SPH) in dimension `V`: the distributed runner
 /// compiles these (each further choice is another solver to compile), and refuses the
 /// others by name.
+///
+/// Explained in [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
 pub type DamBreak<V> = SceneSolver<V, WendlandC2, MonaghanViscosity<false>, (), FourtakasDiffusion<V>>;
 
 /// A scene's solver, in its dimension.
+///
+/// Explained in [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
 pub enum SceneRun {
     /// A 2D scene.
     Two(DamBreak<DVec2>),

@@ -14,6 +14,7 @@ pub mod cases;
 mod comm;
 mod distributed;
 mod halo;
+pub mod model;
 mod output;
 mod partition;
 mod wire;
