@@ -405,7 +405,8 @@ fn the_crates_keep_their_layers() {
     assert_eq!(deps("sph-mpi"), BTreeSet::from(["sph-core".to_string(), "sph-walls".to_string()]));
     for c in ["sph-core", "sph-walls", "sph-axisym", "sph", "sph-mpi"] {
         let toml = std::fs::read_to_string(root.join("crates").join(c).join("Cargo.toml")).unwrap();
-        let mpi: Vec<&str> = toml.lines().filter(|l| l.trim_start().starts_with("mpi ") && l.contains("version")).collect();
+        let mpi: Vec<&str> =
+            toml.lines().filter(|l| l.trim_start().starts_with("mpi ") && l.contains("version")).collect();
         let optional = mpi.iter().all(|l| l.contains("optional = true"));
         assert!(c == "sph-mpi" && optional || mpi.is_empty(), "{c} depends on MPI: {mpi:?}");
     }

@@ -37,6 +37,21 @@ pub enum DistError {
     },
 }
 
+/// What the partition balances: the particles of each layer, or their measured cost.
+///
+/// Explained in [docs: distributed.md §1](sph-docs:distributed.html#1-ranks-slabs-and-what-they-exchange).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Balance {
+    /// Each particle weighs one.
+    Particles,
+    /// Each particle weighs its rank's compute time per particle since the last partition
+    /// (the solver's phases, its halo exchange excepted), so a rank that is slower per
+    /// particle (a bigger halo, a slower core) gives layers away. The bits do not depend on
+    /// the partition (§4), so neither on the timings.
+    #[default]
+    MeasuredCost,
+}
+
 /// One rank's part of a distributed run.
 ///
 /// Explained in [docs: distributed.md](sph-docs:distributed.html).
@@ -57,6 +72,9 @@ where
     /// The partition's cell list (the fluid in the whole set's frame, for its layers).
     grid: CellGrid<V>,
     slabs: Slabs,
+    balance: Balance,
+    /// The solver's compute time (its phases but the ghosts') at the last partition.
+    computed: f64,
     send: Vec<Vec<u64>>,
     recv: Vec<Vec<u64>>,
 }
@@ -98,6 +116,8 @@ where
             interval,
             grid: CellGrid::new(),
             slabs: Slabs::default(),
+            balance: Balance::default(),
+            computed: 0.0,
             send: vec![Vec::new(); ranks],
             recv: vec![Vec::new(); ranks],
         };
@@ -126,6 +146,23 @@ where
             Ok(())
         });
         debug_assert!(poisoned.is_ok(), "a stateless material migrates");
+    }
+
+    /// Every rank's fluid particles and halo particles received at the last evaluation, in
+    /// rank order. Collective.
+    pub fn loads(&self) -> Vec<(u64, u64)> {
+        let ranks = self.comm.size();
+        let mut all = vec![0u64; 2 * ranks];
+        let me = self.comm.rank();
+        all[2 * me] = self.solver.particles().n_fluid() as u64;
+        all[2 * me + 1] = self.solver.ghosts().stats().received as u64;
+        self.comm.sum(&mut all);
+        all.chunks(2).map(|c| (c[0], c[1])).collect()
+    }
+
+    /// Balances the partition on `balance` from the next re-sort on.
+    pub fn set_balance(&mut self, balance: Balance) {
+        self.balance = balance;
     }
 
     /// The layers each rank owns since the last partition.
@@ -192,6 +229,17 @@ where
         let comm = &*self.comm;
         let (me, ranks) = (comm.rank(), comm.size());
         let domain = self.solver.config().domain;
+        // Each particle's weight: one, or its rank's measured compute time per particle
+        // since the last partition (in picoseconds, so that the sum over ranks is exact),
+        // where every rank holding particles has measured some.
+        let times = self.solver.phase_times();
+        let computed = (times.total() - times.ghosts).as_secs_f64();
+        let (spent, nf) = (computed - self.computed, self.solver.particles().n_fluid());
+        self.computed = computed;
+        let cost = if nf > 0 { spent / nf as f64 } else { f64::INFINITY };
+        let mut measured = [if cost > 0.0 && !whole && self.balance == Balance::MeasuredCost { 1.0 } else { 0.0 }];
+        comm.min(&mut measured);
+        let weight = if measured[0] == 1.0 && cost.is_finite() { ((cost * 1e12).round() as u64).max(1) } else { 1 };
         let (grid, slabs, send, recv) = (&mut self.grid, &mut self.slabs, &mut self.send, &mut self.recv);
         let mut origin = [0.0; 3];
         let r = self.solver.migrate(|p, rates| {
@@ -215,7 +263,7 @@ where
             comm.max(&mut layers);
             let mut counts = vec![0u64; layers[0] as usize];
             for &x in &p.x {
-                counts[grid.layer_of(x)] += 1;
+                counts[grid.layer_of(x)] += weight;
             }
             if !whole {
                 comm.sum(&mut counts);

@@ -22,7 +22,7 @@ mod wire;
 #[cfg(feature = "mpi")]
 pub use comm::Mpi;
 pub use comm::{Comm, Solo};
-pub use distributed::{DistError, Distributed, agree};
+pub use distributed::{Balance, DistError, Distributed, agree};
 pub use halo::{Halo, HaloStats};
 pub use output::ParallelVtk;
 pub use partition::Slabs;

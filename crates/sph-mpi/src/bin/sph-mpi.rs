@@ -6,7 +6,7 @@ use sph_core::kernel::PairKernel;
 use sph_core::material::Material;
 use sph_core::terms::PairTerm;
 use sph_core::{GhostSource, Particles, Vector};
-use sph_mpi::{Comm, DistError, Distributed, Mpi, ParallelVtk, agree, cases};
+use sph_mpi::{Balance, Comm, DistError, Distributed, Mpi, ParallelVtk, agree, cases};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -49,6 +49,9 @@ struct Common {
     /// each value) to this file, from rank 0.
     #[arg(long)]
     dump: Option<PathBuf>,
+    /// What the partition balances at each re-sort: the particles, or their measured cost.
+    #[arg(long, value_enum, default_value_t = BalanceArg::Cost)]
+    balance: BalanceArg,
     /// Write parallel VTK here (per-rank `.vtu` pieces, a `.pvtu` per output time and a
     /// `.pvd` collection for ParaView), at the scene's output interval.
     #[arg(long)]
@@ -66,6 +69,14 @@ struct Common {
     /// Test hook: this rank's first particle gets a non-finite velocity before the run.
     #[arg(long, hide = true)]
     test_diverge_rank: Option<usize>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum BalanceArg {
+    /// Each particle weighs one.
+    Particles,
+    /// Each particle weighs its rank's measured compute time per particle.
+    Cost,
 }
 
 fn main() -> ExitCode {
@@ -131,6 +142,10 @@ where
     M: Material<V, State = ()>,
 {
     let mut dist = Distributed::new(solver, comm.clone())?;
+    dist.set_balance(match common.balance {
+        BalanceArg::Particles => Balance::Particles,
+        BalanceArg::Cost => Balance::MeasuredCost,
+    });
     if let Some(path) = &common.restart {
         let cp = agree(&**comm, sph::checkpoint::read::<V>(path).map_err(|e| format!("{}: {e}", path.display())))?;
         dist.restore(&cp.solver)?;
@@ -172,6 +187,7 @@ where
         let written = cp.map_or(Ok(()), |cp| sph::checkpoint::write(path, &cp));
         agree(&**comm, written.map_err(|e| format!("{}: {e}", path.display())))?;
     }
+    let loads = dist.loads();
     let all = dist.gather();
     if me == 0 {
         println!(
@@ -181,6 +197,11 @@ where
             wall,
             halo.received
         );
+        let slabs = dist.slabs();
+        for (r, (fluid, halo)) in loads.iter().enumerate() {
+            let layers = slabs.starts.get(r..r + 2).map_or(String::new(), |s| format!("layers {}..{}", s[0], s[1]));
+            println!("  rank {r}: {fluid} fluid, {halo} halo, {layers}");
+        }
     }
     if let (Some(path), Some(all)) = (&common.dump, all) {
         std::fs::write(path, dump(&all, dist.solver().time(), dist.solver().step_count()))
