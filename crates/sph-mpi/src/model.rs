@@ -179,6 +179,18 @@ mod tests {
     }
 
     #[test]
+    fn a_scene_partition_holds_every_particle_once_and_halos_the_inner_slabs_twice() {
+        use sph_core::glam::DVec2;
+        // 10 × 30 particles 0.1 apart, radius 0.26: cells 0.13 high.
+        let x: Vec<DVec2> = (0..300).map(|k| DVec2::new(0.1 * (k % 10) as f64, 0.1 * (k / 10) as f64)).collect();
+        let loads = partition_of(&x, 0.26, &sph_core::Domain::OPEN, 3).unwrap();
+        assert_eq!(loads.iter().map(|l| l.fluid).sum::<usize>(), 300);
+        assert!(loads.iter().all(|l| l.fluid >= 90), "{loads:?}");
+        // Rows within 0.52 of a slab: five rows on each inner side.
+        assert_eq!((loads[0].halo, loads[1].halo, loads[2].halo), (50, 100, 50), "{loads:?}");
+    }
+
+    #[test]
     fn slabs_run_out_of_layers_where_ranks_outnumber_them() {
         // 100 planes, cells 1.3 wide: 77 layers, so 100 ranks leave some idle.
         let cube = Cube { side: 100, dim: 2, radius: 2.6 };
@@ -187,4 +199,57 @@ mod tests {
         // The halo of an inner slab: two radii (5.2 spacings) each side, 5 planes of 100.
         assert_eq!(slabs(cube, 4, MACHINE).halo, 2 * 5 * 100);
     }
+}
+
+/// One rank of [`partition_of`]: its layers, fluid particles and halo (fluid particles of
+/// other ranks within two search radii of its own).
+///
+/// Explained in [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RankLoad {
+    /// The layers it owns.
+    pub layers: core::ops::Range<usize>,
+    /// Its fluid particles.
+    pub fluid: usize,
+    /// Its halo's fluid particles (the walls' ghosts come on top).
+    pub halo: usize,
+}
+
+/// The partition a distributed run on `ranks` would make of `x` at the start (cells of half
+/// the search radius `radius`, layers balanced on particles), in one process: what
+/// `sph-mpi check --ranks N` reports.
+///
+/// Explained in [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
+pub fn partition_of<V: sph_core::Vector>(
+    x: &[V],
+    radius: f64,
+    domain: &sph_core::Domain,
+    ranks: usize,
+) -> sph_core::Result<Vec<RankLoad>> {
+    let mut grid = sph_core::CellGrid::new();
+    grid.build(x, radius, domain)?;
+    let layer: Vec<usize> = x.iter().map(|&p| grid.layer_of(p)).collect();
+    let mut counts = vec![0u64; layer.iter().max().map_or(0, |&l| l + 1)];
+    for &l in &layer {
+        counts[l] += 1;
+    }
+    let slabs = Slabs::balance(&counts, ranks);
+    let axis = V::DIM - 1;
+    Ok((0..ranks)
+        .map(|r| {
+            let mine: Vec<usize> = (0..x.len()).filter(|&k| slabs.layers(r).contains(&layer[k])).collect();
+            let (lo, hi) = mine
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &k| (l.min(x[k].get(axis)), h.max(x[k].get(axis))));
+            let reach = 2.0 * radius;
+            let halo = (0..x.len())
+                .filter(|&k| !slabs.layers(r).contains(&layer[k]))
+                .filter(|&k| {
+                    let z = x[k].get(axis);
+                    z >= lo - reach && z <= hi + reach
+                })
+                .count();
+            RankLoad { layers: slabs.layers(r), fluid: mine.len(), halo: if mine.is_empty() { 0 } else { halo } }
+        })
+        .collect())
 }

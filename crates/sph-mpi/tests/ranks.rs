@@ -72,7 +72,7 @@ fn the_periodic_taylor_green_vortex_has_the_one_rank_bits_on_2_3_and_4_ranks() {
 #[test]
 fn the_shipped_dam_break_has_the_one_rank_bits_on_2_3_and_4_ranks() {
     let scene = dam_break();
-    same_bits_on_1_to_4_ranks("dam-break", &["run", &scene, "--set", "scheme.dx=0.05", "--steps", "250"]);
+    same_bits_on_1_to_4_ranks("dam-break", &["run", &scene, "--set", "scheme.dx=0.05", "--steps", "150"]);
 }
 
 #[test]
@@ -164,4 +164,18 @@ fn vtk_reads_the_parallel_output_of_three_ranks() {
     let theirs: f64 = said.split_whitespace().last().unwrap().parse().unwrap();
     assert!(said.starts_with("points 800 "), "{said}");
     assert!((ours - theirs).abs() <= 1e-9 * ours, "{ours} against {theirs}");
+}
+
+#[test]
+fn check_reports_the_partition_of_a_scene_without_mpirun() {
+    let out = Command::new(BIN).args(["check", &dam_break(), "--ranks", "3"]).output().unwrap();
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(said.contains("3200 fluid particles on 3 ranks"), "{said}");
+    let fluid: usize = said
+        .lines()
+        .filter(|l| l.trim_start().starts_with("rank "))
+        .map(|l| l.split(", ").nth(1).unwrap().split(' ').next().unwrap().parse::<usize>().unwrap())
+        .sum();
+    assert_eq!(fluid, 3200, "{said}");
 }

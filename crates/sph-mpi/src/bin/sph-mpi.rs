@@ -30,6 +30,18 @@ enum Command {
         #[command(flatten)]
         common: Common,
     },
+    /// Reports the partition of a scene on N ranks (in one process, no mpirun needed): each
+    /// rank's layers, fluid and halo particles at the start.
+    Check {
+        /// The scene file.
+        scene: PathBuf,
+        /// Override a key of the file (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// The ranks to partition for.
+        #[arg(long, default_value_t = 4)]
+        ranks: usize,
+    },
     /// Runs the periodic Taylor–Green vortex on `side²` particles.
     TaylorGreen {
         /// Particles per side.
@@ -102,6 +114,13 @@ fn main() -> ExitCode {
                 cases::SceneRun::Three(solver) => drive(solver, &comm, (end, output), &common),
             })
         }
+        Command::Check { scene, sets, ranks } => agree(&*comm, sph::load_file(&scene, &sets)).and_then(|s| {
+            let name = s.file.scene.name.clone();
+            match agree(&*comm, cases::scene(&s))? {
+                cases::SceneRun::Two(solver) => check(&name, &solver, ranks),
+                cases::SceneRun::Three(solver) => check(&name, &solver, ranks),
+            }
+        }),
         Command::TaylorGreen { side, common } => {
             let output = Output { name: "taylor-green".into(), interval: 0.02 };
             agree(&*comm, cases::taylor_green(side)).and_then(|solver| drive(solver, &comm, (1.0, output), &common))
@@ -117,6 +136,35 @@ fn main() -> ExitCode {
             ExitCode::from(1)
         }
     }
+}
+
+/// Prints the partition of `solver`'s particles on `ranks`.
+fn check<V, K, E, T, G, M>(
+    name: &str,
+    solver: &sph_core::Solver<V, K, E, T, G, M>,
+    ranks: usize,
+) -> Result<(), DistError>
+where
+    V: Vector,
+    K: PairKernel<V>,
+    E: EquationOfState,
+    T: PairTerm<V>,
+    G: GhostSource<V>,
+    M: Material<V>,
+{
+    let p = solver.particles();
+    let radius = K::CUTOFF * p.h.iter().copied().fold(0.0, f64::max);
+    let loads = sph_mpi::model::partition_of(&p.x[..p.n_fluid()], radius, &solver.config().domain, ranks);
+    let loads = loads.map_err(|e| DistError::Rank { rank: 0, message: e.to_string() })?;
+    println!("{name}: {} fluid particles on {ranks} ranks (slabs of cell layers along the last axis)", p.n_fluid());
+    for (r, l) in loads.iter().enumerate() {
+        let share = 100.0 * l.fluid as f64 / p.n_fluid() as f64;
+        println!(
+            "  rank {r}: layers {}..{}, {} fluid ({share:.1} %), {} halo",
+            l.layers.start, l.layers.end, l.fluid, l.halo
+        );
+    }
+    Ok(())
 }
 
 /// What `--out` writes: the collection's name and the simulated time between snapshots.
