@@ -297,6 +297,13 @@ where
         Ok(origin)
     }
 
+    /// The whole set's fluid on rank 0 in the whole set's order (rank by rank, each in its
+    /// order: the order of the one-rank run's arrays, so a sum over it in index order has
+    /// the one-rank run's bits), `None` on the other ranks. Collective.
+    pub fn gather_ordered(&mut self) -> Option<Particles<V>> {
+        self.gather_in_order().map(|(p, _)| p)
+    }
+
     /// The whole set's fluid and cached rates on rank 0 in the whole set's order (rank by
     /// rank, each in its order; `None` on the other ranks). Collective.
     fn gather_in_order(&mut self) -> Option<(Particles<V>, Vec<Rate<V>>)> {

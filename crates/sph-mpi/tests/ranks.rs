@@ -130,42 +130,6 @@ fn a_dam_break_checkpoint_written_on_four_ranks_continues_on_three_with_the_same
     restart_on_another_rank_count("dam-break", &args, (160, 83), (4, 3));
 }
 
-/// `SPH_VTK_PYTHON` names a Python with the `vtk` package (`.ci/run` installs one); the test
-/// fails when `SPH_REQUIRE_VTK=1` and there is none, so CI cannot skip it unseen.
-#[test]
-fn vtk_reads_the_parallel_output_of_three_ranks() {
-    let dir = scratch("pvtu");
-    std::fs::remove_dir_all(&dir).ok();
-    let (scene, out) = (dam_break(), dir.display().to_string());
-    let args = ["run", &scene, "--set", "scheme.dx=0.05", "--set", "scene.end_time=0.3", "--out", &out];
-    let run = mpirun(3, &args, Duration::from_secs(300));
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
-    // Every output time: a .pvtu and a piece from each rank, the first at t = 0.
-    let names: Vec<String> =
-        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
-    assert_eq!(names.iter().filter(|n| n.ends_with(".pvtu")).count(), 4, "{names:?}");
-    assert_eq!(names.iter().filter(|n| n.ends_with(".vtu")).count(), 12, "{names:?}");
-    let Ok(python) = std::env::var("SPH_VTK_PYTHON") else {
-        assert!(std::env::var("SPH_REQUIRE_VTK").is_err(), "SPH_REQUIRE_VTK is set but SPH_VTK_PYTHON is not");
-        eprintln!("VTK read-back skipped: set SPH_VTK_PYTHON to a Python with the vtk package");
-        return;
-    };
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/pvtu_read_back.py");
-    let read = Command::new(python).args([script, &out, "3"]).output().unwrap();
-    let said = String::from_utf8_lossy(&read.stdout).to_string() + &String::from_utf8_lossy(&read.stderr);
-    assert!(read.status.success(), "VTK's readers failed:\n{said}");
-    // The pieces' own densities, read by sph's reader, sum to what VTK assembled.
-    let ours: f64 = (0..3)
-        .map(|r| {
-            let (_, arrays) = sph::vtk::read_particles(&dir.join(format!("particles_00003_r{r}.vtu"))).unwrap();
-            arrays.iter().find(|a| a.0 == "density").map(|a| a.2.iter().sum::<f64>()).unwrap()
-        })
-        .sum();
-    let theirs: f64 = said.split_whitespace().last().unwrap().parse().unwrap();
-    assert!(said.starts_with("points 800 "), "{said}");
-    assert!((ours - theirs).abs() <= 1e-9 * ours, "{ours} against {theirs}");
-}
-
 #[test]
 fn check_reports_the_partition_of_a_scene_without_mpirun() {
     let out = Command::new(BIN).args(["check", &dam_break(), "--ranks", "3"]).output().unwrap();
@@ -178,4 +142,52 @@ fn check_reports_the_partition_of_a_scene_without_mpirun() {
         .map(|l| l.split(", ").nth(1).unwrap().split(' ').next().unwrap().parse::<usize>().unwrap())
         .sum();
     assert_eq!(fluid, 3200, "{said}");
+}
+
+/// The output of a dam break on one rank and on three: the series byte for byte, and the
+/// three ranks' parallel VTK assembled by VTK's own reader (`SPH_VTK_PYTHON` names a Python
+/// with the `vtk` package, which `.ci/run` installs; the test fails when `SPH_REQUIRE_VTK=1`
+/// and there is none, so CI cannot skip it unseen).
+#[test]
+fn three_ranks_write_the_one_rank_series_and_parallel_vtk_that_vtk_reads() {
+    let scene = dam_break();
+    let run = |ranks: usize| {
+        let dir = scratch(&format!("out-{ranks}"));
+        std::fs::remove_dir_all(&dir).ok();
+        let out = dir.display().to_string();
+        let args = ["run", &scene, "--set", "scheme.dx=0.05", "--set", "scene.end_time=0.3", "--out", &out];
+        let run = mpirun(ranks, &args, Duration::from_secs(300));
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        dir
+    };
+    let (one, three) = (run(1), run(3));
+    let series = |dir: &std::path::Path| std::fs::read_to_string(dir.join("series.csv")).unwrap();
+    assert!(series(&one).starts_with("t,x_front,column_height,kinetic_energy\n"), "{}", series(&one));
+    assert_eq!(series(&one).lines().count(), 5, "{}", series(&one));
+    assert_eq!(series(&three), series(&one));
+    // Every output time: a .pvtu and a piece from each rank, the first at t = 0.
+    let names: Vec<String> =
+        std::fs::read_dir(&three).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    assert_eq!(names.iter().filter(|n| n.ends_with(".pvtu")).count(), 4, "{names:?}");
+    assert_eq!(names.iter().filter(|n| n.ends_with(".vtu")).count(), 12, "{names:?}");
+    let Ok(python) = std::env::var("SPH_VTK_PYTHON") else {
+        assert!(std::env::var("SPH_REQUIRE_VTK").is_err(), "SPH_REQUIRE_VTK is set but SPH_VTK_PYTHON is not");
+        eprintln!("VTK read-back skipped: set SPH_VTK_PYTHON to a Python with the vtk package");
+        return;
+    };
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/pvtu_read_back.py");
+    let out = three.display().to_string();
+    let read = Command::new(python).args([script, &out, "3"]).output().unwrap();
+    let said = String::from_utf8_lossy(&read.stdout).to_string() + &String::from_utf8_lossy(&read.stderr);
+    assert!(read.status.success(), "VTK's readers failed:\n{said}");
+    // The pieces' own densities, read by sph's reader, sum to what VTK assembled.
+    let ours: f64 = (0..3)
+        .map(|r| {
+            let (_, arrays) = sph::vtk::read_particles(&three.join(format!("particles_00003_r{r}.vtu"))).unwrap();
+            arrays.iter().find(|a| a.0 == "density").map(|a| a.2.iter().sum::<f64>()).unwrap()
+        })
+        .sum();
+    let theirs: f64 = said.split_whitespace().last().unwrap().parse().unwrap();
+    assert!(said.starts_with("points 800 "), "{said}");
+    assert!((ours - theirs).abs() <= 1e-9 * ours, "{ours} against {theirs}");
 }

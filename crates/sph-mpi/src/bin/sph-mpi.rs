@@ -1,6 +1,7 @@
 //! `mpirun -np N sph-mpi …`: a distributed run of a scene file or of the Taylor–Green case.
 
 use clap::{Parser, Subcommand};
+use sph::probes::Probes;
 use sph_core::eos::EquationOfState;
 use sph_core::kernel::PairKernel;
 use sph_core::material::Material;
@@ -105,9 +106,14 @@ fn main() -> ExitCode {
             let loaded = agree(&*comm, sph::load_file(&path, &sets));
             let built = loaded.and_then(|s| {
                 let end = s.file.scene.end_time;
-                let output =
-                    Output { name: s.file.scene.name.clone(), interval: s.file.output.interval.unwrap_or(end / 50.0) };
-                agree(&*comm, cases::scene(&s).map(|solver| (solver, end, output)))
+                let (name, interval) = (s.file.scene.name.clone(), s.file.output.interval.unwrap_or(end / 50.0));
+                agree(&*comm, cases::scene(&s)).map(|solver| {
+                    let probes = Some(match &solver {
+                        cases::SceneRun::Two(solver) => Probes::new(&s.file, solver.particles()),
+                        cases::SceneRun::Three(solver) => Probes::new(&s.file, solver.particles()),
+                    });
+                    (solver, end, Output { name, interval, probes })
+                })
             });
             built.and_then(|(solver, end, output)| match solver {
                 cases::SceneRun::Two(solver) => drive(solver, &comm, (end, output), &common),
@@ -122,7 +128,7 @@ fn main() -> ExitCode {
             }
         }),
         Command::TaylorGreen { side, common } => {
-            let output = Output { name: "taylor-green".into(), interval: 0.02 };
+            let output = Output { name: "taylor-green".into(), interval: 0.02, probes: None };
             agree(&*comm, cases::taylor_green(side)).and_then(|solver| drive(solver, &comm, (1.0, output), &common))
         }
     };
@@ -171,6 +177,8 @@ where
 struct Output {
     name: String,
     interval: f64,
+    /// The scene's probes, for `series.csv`.
+    probes: Option<Probes>,
 }
 
 /// Runs `solver` distributed to `end` (or for `--steps`), writing the snapshots of `--out`,
@@ -222,6 +230,9 @@ where
         }
         let Some(vtk) = &mut vtk else { break };
         vtk.snapshot(&**comm, dist.solver().particles(), dist.solver().time())?;
+        if let (Some(probes), Some(dir)) = (&output.probes, &common.out) {
+            series(&mut dist, probes, &dir.join("series.csv"))?;
+        }
         frame += 1;
         if at_end(target) {
             break;
@@ -256,6 +267,40 @@ where
             .map_err(|e| DistError::Rank { rank: 0, message: format!("{}: {e}", path.display()) })?;
     }
     Ok(())
+}
+
+/// Appends the probes' row at the current time to `path` (with the header first), from
+/// rank 0 over the whole fluid in the whole set's order: the one-rank run's values, bit for
+/// bit. Collective.
+fn series<V, K, E, T, G, M, C>(
+    dist: &mut Distributed<V, K, E, T, G, M, C>,
+    probes: &Probes,
+    path: &std::path::Path,
+) -> Result<(), DistError>
+where
+    V: Vector,
+    K: PairKernel<V>,
+    E: EquationOfState,
+    T: PairTerm<V>,
+    G: GhostSource<V>,
+    M: Material<V>,
+    C: Comm,
+{
+    use std::io::Write as _;
+    let time = dist.solver().time();
+    let written = match dist.gather_ordered() {
+        None => Ok(()),
+        Some(all) => (|| {
+            let fresh = time == 0.0 || !path.exists();
+            let mut f = std::fs::OpenOptions::new().create(true).append(true).open(path)?;
+            if fresh {
+                writeln!(f, "t,{}", probes.header(V::DIM).join(","))?;
+            }
+            let row: Vec<String> = probes.values::<V, K>(&all).iter().map(|v| format!("{v:e}")).collect();
+            writeln!(f, "{time:e},{}", row.join(","))
+        })(),
+    };
+    agree(dist.comm(), written.map_err(|e| format!("{}: {e}", path.display())))
 }
 
 /// The dump's bytes: time, the run's step count, particle count, then id, x, v, ρ, P per particle (little-endian).
