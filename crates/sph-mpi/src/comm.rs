@@ -14,6 +14,21 @@ pub trait Comm: Send + Sync {
     /// All-to-all: `send[q]` goes to rank `q`; `recv[q]` is replaced by what rank `q` sent
     /// here. Both hold `size()` buffers.
     fn exchange(&self, send: &[Vec<u64>], recv: &mut [Vec<u64>]);
+    /// The exchange among neighbours: `send[q]` goes to each rank `q` of `partners`, and
+    /// `recv[q]` is replaced by what `q` sent here (the other entries are left alone). The
+    /// relation must be symmetric: `q` lists this rank exactly when this rank lists `q`.
+    /// The default is the all-to-all [`Comm::exchange`] with empty buffers elsewhere.
+    fn exchange_among(&self, partners: &[usize], send: &[Vec<u64>], recv: &mut [Vec<u64>]) {
+        let mut all: Vec<Vec<u64>> = vec![Vec::new(); self.size()];
+        for &q in partners {
+            all[q].clone_from(&send[q]);
+        }
+        let mut got = vec![Vec::new(); self.size()];
+        self.exchange(&all, &mut got);
+        for &q in partners {
+            recv[q] = core::mem::take(&mut got[q]);
+        }
+    }
     /// Element-wise minimum over the ranks, in place (exact: one of the ranks' values).
     fn min(&self, x: &mut [f64]);
     /// Element-wise maximum over the ranks, in place.
@@ -65,6 +80,7 @@ mod mpi_comm {
     use super::Comm;
     use mpi::collective::SystemOperation;
     use mpi::datatype::{Partition, PartitionMut};
+    use mpi::point_to_point::MatchedReceiveVec;
     use mpi::topology::SimpleCommunicator;
     use mpi::traits::*;
 
@@ -116,6 +132,26 @@ mod mpi_comm {
                 out.extend_from_slice(&rflat[a..a + n]);
             }
         }
+        fn exchange_among(&self, partners: &[usize], send: &[Vec<u64>], recv: &mut [Vec<u64>]) {
+            // Every send posted first (non-blocking), then one matched receive from each
+            // partner in turn: no order of the ranks can deadlock, and MPI's non-overtaking
+            // rule matches successive exchanges between two ranks in order.
+            mpi::request::scope(|scope| {
+                let sends: Vec<_> = partners
+                    .iter()
+                    .map(|&q| {
+                        self.world.process_at_rank(q as i32).immediate_send_with_tag(scope, &send[q][..], HALO_TAG)
+                    })
+                    .collect();
+                for &q in partners {
+                    let probed = self.world.process_at_rank(q as i32).matched_probe_with_tag(HALO_TAG);
+                    recv[q] = probed.matched_receive_vec::<u64>().0;
+                }
+                for s in sends {
+                    s.wait();
+                }
+            });
+        }
         fn min(&self, x: &mut [f64]) {
             let local = x.to_vec();
             self.world.all_reduce_into(&local[..], x, SystemOperation::min());
@@ -132,6 +168,9 @@ mod mpi_comm {
             self.world.abort(code)
         }
     }
+
+    /// The tag of the neighbour exchanges.
+    const HALO_TAG: i32 = 7;
 
     fn offsets(counts: &[i32]) -> Vec<i32> {
         counts.iter().scan(0, |acc, &c| Some(std::mem::replace(acc, *acc + c))).collect()

@@ -29,6 +29,8 @@ pub struct Halo<G, C> {
     origin: [f64; 3],
     groups: Vec<u8>,
     group_count: u8,
+    /// The ranks this one exchanges with (those within reach either way).
+    partners: Vec<usize>,
     /// Per rank: the local indices sent there at the last generation, in record order.
     sent: Vec<Vec<u32>>,
     /// Per rank: where its records landed here, in record order.
@@ -62,6 +64,7 @@ impl<G, C: Comm> Halo<G, C> {
             origin: [0.0; 3],
             groups: Vec::new(),
             group_count: 1,
+            partners: Vec::new(),
             sent: vec![Vec::new(); ranks],
             landed: vec![Vec::new(); ranks],
             send: vec![Vec::new(); ranks],
@@ -78,6 +81,16 @@ impl<G, C: Comm> Halo<G, C> {
     /// What the last generation exchanged.
     pub fn stats(&self) -> HaloStats {
         self.stats
+    }
+}
+
+/// The gap between the intervals `a` and `b` along the slab axis (0 where they overlap;
+/// the shorter way round a periodic axis).
+fn gap(periodic: Option<(f64, f64)>, a: (f64, f64), b: (f64, f64)) -> f64 {
+    let plain = |s: f64| (b.0 - (a.1 + s)).max((a.0 + s) - b.1).max(0.0);
+    match periodic {
+        Some((lo, hi)) => plain(0.0).min(plain(hi - lo)).min(plain(lo - hi)),
+        None => plain(0.0),
     }
 }
 
@@ -108,22 +121,40 @@ impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
         self.comm.min(&mut frame);
         self.origin = core::array::from_fn(|a| if a < V::DIM { frame[a] } else { 0.0 });
         let reach = 2.0 * self.cutoff * -frame[3];
-        // Every rank's fluid extent along the slab axis.
-        let (lo, hi) = particles.x[..nf].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
-            let z = x.get(axis);
-            (l.min(z), h.max(z))
-        });
-        let (lows, highs) = (gather_all(&*self.comm, lo), gather_all(&*self.comm, -hi));
+        // Every rank's extents along the slab axis: of its fluid (what the others must
+        // reach) and of all it holds (what it may send), and from them the partners: the
+        // ranks that may send here or receive from here (a symmetric relation every rank
+        // computes alike).
+        let extent = |x: &[V]| {
+            x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x.get(axis)), h.max(x.get(axis))))
+        };
+        let (fluid, all) = (extent(&particles.x[..nf]), extent(&particles.x[..own]));
+        let fluids: Vec<(f64, f64)> = gather_all(&*self.comm, fluid.0)
+            .into_iter()
+            .zip(gather_all(&*self.comm, -fluid.1))
+            .map(|(l, h)| (l, -h))
+            .collect();
+        let alls: Vec<(f64, f64)> = gather_all(&*self.comm, all.0)
+            .into_iter()
+            .zip(gather_all(&*self.comm, -all.1))
+            .map(|(l, h)| (l, -h))
+            .collect();
         let (me, ranks) = (self.comm.rank(), self.comm.size());
+        let reaches = |from: (f64, f64), to: (f64, f64)| {
+            from.0 <= from.1 && to.0 <= to.1 && gap(self.periodic, from, to) <= reach
+        };
+        self.partners.clear();
+        self.partners
+            .extend((0..ranks).filter(|&q| q != me && (reaches(alls[q], fluids[me]) || reaches(alls[me], fluids[q]))));
         self.stats = HaloStats::default();
         for q in 0..ranks {
             let (send, sent) = (&mut self.send[q], &mut self.sent[q]);
             send.clear();
             sent.clear();
-            if q == me || lows[q] > -highs[q] {
-                continue; // itself, or a rank without fluid
+            if !self.partners.contains(&q) || fluids[q].0 > fluids[q].1 {
+                continue; // itself, a rank out of reach, or a rank without fluid
             }
-            let extent = (lows[q], -highs[q]);
+            let extent = fluids[q];
             for k in 0..own {
                 if near(self.periodic, particles.x[k].get(axis), extent, reach) {
                     wire::put_halo(send, particles, k);
@@ -132,7 +163,10 @@ impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
             }
             self.stats.sent += sent.len();
         }
-        self.comm.exchange(&self.send, &mut self.recv);
+        for r in &mut self.recv {
+            r.clear();
+        }
+        self.comm.exchange_among(&self.partners, &self.send, &mut self.recv);
         // What arrives goes after this rank's ghosts, each rank's records in their order.
         let words = wire::halo_words(V::DIM);
         let mut present: Vec<usize> = vec![me];
@@ -179,7 +213,7 @@ impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
             send.clear();
             send.extend(sent.iter().map(|&k| particles.rho[k as usize].to_bits()));
         }
-        self.comm.exchange(&self.send, &mut self.recv);
+        self.comm.exchange_among(&self.partners, &self.send, &mut self.recv);
         for (landed, recv) in self.landed.iter().zip(&self.recv) {
             for (&k, &w) in landed.iter().zip(recv) {
                 particles.rho[k as usize] = f64::from_bits(w);
@@ -190,5 +224,22 @@ impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
 
     fn grid_frame(&self) -> GridFrame<'_> {
         GridFrame { origin: Some(self.origin), groups: Some((&self.groups, self.group_count)) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{gap, near};
+
+    #[test]
+    fn gaps_and_reach_go_the_short_way_round_a_periodic_axis() {
+        assert_eq!(gap(None, (0.0, 1.0), (1.5, 2.0)), 0.5);
+        assert_eq!(gap(None, (1.5, 2.0), (0.0, 1.0)), 0.5);
+        assert_eq!(gap(None, (0.0, 1.0), (0.5, 2.0)), 0.0);
+        // On [0, 10): 9.5..9.9 and 0.1..0.3 are 0.2 apart through the bound.
+        let p = Some((0.0, 10.0));
+        assert!((gap(p, (9.5, 9.9), (0.1, 0.3)) - 0.2).abs() < 1e-12);
+        assert!((gap(p, (0.1, 0.3), (9.5, 9.9)) - 0.2).abs() < 1e-12);
+        assert!(near(p, 9.95, (0.1, 0.3), 0.2) && !near(None, 9.95, (0.1, 0.3), 0.2));
     }
 }
