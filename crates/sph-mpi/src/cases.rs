@@ -2,6 +2,7 @@
 //! vortex built here, and any scene file of the `sph` command whose choices the runner
 //! compiles ([`scene`]).
 
+use sph::build::Outline;
 use sph::dispatch::{SceneSolver, scene_solver};
 use sph::{Scene, SceneError};
 use sph_core::eos::Tait;
@@ -64,14 +65,14 @@ pub fn taylor_green(side: usize) -> sph_core::Result<TaylorGreen> {
 /// Explained in [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
 pub type DamBreak<V> = SceneSolver<V, WendlandC2, MonaghanViscosity<false>, (), FourtakasDiffusion<V>>;
 
-/// A scene's solver, in its dimension.
+/// A scene's solver, in its dimension, with its walls' outlines (each body's, in its frame).
 ///
 /// Explained in [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
 pub enum SceneRun {
     /// A 2D scene.
-    Two(DamBreak<DVec2>),
+    Two(DamBreak<DVec2>, Vec<Vec<Outline>>),
     /// A 3D scene.
-    Three(DamBreak<DVec3>),
+    Three(DamBreak<DVec3>, Vec<Vec<Outline>>),
 }
 
 /// The solver of `scene`, if it makes the choices of [`DamBreak`].
@@ -98,11 +99,17 @@ pub fn scene(scene: &Scene) -> Result<SceneRun, SceneError> {
         }));
     }
     Ok(match s.scene.dimension {
-        Dimension::Two => SceneRun::Two(solver::<DVec2>(scene)?),
-        Dimension::Three => SceneRun::Three(solver::<DVec3>(scene)?),
+        Dimension::Two => {
+            let (solver, parts) = parts::<DVec2>(scene)?;
+            SceneRun::Two(solver, parts.outlines)
+        }
+        Dimension::Three => {
+            let (solver, parts) = parts::<DVec3>(scene)?;
+            SceneRun::Three(solver, parts.outlines)
+        }
     })
 }
 
-fn solver<V: sph::build::WallDim>(scene: &Scene) -> Result<DamBreak<V>, SceneError> {
-    scene_solver::<V, WendlandC2, MonaghanViscosity<false>, (), FourtakasDiffusion<V>>(scene).map(|(s, _)| s)
+fn parts<V: sph::build::WallDim>(scene: &Scene) -> Result<(DamBreak<V>, sph::dispatch::Parts), SceneError> {
+    scene_solver::<V, WendlandC2, MonaghanViscosity<false>, (), FourtakasDiffusion<V>>(scene)
 }

@@ -24,5 +24,5 @@ pub use comm::Mpi;
 pub use comm::{Comm, Solo};
 pub use distributed::{Balance, DistError, Distributed, agree};
 pub use halo::{Halo, HaloStats};
-pub use output::ParallelVtk;
+pub use output::{ParallelVtk, Walls};
 pub use partition::Slabs;

@@ -29,40 +29,54 @@ pub struct ParallelVtk {
     dir: PathBuf,
     name: String,
     entries: Vec<(f64, String, usize)>,
+    frames: usize,
 }
+
+/// The walls of a snapshot: lines (2D) and polygons (3D), as `sph::vtk::walls` takes them.
+pub type Walls = (Vec<Vec<[f64; 3]>>, Vec<Vec<[f64; 3]>>);
 
 impl ParallelVtk {
     /// Output named `name` (the `.pvd`'s stem) in `dir`, which rank 0 creates. Collective.
     pub fn create<C: Comm + ?Sized>(comm: &C, dir: &Path, name: &str) -> Result<Self, DistError> {
         let made = if comm.rank() == 0 { std::fs::create_dir_all(dir) } else { Ok(()) };
         agree(comm, made.map_err(|e| format!("{}: {e}", dir.display())))?;
-        Ok(Self { dir: dir.to_path_buf(), name: name.to_string(), entries: Vec::new() })
+        Ok(Self { dir: dir.to_path_buf(), name: name.to_string(), entries: Vec::new(), frames: 0 })
     }
 
     /// Writes this rank's fluid at `time` as piece `rank` of the next snapshot; once every
     /// rank has written its piece, rank 0 writes the `.pvtu` and the `.pvd` (so a run that
     /// fails later leaves every snapshot it listed readable). Collective.
+    ///
+    /// `walls`: the walls' lines and polygons at `time` (see `sph::build::placed_outlines`),
+    /// which rank 0 writes beside (`walls_K.vtp`, part 1 of the collection).
     pub fn snapshot<C: Comm + ?Sized, V: Vector>(
         &mut self,
         comm: &C,
         p: &Particles<V>,
         time: f64,
+        walls: Option<&Walls>,
     ) -> Result<(), DistError> {
-        let (k, rank) = (self.entries.len(), comm.rank());
+        let (k, rank) = (self.frames, comm.rank());
         let piece = |r: usize| format!("particles_{k:05}_r{r}.vtu");
         let path = self.dir.join(piece(rank));
         let written = write_piece(&path, p, rank);
         agree(comm, written.map_err(|e| format!("{}: {e}", path.display())))?;
+        self.frames += 1;
         let index = if rank == 0 {
             let pvtu = format!("particles_{k:05}.pvtu");
             self.entries.push((time, pvtu.clone(), 0));
+            let vtp = format!("walls_{k:05}.vtp");
+            let walls = walls.map_or(Ok(()), |(lines, polys)| {
+                self.entries.push((time, vtp.clone(), 1));
+                vtk::walls(&self.dir.join(&vtp), lines, polys)
+            });
             let pieces: Vec<String> = (0..comm.size()).map(piece).collect();
             let collection = self.dir.join(format!("{}.pvd", self.name));
-            vtk::write_atomic(&self.dir.join(&pvtu), pvtu_text(&pieces).as_bytes())
+            walls
+                .and_then(|()| vtk::write_atomic(&self.dir.join(&pvtu), pvtu_text(&pieces).as_bytes()))
                 .and_then(|()| vtk::collection(&collection, &self.entries))
                 .map_err(|e| format!("{}: {e}", self.dir.display()))
         } else {
-            self.entries.push((time, String::new(), 0));
             Ok(())
         };
         agree(comm, index)

@@ -2,7 +2,7 @@
 
 Called by tests/ranks.rs as `python pvtu_read_back.py OUT_DIR RANKS`; every `.pvtu` must
 assemble all its pieces (every particle once, from every rank), and the `.pvd` must list
-every `.pvtu`. Prints `points N density_sum S` of the last snapshot.
+every `.pvtu` and the walls beside each. Prints `points N density_sum S` of the last snapshot.
 """
 import glob
 import os
@@ -33,6 +33,15 @@ for path in pvtus:
     assert sorted(set(vtk_to_numpy(pd.GetArray("rank")).tolist())) == list(range(ranks)), f"{path}: ranks"
 pvd = glob.glob(os.path.join(out, "*.pvd"))
 assert len(pvd) == 1
-listed = [d.get("file") for d in ET.parse(pvd[0]).getroot().iter("DataSet")]
+sets = list(ET.parse(pvd[0]).getroot().iter("DataSet"))
+listed = [d.get("file") for d in sets if d.get("part") == "0"]
 assert listed == [os.path.basename(p) for p in pvtus], listed
+# The walls (part 1) at every output time, read by VTK's PolyData reader.
+walls = [d.get("file") for d in sets if d.get("part") == "1"]
+assert len(walls) == len(pvtus), walls
+for w in walls:
+    r = vtk.vtkXMLPolyDataReader()
+    r.SetFileName(os.path.join(out, w))
+    r.Update()
+    assert r.GetOutput().GetNumberOfPoints() > 0, w
 print(f"points {n} density_sum {vtk_to_numpy(pd.GetArray('density')).sum():.17e}")

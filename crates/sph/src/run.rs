@@ -2,7 +2,7 @@
 //! bar, and what happens when a run is interrupted or diverges. One loop for `sph run`,
 //! `sph resume` and `sph check`.
 
-use crate::build::{Outline, WallDim};
+use crate::build::WallDim;
 use crate::checkpoint::{self, RunCheckpoint};
 use crate::dispatch::{Job, Parts};
 use crate::load::{Scene, SceneError};
@@ -421,27 +421,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
     }
 
     fn walls_vtp(&self, path: &Path, t: f64) -> Result<(), RunError> {
-        let (mut lines, mut polys) = (Vec::new(), Vec::new());
-        for (body, outlines) in self.solver.ghosts().bodies().iter().zip(&self.parts.outlines) {
-            let st = body.motion().at(t);
-            let reference = body.motion().reference();
-            let place = |p: &[f64; 3]| -> [f64; 3] {
-                let w = V::place(V::from_fn(|a| p[a]), &st, reference);
-                core::array::from_fn(|a| if a < V::DIM { w.get(a) } else { 0.0 })
-            };
-            for o in outlines {
-                match o {
-                    Outline::Line(pts) => lines.push(pts.iter().map(place).collect()),
-                    Outline::Face(pts) if pts.len() > 4 => {
-                        // A cylinder's side: quadrilaterals between the pairs of points.
-                        for q in pts.chunks_exact(2).collect::<Vec<_>>().windows(2) {
-                            polys.push(vec![place(&q[0][0]), place(&q[1][0]), place(&q[1][1]), place(&q[0][1])]);
-                        }
-                    }
-                    Outline::Face(pts) => polys.push(pts.iter().map(place).collect()),
-                }
-            }
-        }
+        let (lines, polys) = crate::build::placed_outlines(self.solver.ghosts().bodies(), &self.parts.outlines, t);
         vtk::walls(path, &lines, &polys).map_err(io(path))
     }
 }

@@ -1,6 +1,7 @@
 //! `mpirun -np N sph-mpi …`: a distributed run of a scene file or of the Taylor–Green case.
 
 use clap::{Parser, Subcommand};
+use sph::build::placed_outlines;
 use sph::probes::Probes;
 use sph_core::eos::EquationOfState;
 use sph_core::kernel::PairKernel;
@@ -8,6 +9,7 @@ use sph_core::material::Material;
 use sph_core::terms::PairTerm;
 use sph_core::{GhostSource, Particles, Vector};
 use sph_mpi::{Balance, Comm, DistError, Distributed, Mpi, ParallelVtk, agree, cases};
+use sph_walls::Walls as WallSet;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -109,27 +111,35 @@ fn main() -> ExitCode {
                 let (name, interval) = (s.file.scene.name.clone(), s.file.output.interval.unwrap_or(end / 50.0));
                 agree(&*comm, cases::scene(&s)).map(|solver| {
                     let probes = Some(match &solver {
-                        cases::SceneRun::Two(solver) => Probes::new(&s.file, solver.particles()),
-                        cases::SceneRun::Three(solver) => Probes::new(&s.file, solver.particles()),
+                        cases::SceneRun::Two(solver, _) => Probes::new(&s.file, solver.particles()),
+                        cases::SceneRun::Three(solver, _) => Probes::new(&s.file, solver.particles()),
                     });
                     (solver, end, Output { name, interval, probes })
                 })
             });
             built.and_then(|(solver, end, output)| match solver {
-                cases::SceneRun::Two(solver) => drive(solver, &comm, (end, output), &common),
-                cases::SceneRun::Three(solver) => drive(solver, &comm, (end, output), &common),
+                cases::SceneRun::Two(solver, outlines) => {
+                    let walls = move |w: &WallSet<_>, t| placed_outlines(w.bodies(), &outlines, t);
+                    drive(solver, &comm, (end, output), &common, Some(&walls))
+                }
+                cases::SceneRun::Three(solver, outlines) => {
+                    let walls = move |w: &WallSet<_>, t| placed_outlines(w.bodies(), &outlines, t);
+                    drive(solver, &comm, (end, output), &common, Some(&walls))
+                }
             })
         }
         Command::Check { scene, sets, ranks } => agree(&*comm, sph::load_file(&scene, &sets)).and_then(|s| {
             let name = s.file.scene.name.clone();
             match agree(&*comm, cases::scene(&s))? {
-                cases::SceneRun::Two(solver) => check(&name, &solver, ranks),
-                cases::SceneRun::Three(solver) => check(&name, &solver, ranks),
+                cases::SceneRun::Two(solver, _) => check(&name, &solver, ranks),
+                cases::SceneRun::Three(solver, _) => check(&name, &solver, ranks),
             }
         }),
         Command::TaylorGreen { side, common } => {
             let output = Output { name: "taylor-green".into(), interval: 0.02, probes: None };
-            agree(&*comm, cases::taylor_green(side)).and_then(|solver| drive(solver, &comm, (1.0, output), &common))
+            let none: Option<&WallsOf<sph_core::NoGhosts>> = None;
+            agree(&*comm, cases::taylor_green(side))
+                .and_then(|solver| drive(solver, &comm, (1.0, output), &common, none))
         }
     };
     match outcome {
@@ -173,6 +183,9 @@ where
     Ok(())
 }
 
+/// The walls of the inner ghost source `G` placed at a time, for the output.
+type WallsOf<G> = dyn Fn(&G, f64) -> sph_mpi::Walls;
+
 /// What `--out` writes: the collection's name and the simulated time between snapshots.
 struct Output {
     name: String,
@@ -188,6 +201,7 @@ fn drive<V, K, E, T, G, M>(
     comm: &Arc<Mpi>,
     (end, output): (f64, Output),
     common: &Common,
+    walls: Option<&WallsOf<G>>,
 ) -> Result<(), DistError>
 where
     V: Vector,
@@ -229,7 +243,9 @@ where
             continue;
         }
         let Some(vtk) = &mut vtk else { break };
-        vtk.snapshot(&**comm, dist.solver().particles(), dist.solver().time())?;
+        let time = dist.solver().time();
+        let placed = walls.map(|w| w(dist.solver().ghosts().inner(), time));
+        vtk.snapshot(&**comm, dist.solver().particles(), time, placed.as_ref())?;
         if let (Some(probes), Some(dir)) = (&output.probes, &common.out) {
             series(&mut dist, probes, &dir.join("series.csv"))?;
         }

@@ -277,3 +277,36 @@ fn table_state<V: Vector>(rows: &[(f64, V)], t: f64) -> MotionState<V> {
     let s = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
     MotionState { centre: d0 + (d1 - d0) * s, velocity, ..MotionState::at_rest(V::zero()) }
 }
+
+/// The bodies' outlines placed where their motions put them at time `t`: the lines (2D
+/// walls) and polygons (3D faces; a cylinder's side as quadrilaterals between its pairs of
+/// points) that the output's walls file holds, in 3D coordinates.
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
+pub fn placed_outlines<V: WallDim>(
+    bodies: &[WallBody<V>],
+    outlines: &[Vec<Outline>],
+    t: f64,
+) -> (Vec<Vec<[f64; 3]>>, Vec<Vec<[f64; 3]>>) {
+    let (mut lines, mut polys) = (Vec::new(), Vec::new());
+    for (body, outlines) in bodies.iter().zip(outlines) {
+        let st = body.motion().at(t);
+        let reference = body.motion().reference();
+        let place = |p: &[f64; 3]| -> [f64; 3] {
+            let w = V::place(V::from_fn(|a| p[a]), &st, reference);
+            core::array::from_fn(|a| if a < V::DIM { w.get(a) } else { 0.0 })
+        };
+        for o in outlines {
+            match o {
+                Outline::Line(pts) => lines.push(pts.iter().map(place).collect()),
+                Outline::Face(pts) if pts.len() > 4 => {
+                    for q in pts.chunks_exact(2).collect::<Vec<_>>().windows(2) {
+                        polys.push(vec![place(&q[0][0]), place(&q[1][0]), place(&q[1][1]), place(&q[0][1])]);
+                    }
+                }
+                Outline::Face(pts) => polys.push(pts.iter().map(place).collect()),
+            }
+        }
+    }
+    (lines, polys)
+}
