@@ -2,7 +2,7 @@
 //! each re-sort, the time step and every failure agreed on by all ranks.
 
 use crate::comm::Comm;
-use crate::halo::Halo;
+use crate::halo::{Halo, whole_frame};
 use crate::partition::Slabs;
 use crate::wire;
 use sph_core::eos::EquationOfState;
@@ -248,16 +248,9 @@ where
                 rates.clear();
                 rates.resize(nf, Rate::default());
             }
-            let mut frame = [f64::INFINITY; 4];
-            for (x, h) in p.x.iter().zip(&p.h) {
-                for a in 0..V::DIM {
-                    frame[a] = frame[a].min(x.get(a));
-                }
-                frame[3] = frame[3].min(-h);
-            }
-            comm.min(&mut frame);
-            origin = core::array::from_fn(|a| if a < V::DIM { frame[a] } else { 0.0 });
-            let radius = K::CUTOFF * -frame[3];
+            let h_max;
+            (origin, h_max) = whole_frame(comm, &p.x, &p.h);
+            let radius = K::CUTOFF * h_max;
             grid.build_in(&p.x, radius, &domain, GridFrame { origin: Some(origin), groups: None })?;
             let mut layers = [p.x.iter().map(|&x| grid.layer_of(x) + 1).max().unwrap_or(0) as f64];
             comm.max(&mut layers);

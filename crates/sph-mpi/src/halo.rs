@@ -84,6 +84,21 @@ impl<G, C: Comm> Halo<G, C> {
     }
 }
 
+/// The whole set's frame from every rank's particles `x` (with smoothing lengths `h`): the
+/// lower corner of all of them (0 on the axes beyond the dimension) and the largest `h`, by
+/// one exact reduction. Collective.
+pub(crate) fn whole_frame<V: Vector, C: Comm + ?Sized>(comm: &C, x: &[V], h: &[f64]) -> ([f64; 3], f64) {
+    let mut frame = [f64::INFINITY; 4];
+    for (x, h) in x.iter().zip(h) {
+        for a in 0..V::DIM {
+            frame[a] = frame[a].min(x.get(a));
+        }
+        frame[3] = frame[3].min(-h);
+    }
+    comm.min(&mut frame);
+    (core::array::from_fn(|a| if a < V::DIM { frame[a] } else { 0.0 }), -frame[3])
+}
+
 /// The gap between the intervals `a` and `b` along the slab axis (0 where they overlap;
 /// the shorter way round a periodic axis).
 fn gap(periodic: Option<(f64, f64)>, a: (f64, f64), b: (f64, f64)) -> f64 {
@@ -111,16 +126,9 @@ impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
         self.inner.generate(time, particles)?;
         let own = particles.len();
         // The whole set's frame: its lower corner and largest smoothing length.
-        let mut frame = [f64::INFINITY; 4];
-        for (x, h) in particles.x.iter().zip(&particles.h) {
-            for a in 0..V::DIM {
-                frame[a] = frame[a].min(x.get(a));
-            }
-            frame[3] = frame[3].min(-h);
-        }
-        self.comm.min(&mut frame);
-        self.origin = core::array::from_fn(|a| if a < V::DIM { frame[a] } else { 0.0 });
-        let reach = 2.0 * self.cutoff * -frame[3];
+        let (origin, h_max) = whole_frame(&*self.comm, &particles.x, &particles.h);
+        self.origin = origin;
+        let reach = 2.0 * self.cutoff * h_max;
         // Every rank's extents along the slab axis: of its fluid (what the others must
         // reach) and of all it holds (what it may send), and from them the partners: the
         // ranks that may send here or receive from here (a symmetric relation every rank

@@ -51,8 +51,8 @@ fn one_rank_is_the_plain_run_of_the_shipped_dam_break() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../sph/scenes/dam-break-2d.toml");
     let scene = sph::load_file(path.as_ref(), &["scheme.dx=0.05".into()]).unwrap();
     let two = |s: cases::SceneRun| match s {
-        cases::SceneRun::Two(s) => s,
-        cases::SceneRun::Three(_) => panic!("a 2D scene"),
+        cases::SceneRun::Two(s, _) => s,
+        cases::SceneRun::Three(..) => panic!("a 2D scene"),
     };
     let mut plain = both_sides(two(cases::scene(&scene).unwrap()));
     let mut dist = Distributed::new(two(cases::scene(&scene).unwrap()), Arc::new(Solo)).unwrap();
