@@ -14,25 +14,18 @@ of theirs since the last re-sort.
 import re
 import sys
 
-from paraview.simple import (ColorBy, GetActiveViewOrCreate, GetColorTransferFunction, GetScalarBar, ResetCamera,
-                             SaveScreenshot, Show, Text, XMLPartitionedUnstructuredGridReader, XMLPolyDataReader)
+from paraview.simple import (ColorBy, GetColorTransferFunction, GetScalarBar, ResetCamera, SaveScreenshot,
+                             XMLPartitionedUnstructuredGridReader)
+from paraview_common import show_particles, show_walls_and_label, white_view
 
 folder, frame, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 pvd = open(f"{folder}/dam-break-2d.pvd").read()
 time = float(re.findall(r'timestep="([^"]+)" part="0"', pvd)[frame])
 
-view = GetActiveViewOrCreate("RenderView")
-view.ViewSize = [1200, 760]
-view.OrientationAxesVisibility = 0
-if hasattr(view, "UseColorPaletteForBackground"):
-    view.UseColorPaletteForBackground = 0
-view.Background = [1.0, 1.0, 1.0]
+view = white_view()
 
 particles = XMLPartitionedUnstructuredGridReader(FileName=[f"{folder}/particles_{frame:05d}.pvtu"])
-shown = Show(particles, view)
-shown.SetRepresentationType("Point Gaussian")
-shown.GaussianRadius = 0.0125
-shown.ShaderPreset = "Plain circle"
+shown = show_particles(particles, view, 0.0125)
 ColorBy(shown, ("POINTS", "rank"))
 ranks = GetColorTransferFunction("rank")
 ranks.ApplyPreset("Jet", True)
@@ -49,14 +42,7 @@ legend.UseCustomLabels = 1
 legend.CustomLabels = [0, 1, 2]
 legend.TitleColor = legend.LabelColor = [0.1, 0.1, 0.1]
 
-walls = Show(XMLPolyDataReader(FileName=[f"{folder}/walls_{frame:05d}.vtp"]), view)
-walls.SetRepresentationType("Wireframe")
-walls.AmbientColor = walls.DiffuseColor = [0.2, 0.2, 0.2]
-walls.LineWidth = 3.0
-
-label = Show(Text(Text=f"t = {time:.2f}, 3 ranks"), view)
-label.Color = [0.1, 0.1, 0.1]
-label.WindowLocation = "Upper Left Corner"
+show_walls_and_label(view, f"{folder}/walls_{frame:05d}.vtp", f"t = {time:.2f}, 3 ranks")
 
 view.InteractionMode = "2D"
 ResetCamera(view)

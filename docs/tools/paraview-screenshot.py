@@ -14,26 +14,17 @@ camera.
 import re
 import sys
 
-from paraview.simple import (GetActiveViewOrCreate, ColorBy, GetColorTransferFunction, GetScalarBar,
-                             ResetCamera, SaveScreenshot, Show, Text, XMLPolyDataReader,
-                             XMLUnstructuredGridReader)
+from paraview.simple import ColorBy, GetColorTransferFunction, GetScalarBar, ResetCamera, SaveScreenshot, XMLUnstructuredGridReader
+from paraview_common import show_particles, show_walls_and_label, white_view
 
 folder, frame, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 pvd = open(f"{folder}/dam-break-2d.pvd").read()
 time = float(re.findall(r'timestep="([^"]+)" part="0"', pvd)[frame])
 
-view = GetActiveViewOrCreate("RenderView")
-view.ViewSize = [1200, 760]
-view.OrientationAxesVisibility = 0
-if hasattr(view, "UseColorPaletteForBackground"):
-    view.UseColorPaletteForBackground = 0
-view.Background = [1.0, 1.0, 1.0]
+view = white_view()
 
 particles = XMLUnstructuredGridReader(FileName=[f"{folder}/particles_{frame:05d}.vtu"])
-shown = Show(particles, view)
-shown.SetRepresentationType("Point Gaussian")
-shown.GaussianRadius = 0.0125
-shown.ShaderPreset = "Plain circle"
+shown = show_particles(particles, view, 0.0125)
 ColorBy(shown, ("POINTS", "pressure"))
 shown.RescaleTransferFunctionToDataRange(True, False)
 shown.SetScalarBarVisibility(view, True)
@@ -44,14 +35,7 @@ legend.Title = "pressure"
 legend.ComponentTitle = ""
 legend.TitleColor = legend.LabelColor = [0.1, 0.1, 0.1]
 
-walls = Show(XMLPolyDataReader(FileName=[f"{folder}/walls_{frame:05d}.vtp"]), view)
-walls.SetRepresentationType("Wireframe")
-walls.AmbientColor = walls.DiffuseColor = [0.2, 0.2, 0.2]
-walls.LineWidth = 3.0
-
-label = Show(Text(Text=f"t = {time:.2f}"), view)
-label.Color = [0.1, 0.1, 0.1]
-label.WindowLocation = "Upper Left Corner"
+show_walls_and_label(view, f"{folder}/walls_{frame:05d}.vtp", f"t = {time:.2f}")
 
 view.InteractionMode = "2D"
 ResetCamera(view)
