@@ -8,6 +8,7 @@ use sph::{Scene, SceneError};
 use sph_core::eos::Tait;
 use sph_core::glam::{DVec2, DVec3};
 use sph_core::kernel::WendlandC2;
+use sph_core::shifting::ParticleShifting;
 use sph_core::terms::{AntuonoDiffusion, Continuity, FourtakasDiffusion, MonaghanViscosity, Pressure, SigmaTwo};
 use sph_core::{Domain, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, lattice};
 
@@ -26,10 +27,11 @@ pub type TaylorGreen = Solver<DVec2, WendlandC2, Tait, TaylorGreenTerms, NoGhost
 
 /// A Taylor–Green vortex (`u = sin 2πx cos 2πy`, `v = −cos 2πx sin 2πy`) on `side²`
 /// particles of the periodic unit square, the lattice jittered by 10 % of its spacing;
-/// Tait water with c0 = 10, re-sorted every 5 steps.
+/// Tait water with c0 = 10, re-sorted every 5 steps; with `shifting`, Lind et al.'s particle
+/// shifting (A = 2) after every step.
 ///
 /// Explained in [docs: distributed.md §5](sph-docs:distributed.html#5-determinism-and-failures).
-pub fn taylor_green(side: usize) -> sph_core::Result<TaylorGreen> {
+pub fn taylor_green(side: usize, shifting: bool) -> sph_core::Result<TaylorGreen> {
     const TWO_PI: f64 = 2.0 * core::f64::consts::PI;
     let dx = 1.0 / side as f64;
     let mut x = lattice::regular(DVec2::ZERO, DVec2::ONE, dx)?;
@@ -46,7 +48,8 @@ pub fn taylor_green(side: usize) -> sph_core::Result<TaylorGreen> {
         })
         .collect();
     let domain = Domain::periodic_box(DVec2::ZERO, DVec2::ONE)?;
-    let config = SolverConfig { domain, resort_interval: 5, ..SolverConfig::default() };
+    let shifting = if shifting { Some(ParticleShifting::new(2.0, 1.0 / 1.3)?) } else { None };
+    let config = SolverConfig { domain, resort_interval: 5, shifting, ..SolverConfig::default() };
     let terms = (
         Continuity(SigmaTwo),
         Pressure::<_, false>(SigmaTwo),

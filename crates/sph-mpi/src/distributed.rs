@@ -94,10 +94,6 @@ where
     /// the partition's; its pair pass visits each pair from both sides.
     pub fn new(solver: Solver<V, K, E, T, G, M>, comm: Arc<C>) -> Result<Self, DistError> {
         let (particles, mut config, eos, terms, ghosts, material) = solver.into_parts();
-        if config.shifting.is_some() {
-            let why = "its speed scale is a maximum over all particles that the step does not reduce across ranks";
-            return Err(DistError::Unsupported { what: "particle shifting", why });
-        }
         if !matches!(config.smoothing, SmoothingLength::Fixed)
             || particles.h.iter().any(|&h| h.to_bits() != particles.h[0].to_bits())
         {

@@ -230,6 +230,31 @@ impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
         Ok(())
     }
 
+    fn refresh_kinematics(&mut self, particles: &mut Particles<V>) -> sph_core::Result<()> {
+        self.inner.refresh_kinematics(particles)?;
+        for (send, sent) in self.send.iter_mut().zip(&self.sent) {
+            send.clear();
+            for &k in sent {
+                wire::put(send, particles.v[k as usize]);
+                send.push(particles.rho[k as usize].to_bits());
+            }
+        }
+        self.comm.exchange_among(&self.partners, &self.send, &mut self.recv);
+        for (landed, recv) in self.landed.iter().zip(&self.recv) {
+            for (&k, mut w) in landed.iter().zip(recv.chunks_exact(V::DIM + 1)) {
+                particles.v[k as usize] = wire::take(&mut w);
+                particles.rho[k as usize] = wire::take_f(&mut w);
+            }
+        }
+        Ok(())
+    }
+
+    fn whole_max(&self, x: f64) -> f64 {
+        let mut m = [self.inner.whole_max(x)];
+        self.comm.max(&mut m);
+        m[0]
+    }
+
     fn grid_frame(&self) -> GridFrame<'_> {
         GridFrame { origin: Some(self.origin), groups: Some((&self.groups, self.group_count)) }
     }

@@ -70,6 +70,14 @@ fn the_periodic_taylor_green_vortex_has_the_one_rank_bits_on_2_3_and_4_ranks() {
 }
 
 #[test]
+fn the_taylor_green_vortex_with_particle_shifting_has_the_one_rank_bits_on_2_3_and_4_ranks() {
+    same_bits_on_1_to_4_ranks(
+        "taylor-green-shifted",
+        &["taylor-green", "--side", "24", "--shifting", "--steps", "100"],
+    );
+}
+
+#[test]
 fn the_shipped_dam_break_has_the_one_rank_bits_on_2_3_and_4_ranks() {
     let scene = dam_break();
     same_bits_on_1_to_4_ranks("dam-break", &["run", &scene, "--set", "scheme.dx=0.05", "--steps", "150"]);

@@ -35,9 +35,9 @@ fn bits<V: Vector>(p: &Particles<V>) -> Vec<u64> {
 }
 
 #[test]
-fn one_rank_is_the_plain_run_of_the_periodic_taylor_green_vortex() {
-    let mut plain = both_sides(cases::taylor_green(24).unwrap());
-    let mut dist = Distributed::new(cases::taylor_green(24).unwrap(), Arc::new(Solo)).unwrap();
+fn one_rank_is_the_plain_run_of_the_periodic_taylor_green_vortex_with_shifting() {
+    let mut plain = both_sides(cases::taylor_green(24, true).unwrap());
+    let mut dist = Distributed::new(cases::taylor_green(24, true).unwrap(), Arc::new(Solo)).unwrap();
     for _ in 0..23 {
         plain.step_towards(1.0).unwrap();
         dist.step_towards(1.0).unwrap();

@@ -19,6 +19,16 @@ pub trait GhostSource<V: Vector>: Send + Sync {
     fn refresh(&mut self, _time: f64, _particles: &mut Particles<V>) -> Result<()> {
         Ok(())
     }
+    /// Called before a pass that reuses the last generation's particles after the fluid's
+    /// velocities and densities moved on (particle shifting after a leapfrog step's closing
+    /// kick). A source whose particles are other fluid particles (a distributed run's halo)
+    /// brings theirs up to date; the default does nothing (walls' ghosts keep the values
+    /// they were made with, which is what the one-process sums read too).
+    ///
+    /// Explained in [docs: distributed.md §3](sph-docs:distributed.html#3-the-halo-is-a-ghost-source).
+    fn refresh_kinematics(&mut self, _particles: &mut Particles<V>) -> Result<()> {
+        Ok(())
+    }
     /// Asks the source to record, from the next [`GhostSource::generate`] on, the image of
     /// every ghost it makes ([`GhostSource::images`]): a material with per-particle state
     /// needs them to mirror that state onto the ghosts. Returns false when the source cannot
@@ -39,6 +49,15 @@ pub trait GhostSource<V: Vector>: Send + Sync {
     /// Explained in [docs: distributed.md §2](sph-docs:distributed.html#2-one-order-for-every-sum).
     fn grid_frame(&self) -> GridFrame<'_> {
         GridFrame::OWN
+    }
+    /// The largest of `x` over the whole particle set the solver's fluid is part of: `x`
+    /// itself (the default), or, for a source that adds a part of a larger set (a distributed
+    /// run's halo), the maximum over every part. The solver asks it for the scales that are
+    /// maxima over all particles (particle shifting's speed scale).
+    ///
+    /// Explained in [docs: distributed.md §3](sph-docs:distributed.html#3-the-halo-is-a-ghost-source).
+    fn whole_max(&self, x: f64) -> f64 {
+        x
     }
 }
 

@@ -507,14 +507,19 @@ where
     /// predictor–corrector they are rebuilt.
     fn shift(&mut self, s: ParticleShifting, dt: f64) -> Result<()> {
         let nf = self.particles.n_fluid();
-        let u_max = self.particles.v[..nf].iter().fold(0.0f64, |a, v| a.max(v.norm()));
+        // The whole set's largest speed (a distributed run's ghost source reduces it).
+        let u_max = self.ghosts.whole_max(self.particles.v[..nf].iter().fold(0.0f64, |a, v| a.max(v.norm())));
         if u_max == 0.0 {
             return Ok(());
         }
         // After a leapfrog step the particles (ghosts included) and their lengths are those
         // of the last evaluation.
         let lengths = match self.lengths.filter(|_| self.config.integrator == Integrator::Leapfrog) {
-            Some(lengths) => lengths,
+            Some(lengths) => {
+                // The fluid's closing kick came after the ghosts were made.
+                self.ghosts.refresh_kinematics(&mut self.particles)?;
+                lengths
+            }
             None => {
                 self.particles.clear_ghosts();
                 self.ghosts.generate(self.time, &mut self.particles)?;

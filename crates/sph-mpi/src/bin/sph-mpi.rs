@@ -50,6 +50,9 @@ enum Command {
         /// Particles per side.
         #[arg(long, default_value_t = 40)]
         side: usize,
+        /// With particle shifting after every step.
+        #[arg(long)]
+        shifting: bool,
         #[command(flatten)]
         common: Common,
     },
@@ -135,10 +138,10 @@ fn main() -> ExitCode {
                 cases::SceneRun::Three(solver, _) => check(&name, &solver, ranks),
             }
         }),
-        Command::TaylorGreen { side, common } => {
+        Command::TaylorGreen { side, shifting, common } => {
             let output = Output { name: "taylor-green".into(), interval: 0.02, probes: None };
             let none: Option<&WallsOf<sph_core::NoGhosts>> = None;
-            agree(&*comm, cases::taylor_green(side))
+            agree(&*comm, cases::taylor_green(side, shifting))
                 .and_then(|solver| drive(solver, &comm, (1.0, output), &common, none))
         }
     };
