@@ -35,7 +35,7 @@ pub struct ParallelVtk {
 /// The walls of a snapshot: lines (2D) and polygons (3D), as `sph::vtk::walls` takes them.
 ///
 /// Explained in [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
-pub type Walls = (Vec<Vec<[f64; 3]>>, Vec<Vec<[f64; 3]>>);
+pub type Walls = sph::build::PlacedOutlines;
 
 impl ParallelVtk {
     /// Output named `name` (the `.pvd`'s stem) in `dir`, which rank 0 creates. Collective.

@@ -5,7 +5,7 @@
 mod particles;
 mod walls;
 
-pub use walls::{Outline, WallDim, placed_outlines};
+pub use walls::{Outline, PlacedOutlines, WallDim, placed_outlines};
 
 use crate::load::{Scene, SceneError};
 use crate::spec::IntegratorName;

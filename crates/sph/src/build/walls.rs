@@ -278,16 +278,18 @@ fn table_state<V: Vector>(rows: &[(f64, V)], t: f64) -> MotionState<V> {
     MotionState { centre: d0 + (d1 - d0) * s, velocity, ..MotionState::at_rest(V::zero()) }
 }
 
+/// The walls as the output draws them, in 3D coordinates: the lines (2D walls) and the
+/// polygons (3D faces).
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
+pub type PlacedOutlines = (Vec<Vec<[f64; 3]>>, Vec<Vec<[f64; 3]>>);
+
 /// The bodies' outlines placed where their motions put them at time `t`: the lines (2D
 /// walls) and polygons (3D faces; a cylinder's side as quadrilaterals between its pairs of
 /// points) that the output's walls file holds, in 3D coordinates.
 ///
 /// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
-pub fn placed_outlines<V: WallDim>(
-    bodies: &[WallBody<V>],
-    outlines: &[Vec<Outline>],
-    t: f64,
-) -> (Vec<Vec<[f64; 3]>>, Vec<Vec<[f64; 3]>>) {
+pub fn placed_outlines<V: WallDim>(bodies: &[WallBody<V>], outlines: &[Vec<Outline>], t: f64) -> PlacedOutlines {
     let (mut lines, mut polys) = (Vec::new(), Vec::new());
     for (body, outlines) in bodies.iter().zip(outlines) {
         let st = body.motion().at(t);
