@@ -12,8 +12,21 @@ const BIN: &str = env!("CARGO_BIN_EXE_sph-mpi");
 
 /// `mpirun -np ranks sph-mpi args…`, killed (and the test failed) after `limit`.
 fn mpirun(ranks: usize, args: &[&str], limit: Duration) -> Output {
+    mpirun_of(BIN, ranks, args, limit)
+}
+
+/// The `sph` command, which `cargo test --workspace` builds beside sph-mpi (as `.ci/run`
+/// does before this test).
+fn sph_command() -> String {
+    let sph = std::path::Path::new(BIN).with_file_name(format!("sph{}", std::env::consts::EXE_SUFFIX));
+    assert!(sph.exists(), "{} is missing: build it first (cargo test -p sph, or cargo build -p sph)", sph.display());
+    sph.display().to_string()
+}
+
+/// `mpirun -np ranks BINARY args…`, killed (and the test failed) after `limit`.
+fn mpirun_of(binary: &str, ranks: usize, args: &[&str], limit: Duration) -> Output {
     let mut child = Command::new("mpirun")
-        .args(["--oversubscribe", "-np", &ranks.to_string(), BIN])
+        .args(["--oversubscribe", "-np", &ranks.to_string(), binary])
         .args(args)
         // Containers and CI machines run as root, which Open MPI refuses unless told.
         .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
@@ -152,19 +165,22 @@ fn check_reports_the_partition_of_a_scene_without_mpirun() {
     assert_eq!(fluid, 3200, "{said}");
 }
 
-/// The output of a dam break on one rank and on three: the series byte for byte, and the
-/// three ranks' parallel VTK assembled by VTK's own reader (`SPH_VTK_PYTHON` names a Python
-/// with the `vtk` package, which `.ci/run` installs; the test fails when `SPH_REQUIRE_VTK=1`
-/// and there is none, so CI cannot skip it unseen).
+/// The output of a dam break on one rank (`sph-mpi run`) and on three through the `sph`
+/// command (`mpirun -np 3 sph run`, which hands the run to sph-mpi): the series byte for
+/// byte, and the three ranks' parallel VTK assembled by VTK's own reader (`SPH_VTK_PYTHON`
+/// names a Python with the `vtk` package, which `.ci/run` installs; the test fails when
+/// `SPH_REQUIRE_VTK=1` and there is none, so CI cannot skip it unseen).
 #[test]
-fn three_ranks_write_the_one_rank_series_and_parallel_vtk_that_vtk_reads() {
+fn three_ranks_of_sph_run_write_the_one_rank_series_and_parallel_vtk_that_vtk_reads() {
     let scene = dam_break();
+    let sph = sph_command();
     let run = |ranks: usize| {
         let dir = scratch(&format!("out-{ranks}"));
         std::fs::remove_dir_all(&dir).ok();
         let out = dir.display().to_string();
         let args = ["run", &scene, "--set", "scheme.dx=0.05", "--set", "scene.end_time=0.3", "--out", &out];
-        let run = mpirun(ranks, &args, Duration::from_secs(300));
+        let binary = if ranks == 1 { BIN } else { &sph };
+        let run = mpirun_of(binary, ranks, &args, Duration::from_secs(300));
         assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
         dir
     };

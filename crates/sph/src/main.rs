@@ -1,5 +1,8 @@
 //! `sph`: run a scene file, check it, resume a run, list or write the example scenes, print
-//! the scene format's JSON schema. Docs page `scene-files.md`.
+//! the scene format's JSON schema. Docs page `scene-files.md`. Under `mpirun` a run is
+//! distributed (`launcher.rs`, docs page `distributed.md`).
+
+mod launcher;
 
 use clap::{Parser, Subcommand};
 use sph::run::{Mode, Outcome, RunOptions, run_scene};
@@ -43,6 +46,10 @@ enum Cmd {
         /// Override a key of the file (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+        /// Also report the partition of a distributed run on this many ranks (`mpirun -np
+        /// N sph run`): each rank's cell layers, fluid and halo particles at the start.
+        #[arg(long)]
+        ranks: Option<usize>,
     },
     /// Continue a run from its output folder's last checkpoint (bitwise the run it was).
     Resume {
@@ -97,21 +104,40 @@ fn interrupt() -> Arc<AtomicBool> {
 fn run(cli: Cli) -> Result<ExitCode, String> {
     let e = |e: SceneError| e.to_string();
     match cli.cmd {
-        Cmd::Run { scene, out, threads: t, sets, quiet } => {
-            let scene = load_file(&scene, &sets).map_err(e)?;
-            threads(t.or(scene.file.scene.threads))?;
+        Cmd::Run { scene: path, out, threads: t, sets, quiet } => {
+            let scene = load_file(&path, &sets).map_err(e)?;
             let out = out.unwrap_or_else(|| Path::new("out").join(&scene.file.scene.name));
+            if let Some((variable, value)) = launcher::launched_by_mpi() {
+                return launcher::run_distributed(
+                    (variable, &value),
+                    &path,
+                    &out,
+                    &sets,
+                    t.or(scene.file.scene.threads),
+                );
+            }
+            threads(t.or(scene.file.scene.threads))?;
             go(&scene, Mode::Run, out, quiet)
         }
         Cmd::Resume { dir, threads: t, quiet } => {
+            if let Some((variable, value)) = launcher::launched_by_mpi() {
+                return Err(format!(
+                    "sph resume is under an MPI launcher ({variable}={value}): a distributed run does not \
+                     resume from an output folder; continue it with `sph-mpi run SCENE --restart FILE` from a \
+                     checkpoint it wrote with --checkpoint (docs: distributed.md §5)"
+                ));
+            }
             let text =
                 std::fs::read_to_string(dir.join("scene.toml")).map_err(|x| format!("{}: {x}", dir.display()))?;
             let scene = load_str(&text, &dir.join("scene.toml").display().to_string(), &dir, &[]).map_err(e)?;
             threads(t.or(scene.file.scene.threads))?;
             go(&scene, Mode::Resume, dir, quiet)
         }
-        Cmd::Check { scene, sets } => {
-            let scene = load_file(&scene, &sets).map_err(e)?;
+        Cmd::Check { scene: path, sets, ranks } => {
+            if ranks == Some(0) {
+                return Err("--ranks 0: give at least 1".into());
+            }
+            let scene = load_file(&path, &sets).map_err(e)?;
             let options =
                 RunOptions { out: PathBuf::new(), progress: false, interrupt: Arc::default(), stop_after: None };
             match run_scene(&scene, Mode::Check, options).map_err(e)? {
@@ -125,6 +151,9 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                         s.dt, s.steps, scene.file.scene.end_time
                     );
                     println!("  estimated run time {:.0} s on {} threads", s.seconds, rayon::current_num_threads());
+                    if let Some(ranks) = ranks {
+                        launcher::check_partition(&path, &sets, ranks)?;
+                    }
                     Ok(ExitCode::SUCCESS)
                 }
                 Ok(other) => Err(format!("unexpected outcome {other:?}")),
