@@ -1,15 +1,11 @@
-//! The cases the distributed tests run on any number of ranks: a periodic Taylor–Green
-//! vortex built here, and any scene file of the `sph` command whose choices the runner
-//! compiles ([`scene`]).
+//! The case the distributed tests run on any number of ranks besides the scene files (which
+//! come through `sph::dispatch`, as in the `sph` command): a periodic Taylor–Green vortex.
 
-use sph::build::Outline;
-use sph::dispatch::{SceneSolver, scene_solver};
-use sph::{Scene, SceneError};
 use sph_core::eos::Tait;
-use sph_core::glam::{DVec2, DVec3};
+use sph_core::glam::DVec2;
 use sph_core::kernel::WendlandC2;
 use sph_core::shifting::ParticleShifting;
-use sph_core::terms::{AntuonoDiffusion, Continuity, FourtakasDiffusion, MonaghanViscosity, Pressure, SigmaTwo};
+use sph_core::terms::{AntuonoDiffusion, Continuity, MonaghanViscosity, Pressure, SigmaTwo};
 use sph_core::{Domain, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, lattice};
 
 /// The Taylor–Green case's terms: continuity, the σ = 2 pressure gradient, Monaghan's
@@ -58,61 +54,4 @@ pub fn taylor_green(side: usize, shifting: bool) -> sph_core::Result<TaylorGreen
     );
     let eos = Tait::new(1000.0, 10.0, 7.0, 0.0)?;
     Solver::new(Particles::from_init(&init)?, config, eos, terms, NoGhosts)
-}
-
-/// The solver of a scene file with the choices of the shipped dam breaks (Wendland C2,
-/// Monaghan's viscosity alone, Fourtakas's δ-SPH) in dimension `V`: the distributed runner
-/// compiles these (each further choice is another solver to compile), and refuses the
-/// others by name.
-///
-/// Explained in [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
-pub type DamBreak<V> = SceneSolver<V, WendlandC2, MonaghanViscosity<false>, (), FourtakasDiffusion<V>>;
-
-/// A scene's solver, in its dimension, with its walls' outlines (each body's, in its frame).
-///
-/// Explained in [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
-pub enum SceneRun {
-    /// A 2D scene.
-    Two(DamBreak<DVec2>, Vec<Vec<Outline>>),
-    /// A 3D scene.
-    Three(DamBreak<DVec3>, Vec<Vec<Outline>>),
-}
-
-/// The solver of `scene`, if it makes the choices of [`DamBreak`].
-///
-/// Explained in [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
-pub fn scene(scene: &Scene) -> Result<SceneRun, SceneError> {
-    use sph::spec::{DiffusionModel, Dimension, KernelName};
-    use sph::validate::{Invalid, PathSeg};
-    let s = &scene.file;
-    let v = &s.scheme.viscosity;
-    let refused = [
-        (!matches!(s.scheme.kernel, KernelName::WendlandC2), ["scheme", "kernel"], "\"wendland-c2\""),
-        (v.alpha.is_none() || v.nu.is_some(), ["scheme", "viscosity"], "{ alpha = … } alone"),
-        (
-            !matches!(s.scheme.density_diffusion.model, DiffusionModel::Fourtakas),
-            ["scheme", "density_diffusion"],
-            "{ model = \"fourtakas\", … }",
-        ),
-    ];
-    if let Some((_, key, wanted)) = refused.into_iter().find(|r| r.0) {
-        return Err(scene.error(Invalid {
-            path: key.iter().map(|k| PathSeg::Key((*k).into())).collect(),
-            message: format!("sph-mpi runs the shipped dam breaks' choices so far; this key must be {wanted}"),
-        }));
-    }
-    Ok(match s.scene.dimension {
-        Dimension::Two => {
-            let (solver, parts) = parts::<DVec2>(scene)?;
-            SceneRun::Two(solver, parts.outlines)
-        }
-        Dimension::Three => {
-            let (solver, parts) = parts::<DVec3>(scene)?;
-            SceneRun::Three(solver, parts.outlines)
-        }
-    })
-}
-
-fn parts<V: sph::build::WallDim>(scene: &Scene) -> Result<(DamBreak<V>, sph::dispatch::Parts), SceneError> {
-    scene_solver::<V, WendlandC2, MonaghanViscosity<false>, (), FourtakasDiffusion<V>>(scene)
 }

@@ -102,6 +102,15 @@ fn the_shipped_3d_dam_break_has_the_one_rank_bits_on_2_3_and_4_ranks() {
     same_bits_on_1_to_4_ranks("dam-break-3d", &["run", scene, "--set", "scheme.dx=0.125", "--steps", "110"]);
 }
 
+/// Another of the file's compositions, through the same dispatch as `sph run`: the cavity's
+/// moving lid, laminar viscosity and Molteni and Colagrossi's δ-SPH, with the quintic spline.
+#[test]
+fn the_lid_driven_cavity_with_the_quintic_spline_has_the_one_rank_bits_on_2_3_and_4_ranks() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../sph/scenes/lid-driven-cavity-2d.toml");
+    let args = ["run", scene, "--set", "scheme.dx=0.05", "--set", "scheme.kernel=\"quintic-spline\"", "--steps", "120"];
+    same_bits_on_1_to_4_ranks("cavity-quintic", &args);
+}
+
 #[test]
 fn bad_input_on_one_rank_stops_every_rank_with_its_error() {
     let scene = dam_break();

@@ -2,10 +2,12 @@
 //! bit for bit: the halo's frame, the partition and the migration change no sum's order.
 //! (On 2–4 ranks under MPI: tests/ranks.rs, with the feature `mpi`.)
 
+use sph::dispatch::{FromScene, SceneSolver};
 use sph_core::eos::EquationOfState;
-use sph_core::kernel::PairKernel;
+use sph_core::glam::DVec2;
+use sph_core::kernel::{Kernel, PairKernel, QuinticSpline, WendlandC2};
 use sph_core::material::Material;
-use sph_core::terms::PairTerm;
+use sph_core::terms::{FourtakasDiffusion, MolteniColagrossiDiffusion, MonaghanViscosity, MorrisViscosity, PairTerm};
 use sph_core::{GhostSource, PairPass, Particles, Solver, Vector};
 use sph_mpi::{Distributed, Solo, cases};
 use std::sync::Arc;
@@ -46,19 +48,27 @@ fn one_rank_is_the_plain_run_of_the_periodic_taylor_green_vortex_with_shifting()
     assert_eq!(bits(plain.particles()), bits(&dist.gather().unwrap()));
 }
 
-#[test]
-fn one_rank_is_the_plain_run_of_the_shipped_dam_break() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../sph/scenes/dam-break-2d.toml");
-    let scene = sph::load_file(path.as_ref(), &["scheme.dx=0.05".into()]).unwrap();
-    let two = |s: cases::SceneRun| match s {
-        cases::SceneRun::Two(s, _) => s,
-        cases::SceneRun::Three(..) => panic!("a 2D scene"),
-    };
-    let mut plain = both_sides(two(cases::scene(&scene).unwrap()));
-    let mut dist = Distributed::new(two(cases::scene(&scene).unwrap()), Arc::new(Solo)).unwrap();
-    for _ in 0..45 {
-        plain.step_towards(4.0).unwrap();
-        dist.step_towards(4.0).unwrap();
+/// A scene file's solver with the file's types, as `sph::dispatch` builds it.
+fn scene_solver<K: Kernel, A: FromScene<DVec2>, L: FromScene<DVec2>, D: FromScene<DVec2>>(
+    file: &str,
+    sets: &[&str],
+) -> SceneSolver<DVec2, K, A, L, D> {
+    let path = format!("{}/../sph/scenes/{file}", env!("CARGO_MANIFEST_DIR"));
+    let sets: Vec<String> = sets.iter().map(|s| (*s).to_string()).collect();
+    let scene = sph::load_file(path.as_ref(), &sets).unwrap();
+    sph::dispatch::scene_solver::<DVec2, K, A, L, D>(&scene).unwrap().0
+}
+
+/// `steps` steps of the plain run (both sides) and of the one-rank distributed run.
+fn same_steps<V: Vector, K: PairKernel<V>, T: PairTerm<V>, G: GhostSource<V>>(
+    make: impl Fn() -> Solver<V, K, sph_core::eos::Tait, T, G>,
+    steps: usize,
+) {
+    let mut plain = both_sides(make());
+    let mut dist = Distributed::new(make(), Arc::new(Solo)).unwrap();
+    for _ in 0..steps {
+        plain.step_towards(f64::INFINITY).unwrap();
+        dist.step_towards(f64::INFINITY).unwrap();
     }
     assert!(dist.solver().particles().len() > dist.solver().particles().n_fluid(), "the walls made ghosts");
     assert_eq!(plain.time().to_bits(), dist.solver().time().to_bits());
@@ -66,9 +76,23 @@ fn one_rank_is_the_plain_run_of_the_shipped_dam_break() {
 }
 
 #[test]
-fn a_scene_with_choices_the_runner_does_not_compile_is_refused_by_key() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../sph/scenes/lid-driven-cavity-2d.toml");
-    let scene = sph::load_file(path.as_ref(), &[]).unwrap();
-    let err = cases::scene(&scene).err().unwrap().to_string();
-    assert!(err.contains("scheme."), "{err}");
+fn one_rank_is_the_plain_run_of_the_shipped_dam_break() {
+    type Dam = SceneSolver<DVec2, WendlandC2, MonaghanViscosity<false>, (), FourtakasDiffusion<DVec2>>;
+    same_steps(|| -> Dam { scene_solver("dam-break-2d.toml", &["scheme.dx=0.05"]) }, 45);
+}
+
+/// Another composition: the moving lid's cavity with laminar viscosity and Molteni and
+/// Colagrossi's δ-SPH, here with the quintic spline.
+#[test]
+fn one_rank_is_the_plain_run_of_the_lid_driven_cavity_with_another_kernel() {
+    let sets = ["scheme.dx=0.05", "scheme.kernel=\"quintic-spline\""];
+    same_steps(
+        || {
+            scene_solver::<QuinticSpline, (), MorrisViscosity, MolteniColagrossiDiffusion>(
+                "lid-driven-cavity-2d.toml",
+                &sets,
+            )
+        },
+        30,
+    );
 }

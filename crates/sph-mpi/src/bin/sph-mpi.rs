@@ -1,13 +1,15 @@
 //! `mpirun -np N sph-mpi …`: a distributed run of a scene file or of the Taylor–Green case.
 
 use clap::{Parser, Subcommand};
-use sph::build::placed_outlines;
+use sph::Scene;
+use sph::build::{WallDim, placed_outlines};
+use sph::dispatch::{Job, Parts, dispatch};
 use sph::probes::Probes;
-use sph_core::eos::EquationOfState;
+use sph_core::eos::{EquationOfState, Tait};
 use sph_core::kernel::PairKernel;
 use sph_core::material::Material;
 use sph_core::terms::PairTerm;
-use sph_core::{GhostSource, Particles, Vector};
+use sph_core::{GhostSource, Particles, Solver, Vector};
 use sph_mpi::{Balance, Comm, DistError, Distributed, Mpi, ParallelVtk, agree, cases};
 use sph_walls::Walls as WallSet;
 use std::path::PathBuf;
@@ -23,7 +25,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Runs a scene file (2D, the shipped dam breaks' choices).
+    /// Runs a scene file (2D or 3D, whatever kernel, viscosity and density diffusion it
+    /// chooses, as `sph run` does).
     Run {
         /// The scene file.
         scene: PathBuf,
@@ -108,36 +111,19 @@ fn main() -> ExitCode {
         Command::Run { scene, sets, common } => {
             let path =
                 if common.test_bad_input_rank == Some(comm.rank()) { scene.with_extension("missing") } else { scene };
-            let loaded = agree(&*comm, sph::load_file(&path, &sets));
-            let built = loaded.and_then(|s| {
-                let end = s.file.scene.end_time;
-                let (name, interval) = (s.file.scene.name.clone(), s.file.output.interval.unwrap_or(end / 50.0));
-                agree(&*comm, cases::scene(&s)).map(|solver| {
-                    let probes = Some(match &solver {
-                        cases::SceneRun::Two(solver, _) => Probes::new(&s.file, solver.particles()),
-                        cases::SceneRun::Three(solver, _) => Probes::new(&s.file, solver.particles()),
-                    });
-                    (solver, end, Output { name, interval, probes })
-                })
-            });
-            built.and_then(|(solver, end, output)| match solver {
-                cases::SceneRun::Two(solver, outlines) => {
-                    let walls = move |w: &WallSet<_>, t| placed_outlines(w.bodies(), &outlines, t);
-                    drive(solver, &comm, (end, output), &common, Some(&walls))
-                }
-                cases::SceneRun::Three(solver, outlines) => {
-                    let walls = move |w: &WallSet<_>, t| placed_outlines(w.bodies(), &outlines, t);
-                    drive(solver, &comm, (end, output), &common, Some(&walls))
+            agree(&*comm, sph::load_file(&path, &sets)).and_then(|s| {
+                // The scene's solver, of the file's types (sph's one dispatch per run); a
+                // rank whose build fails says so at the point where the others say they built.
+                match dispatch(&s, RunJob { comm: &comm, common: &common }) {
+                    Ok(ran) => ran,
+                    Err(e) => agree(&*comm, Err::<(), _>(e)),
                 }
             })
         }
-        Command::Check { scene, sets, ranks } => agree(&*comm, sph::load_file(&scene, &sets)).and_then(|s| {
-            let name = s.file.scene.name.clone();
-            match agree(&*comm, cases::scene(&s))? {
-                cases::SceneRun::Two(solver, _) => check(&name, &solver, ranks),
-                cases::SceneRun::Three(solver, _) => check(&name, &solver, ranks),
-            }
-        }),
+        Command::Check { scene, sets, ranks } => sph::load_file(&scene, &sets)
+            .and_then(|s| dispatch(&s, CheckJob { ranks }))
+            .map_err(|e| DistError::Rank { rank: 0, message: e.to_string() })
+            .and_then(|checked| checked),
         Command::TaylorGreen { side, shifting, common } => {
             let output = Output { name: "taylor-green".into(), interval: 0.02, probes: None };
             let none: Option<&WallsOf<sph_core::NoGhosts>> = None;
@@ -157,12 +143,56 @@ fn main() -> ExitCode {
     }
 }
 
-/// Prints the partition of `solver`'s particles on `ranks`.
-fn check<V, K, E, T, G, M>(
-    name: &str,
-    solver: &sph_core::Solver<V, K, E, T, G, M>,
+/// A distributed run of a scene's solver, whatever types the file chose.
+struct RunJob<'a> {
+    comm: &'a Arc<Mpi>,
+    common: &'a Common,
+}
+
+impl Job for RunJob<'_> {
+    type Output = Result<(), DistError>;
+
+    fn run<V: WallDim, K: PairKernel<V>, T: PairTerm<V>>(
+        self,
+        scene: &Scene,
+        solver: Solver<V, K, Tait, T, WallSet<V>>,
+        parts: Parts,
+    ) -> Self::Output {
+        // Every rank has built its solver (a rank that could not says so in `main`).
+        agree(&**self.comm, Ok::<(), String>(()))?;
+        let s = &scene.file;
+        let end = s.scene.end_time;
+        let output = Output {
+            name: s.scene.name.clone(),
+            interval: s.output.interval.unwrap_or(end / 50.0),
+            probes: Some(Probes::new(s, solver.particles())),
+        };
+        let outlines = parts.outlines;
+        let walls = move |w: &WallSet<V>, t| placed_outlines(w.bodies(), &outlines, t);
+        drive(solver, self.comm, (end, output), self.common, Some(&walls))
+    }
+}
+
+/// The partition report of a scene's solver on `ranks`.
+struct CheckJob {
     ranks: usize,
-) -> Result<(), DistError>
+}
+
+impl Job for CheckJob {
+    type Output = Result<(), DistError>;
+
+    fn run<V: WallDim, K: PairKernel<V>, T: PairTerm<V>>(
+        self,
+        scene: &Scene,
+        solver: Solver<V, K, Tait, T, WallSet<V>>,
+        _parts: Parts,
+    ) -> Self::Output {
+        check(&scene.file.scene.name, &solver, self.ranks)
+    }
+}
+
+/// Prints the partition of `solver`'s particles on `ranks`.
+fn check<V, K, E, T, G, M>(name: &str, solver: &Solver<V, K, E, T, G, M>, ranks: usize) -> Result<(), DistError>
 where
     V: Vector,
     K: PairKernel<V>,
@@ -200,7 +230,7 @@ struct Output {
 /// Runs `solver` distributed to `end` (or for `--steps`), writing the snapshots of `--out`,
 /// then the checkpoint and the dump.
 fn drive<V, K, E, T, G, M>(
-    solver: sph_core::Solver<V, K, E, T, G, M>,
+    solver: Solver<V, K, E, T, G, M>,
     comm: &Arc<Mpi>,
     (end, output): (f64, Output),
     common: &Common,
