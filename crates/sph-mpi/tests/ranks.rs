@@ -172,6 +172,11 @@ fn check_reports_the_partition_of_a_scene_without_mpirun() {
         .map(|l| l.split(", ").nth(1).unwrap().split(' ').next().unwrap().parse::<usize>().unwrap())
         .sum();
     assert_eq!(fluid, 3200, "{said}");
+    // `sph check --ranks` shows the same partition after its own summary.
+    let through_sph = Command::new(sph_command()).args(["check", &dam_break(), "--ranks", "3"]).output().unwrap();
+    let printed = String::from_utf8_lossy(&through_sph.stdout);
+    assert!(through_sph.status.success(), "{}", String::from_utf8_lossy(&through_sph.stderr));
+    assert!(printed.starts_with("dam-break-2d: valid\n") && printed.ends_with(&*said), "{printed}");
 }
 
 /// The output of a dam break on one rank (`sph-mpi run`) and on three through the `sph`
