@@ -65,7 +65,9 @@ impl Comm for Solo {
 }
 
 /// Every rank's value of `x` (`size()` of them, in rank order), through one reduction.
-pub(crate) fn gather_all<C: Comm + ?Sized>(comm: &C, x: f64) -> Vec<f64> {
+///
+/// Explained in [docs: distributed.md §1](sph-docs:distributed.html#1-ranks-slabs-and-what-they-exchange).
+pub fn gather_all<C: Comm + ?Sized>(comm: &C, x: f64) -> Vec<f64> {
     let mut all = vec![f64::INFINITY; comm.size()];
     all[comm.rank()] = x;
     comm.min(&mut all);

@@ -6,6 +6,7 @@ use crate::comm::{Comm, gather_all};
 use crate::wire;
 use sph_core::{Domain, GhostSource, GridFrame, Particles, Vector};
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 /// The halo of one rank around an inner ghost source `G` (the walls, or none).
 ///
@@ -38,6 +39,9 @@ pub struct Halo<G, C> {
     send: Vec<Vec<u64>>,
     recv: Vec<Vec<u64>>,
     stats: HaloStats,
+    /// Wall time in the transport's calls since the start (waiting for the other ranks
+    /// included): what an overlap of communication with interior work could hide.
+    communication: Duration,
 }
 
 /// What the last generation exchanged.
@@ -70,7 +74,15 @@ impl<G, C: Comm> Halo<G, C> {
             send: vec![Vec::new(); ranks],
             recv: vec![Vec::new(); ranks],
             stats: HaloStats::default(),
+            communication: Duration::ZERO,
         }
+    }
+
+    /// Sends `send` to the partners and receives from them into `recv`, timed.
+    fn exchange(&mut self) {
+        let clock = Instant::now();
+        self.comm.exchange_among(&self.partners, &self.send, &mut self.recv);
+        self.communication += clock.elapsed();
     }
 
     /// The inner ghost source.
@@ -81,6 +93,14 @@ impl<G, C: Comm> Halo<G, C> {
     /// What the last generation exchanged.
     pub fn stats(&self) -> HaloStats {
         self.stats
+    }
+
+    /// Wall time this rank spent in the halo's exchanges and reductions since the start,
+    /// waiting for the other ranks included (the one reduction of `whole_max` excepted).
+    ///
+    /// Measured in [docs: distributed.md §7](sph-docs:distributed.html#7-scaling).
+    pub fn communication_time(&self) -> Duration {
+        self.communication
     }
 }
 
@@ -125,6 +145,7 @@ impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
         let nf = particles.n_fluid();
         self.inner.generate(time, particles)?;
         let own = particles.len();
+        let clock = Instant::now();
         // The whole set's frame: its lower corner and largest smoothing length.
         let (origin, h_max) = whole_frame(&*self.comm, &particles.x, &particles.h);
         self.origin = origin;
@@ -147,6 +168,7 @@ impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
             .zip(gather_all(&*self.comm, -all.1))
             .map(|(l, h)| (l, -h))
             .collect();
+        self.communication += clock.elapsed();
         let (me, ranks) = (self.comm.rank(), self.comm.size());
         let reaches = |from: (f64, f64), to: (f64, f64)| {
             from.0 <= from.1 && to.0 <= to.1 && gap(self.periodic, from, to) <= reach
@@ -174,7 +196,7 @@ impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
         for r in &mut self.recv {
             r.clear();
         }
-        self.comm.exchange_among(&self.partners, &self.send, &mut self.recv);
+        self.exchange();
         // What arrives goes after this rank's ghosts, each rank's records in their order.
         let words = wire::halo_words(V::DIM);
         let mut present: Vec<usize> = vec![me];
@@ -221,7 +243,7 @@ impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
             send.clear();
             send.extend(sent.iter().map(|&k| particles.rho[k as usize].to_bits()));
         }
-        self.comm.exchange_among(&self.partners, &self.send, &mut self.recv);
+        self.exchange();
         for (landed, recv) in self.landed.iter().zip(&self.recv) {
             for (&k, &w) in landed.iter().zip(recv) {
                 particles.rho[k as usize] = f64::from_bits(w);
@@ -239,7 +261,7 @@ impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
                 send.push(particles.rho[k as usize].to_bits());
             }
         }
-        self.comm.exchange_among(&self.partners, &self.send, &mut self.recv);
+        self.exchange();
         for (landed, recv) in self.landed.iter().zip(&self.recv) {
             for (&k, mut w) in landed.iter().zip(recv.chunks_exact(V::DIM + 1)) {
                 particles.v[k as usize] = wire::take(&mut w);

@@ -21,7 +21,7 @@ mod wire;
 
 #[cfg(feature = "mpi")]
 pub use comm::Mpi;
-pub use comm::{Comm, Solo};
+pub use comm::{Comm, Solo, gather_all};
 pub use distributed::{Balance, DistError, Distributed, agree};
 pub use halo::{Halo, HaloStats};
 pub use output::{ParallelVtk, Walls};

@@ -296,6 +296,7 @@ where
         agree(&**comm, written.map_err(|e| format!("{}: {e}", path.display())))?;
     }
     let loads = dist.loads();
+    let communicated = sph_mpi::gather_all(&**comm, dist.solver().ghosts().communication_time().as_secs_f64());
     let all = dist.gather();
     if me == 0 {
         println!(
@@ -308,7 +309,11 @@ where
         let slabs = dist.slabs();
         for (r, (fluid, halo)) in loads.iter().enumerate() {
             let layers = slabs.starts.get(r..r + 2).map_or(String::new(), |s| format!("layers {}..{}", s[0], s[1]));
-            println!("  rank {r}: {fluid} fluid, {halo} halo, {layers}");
+            let waited = communicated[r];
+            let share = 100.0 * waited / wall;
+            println!(
+                "  rank {r}: {fluid} fluid, {halo} halo, {layers}; {waited:.3} s ({share:.1} %) in the halo's exchanges"
+            );
         }
     }
     if let (Some(path), Some(all)) = (&common.dump, all) {
