@@ -16,6 +16,8 @@ use std::process::{Command, ExitCode};
 const LAUNCHER_VARIABLES: [&str; 3] = ["OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"];
 
 /// The launcher variable this process was started with, and its value, if any.
+///
+/// [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
 pub fn launched_by_mpi() -> Option<(&'static str, String)> {
     LAUNCHER_VARIABLES.iter().find_map(|&v| std::env::var(v).ok().map(|value| (v, value)))
 }
@@ -46,6 +48,8 @@ fn missing(binary: &Path, why: &str, error: &std::io::Error) -> String {
 /// `sph run` under a launcher: becomes `sph-mpi run SCENE --out OUT --set …`, with
 /// `--threads N` as the ranks' `RAYON_NUM_THREADS`. Returns only on failure, or (where a
 /// process cannot replace itself) with the exit status of `sph-mpi`.
+///
+/// [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
 pub fn run_distributed(
     (variable, value): (&str, &str),
     scene: &Path,
@@ -69,6 +73,8 @@ pub fn run_distributed(
 
 /// `sph check SCENE --ranks N`: the partition a distributed run starts from, as `sph-mpi
 /// check` reports it (one process, no launcher).
+///
+/// [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
 pub fn check_partition(scene: &Path, sets: &[String], ranks: usize) -> Result<(), String> {
     let binary = sph_mpi()?;
     let mut command = Command::new(&binary);
