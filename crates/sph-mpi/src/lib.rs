@@ -13,6 +13,7 @@
 pub mod cases;
 mod comm;
 mod distributed;
+pub mod folder;
 mod halo;
 pub mod model;
 mod output;

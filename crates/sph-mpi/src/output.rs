@@ -45,6 +45,25 @@ impl ParallelVtk {
         Ok(Self { dir: dir.to_path_buf(), name: name.to_string(), entries: Vec::new(), frames: 0 })
     }
 
+    /// The output in `dir` of a run resumed after `frames` snapshots: the `.pvd` keeps the
+    /// entries of those (the next snapshot is `frames`, written over any later one of the
+    /// interrupted run). Collective.
+    pub fn resume<C: Comm + ?Sized>(comm: &C, dir: &Path, name: &str, frames: u64) -> Result<Self, DistError> {
+        let collection = dir.join(format!("{name}.pvd"));
+        let read = if comm.rank() == 0 { vtk::read_collection(&collection) } else { Ok(Vec::new()) };
+        let mut entries = agree(comm, read)?;
+        // A snapshot's files end in its index: `particles_00003.pvtu`, `walls_00003.vtp`.
+        let index = |file: &str| file.rsplit('_').next()?.split('.').next()?.parse::<u64>().ok();
+        entries.retain(|(_, file, _)| index(file).is_some_and(|k| k < frames));
+        let listed = entries.iter().filter(|e| e.1.ends_with(".pvtu")).count() as u64;
+        let complete = comm.rank() != 0 || listed == frames;
+        let complete = complete.then_some(()).ok_or_else(|| {
+            format!("{}: lists {listed} snapshots, the checkpoint follows {frames}", collection.display())
+        });
+        agree(comm, complete)?;
+        Ok(Self { dir: dir.to_path_buf(), name: name.to_string(), entries, frames: frames as usize })
+    }
+
     /// Writes this rank's fluid at `time` as piece `rank` of the next snapshot; once every
     /// rank has written its piece, rank 0 writes the `.pvtu` and the `.pvd` (so a run that
     /// fails later leaves every snapshot it listed readable). Collective.

@@ -179,6 +179,45 @@ fn check_reports_the_partition_of_a_scene_without_mpirun() {
     assert!(printed.starts_with("dam-break-2d: valid\n") && printed.ends_with(&*said), "{printed}");
 }
 
+/// A run folder interrupted on three ranks (by `--steps`, between its two checkpoints) and
+/// resumed from it on two gives the uninterrupted one-rank run: its series, its snapshots'
+/// collection and its final bits.
+#[test]
+fn a_run_folder_interrupted_on_three_ranks_resumes_on_two_with_the_same_bits() {
+    let scene = dam_break();
+    let sets = ["--set", "scheme.dx=0.05", "--set", "scene.end_time=0.3", "--set", "output.checkpoint_every=2"];
+    let folder = |name: &str| {
+        let dir = scratch(name);
+        std::fs::remove_dir_all(&dir).ok();
+        (dir.display().to_string(), scratch(&format!("{name}.bin")).display().to_string())
+    };
+    let ok = |out: Output| assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let limit = Duration::from_secs(300);
+    let (whole, whole_dump) = folder("whole-run");
+    let mut args: Vec<&str> = vec!["run", &scene, "--out", &whole, "--dump", &whole_dump];
+    args.extend(sets);
+    ok(mpirun(1, &args, limit));
+    let dump = std::fs::read(&whole_dump).unwrap();
+    let steps = u64::from_le_bytes(dump[8..16].try_into().unwrap());
+    // Stopped half way: after the checkpoint at t = 0.1 (snapshots 0 and 1), before t = 0.2.
+    let (cut, cut_dump) = folder("cut-run");
+    let half = (steps / 2).to_string();
+    let mut args: Vec<&str> = vec!["run", &scene, "--out", &cut, "--steps", &half];
+    args.extend(sets);
+    ok(mpirun(3, &args, limit));
+    let read = |dir: &str, file: &str| std::fs::read_to_string(PathBuf::from(dir).join(file)).unwrap();
+    assert_eq!(read(&cut, "series.csv").lines().count(), 3, "the header and t = 0, 0.1");
+    ok(mpirun(2, &["resume", &cut, "--dump", &cut_dump], limit));
+    assert!(std::fs::read(&cut_dump).unwrap() == dump, "the resumed run's bits differ");
+    assert_eq!(read(&cut, "series.csv"), read(&whole, "series.csv"));
+    assert_eq!(read(&cut, "dam-break-2d.pvd").matches(".pvtu").count(), 4);
+    assert!(read(&cut, "log.txt").contains("resumed at t = 0.1"), "{}", read(&cut, "log.txt"));
+    // A folder without a run is refused on every rank, naming what is missing.
+    let empty = mpirun(2, &["resume", &scratch("no-run").display().to_string()], limit);
+    assert!(!empty.status.success());
+    assert!(String::from_utf8_lossy(&empty.stderr).contains("scene.toml"), "{empty:?}");
+}
+
 /// The output of a dam break on one rank (`sph-mpi run`) and on three through the `sph`
 /// command (`mpirun -np 3 sph run`, which hands the run to sph-mpi): the series byte for
 /// byte, and the three ranks' parallel VTK assembled by VTK's own reader (`SPH_VTK_PYTHON`

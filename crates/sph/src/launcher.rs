@@ -5,7 +5,8 @@
 //! default build must not need, and it depends on this crate's library, so `sph` cannot
 //! link it. Under a launcher `sph run` replaces itself by `sph-mpi run` with the same scene,
 //! output folder and overrides, before anything has initialised MPI; every rank does the
-//! same, so the launcher sees the processes it started.
+//! same, so the launcher sees the processes it started. `sph resume DIR` becomes `sph-mpi
+//! resume DIR` the same way.
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
@@ -65,6 +66,25 @@ pub fn run_distributed(
     }
     let mut command = Command::new(&binary);
     command.args(&args);
+    if let Some(n) = threads {
+        command.env("RAYON_NUM_THREADS", n.to_string());
+    }
+    replace_by(command).map_err(|e| missing(&binary, &why, &e))
+}
+
+/// `sph resume DIR` under a launcher: becomes `sph-mpi resume DIR` (a folder a distributed
+/// run wrote; its checkpoint is `sph`'s format), with `--threads N` as `RAYON_NUM_THREADS`.
+///
+/// [docs: distributed.md §5](sph-docs:distributed.html#5-determinism-and-failures).
+pub fn resume_distributed(
+    (variable, value): (&str, &str),
+    dir: &Path,
+    threads: Option<usize>,
+) -> Result<ExitCode, String> {
+    let binary = sph_mpi()?;
+    let why = format!("sph resume is under an MPI launcher ({variable}={value})");
+    let mut command = Command::new(&binary);
+    command.arg("resume").arg(dir);
     if let Some(n) = threads {
         command.env("RAYON_NUM_THREADS", n.to_string());
     }

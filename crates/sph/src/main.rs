@@ -121,11 +121,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
         }
         Cmd::Resume { dir, threads: t, quiet } => {
             if let Some((variable, value)) = launcher::launched_by_mpi() {
-                return Err(format!(
-                    "sph resume is under an MPI launcher ({variable}={value}): a distributed run does not \
-                     resume from an output folder; continue it with `sph-mpi run SCENE --restart FILE` from a \
-                     checkpoint it wrote with --checkpoint (docs: distributed.md §5)"
-                ));
+                return launcher::resume_distributed((variable, &value), &dir, t);
             }
             let text =
                 std::fs::read_to_string(dir.join("scene.toml")).map_err(|x| format!("{}: {x}", dir.display()))?;

@@ -89,13 +89,13 @@ fn without_sph_mpi_a_launched_run_says_how_to_build_it() {
 }
 
 #[test]
-fn resume_under_a_launcher_is_refused_with_the_way_to_restart() {
+fn resume_under_a_launcher_becomes_sph_mpi_resume_of_the_folder() {
     let dir = scratch("resume");
-    let (script, _) = stand_in(&dir);
-    let run = sph_launched("PMI_SIZE", &script, &["resume", &dir.display().to_string()]);
-    assert!(!run.status.success());
-    let err = String::from_utf8_lossy(&run.stderr);
-    assert!(err.contains("PMI_SIZE=2") && err.contains("--restart"), "{err}");
+    let (script, said) = stand_in(&dir);
+    let folder = dir.display().to_string();
+    let run = sph_launched("PMI_SIZE", &script, &["resume", &folder, "--threads", "2"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert_eq!(std::fs::read_to_string(&said).unwrap(), format!("resume\n{folder}\nthreads=2\n"));
 }
 
 #[test]

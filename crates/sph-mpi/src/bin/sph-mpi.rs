@@ -10,6 +10,7 @@ use sph_core::kernel::PairKernel;
 use sph_core::material::Material;
 use sph_core::terms::PairTerm;
 use sph_core::{GhostSource, Particles, Solver, Vector};
+use sph_mpi::folder::{self, RunLog};
 use sph_mpi::{Balance, Comm, DistError, Distributed, Mpi, ParallelVtk, agree, cases};
 use sph_walls::Walls as WallSet;
 use std::path::PathBuf;
@@ -33,6 +34,14 @@ enum Command {
         /// Override a key of the file: `--set scheme.dx=0.01` (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Continues the run in an output folder (written by `run --out DIR`) from its last
+    /// checkpoint, on any number of ranks: the bits of the uninterrupted run.
+    Resume {
+        /// The output folder.
+        dir: PathBuf,
         #[command(flatten)]
         common: Common,
     },
@@ -114,7 +123,28 @@ fn main() -> ExitCode {
             agree(&*comm, sph::load_file(&path, &sets)).and_then(|s| {
                 // The scene's solver, of the file's types (sph's one dispatch per run); a
                 // rank whose build fails says so at the point where the others say they built.
-                match dispatch(&s, RunJob { comm: &comm, common: &common }) {
+                match dispatch(&s, RunJob { comm: &comm, common: &common, resume: false }) {
+                    Ok(ran) => ran,
+                    Err(e) => agree(&*comm, Err::<(), _>(e)),
+                }
+            })
+        }
+        Command::Resume { dir, mut common } => {
+            let wrong = common.restart.is_some() || common.out.as_ref().is_some_and(|o| *o != dir);
+            let path = dir.join(folder::SCENE);
+            let loaded = if wrong {
+                Err("resume continues in its own folder from its own checkpoint: give neither --out nor --restart"
+                    .into())
+            } else {
+                std::fs::read_to_string(&path)
+                    .map_err(|e| format!("{}: {e} (not the output folder of a run?)", path.display()))
+                    .and_then(|text| {
+                        sph::load_str(&text, &path.display().to_string(), &dir, &[]).map_err(|e| e.to_string())
+                    })
+            };
+            common.out = Some(dir);
+            agree(&*comm, loaded).and_then(|s| {
+                match dispatch(&s, RunJob { comm: &comm, common: &common, resume: true }) {
                     Ok(ran) => ran,
                     Err(e) => agree(&*comm, Err::<(), _>(e)),
                 }
@@ -125,7 +155,7 @@ fn main() -> ExitCode {
             .map_err(|e| DistError::Rank { rank: 0, message: e.to_string() })
             .and_then(|checked| checked),
         Command::TaylorGreen { side, shifting, common } => {
-            let output = Output { name: "taylor-green".into(), interval: 0.02, probes: None };
+            let output = Output { name: "taylor-green".into(), interval: 0.02, probes: None, folder: None };
             let none: Option<&WallsOf<sph_core::NoGhosts>> = None;
             agree(&*comm, cases::taylor_green(side, shifting))
                 .and_then(|solver| drive(solver, &comm, (1.0, output), &common, none))
@@ -147,6 +177,8 @@ fn main() -> ExitCode {
 struct RunJob<'a> {
     comm: &'a Arc<Mpi>,
     common: &'a Common,
+    /// Continue the output folder's run from its checkpoint.
+    resume: bool,
 }
 
 impl Job for RunJob<'_> {
@@ -166,6 +198,11 @@ impl Job for RunJob<'_> {
             name: s.scene.name.clone(),
             interval: s.output.interval.unwrap_or(end / 50.0),
             probes: Some(Probes::new(s, solver.particles())),
+            folder: Some(Folder {
+                text: scene.text.clone(),
+                checkpoint_every: u64::from(s.output.checkpoint_every),
+                resume: self.resume,
+            }),
         };
         let outlines = parts.outlines;
         let walls = move |w: &WallSet<V>, t| placed_outlines(w.bodies(), &outlines, t);
@@ -225,6 +262,18 @@ struct Output {
     interval: f64,
     /// The scene's probes, for `series.csv`.
     probes: Option<Probes>,
+    /// A scene's run folder (`--out`): its copy of the scene, log and checkpoints.
+    folder: Option<Folder>,
+}
+
+/// A scene's run folder, as `sph run` writes it.
+struct Folder {
+    /// The scene file with its overrides (the folder's `scene.toml`).
+    text: String,
+    /// Snapshots between checkpoints.
+    checkpoint_every: u64,
+    /// Continue from the folder's checkpoint rather than start.
+    resume: bool,
 }
 
 /// Runs `solver` distributed to `end` (or for `--steps`), writing the snapshots of `--out`,
@@ -254,14 +303,38 @@ where
         dist.restore(&cp.solver)?;
     }
     let me = comm.rank();
-    let mut vtk = match &common.out {
-        Some(dir) => Some(ParallelVtk::create(&**comm, dir, &output.name)?),
-        None => None,
+    // A resumed run: the folder's checkpoint, and the snapshots written before it.
+    let resumed = match (&common.out, &output.folder) {
+        (Some(dir), Some(f)) if f.resume => {
+            let path = dir.join(folder::CHECKPOINT);
+            let cp = agree(&**comm, sph::checkpoint::read::<V>(&path).map_err(|e| format!("{}: {e}", path.display())))?;
+            dist.restore(&cp.solver)?;
+            Some(cp.frames)
+        }
+        _ => None,
+    };
+    let mut vtk = match (&common.out, resumed) {
+        (Some(dir), Some(frames)) => Some(ParallelVtk::resume(&**comm, dir, &output.name, frames)?),
+        (Some(dir), None) => Some(ParallelVtk::create(&**comm, dir, &output.name)?),
+        (None, _) => None,
+    };
+    let mut log = match (&common.out, &output.folder, resumed) {
+        (Some(dir), Some(_), Some(frames)) => {
+            let (t, step) = (dist.solver().time(), dist.solver().step_count());
+            let said = format!("resumed at t = {t} (step {step}, {frames} snapshots) on {} ranks", comm.size());
+            Some(RunLog::resume(&**comm, dir, frames, &said)?)
+        }
+        (Some(dir), Some(f), None) => {
+            let p = dist.solver().particles();
+            let header = format!("{}: {} fluid particles on rank 0, {} ranks", output.name, p.n_fluid(), comm.size());
+            Some(RunLog::create(&**comm, dir, &f.text, &header)?)
+        }
+        _ => None,
     };
     // The next snapshot's index (the first at the start of a fresh run); snapshot `k` is
     // at `k · interval`, the last at the end time.
     let t0 = dist.solver().time();
-    let mut frame = if t0 == 0.0 { 0 } else { (t0 / output.interval + 1e-9).floor() as u64 + 1 };
+    let mut frame = resumed.unwrap_or(if t0 == 0.0 { 0 } else { (t0 / output.interval + 1e-9).floor() as u64 + 1 });
     let at_end = |t: f64| t >= end * (1.0 - 1e-12);
     let start = std::time::Instant::now();
     let mut steps = 0u64;
@@ -283,6 +356,13 @@ where
             series(&mut dist, probes, &dir.join("series.csv"))?;
         }
         frame += 1;
+        if let (Some(log), Some(dir), Some(f)) = (&mut log, &common.out, &output.folder) {
+            let step = dist.solver().step_count();
+            log.line(&**comm, &format!("t = {time}: step {step}, snapshot {}", frame - 1))?;
+            if frame.is_multiple_of(f.checkpoint_every) {
+                write_checkpoint(&mut dist, &dir.join(folder::CHECKPOINT), frame)?;
+            }
+        }
         if at_end(target) {
             break;
         }
@@ -291,9 +371,7 @@ where
     let n = dist.solver().particles().n_fluid();
     let halo = dist.solver().ghosts().stats();
     if let Some(path) = &common.checkpoint {
-        let cp = dist.checkpoint().map(|solver| sph::checkpoint::RunCheckpoint { solver, frames: 0 });
-        let written = cp.map_or(Ok(()), |cp| sph::checkpoint::write(path, &cp));
-        agree(&**comm, written.map_err(|e| format!("{}: {e}", path.display())))?;
+        write_checkpoint(&mut dist, path, 0)?;
     }
     let loads = dist.loads();
     let communicated = sph_mpi::gather_all(&**comm, dist.solver().ghosts().communication_time().as_secs_f64());
@@ -354,6 +432,27 @@ where
             writeln!(f, "{time:e},{}", row.join(","))
         })(),
     };
+    agree(dist.comm(), written.map_err(|e| format!("{}: {e}", path.display())))
+}
+
+/// Writes the whole run's checkpoint to `path` from rank 0 (`frames`: the snapshots
+/// before it, for a resume). Collective.
+fn write_checkpoint<V, K, E, T, G, M, C>(
+    dist: &mut Distributed<V, K, E, T, G, M, C>,
+    path: &std::path::Path,
+    frames: u64,
+) -> Result<(), DistError>
+where
+    V: Vector,
+    K: PairKernel<V>,
+    E: EquationOfState,
+    T: PairTerm<V>,
+    G: GhostSource<V>,
+    M: Material<V, State = ()>,
+    C: Comm,
+{
+    let cp = dist.checkpoint().map(|solver| sph::checkpoint::RunCheckpoint { solver, frames });
+    let written = cp.map_or(Ok(()), |cp| sph::checkpoint::write(path, &cp));
     agree(dist.comm(), written.map_err(|e| format!("{}: {e}", path.display())))
 }
 
