@@ -102,6 +102,27 @@ fn the_shipped_3d_dam_break_has_the_one_rank_bits_on_2_3_and_4_ranks() {
     same_bits_on_1_to_4_ranks("dam-break-3d", &["run", scene, "--set", "scheme.dx=0.125", "--steps", "110"]);
 }
 
+/// Regression: a rank that owns no layer (seven ranks on the six layers of an 8 × 8
+/// vortex; with the measured-cost balance it happened on four ranks when a rank was slowed)
+/// stopped every rank with "invalid parameter `search radius` = 0". It now steps with the
+/// others, holding nothing, and the run keeps the one-rank bits.
+#[test]
+fn a_rank_that_owns_no_layer_steps_with_the_others() {
+    let args = ["taylor-green", "--side", "8", "--steps", "100", "--balance", "particles"];
+    let dump = |ranks: usize| {
+        let path = scratch(&format!("empty-rank-{ranks}.bin"));
+        let path_s = path.display().to_string();
+        let mut a = args.to_vec();
+        a.extend(["--dump", &path_s]);
+        let out = mpirun(ranks, &a, Duration::from_secs(120));
+        assert!(out.status.success(), "{ranks} ranks: {}", String::from_utf8_lossy(&out.stderr));
+        (std::fs::read(&path).unwrap(), String::from_utf8_lossy(&out.stdout).to_string())
+    };
+    let ((one, _), (seven, said)) = (dump(1), dump(7));
+    assert!(said.contains(": 0 fluid, 0 halo"), "a rank holds nothing: {said}");
+    assert!(one == seven, "seven ranks differ from one");
+}
+
 /// Another of the file's compositions, through the same dispatch as `sph run`: the cavity's
 /// moving lid, laminar viscosity and Molteni and Colagrossi's δ-SPH, with the quintic spline.
 #[test]

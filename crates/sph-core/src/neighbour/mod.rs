@@ -228,6 +228,17 @@ impl<V: Vector> CellGrid<V> {
     ///
     /// Explained in [docs: distributed.md §2](sph-docs:distributed.html#2-one-order-for-every-sum).
     pub fn build_in(&mut self, x: &[V], radius: f64, domain: &Domain, frame: GridFrame<'_>) -> Result<()> {
+        if x.is_empty() && radius == 0.0 {
+            // No particle, so no smoothing length and no radius: a rank of a distributed
+            // run that holds nothing for a while (it owns no layer). One empty cell, which
+            // no walk visits.
+            self.radius = 0.0;
+            (self.origin, self.inv_cell, self.cell_size, self.lengths) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
+            (self.dims, self.periodic) = ([1; 3], [false; 3]);
+            self.cell_of.clear();
+            self.counting_sort(x, 1);
+            return Ok(());
+        }
         if !(radius.is_finite() && radius > 0.0) {
             return Err(SphError::InvalidParameter {
                 name: "search radius",

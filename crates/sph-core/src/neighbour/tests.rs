@@ -87,3 +87,19 @@ fn runaway_particle_gives_an_error_not_an_allocation() {
     let mut g = CellGrid::new();
     assert!(matches!(g.build(&x, 0.1, &Domain::OPEN), Err(SphError::DomainTooSparse { .. })));
 }
+
+/// Regression (a distributed run on more ranks than cell layers, or after a re-balance that
+/// leaves a rank none: "invalid parameter `search radius` = 0" on the empty rank): a set
+/// without particles has no smoothing length, and its grid builds empty in any frame; a
+/// radius of zero with particles stays an error.
+#[test]
+fn an_empty_set_builds_an_empty_grid_without_a_search_radius() {
+    let domain = Domain::periodic_box(DVec2::ZERO, DVec2::ONE).unwrap();
+    let mut g = CellGrid::<DVec2>::new();
+    g.build(&[DVec2::new(0.5, 0.5)], 0.3, &domain).unwrap();
+    let frame = GridFrame { origin: Some([0.0; 3]), groups: Some((&[], 2)) };
+    g.build_in(&[], 0.0, &domain, frame).unwrap();
+    assert!(g.cell_order().is_empty());
+    assert_eq!(g.radius(), 0.0);
+    assert!(g.build(&[DVec2::new(0.5, 0.5)], 0.0, &domain).is_err());
+}
