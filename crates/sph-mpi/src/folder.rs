@@ -1,23 +1,15 @@
-//! A distributed run's output folder, laid out as `sph run`'s: the scene file with its
-//! overrides (`scene.toml`), `log.txt`, `series.csv`, the snapshots and their `.pvd`, and
+//! A distributed run's output folder, laid out as `sph run`'s (the names of
+//! `sph::run::{SCENE_COPY, LOG, SERIES, CHECKPOINT}`): the scene file with its overrides
+//! (`scene.toml`), `sph.log`, `series.csv`, the snapshots and their `.pvd`, and
 //! `checkpoint.bin` every `output.checkpoint_every` snapshots (`sph`'s checkpoint format), so
 //! that `sph-mpi resume DIR` (or `mpirun -np N sph resume DIR`) continues the run on any
 //! number of ranks with the bits of the uninterrupted one.
 
 use crate::comm::Comm;
 use crate::distributed::{DistError, agree};
+use sph::run::{CHECKPOINT, LOG, SCENE_COPY, SERIES};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-
-/// The folder's checkpoint file.
-///
-/// Explained in [docs: distributed.md §5](sph-docs:distributed.html#5-determinism-and-failures).
-pub const CHECKPOINT: &str = "checkpoint.bin";
-
-/// The folder's copy of the scene file, with the overrides applied (what a resume reads).
-///
-/// Explained in [docs: distributed.md §5](sph-docs:distributed.html#5-determinism-and-failures).
-pub const SCENE: &str = "scene.toml";
 
 /// The run's log in a folder: written by rank 0, a line each output time.
 ///
@@ -35,14 +27,14 @@ impl RunLog {
         let file = on_rank_zero(comm, dir, || {
             std::fs::create_dir_all(dir)?;
             // A folder used before: its series and checkpoint are not this run's.
-            for stale in ["series.csv", CHECKPOINT] {
+            for stale in [SERIES, CHECKPOINT] {
                 match std::fs::remove_file(dir.join(stale)) {
                     Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
                     _ => {}
                 }
             }
-            sph::vtk::write_atomic(&dir.join(SCENE), text.as_bytes())?;
-            let mut log = std::fs::File::create(dir.join("log.txt"))?;
+            sph::vtk::write_atomic(&dir.join(SCENE_COPY), text.as_bytes())?;
+            let mut log = std::fs::File::create(dir.join(LOG))?;
             writeln!(log, "{header}")?;
             Ok(log)
         })?;
@@ -54,12 +46,11 @@ impl RunLog {
     /// would otherwise appear twice), the log says where it resumed. Collective.
     pub fn resume<C: Comm + ?Sized>(comm: &C, dir: &Path, frames: u64, said: &str) -> Result<Self, DistError> {
         let file = on_rank_zero(comm, dir, || {
-            let series = dir.join("series.csv");
-            if let Ok(text) = std::fs::read_to_string(&series) {
-                let kept: Vec<&str> = text.lines().take(1 + frames as usize).collect();
-                sph::vtk::write_atomic(&series, format!("{}\n", kept.join("\n")).as_bytes())?;
+            let series = dir.join(SERIES);
+            if series.exists() {
+                sph::run::keep_series_rows(&series, frames)?;
             }
-            let mut log = std::fs::OpenOptions::new().create(true).append(true).open(dir.join("log.txt"))?;
+            let mut log = std::fs::OpenOptions::new().create(true).append(true).open(dir.join(LOG))?;
             writeln!(log, "{said}")?;
             Ok(log)
         })?;
@@ -69,7 +60,7 @@ impl RunLog {
     /// Appends `line` (on rank 0). Collective.
     pub fn line<C: Comm + ?Sized>(&mut self, comm: &C, line: &str) -> Result<(), DistError> {
         let written = self.file.as_mut().map_or(Ok(()), |f| writeln!(f, "{line}"));
-        agree(comm, written.map_err(|e| format!("{}: {e}", self.dir.join("log.txt").display())))
+        agree(comm, written.map_err(|e| format!("{}: {e}", self.dir.join(LOG).display())))
     }
 }
 

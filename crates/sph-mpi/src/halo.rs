@@ -2,7 +2,7 @@
 //! after its fluid (and its walls' ghosts) like any other ghost, so the core sees "more
 //! particles" and knows nothing of ranks.
 
-use crate::comm::{Comm, gather_all};
+use crate::comm::Comm;
 use crate::wire;
 use sph_core::{Domain, GhostSource, GridFrame, Particles, Vector};
 use std::sync::Arc;
@@ -39,6 +39,10 @@ pub struct Halo<G, C> {
     send: Vec<Vec<u64>>,
     recv: Vec<Vec<u64>>,
     stats: HaloStats,
+    /// Every rank's extents, four numbers a rank (scratch of each generation).
+    extents: Vec<f64>,
+    /// The ranks whose particles are here, this one first, then sorted (scratch).
+    present: Vec<usize>,
     /// Wall time in the transport's calls since the start (waiting for the other ranks
     /// included): what an overlap of communication with interior work could hide.
     communication: Duration,
@@ -74,6 +78,8 @@ impl<G, C: Comm> Halo<G, C> {
             send: vec![Vec::new(); ranks],
             recv: vec![Vec::new(); ranks],
             stats: HaloStats::default(),
+            extents: Vec::new(),
+            present: Vec::new(),
             communication: Duration::ZERO,
         }
     }
@@ -158,33 +164,32 @@ impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
             x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x.get(axis)), h.max(x.get(axis))))
         };
         let (fluid, all) = (extent(&particles.x[..nf]), extent(&particles.x[..own]));
-        let fluids: Vec<(f64, f64)> = gather_all(&*self.comm, fluid.0)
-            .into_iter()
-            .zip(gather_all(&*self.comm, -fluid.1))
-            .map(|(l, h)| (l, -h))
-            .collect();
-        let alls: Vec<(f64, f64)> = gather_all(&*self.comm, all.0)
-            .into_iter()
-            .zip(gather_all(&*self.comm, -all.1))
-            .map(|(l, h)| (l, -h))
-            .collect();
-        self.communication += clock.elapsed();
+        // Every rank's four numbers (its fluid's and all its extents, the upper ends negated)
+        // in one reduction, a minimum: each rank fills its own slots, the others +∞.
         let (me, ranks) = (self.comm.rank(), self.comm.size());
+        self.extents.clear();
+        self.extents.resize(4 * ranks, f64::INFINITY);
+        self.extents[4 * me..4 * me + 4].copy_from_slice(&[fluid.0, -fluid.1, all.0, -all.1]);
+        self.comm.min(&mut self.extents);
+        self.communication += clock.elapsed();
+        let e = &self.extents;
+        let fluids = |q: usize| (e[4 * q], -e[4 * q + 1]);
+        let alls = |q: usize| (e[4 * q + 2], -e[4 * q + 3]);
         let reaches = |from: (f64, f64), to: (f64, f64)| {
             from.0 <= from.1 && to.0 <= to.1 && gap(self.periodic, from, to) <= reach
         };
         self.partners.clear();
         self.partners
-            .extend((0..ranks).filter(|&q| q != me && (reaches(alls[q], fluids[me]) || reaches(alls[me], fluids[q]))));
+            .extend((0..ranks).filter(|&q| q != me && (reaches(alls(q), fluids(me)) || reaches(alls(me), fluids(q)))));
         self.stats = HaloStats::default();
         for q in 0..ranks {
             let (send, sent) = (&mut self.send[q], &mut self.sent[q]);
             send.clear();
             sent.clear();
-            if !self.partners.contains(&q) || fluids[q].0 > fluids[q].1 {
+            let extent = fluids(q);
+            if !self.partners.contains(&q) || extent.0 > extent.1 {
                 continue; // itself, a rank out of reach, or a rank without fluid
             }
-            let extent = fluids[q];
             for k in 0..own {
                 if near(self.periodic, particles.x[k].get(axis), extent, reach) {
                     wire::put_halo(send, particles, k);
@@ -199,7 +204,9 @@ impl<V: Vector, G: GhostSource<V>, C: Comm> GhostSource<V> for Halo<G, C> {
         self.exchange();
         // What arrives goes after this rank's ghosts, each rank's records in their order.
         let words = wire::halo_words(V::DIM);
-        let mut present: Vec<usize> = vec![me];
+        let present = &mut self.present;
+        present.clear();
+        present.push(me);
         for q in 0..ranks {
             let landed = &mut self.landed[q];
             landed.clear();

@@ -106,16 +106,16 @@ pub fn slabs(cube: Cube, ranks: usize, machine: Machine) -> Prediction {
     let bytes = halo * halo_bytes(cube.dim);
     let compute = machine.particle_step * owned as f64 + machine.halo_step * halo as f64;
     // A step: the halo and its refresh, each a message to and from every partner (the
-    // ranks within reach), the data at the link's bandwidth; and six reductions (the frame,
-    // the two extents, the time step, failure, and at re-sorts the layer counts) of
-    // log2(ranks) hops, the extents' 2·ranks numbers at the bandwidth.
+    // ranks within reach), the data at the link's bandwidth; and five reductions (the frame,
+    // the extents, the time step, failure, and at re-sorts the layer counts) of
+    // log2(ranks) hops, the extents' 4·ranks numbers at the bandwidth.
     let hops = (ranks as f64).log2().ceil().max(0.0);
     let communication = if ranks == 1 {
         0.0
     } else {
         2.0 * messages as f64 * machine.latency
             + bytes as f64 / machine.bandwidth
-            + 6.0 * hops * machine.latency
+            + 5.0 * hops * machine.latency
             + 2.0 * 16.0 * ranks as f64 / machine.bandwidth
     };
     let n = cube.side.pow(cube.dim) as f64;
@@ -150,7 +150,7 @@ pub fn cubes(cube: Cube, ranks: usize, machine: Machine) -> Prediction {
     let communication = if ranks == 1 {
         0.0
     } else {
-        2.0 * neighbours * machine.latency + bytes / machine.bandwidth + 6.0 * hops * machine.latency
+        2.0 * neighbours * machine.latency + bytes / machine.bandwidth + 5.0 * hops * machine.latency
     };
     Prediction {
         ranks,

@@ -60,21 +60,30 @@ fn dam_break() -> String {
 
 /// The dump of a run on each rank count; all must be the one-rank run's bytes.
 fn same_bits_on_1_to_4_ranks(name: &str, args: &[&str]) {
+    same_bits_on(name, args, &[1, 2, 3, 4]);
+}
+
+/// The dump of a run on each of `ranks` (the first 1): all must be the one-rank run's
+/// bytes, after 100 steps or more. Returns what the last run printed.
+fn same_bits_on(name: &str, args: &[&str], ranks: &[usize]) -> String {
     let mut dumps = Vec::new();
-    for ranks in 1..=4 {
-        let path = scratch(&format!("{name}-{ranks}.bin"));
+    let mut said = String::new();
+    for &r in ranks {
+        let path = scratch(&format!("{name}-{r}.bin"));
         let path_s = path.display().to_string();
         let mut a: Vec<&str> = args.to_vec();
         a.extend(["--dump", &path_s]);
-        let out = mpirun(ranks, &a, Duration::from_secs(300));
-        assert!(out.status.success(), "{ranks} ranks: {}", String::from_utf8_lossy(&out.stderr));
+        let out = mpirun(r, &a, Duration::from_secs(300));
+        assert!(out.status.success(), "{r} ranks: {}", String::from_utf8_lossy(&out.stderr));
         dumps.push(std::fs::read(&path).unwrap());
+        said = String::from_utf8_lossy(&out.stdout).to_string();
     }
     let steps = u64::from_le_bytes(dumps[0][8..16].try_into().unwrap());
     assert!(steps >= 100, "{steps} steps");
-    for (r, d) in dumps.iter().enumerate().skip(1) {
-        assert!(d == &dumps[0], "{name}: {} ranks differ from one", r + 1);
+    for (r, d) in ranks.iter().zip(&dumps).skip(1) {
+        assert!(d == &dumps[0], "{name}: {r} ranks differ from one");
     }
+    said
 }
 
 #[test]
@@ -109,18 +118,8 @@ fn the_shipped_3d_dam_break_has_the_one_rank_bits_on_2_3_and_4_ranks() {
 #[test]
 fn a_rank_that_owns_no_layer_steps_with_the_others() {
     let args = ["taylor-green", "--side", "8", "--steps", "100", "--balance", "particles"];
-    let dump = |ranks: usize| {
-        let path = scratch(&format!("empty-rank-{ranks}.bin"));
-        let path_s = path.display().to_string();
-        let mut a = args.to_vec();
-        a.extend(["--dump", &path_s]);
-        let out = mpirun(ranks, &a, Duration::from_secs(120));
-        assert!(out.status.success(), "{ranks} ranks: {}", String::from_utf8_lossy(&out.stderr));
-        (std::fs::read(&path).unwrap(), String::from_utf8_lossy(&out.stdout).to_string())
-    };
-    let ((one, _), (seven, said)) = (dump(1), dump(7));
+    let said = same_bits_on("empty-rank", &args, &[1, 7]);
     assert!(said.contains(": 0 fluid, 0 halo"), "a rank holds nothing: {said}");
-    assert!(one == seven, "seven ranks differ from one");
 }
 
 /// Another of the file's compositions, through the same dispatch as `sph run`: the cavity's
@@ -232,7 +231,7 @@ fn a_run_folder_interrupted_on_three_ranks_resumes_on_two_with_the_same_bits() {
     assert!(std::fs::read(&cut_dump).unwrap() == dump, "the resumed run's bits differ");
     assert_eq!(read(&cut, "series.csv"), read(&whole, "series.csv"));
     assert_eq!(read(&cut, "dam-break-2d.pvd").matches(".pvtu").count(), 4);
-    assert!(read(&cut, "log.txt").contains("resumed at t = 0.1"), "{}", read(&cut, "log.txt"));
+    assert!(read(&cut, "sph.log").contains("resumed at t = 0.1"), "{}", read(&cut, "sph.log"));
     // A folder without a run is refused on every rank, naming what is missing.
     let empty = mpirun(2, &["resume", &scratch("no-run").display().to_string()], limit);
     assert!(!empty.status.success());

@@ -52,43 +52,42 @@ fn missing(binary: &Path, why: &str, error: &std::io::Error) -> String {
 ///
 /// [docs: distributed.md §6](sph-docs:distributed.html#6-running-on-a-cluster).
 pub fn run_distributed(
-    (variable, value): (&str, &str),
+    launcher: (&str, &str),
     scene: &Path,
     out: &Path,
     sets: &[String],
     threads: Option<usize>,
 ) -> Result<ExitCode, String> {
-    let binary = sph_mpi()?;
-    let why = format!("sph run is under an MPI launcher ({variable}={value})");
     let mut args: Vec<OsString> = vec!["run".into(), scene.into(), "--out".into(), out.into()];
     for s in sets {
         args.extend(["--set".into(), s.into()]);
     }
-    let mut command = Command::new(&binary);
-    command.args(&args);
-    if let Some(n) = threads {
-        command.env("RAYON_NUM_THREADS", n.to_string());
-    }
-    replace_by(command).map_err(|e| missing(&binary, &why, &e))
+    hand_over("run", launcher, &args, threads)
 }
 
 /// `sph resume DIR` under a launcher: becomes `sph-mpi resume DIR` (a folder a distributed
 /// run wrote; its checkpoint is `sph`'s format), with `--threads N` as `RAYON_NUM_THREADS`.
 ///
 /// [docs: distributed.md §5](sph-docs:distributed.html#5-determinism-and-failures).
-pub fn resume_distributed(
+pub fn resume_distributed(launcher: (&str, &str), dir: &Path, threads: Option<usize>) -> Result<ExitCode, String> {
+    hand_over("resume", launcher, &["resume".into(), dir.into()], threads)
+}
+
+/// Replaces `sph COMMAND` by `sph-mpi ARGS`, `threads` as `RAYON_NUM_THREADS`.
+fn hand_over(
+    command: &str,
     (variable, value): (&str, &str),
-    dir: &Path,
+    args: &[OsString],
     threads: Option<usize>,
 ) -> Result<ExitCode, String> {
     let binary = sph_mpi()?;
-    let why = format!("sph resume is under an MPI launcher ({variable}={value})");
-    let mut command = Command::new(&binary);
-    command.arg("resume").arg(dir);
+    let why = format!("sph {command} is under an MPI launcher ({variable}={value})");
+    let mut mpi = Command::new(&binary);
+    mpi.args(args);
     if let Some(n) = threads {
-        command.env("RAYON_NUM_THREADS", n.to_string());
+        mpi.env("RAYON_NUM_THREADS", n.to_string());
     }
-    replace_by(command).map_err(|e| missing(&binary, &why, &e))
+    replace_by(mpi).map_err(|e| missing(&binary, &why, &e))
 }
 
 /// `sph check SCENE --ranks N`: the partition a distributed run starts from, as `sph-mpi

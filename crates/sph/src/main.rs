@@ -123,9 +123,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             if let Some((variable, value)) = launcher::launched_by_mpi() {
                 return launcher::resume_distributed((variable, &value), &dir, t);
             }
-            let text =
-                std::fs::read_to_string(dir.join("scene.toml")).map_err(|x| format!("{}: {x}", dir.display()))?;
-            let scene = load_str(&text, &dir.join("scene.toml").display().to_string(), &dir, &[]).map_err(e)?;
+            let scene = load_file(&dir.join(sph::run::SCENE_COPY), &[]).map_err(e)?;
             threads(t.or(scene.file.scene.threads))?;
             go(&scene, Mode::Resume, dir, quiet)
         }

@@ -48,6 +48,35 @@ pub struct RunOptions {
     pub stop_after: Option<u64>,
 }
 
+/// The names of a run folder's files besides its snapshots: the scene file with its
+/// overrides (what a resume reads), the checkpoint, the log and the probes' series; a
+/// distributed run (`sph-mpi`) writes the same.
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
+pub const SCENE_COPY: &str = "scene.toml";
+/// The run folder's checkpoint (see [`SCENE_COPY`]).
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
+pub const CHECKPOINT: &str = "checkpoint.bin";
+/// The run folder's log (see [`SCENE_COPY`]).
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
+pub const LOG: &str = "sph.log";
+/// The run folder's series of the probes (see [`SCENE_COPY`]).
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
+pub const SERIES: &str = "series.csv";
+
+/// Cuts a series file to its header and the rows of the first `snapshots` snapshots (a
+/// resume continues after them; a row written after the checkpoint would appear twice).
+///
+/// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
+pub fn keep_series_rows(path: &Path, snapshots: u64) -> std::io::Result<()> {
+    let text = std::fs::read_to_string(path)?;
+    let kept: Vec<&str> = text.lines().take(1 + snapshots as usize).collect();
+    vtk::write_atomic(path, format!("{}\n", kept.join("\n")).as_bytes())
+}
+
 /// How a run ended.
 ///
 /// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
@@ -218,12 +247,11 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
         let out = self.opts.out.clone();
         std::fs::create_dir_all(&out).map_err(io(&out))?;
         let probes = Probes::new(&self.scene.file, self.solver.particles());
-        let series_path = out.join("series.csv");
-        let mut log =
-            std::fs::OpenOptions::new().create(true).append(true).open(out.join("sph.log")).map_err(io(&out))?;
+        let series_path = out.join(SERIES);
+        let mut log = std::fs::OpenOptions::new().create(true).append(true).open(out.join(LOG)).map_err(io(&out))?;
         let mut series;
         if resume {
-            let cp: RunCheckpoint<V> = checkpoint::read(&out.join("checkpoint.bin")).map_err(RunError::Io)?;
+            let cp: RunCheckpoint<V> = checkpoint::read(&out.join(CHECKPOINT)).map_err(RunError::Io)?;
             self.solver.restore(&cp.solver).map_err(|e| RunError::Io(e.to_string()))?;
             self.frames = cp.frames;
             self.check_interval(&out)?;
@@ -232,9 +260,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
             }
             self.next = self.frames as f64 * self.interval();
             // The series up to the checkpoint: its header and one row a snapshot.
-            let text = std::fs::read_to_string(&series_path).map_err(io(&series_path))?;
-            let kept: Vec<&str> = text.lines().take(1 + self.frames as usize).collect();
-            vtk::write_atomic(&series_path, format!("{}\n", kept.join("\n")).as_bytes()).map_err(io(&series_path))?;
+            keep_series_rows(&series_path, self.frames).map_err(io(&series_path))?;
             series = std::fs::OpenOptions::new().append(true).open(&series_path).map_err(io(&series_path))?;
             writeln!(
                 log,
@@ -245,7 +271,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
             )
             .map_err(io(&out))?;
         } else {
-            vtk::write_atomic(&out.join("scene.toml"), self.scene.text.as_bytes()).map_err(io(&out))?;
+            vtk::write_atomic(&out.join(SCENE_COPY), self.scene.text.as_bytes()).map_err(io(&out))?;
             series = std::fs::File::create(&series_path).map_err(io(&series_path))?;
             let header = probes.header(V::DIM);
             writeln!(series, "t{}{}", if header.is_empty() { "" } else { "," }, header.join(","))
@@ -356,7 +382,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
         }
         Err(RunError::Resume(format!(
             "cannot resume: `output.interval` = {interval} in {}, but the checkpoint at t = {t} follows snapshot {} of the run, which was written at a different interval (about {:.6}); restore `output.interval` (the end time may change, the output times may not)",
-            out.join("scene.toml").display(),
+            out.join(SCENE_COPY).display(),
             self.frames.saturating_sub(1),
             t / (k - 1.0).max(1.0),
         )))
@@ -386,7 +412,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
     }
 
     fn checkpoint(&self, out: &Path) -> Result<(), RunError> {
-        let path = out.join("checkpoint.bin");
+        let path = out.join(CHECKPOINT);
         let cp = RunCheckpoint { solver: self.solver.checkpoint(), frames: self.frames };
         checkpoint::write(&path, &cp).map_err(io(&path))
     }

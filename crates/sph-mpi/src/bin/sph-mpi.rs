@@ -5,12 +5,13 @@ use sph::Scene;
 use sph::build::{WallDim, placed_outlines};
 use sph::dispatch::{Job, Parts, dispatch};
 use sph::probes::Probes;
+use sph::run::{CHECKPOINT, SCENE_COPY, SERIES};
 use sph_core::eos::{EquationOfState, Tait};
 use sph_core::kernel::PairKernel;
 use sph_core::material::Material;
 use sph_core::terms::PairTerm;
 use sph_core::{GhostSource, Particles, Solver, Vector};
-use sph_mpi::folder::{self, RunLog};
+use sph_mpi::folder::RunLog;
 use sph_mpi::{Balance, Comm, DistError, Distributed, Mpi, ParallelVtk, agree, cases};
 use sph_walls::Walls as WallSet;
 use std::path::PathBuf;
@@ -131,16 +132,11 @@ fn main() -> ExitCode {
         }
         Command::Resume { dir, mut common } => {
             let wrong = common.restart.is_some() || common.out.as_ref().is_some_and(|o| *o != dir);
-            let path = dir.join(folder::SCENE);
             let loaded = if wrong {
                 Err("resume continues in its own folder from its own checkpoint: give neither --out nor --restart"
                     .into())
             } else {
-                std::fs::read_to_string(&path)
-                    .map_err(|e| format!("{}: {e} (not the output folder of a run?)", path.display()))
-                    .and_then(|text| {
-                        sph::load_str(&text, &path.display().to_string(), &dir, &[]).map_err(|e| e.to_string())
-                    })
+                sph::load_file(&dir.join(SCENE_COPY), &[]).map_err(|e| e.to_string())
             };
             common.out = Some(dir);
             agree(&*comm, loaded).and_then(|s| {
@@ -306,7 +302,7 @@ where
     // A resumed run: the folder's checkpoint, and the snapshots written before it.
     let resumed = match (&common.out, &output.folder) {
         (Some(dir), Some(f)) if f.resume => {
-            let path = dir.join(folder::CHECKPOINT);
+            let path = dir.join(CHECKPOINT);
             let cp = agree(&**comm, sph::checkpoint::read::<V>(&path).map_err(|e| format!("{}: {e}", path.display())))?;
             dist.restore(&cp.solver)?;
             Some(cp.frames)
@@ -353,14 +349,14 @@ where
         let placed = walls.map(|w| w(dist.solver().ghosts().inner(), time));
         vtk.snapshot(&**comm, dist.solver().particles(), time, placed.as_ref())?;
         if let (Some(probes), Some(dir)) = (&output.probes, &common.out) {
-            series(&mut dist, probes, &dir.join("series.csv"))?;
+            series(&mut dist, probes, &dir.join(SERIES))?;
         }
         frame += 1;
         if let (Some(log), Some(dir), Some(f)) = (&mut log, &common.out, &output.folder) {
             let step = dist.solver().step_count();
             log.line(&**comm, &format!("t = {time}: step {step}, snapshot {}", frame - 1))?;
             if frame.is_multiple_of(f.checkpoint_every) {
-                write_checkpoint(&mut dist, &dir.join(folder::CHECKPOINT), frame)?;
+                write_checkpoint(&mut dist, &dir.join(CHECKPOINT), frame)?;
             }
         }
         if at_end(target) {
@@ -423,7 +419,8 @@ where
     let written = match dist.gather_ordered() {
         None => Ok(()),
         Some(all) => (|| {
-            let fresh = time == 0.0 || !path.exists();
+            // A fresh folder has no series yet (a fresh run's `RunLog` removes an old one).
+            let fresh = !path.exists();
             let mut f = std::fs::OpenOptions::new().create(true).append(true).open(path)?;
             if fresh {
                 writeln!(f, "t,{}", probes.header(V::DIM).join(","))?;
