@@ -4,8 +4,9 @@
 //! The choice is made once per run, so the hot loop is the one a Rust scene with the same
 //! types compiles to: a term the file leaves out is `()` in the tuple, which adds nothing and
 //! costs nothing. The combinations are 2 dimensions × 5 kernels × 3 viscosities × 3
-//! diffusions = 90 instantiations, all compiled into the `sph` binary (docs page
-//! `scene-files.md`, "What the file chooses, and what it costs").
+//! diffusions = 90 instantiations in 2D and 3D, and 2 viscosities × 2 diffusions = 4 in r–z
+//! ([`crate::rz`]), all compiled into the `sph` binary (docs page `scene-files.md`, "What the
+//! file chooses, and what it costs").
 
 use crate::build::{Built, WallDim, build};
 use crate::load::{Scene, SceneError};
@@ -18,8 +19,8 @@ use sph_core::terms::{
     Continuity, FourtakasDiffusion, MolteniColagrossiDiffusion, MonaghanViscosity, MorrisViscosity, PairTerm, Pressure,
     SigmaTwo,
 };
-use sph_core::{Liquid, Solver, Vector};
-use sph_walls::{NoWallTension, WallRepulsion, Walls};
+use sph_core::{GhostSource, Liquid, Solver, Vector};
+use sph_walls::{NoWallTension, WallBody, WallRepulsion, Walls};
 
 /// The terms a scene file composes: continuity and the σ = 2 pressure gradient, the wall
 /// terms (walls push, never pull; the repulsion guard), and the viscosity and diffusion it
@@ -90,6 +91,22 @@ impl<V: Vector> FromScene<V> for FourtakasDiffusion<V> {
     }
 }
 
+/// The walls of a scene as its solver holds them: a ghost source that still shows its wall
+/// bodies (the output draws them where their motions put them). The Cartesian scenes' is
+/// [`Walls`]; an r–z scene's is sph-axisym's `RingWalls` around them.
+///
+/// [docs: scene-files.md §6](sph-docs:scene-files.html#6-what-the-file-chooses-and-what-it-costs).
+pub trait SceneWalls<V: Vector>: GhostSource<V> {
+    /// The wall bodies, in the file's order.
+    fn bodies(&self) -> &[WallBody<V>];
+}
+
+impl<V: Vector> SceneWalls<V> for Walls<V> {
+    fn bodies(&self) -> &[WallBody<V>] {
+        Walls::bodies(self)
+    }
+}
+
 /// What a run does with its solver: called once, with the solver of the scene's types and
 /// the rest of its built parts (walls' outlines, block counts).
 ///
@@ -98,10 +115,10 @@ pub trait Job {
     /// What it gives back.
     type Output;
     /// Runs.
-    fn run<V: WallDim, K: PairKernel<V>, T: PairTerm<V>>(
+    fn run<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>>(
         self,
         scene: &Scene,
-        solver: Solver<V, K, Tait, T, Walls<V>>,
+        solver: Solver<V, K, Tait, T, G>,
         parts: Parts,
     ) -> Self::Output;
 }
@@ -126,16 +143,22 @@ pub fn dispatch<J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> 
     match scene.file.scene.dimension {
         Dimension::Two => kernel::<DVec2, J>(scene, job),
         Dimension::Three => kernel::<DVec3, J>(scene, job),
+        Dimension::Rz => crate::rz::dispatch(scene, job),
     }
 }
 
 fn kernel<V: WallDim, J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> {
-    match scene.file.scheme.kernel {
+    match scene.file.scheme.kernel(scene.file.scene.dimension) {
         KernelName::CubicSpline => viscosities::<V, CubicSpline, J>(scene, job),
         KernelName::QuinticSpline => viscosities::<V, QuinticSpline, J>(scene, job),
         KernelName::WendlandC2 => viscosities::<V, WendlandC2, J>(scene, job),
         KernelName::WendlandC4 => viscosities::<V, WendlandC4, J>(scene, job),
         KernelName::Gaussian => viscosities::<V, TruncatedGaussian, J>(scene, job),
+        // Validation refuses the ring kernel outside r–z.
+        KernelName::Ring => Err(scene.error(Invalid {
+            path: vec![],
+            message: "the ring kernel is for r–z scenes (`dimension = \"rz\"`)".into(),
+        })),
     }
 }
 
@@ -180,6 +203,15 @@ where
     Ok(job.run(scene, solver, parts))
 }
 
+/// The wall guard force of a scene: its file's range and strength, by default `dx` and
+/// `c0²/100`.
+pub(crate) fn repulsion<V: Vector>(s: &SceneFile, liquid: &Liquid<V>) -> Result<WallRepulsion, Invalid> {
+    let guard = s.scheme.wall_repulsion.as_ref();
+    let range = guard.and_then(|g| g.range).unwrap_or(s.scheme.dx);
+    let strength = guard.and_then(|g| g.strength).unwrap_or(0.01 * liquid.c0() * liquid.c0());
+    WallRepulsion::new(range, strength).or_else(|x| At::root().key("scheme").key("wall_repulsion").fail(x.to_string()))
+}
+
 /// The solver of `scene` with the given types (the dispatch's last step, public so that a
 /// benchmark can compare it with the same scene built in Rust).
 ///
@@ -195,13 +227,7 @@ where
     let Built { particles, counts, walls, outlines, liquid, config } = build::<V, K>(scene)?;
     let s = &scene.file;
     let e = |i: Invalid| scene.error(i);
-    let dx = s.scheme.dx;
-    let guard = s.scheme.wall_repulsion.as_ref();
-    let range = guard.and_then(|g| g.range).unwrap_or(dx);
-    let strength = guard.and_then(|g| g.strength).unwrap_or(0.01 * liquid.c0() * liquid.c0());
-    let repulsion = WallRepulsion::new(range, strength)
-        .or_else(|x| At::root().key("scheme").key("wall_repulsion").fail(x.to_string()))
-        .map_err(e)?;
+    let repulsion = repulsion(s, &liquid).map_err(e)?;
     let terms = (
         Continuity(SigmaTwo),
         Pressure::<SigmaTwo, false>(SigmaTwo),

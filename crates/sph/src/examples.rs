@@ -10,6 +10,7 @@ pub const ALL: &[(&str, &str)] = &[
     ("sloshing-tank-2d.toml", include_str!("../scenes/sloshing-tank-2d.toml")),
     ("dam-break-obstacle-2d.toml", include_str!("../scenes/dam-break-obstacle-2d.toml")),
     ("lid-driven-cavity-2d.toml", include_str!("../scenes/lid-driven-cavity-2d.toml")),
+    ("column-collapse-rz.toml", include_str!("../scenes/column-collapse-rz.toml")),
 ];
 
 /// The example named `name` (with or without `.toml`).

@@ -2,7 +2,8 @@
 //!
 //! A simulation a user can run without writing Rust: a TOML scene file ([`spec`]) read and
 //! checked with every error at its line and column ([`load`], [`validate`]), built into a
-//! monomorphised solver of sph-core and sph-walls (one dispatch per run, [`dispatch`]), and
+//! monomorphised solver of sph-core and sph-walls (one dispatch per run, [`dispatch`]; r–z
+//! scenes through sph-axisym, [`rz`]), and
 //! run ([`run`]) with VTK output ParaView opens ([`vtk`]), a time series of probes
 //! ([`probes`]), checkpoints and resume ([`checkpoint`]). Docs page `scene-files.md`.
 
@@ -13,6 +14,7 @@ pub mod examples;
 pub mod load;
 pub mod probes;
 pub mod run;
+pub mod rz;
 pub mod spec;
 pub mod validate;
 pub mod vtk;

@@ -4,7 +4,7 @@
 
 use crate::build::WallDim;
 use crate::checkpoint::{self, RunCheckpoint};
-use crate::dispatch::{Job, Parts};
+use crate::dispatch::{Job, Parts, SceneWalls};
 use crate::load::{Scene, SceneError};
 use crate::probes::Probes;
 use crate::vtk;
@@ -13,7 +13,6 @@ use sph_core::eos::Tait;
 use sph_core::kernel::PairKernel;
 use sph_core::terms::PairTerm;
 use sph_core::{Solver, SphError};
-use sph_walls::Walls;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -152,7 +151,7 @@ pub enum RunError {
 }
 
 /// Runs `scene` in `mode`: the one dispatch of `sph run`, `sph resume` and `sph check`, and
-/// the one place its 90 solver types are instantiated (a caller in another crate, the binary
+/// the one place its 94 solver types are instantiated (a caller in another crate, the binary
 /// or a test, calls this plain function and compiles none of them again). The outer error is
 /// a scene that cannot be built, the inner one a run that failed.
 ///
@@ -174,10 +173,10 @@ pub struct Runner {
 
 impl Job for Runner {
     type Output = Result<Outcome, RunError>;
-    fn run<V: WallDim, K: PairKernel<V>, T: PairTerm<V>>(
+    fn run<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>>(
         self,
         scene: &Scene,
-        solver: Solver<V, K, Tait, T, Walls<V>>,
+        solver: Solver<V, K, Tait, T, G>,
         parts: Parts,
     ) -> Self::Output {
         let run = Run { scene, solver, parts, opts: self.options, frames: 0, next: 0.0, pvd: Vec::new() };
@@ -190,9 +189,9 @@ impl Job for Runner {
 }
 
 /// A run in progress.
-struct Run<'a, V: WallDim, K: PairKernel<V>, T: PairTerm<V>> {
+struct Run<'a, V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>> {
     scene: &'a Scene,
-    solver: Solver<V, K, Tait, T, Walls<V>>,
+    solver: Solver<V, K, Tait, T, G>,
     parts: Parts,
     opts: RunOptions,
     /// Snapshots written.
@@ -207,7 +206,7 @@ fn io<E: std::fmt::Display>(what: &Path) -> impl Fn(E) -> RunError + '_ {
     move |e| RunError::Io(format!("{}: {e}", what.display()))
 }
 
-impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>> Run<'_, V, K, T> {
+impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>> Run<'_, V, K, T, G> {
     fn interval(&self) -> f64 {
         let s = &self.scene.file;
         s.output.interval.unwrap_or(s.scene.end_time / 50.0)

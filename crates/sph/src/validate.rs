@@ -118,6 +118,23 @@ pub fn validate(s: &SceneFile, dir: &Path) -> Result<(), Invalid> {
         liquid.key("gravity").vector(g, dim)?;
     }
     scheme(&root.key("scheme"), &s.scheme)?;
+    let rz = s.scene.dimension == Dimension::Rz;
+    match (rz, s.scheme.kernel(s.scene.dimension)) {
+        (true, KernelName::Ring) => {}
+        (false, KernelName::Ring) => {
+            return root.key("scheme").key("kernel").fail("the ring kernel is for r–z scenes (`dimension = \"rz\"`)");
+        }
+        (true, k) => {
+            return root.key("scheme").key("kernel").fail(format!(
+                "`{}`: an r–z scene runs with the ring kernel (`ring`, the default there), the 3D Gaussian averaged over each ring",
+                k.key()
+            ));
+        }
+        (false, _) => {}
+    }
+    if rz {
+        crate::rz::validate(s)?;
+    }
     if s.blocks.is_empty() {
         return root.fail("the scene has no [[block]] of fluid");
     }

@@ -3,7 +3,7 @@
 use clap::{Parser, Subcommand};
 use sph::Scene;
 use sph::build::{WallDim, placed_outlines};
-use sph::dispatch::{Job, Parts, dispatch};
+use sph::dispatch::{Job, Parts, SceneWalls, dispatch};
 use sph::probes::Probes;
 use sph::run::{CHECKPOINT, SCENE_COPY, SERIES};
 use sph_core::eos::{EquationOfState, Tait};
@@ -13,7 +13,6 @@ use sph_core::terms::PairTerm;
 use sph_core::{GhostSource, Particles, Solver, Vector};
 use sph_mpi::folder::RunLog;
 use sph_mpi::{Balance, Comm, DistError, Distributed, Mpi, ParallelVtk, agree, cases};
-use sph_walls::Walls as WallSet;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -180,10 +179,10 @@ struct RunJob<'a> {
 impl Job for RunJob<'_> {
     type Output = Result<(), DistError>;
 
-    fn run<V: WallDim, K: PairKernel<V>, T: PairTerm<V>>(
+    fn run<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>>(
         self,
         scene: &Scene,
-        solver: Solver<V, K, Tait, T, WallSet<V>>,
+        solver: Solver<V, K, Tait, T, G>,
         parts: Parts,
     ) -> Self::Output {
         // Every rank has built its solver (a rank that could not says so in `main`).
@@ -201,7 +200,7 @@ impl Job for RunJob<'_> {
             }),
         };
         let outlines = parts.outlines;
-        let walls = move |w: &WallSet<V>, t| placed_outlines(w.bodies(), &outlines, t);
+        let walls = move |w: &G, t| placed_outlines(w.bodies(), &outlines, t);
         drive(solver, self.comm, (end, output), self.common, Some(&walls))
     }
 }
@@ -214,10 +213,10 @@ struct CheckJob {
 impl Job for CheckJob {
     type Output = Result<(), DistError>;
 
-    fn run<V: WallDim, K: PairKernel<V>, T: PairTerm<V>>(
+    fn run<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>>(
         self,
         scene: &Scene,
-        solver: Solver<V, K, Tait, T, WallSet<V>>,
+        solver: Solver<V, K, Tait, T, G>,
         _parts: Parts,
     ) -> Self::Output {
         check(&scene.file.scene.name, &solver, self.ranks)

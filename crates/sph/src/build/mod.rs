@@ -109,7 +109,8 @@ pub fn build<V: WallDim, K: PairKernel<V>>(scene: &Scene) -> Result<Built<V>, Sc
     let mut outlines = Vec::new();
     let mut bodies: Vec<WallBody<V>> = Vec::new();
     for (k, w) in s.walls.iter().enumerate() {
-        let (b, o) = walls::body::<V>(w, k, &scene.dir).map_err(|e| scene.error(e))?;
+        let axis = s.scene.dimension == crate::spec::Dimension::Rz;
+        let (b, o) = walls::body::<V>(w, k, &scene.dir, axis).map_err(|e| scene.error(e))?;
         bodies.push(b);
         outlines.push(o);
     }
@@ -191,6 +192,11 @@ fn config<V: Vector, K: PairKernel<V>>(scene: &Scene, liquid: &Liquid<V>) -> Res
                 .with_periodic_axis(a, p.min[a], p.max[a])
                 .map_err(|e| scene.error(crate::validate::Invalid { path: at.0.clone(), message: e.to_string() }))?;
         }
+    }
+    if s.scene.dimension == crate::spec::Dimension::Rz {
+        // The axis r = 0 reflects a ring that crosses it (r → −r, U^r → −U^r); it is not a
+        // wall: the ring kernel already sees the whole neighbourhood across it.
+        domain.mirror_below[0] = Some(0.0);
     }
     let gravity = liquid.gravity();
     let has_gravity = (0..V::DIM).any(|a| gravity.get(a) != 0.0);

@@ -1,7 +1,8 @@
 //! The fluid particles of a scene's blocks: lattice points cut to each shape, their
-//! velocity, hydrostatic density and mass; overlapping blocks and empty ones refused.
+//! velocity, hydrostatic density and mass; overlapping blocks and empty ones refused. In r–z
+//! each point is a ring: its mass is that of the whole ring, `ρ 2π r dx²`.
 
-use crate::spec::{BlockShape, Hydrostatic, SceneFile};
+use crate::spec::{BlockShape, Dimension, Hydrostatic, SceneFile};
 use crate::validate::{At, Invalid};
 use sph_core::eos::Tait;
 use sph_core::{ParticleInit, Vector, lattice};
@@ -14,12 +15,26 @@ use std::path::Path;
 pub fn particles<V: Vector>(s: &SceneFile, dir: &Path) -> Result<(Vec<ParticleInit<V>>, Vec<usize>), Invalid> {
     let dx = s.scheme.dx;
     let h = s.scheme.h_over_dx * dx;
+    let rings = s.scene.dimension == Dimension::Rz;
     let mut all = Vec::new();
     let mut counts = Vec::new();
     for (k, b) in s.blocks.iter().enumerate() {
         let at = At::root().key("block").index(k);
         let shape = b.shape().or_else(|m| at.fail(m))?;
-        let points = points::<V>(&at.key(shape.key()), shape, dx, dir)?;
+        let mut points = points::<V>(&at.key(shape.key()), shape, dx, dir)?;
+        if rings {
+            // The meridional half-plane: a sphere about a point of the axis keeps its half at
+            // r > 0 (a ball); every other shape must lie there already.
+            if matches!(shape, BlockShape::Sphere(_)) {
+                points.retain(|x| x.get(0) > 0.0);
+            }
+            if let Some(x) = points.iter().find(|x| x.get(0) <= 0.0) {
+                return at.key(shape.key()).fail(format!(
+                    "has a particle at r = {} (at {x:?}): an r–z block lies at r > 0, each particle a ring about the axis",
+                    x.get(0)
+                ));
+            }
+        }
         if points.is_empty() {
             return at.fail(format!("the block holds no particle at dx = {dx} (is it smaller than the spacing?)"));
         }
@@ -40,7 +55,9 @@ pub fn particles<V: Vector>(s: &SceneFile, dir: &Path) -> Result<(Vec<ParticleIn
         counts.push(points.len());
         all.extend(points.into_iter().map(|x| {
             let rho = surface.map_or(l.rho0, |z| tait.hydrostatic_density(g, z - x.get(V::DIM - 1)));
-            ParticleInit { x, v, m: rho * dx.powi(V::DIM as i32), rho, h, u: 0.0 }
+            // A ring's volume is 2π r times its meridional area dx².
+            let volume = dx.powi(V::DIM as i32) * if rings { core::f64::consts::TAU * x.get(0) } else { 1.0 };
+            ParticleInit { x, v, m: rho * volume, rho, h, u: 0.0 }
         }));
     }
     no_overlap::<V>(&all, &counts, dx)?;

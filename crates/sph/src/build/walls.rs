@@ -186,10 +186,17 @@ impl WallDim for DVec3 {
     }
 }
 
-/// One wall body of a scene, built; `k` its index (for the default name and errors).
+/// One wall body of a scene, built; `k` its index (for the default name and errors). With
+/// `axis` (an r–z scene) a surface that lies on the axis `r = 0` (the inner side of a tank
+/// or box drawn from the axis) is left out: the axis is a line of symmetry, not a wall.
 ///
 /// [docs: scene-files.md §2.5](sph-docs:scene-files.html#25-wall-rigid-bodies-and-their-motions).
-pub fn body<V: WallDim>(w: &WallSpec, k: usize, dir: &Path) -> Result<(WallBody<V>, Vec<Outline>), Invalid> {
+pub fn body<V: WallDim>(
+    w: &WallSpec,
+    k: usize,
+    dir: &Path,
+    axis: bool,
+) -> Result<(WallBody<V>, Vec<Outline>), Invalid> {
     let at = At::root().key("wall").index(k);
     let name = w.name.clone().unwrap_or_else(|| format!("wall-{k}"));
     let slip = match w.slip {
@@ -200,6 +207,10 @@ pub fn body<V: WallDim>(w: &WallSpec, k: usize, dir: &Path) -> Result<(WallBody<
     let mut outlines = Vec::new();
     let shape = w.shape().or_else(|m| at.fail(m))?;
     for (geometry, outline) in V::surfaces(&at, &name, shape)? {
+        let (lo, hi) = geometry.bounds();
+        if axis && lo.get(0) == 0.0 && hi.get(0) == 0.0 {
+            continue;
+        }
         b = b.with_boxed_wall(geometry);
         outlines.push(outline);
     }

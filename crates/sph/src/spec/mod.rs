@@ -50,7 +50,7 @@ pub struct SceneMeta {
     /// One line on what the scene is.
     #[serde(default)]
     pub description: Option<String>,
-    /// `"2d"` or `"3d"`.
+    /// `"2d"`, `"3d"` or `"rz"` (axisymmetric: the meridional half-plane, vectors `[r, z]`).
     pub dimension: Dimension,
     /// Simulated end time (> 0).
     pub end_time: f64,
@@ -70,13 +70,17 @@ pub enum Dimension {
     /// Three dimensions (x, y, z; gravity usually along −z).
     #[serde(rename = "3d")]
     Three,
+    /// Axisymmetric: the meridional half-plane (r, z), r ≥ 0, each particle a ring about the
+    /// z axis (Petschek–Libersky; gravity along −z only).
+    #[serde(rename = "rz")]
+    Rz,
 }
 
 impl Dimension {
     /// The number of axes.
     pub fn axes(self) -> usize {
         match self {
-            Dimension::Two => 2,
+            Dimension::Two | Dimension::Rz => 2,
             Dimension::Three => 3,
         }
     }
@@ -118,9 +122,9 @@ pub struct SchemeSpec {
     /// Smoothing length over spacing, h/dx (> 0; 1.2–1.5 is usual).
     #[serde(default = "default_h_over_dx")]
     pub h_over_dx: f64,
-    /// The kernel.
+    /// The kernel (default: Wendland C2 in 2D and 3D, the ring kernel in r–z, its only one).
     #[serde(default)]
-    pub kernel: KernelName,
+    pub kernel: Option<KernelName>,
     /// Viscosity: Monaghan's artificial viscosity, Morris's laminar one, or both.
     pub viscosity: ViscositySpec,
     /// δ-SPH density diffusion (default: none).
@@ -143,6 +147,16 @@ pub struct SchemeSpec {
 fn default_h_over_dx() -> f64 {
     1.3
 }
+
+impl SchemeSpec {
+    /// The kernel the scene runs with: the file's, or the default of its dimension.
+    pub fn kernel(&self, dimension: Dimension) -> KernelName {
+        self.kernel.unwrap_or(match dimension {
+            Dimension::Rz => KernelName::Ring,
+            Dimension::Two | Dimension::Three => KernelName::WendlandC2,
+        })
+    }
+}
 fn default_cfl() -> f64 {
     0.25
 }
@@ -153,20 +167,36 @@ fn default_resort() -> u32 {
 /// The kernels.
 ///
 /// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
-#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case")]
 pub enum KernelName {
     /// The cubic B-spline M4 (support 2h).
     CubicSpline,
     /// The quintic B-spline M6 (support 3h).
     QuinticSpline,
-    /// Wendland C2 (support 2h), the default.
-    #[default]
+    /// Wendland C2 (support 2h), the default in 2D and 3D.
     WendlandC2,
     /// Wendland C4 (support 2h).
     WendlandC4,
     /// The Gaussian truncated at 3h.
     Gaussian,
+    /// The Petschek–Libersky ring kernel (the 3D Gaussian averaged over a ring, cut at 4h):
+    /// r–z scenes only, and their default.
+    Ring,
+}
+
+impl KernelName {
+    /// The name a scene file gives it.
+    pub fn key(self) -> &'static str {
+        match self {
+            KernelName::CubicSpline => "cubic-spline",
+            KernelName::QuinticSpline => "quintic-spline",
+            KernelName::WendlandC2 => "wendland-c2",
+            KernelName::WendlandC4 => "wendland-c4",
+            KernelName::Gaussian => "gaussian",
+            KernelName::Ring => "ring",
+        }
+    }
 }
 
 /// `viscosity = { alpha = …, nu = … }`: at least one of the two.
