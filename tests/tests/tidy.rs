@@ -381,7 +381,8 @@ fn every_formula_has_one_body() {
 }
 
 /// The layering of ARCHITECTURE.md: sph-core knows nothing of walls, axisymmetry or MPI;
-/// sph-walls depends on sph-core only; sph-axisym on sph-core and sph-walls; sph-mpi on the
+/// sph-walls depends on sph-core only; sph-axisym on sph-core and sph-walls; the runner `sph` on
+/// all three; sph-mpi on the
 /// libraries and the runner, with MPI behind its feature; no library crate does file
 /// I/O (xtask is the only crate that writes files) or keeps a process-global switch (a
 /// pass's choices are configuration, passed in).
@@ -400,6 +401,11 @@ fn the_crates_keep_their_layers() {
     assert!(deps("sph-core").is_empty(), "sph-core depends on {:?}", deps("sph-core"));
     assert_eq!(deps("sph-walls"), BTreeSet::from(["sph-core".to_string()]));
     assert_eq!(deps("sph-axisym"), BTreeSet::from(["sph-core".to_string(), "sph-walls".to_string()]));
+    // The runner composes all three (an r–z scene file runs sph-axisym's solver).
+    assert_eq!(
+        deps("sph"),
+        BTreeSet::from(["sph-core".to_string(), "sph-walls".to_string(), "sph-axisym".to_string()])
+    );
     // The distributed run sits beside the runner, on the libraries; no crate needs MPI but
     // sph-mpi, and it only with its feature `mpi` (the workspace builds without MPI).
     assert_eq!(deps("sph-mpi"), BTreeSet::from(["sph-core".to_string(), "sph-walls".to_string()]));

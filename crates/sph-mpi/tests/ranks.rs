@@ -131,6 +131,14 @@ fn the_lid_driven_cavity_with_the_quintic_spline_has_the_one_rank_bits_on_2_3_an
     same_bits_on_1_to_4_ranks("cavity-quintic", &args);
 }
 
+/// An r–z scene file through the same dispatch: rings, the ring kernel (four pairs at a
+/// time, both gradients), ring-mass wall ghosts and the axis mirror, in slabs along z.
+#[test]
+fn the_shipped_rz_column_collapse_has_the_one_rank_bits_on_2_and_3_ranks() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../sph/scenes/column-collapse-rz.toml");
+    same_bits_on("column-collapse-rz", &["run", scene, "--set", "scheme.dx=0.1", "--steps", "150"], &[1, 2, 3]);
+}
+
 #[test]
 fn bad_input_on_one_rank_stops_every_rank_with_its_error() {
     let scene = dam_break();

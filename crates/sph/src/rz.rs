@@ -62,25 +62,27 @@ pub fn validate(s: &SceneFile) -> Result<(), Invalid> {
         );
     }
     if s.scheme.density_diffusion.model == DiffusionModel::Molteni {
-        return scheme
-            .key("density_diffusion")
-            .key("model")
-            .fail("an r–z scene diffuses density with `fourtakas` (its ring form) or `none`; `molteni` has no ring form here");
+        return scheme.key("density_diffusion").key("model").fail(
+            "an r–z scene diffuses density with `fourtakas` (its ring form) or `none`; `molteni` has no ring form here",
+        );
     }
     if let Some(g) = &s.liquid.gravity
         && g[0] != 0.0
     {
-        return root.key("liquid").key("gravity").index(0).fail(format!(
-            "{}: gravity in r–z acts along z only (a radial body force is not axisymmetric)",
-            g[0]
-        ));
+        return root
+            .key("liquid")
+            .key("gravity")
+            .index(0)
+            .fail(format!("{}: gravity in r–z acts along z only (a radial body force is not axisymmetric)", g[0]));
     }
     if let Some(p) = &s.periodic
         && let Some(k) = p.axes.iter().position(|&a| a == 0)
     {
         return root.key("periodic").key("axes").index(k).fail("r (axis 0) cannot be periodic; z (axis 1) can");
     }
-    let radius = |at: &At, r: f64| if r < 0.0 { at.fail(format!("r = {r} < 0: an r–z scene lies at r ≥ 0")) } else { Ok(()) };
+    let radius = |at: &At, r: f64| {
+        if r < 0.0 { at.fail(format!("r = {r} < 0: an r–z scene lies at r ≥ 0")) } else { Ok(()) }
+    };
     for (k, b) in s.blocks.iter().enumerate() {
         let at = root.key("block").index(k);
         match b.shape().or_else(|m| at.fail(m))? {
@@ -163,7 +165,9 @@ fn go<A: FromScene<DVec2>, D: FromScene<DVec2>, J: Job>(scene: &Scene, job: J) -
 /// that a test can compare it with the same scene built in Rust).
 ///
 /// [docs: scene-files.md §7](sph-docs:scene-files.html#7-axisymmetric-scenes).
-pub fn rz_solver<A: FromScene<DVec2>, D: FromScene<DVec2>>(scene: &Scene) -> Result<(RzSolver<A, D>, Parts), SceneError> {
+pub fn rz_solver<A: FromScene<DVec2>, D: FromScene<DVec2>>(
+    scene: &Scene,
+) -> Result<(RzSolver<A, D>, Parts), SceneError> {
     let crate::build::Built { particles, counts, walls, outlines, liquid, config } =
         crate::build::build::<DVec2, RingKernel>(scene)?;
     let s = &scene.file;
@@ -178,7 +182,8 @@ pub fn rz_solver<A: FromScene<DVec2>, D: FromScene<DVec2>>(scene: &Scene) -> Res
         D::from_scene(s, &liquid).map_err(e)?,
     );
     let eos = liquid.tait().map_err(|x| whole(x.to_string()))?;
-    let walls = RingWalls::new(walls).map_err(|x| e(Invalid { path: At::root().key("wall").0, message: x.to_string() }))?;
+    let walls =
+        RingWalls::new(walls).map_err(|x| e(Invalid { path: At::root().key("wall").0, message: x.to_string() }))?;
     let solver = Solver::new(particles, config, eos, terms, walls).map_err(|x| whole(x.to_string()))?;
     Ok((solver, Parts { counts, outlines, kernel: "ring" }))
 }

@@ -67,7 +67,10 @@ fn a_ball_about_the_axis_holds_the_mass_of_a_ball() {
     // A sphere block centred on the axis keeps its half at r > 0, each ring with the mass of
     // its whole ring: the total is ρ 4/3 π R³ up to the lattice's staircase of the surface.
     let text = BASE
-        .replace("box = { min = [0.0, 0.0], max = [1.0, 1.0] }\nhydrostatic = true", "sphere = { centre = [0.0, 1.0], radius = 0.5 }")
+        .replace(
+            "box = { min = [0.0, 0.0], max = [1.0, 1.0] }\nhydrostatic = true",
+            "sphere = { centre = [0.0, 1.0], radius = 0.5 }",
+        )
         .replace("dx = 0.1", "dx = 0.02");
     let (solver, parts) = rz_solver::<RingMonaghanViscosity<false>, ()>(&scene(&text)).unwrap();
     let p = solver.particles();
@@ -212,8 +215,8 @@ fn a_listed_ring_on_the_axis_is_refused() {
     let dir = std::env::temp_dir().join(format!("sph-rz-csv-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("rings.csv"), "r,z\n0.5,0.5\n0.0,0.7\n").unwrap();
-    let text =
-        BASE.replace("box = { min = [0.0, 0.0], max = [1.0, 1.0] }\nhydrostatic = true", "csv = { file = \"rings.csv\" }");
+    let text = BASE
+        .replace("box = { min = [0.0, 0.0], max = [1.0, 1.0] }\nhydrostatic = true", "csv = { file = \"rings.csv\" }");
     let built = load_str(&text, "scene.toml", &dir, &[]).and_then(|s| rz_solver::<(), ()>(&s).map(|_| ()));
     let _ = std::fs::remove_dir_all(&dir);
     match built {

@@ -1,5 +1,5 @@
-//! The tutorial's commands, run: every `sph …` line of a `sh` block of
-//! `docs/src/tutorial.md`, in order, from the workspace root, with the `sph` this build made,
+//! The tutorials' commands, run: every `sph …` line of a `sh` block of
+//! `docs/src/tutorial.md` and `docs/src/tutorial-rz.md`, in order, from the workspace root, with the `sph` this build made,
 //! its output folders moved under the test's temporary folder, and every `sph run` on a coarse
 //! spacing and a short end time (so the page's commands are checked in seconds, not run at
 //! their full size). Each must succeed, and the files the page lists must be there.
@@ -33,15 +33,15 @@ fn the_tutorial_parser_reads_sh_blocks_only() {
     assert_eq!(tutorial_commands(page), [vec!["check", "a.toml"], vec!["run", "a.toml", "--out", "out/x"]]);
 }
 
-#[test]
-fn every_command_of_the_tutorial_runs() {
+/// Runs every command of the page `page` (under `docs/src/`) with its output folders in the
+/// test's temporary folder `tmp`.
+fn run_page(page: &str, tmp: &Path, at_least: usize) {
     let root = workspace_root();
-    let page = std::fs::read_to_string(root.join("docs/src/tutorial.md")).unwrap();
-    let commands = tutorial_commands(&page);
-    assert!(commands.len() >= 5, "the tutorial lost its commands: {commands:?}");
-    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tutorial");
-    let _ = std::fs::remove_dir_all(&tmp);
-    std::fs::create_dir_all(&tmp).unwrap();
+    let text = std::fs::read_to_string(root.join("docs/src").join(page)).unwrap();
+    let commands = tutorial_commands(&text);
+    assert!(commands.len() >= at_least, "{page} lost its commands: {commands:?}");
+    let _ = std::fs::remove_dir_all(tmp);
+    std::fs::create_dir_all(tmp).unwrap();
     for args in commands {
         // Output folders under the temporary folder.
         let mut args: Vec<String> = args
@@ -63,17 +63,35 @@ fn every_command_of_the_tutorial_runs() {
         let out = Command::new(env!("CARGO_BIN_EXE_sph")).args(&args).current_dir(&root).output().unwrap();
         assert!(
             out.status.success(),
-            "sph {}: {}\n{}",
+            "{page}: sph {}: {}\n{}",
             args.join(" "),
             String::from_utf8_lossy(&out.stdout),
             String::from_utf8_lossy(&out.stderr)
         );
     }
+}
+
+#[test]
+fn every_command_of_the_tutorial_runs() {
+    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tutorial");
+    run_page("tutorial.md", &tmp, 5);
     // The files §3 lists.
     let dir = tmp.join("dam-break-2d");
     for f in
         ["dam-break-2d.pvd", "particles_00000.vtu", "walls_00000.vtp", "series.csv", "checkpoint.bin", "scene.toml"]
     {
         assert!(dir.join(f).is_file(), "{f} missing from the tutorial's output folder");
+    }
+}
+
+#[test]
+fn every_command_of_the_rz_tutorial_runs() {
+    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tutorial-rz");
+    run_page("tutorial-rz.md", &tmp, 3);
+    let dir = tmp.join("column-collapse-rz");
+    let series = std::fs::read_to_string(dir.join("series.csv")).unwrap();
+    assert!(series.starts_with("t,r_front,height_on_axis,kinetic_energy\n"), "{series}");
+    for f in ["column-collapse-rz.pvd", "particles_00000.vtu", "walls_00000.vtp", "checkpoint.bin"] {
+        assert!(dir.join(f).is_file(), "{f} missing from the r–z tutorial's output folder");
     }
 }

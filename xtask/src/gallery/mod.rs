@@ -2,14 +2,13 @@
 //! headlessly from the scene's own output.
 //!
 //! Each scene of `crates/sph/scenes/` runs through the `sph` command this workspace builds,
-//! as shipped (`sph run SCENE.toml`, under two minutes for all six on two cores), and its
+//! as shipped (`sph run SCENE.toml`, under two minutes for all seven on two cores), and its
 //! VTK output is read back and drawn: four output times per scene, the
 //! particles coloured by speed or pressure, the walls at their positions of that time, the
 //! time in each panel's corner, the colour bar and the command and commit at the bottom. The
 //! 2D dam break and the flap are also drawn as animations (GIF), the dam break's front is
 //! plotted against Martin & Moyce's measurements, and the r–z column collapse
-//! (`cargo xtask run column-collapse-rz`) is drawn as its meridional section and revolved
-//! into 3D. The book's gallery page shows them all; the tidy test
+//! (`column-collapse-rz.toml`) is drawn as its meridional section and revolved into 3D. The book's gallery page shows them all; the tidy test
 //! `the_gallery_shows_every_shipped_scene` keeps the page and the scenes in step.
 
 mod raster;
@@ -100,7 +99,7 @@ pub fn run(out: &Path, stamp: &str) -> Result<(), String> {
             front_plot(&dir, &out.join("dam-break-2d-front.svg"))?;
         }
     }
-    column_collapse(out, stamp)
+    column_collapse(&sph, &root, out, stamp)
 }
 
 /// Builds the `sph` command in release and returns its path.
@@ -298,39 +297,44 @@ fn front_plot(dir: &Path, path: &Path) -> Result<(), String> {
     .map_err(|e| e.to_string())
 }
 
-/// The r–z column collapse: its meridional section and the same rings revolved.
-fn column_collapse(out: &Path, stamp: &str) -> Result<(), String> {
-    let dir = out.join("run/column-collapse-rz");
-    // Rings across the column's radius a = 1 (the scene's default), so the spacing is 1/RINGS.
-    const RINGS: usize = 20;
-    crate::scenes::run(Some("column-collapse-rz"), false, Some(RINGS), Some(dir.clone()), None)?;
-    let (a, dx) = (1.0, 1.0 / RINGS as f64);
-    let mut frames = Vec::new();
-    for k in [0, 6, 12, 20] {
-        let snap = crate::scenes::read_snapshot(&dir.join(format!("snap_{k:04}.csv")))?;
-        let col = |n: &str| snap.column(n).ok_or_else(|| format!("snap_{k:04}.csv: no `{n}`"));
-        let (r, z, vr, vz) = (col("x")?, col("y")?, col("vx")?, col("vy")?);
-        frames.push(Frame {
-            time: 0.1 * k as f64,
-            points: r.iter().zip(&z).map(|(&r, &z)| [r, z, 0.0]).collect(),
-            value: vr.iter().zip(&vz).map(|(a, b)| a.hypot(*b)).collect(),
-            dx,
-            walls: vec![vec![[4.0 * a, 3.0 * a, 0.0], [4.0 * a, 0.0, 0.0], [0.0, 0.0, 0.0]]],
-        });
+/// The r–z column collapse (`column-collapse-rz.toml`, run by `sph` as shipped): its
+/// meridional section and the same rings revolved.
+fn column_collapse(sph: &Path, root: &Path, out: &Path, stamp: &str) -> Result<(), String> {
+    let name = "column-collapse-rz";
+    let dir = out.join("run").join(name);
+    let file = root.join("crates/sph/scenes").join(format!("{name}.toml"));
+    // The file's spacing, given again so that the drawn ring size is the run's (a ring's
+    // m/ρ is its whole volume, 2π r dx², not dx²).
+    let dx = 0.05;
+    let status = Command::new(sph)
+        .arg("run")
+        .arg(&file)
+        .args(["--set", &format!("scheme.dx={dx}"), "--out"])
+        .arg(&dir)
+        .arg("--quiet")
+        .status()
+        .map_err(|e| format!("{}: {e}", sph.display()))?;
+    if !status.success() {
+        return Err(format!("sph run {} failed", file.display()));
     }
-    let picked: Vec<&Frame> = frames.iter().collect();
+    let a = 1.0;
+    let mut frames = read_run(&dir, name, "speed")?;
+    for f in &mut frames {
+        f.dx = dx;
+    }
+    let picked: Vec<&Frame> = [0.0, 0.6, 1.2, 2.0].iter().map(|&t| nearest(&frames, t)).collect();
     let range = range(&picked, "speed");
     let (lo, hi) = ([-4.0 * a, 0.0], [4.0 * a, 2.0 * a]);
     let size = (PANEL, 140);
     let map = Map2::fit(lo, hi, size, 12.0);
     let section = panels(&picked, size, |c, f| view::draw_meridional(c, &map, f, range));
-    write(&out.join("column-collapse-rz-section.png"), &grid(&section, "speed", range, stamp).png()?)?;
+    write(&out.join(format!("{name}.png")), &grid(&section, "speed", range, stamp).png()?)?;
     let camera = Camera { az: 0.25, el: 0.5 };
     let revolved = panels(&picked, (PANEL, 3 * PANEL / 5), |c, f| {
         let pts = view::revolve(f, 0.0, 1.5 * std::f64::consts::PI);
         view::draw3(c, camera, &pts, dx, &[view::circle(4.0 * a, 0.0)], range);
     });
-    write(&out.join("column-collapse-rz-revolved.png"), &grid(&revolved, "speed", range, stamp).png()?)?;
+    write(&out.join(format!("{name}-revolved.png")), &grid(&revolved, "speed", range, stamp).png()?)?;
     Ok(())
 }
 
