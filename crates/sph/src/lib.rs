@@ -18,5 +18,6 @@ pub mod rz;
 pub mod spec;
 pub mod validate;
 pub mod vtk;
+pub mod wall_force;
 
 pub use load::{Scene, SceneError, load_file, load_str};

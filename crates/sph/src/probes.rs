@@ -1,8 +1,11 @@
 //! The time series' probes: what a row of `series.csv` holds besides the time.
 
-use crate::spec::{ProbeSpec, SceneFile};
+use crate::build::Outline;
+use crate::spec::{Dimension, ProbeSpec, SceneFile};
+use crate::wall_force::{Buckets, Pieces, Placement, force};
 use sph_core::kernel::PairKernel;
 use sph_core::{Particles, Vector};
+use sph_walls::WallBody;
 
 /// The probes of a scene, ready to read a state.
 ///
@@ -13,14 +16,33 @@ pub struct Probes {
     dx: f64,
     /// The floor of the front probe: the lowest fluid at the start, less half a spacing.
     floor: f64,
+    /// An r–z scene.
+    rings: bool,
+    /// Each wall-force probe's body and its surfaces in pieces, in the probes' order.
+    walls: Vec<(usize, Pieces)>,
 }
 
 impl Probes {
-    /// The probes of `s`, with the floor from the initial particles `p`.
-    pub fn new<V: Vector>(s: &SceneFile, p: &Particles<V>) -> Self {
+    /// The probes of `s`, with the floor from the initial particles `p`, and the wall
+    /// bodies and their outlines (in the file's order) for the wall-force probes. A probe
+    /// that names no body was refused by the validation; here it measures nothing.
+    pub fn new<V: Vector>(s: &SceneFile, p: &Particles<V>, bodies: &[WallBody<V>], outlines: &[Vec<Outline>]) -> Self {
         let dx = s.scheme.dx;
         let floor = (0..p.n_fluid()).map(|k| p.x[k].get(V::DIM - 1)).fold(f64::INFINITY, f64::min) - 0.5 * dx;
-        Self { probes: s.output.probes.clone(), dx, floor }
+        let walls = s
+            .output
+            .probes
+            .iter()
+            .filter_map(|probe| match probe {
+                ProbeSpec::WallForce { wall, .. } => Some(wall),
+                _ => None,
+            })
+            .map(|wall| match bodies.iter().position(|b| b.name() == wall) {
+                Some(k) => (k, Pieces::of(&bodies[k], &outlines[k], dx)),
+                None => (usize::MAX, Pieces::default()),
+            })
+            .collect();
+        Self { probes: s.output.probes.clone(), dx, floor, rings: s.scene.dimension == Dimension::Rz, walls }
     }
 
     /// The series' header (after `t`).
@@ -30,6 +52,15 @@ impl Probes {
         for p in &self.probes {
             match p {
                 ProbeSpec::Velocity { name, .. } => out.extend((0..dim).map(|a| format!("{name}_{}", axes[a]))),
+                ProbeSpec::WallForce { name, .. } if self.rings => out.push(format!("{name}_fz")),
+                ProbeSpec::WallForce { name, about, .. } => {
+                    out.extend((0..dim).map(|a| format!("{name}_f{}", axes[a])));
+                    match (about.is_some(), dim) {
+                        (false, _) => {}
+                        (true, 2) => out.push(format!("{name}_torque")),
+                        (true, _) => out.extend((0..3).map(|a| format!("{name}_t{}", axes[a]))),
+                    }
+                }
                 ProbeSpec::Pressure { name, .. }
                 | ProbeSpec::SurfaceHeight { name, .. }
                 | ProbeSpec::Front { name, .. }
@@ -39,12 +70,35 @@ impl Probes {
         out
     }
 
-    /// The probes' values at the state `p`, kernel `K`.
-    pub fn values<V: Vector, K: PairKernel<V>>(&self, p: &Particles<V>) -> Vec<f64> {
+    /// The probes' values at the state `p`, kernel `K`, with the wall bodies where
+    /// [`crate::wall_force::placements`] puts them at the state's time (`&[]` when the
+    /// scene has no wall-force probe).
+    pub fn values<V: Vector, K: PairKernel<V>>(&self, p: &Particles<V>, placed: &[Placement]) -> Vec<f64> {
         let nf = p.n_fluid();
         let mut out = Vec::new();
+        let buckets = (!self.walls.is_empty()).then(|| Buckets::new::<V, K>(p));
+        let mut walls = self.walls.iter();
         for probe in &self.probes {
             match probe {
+                ProbeSpec::WallForce { about, .. } => {
+                    let (Some((body, pieces)), Some(buckets)) = (walls.next(), &buckets) else { continue };
+                    let c: [f64; 3] =
+                        core::array::from_fn(|a| about.as_ref().and_then(|v| v.get(a)).copied().unwrap_or(0.0));
+                    let (f, tau) = match placed.get(*body) {
+                        Some(at) => force::<V, K>(p, buckets, pieces, at, c, self.rings),
+                        None => ([f64::NAN; 3], [f64::NAN; 3]),
+                    };
+                    if self.rings {
+                        out.push(f[1]);
+                        continue;
+                    }
+                    out.extend(&f[..V::DIM]);
+                    match (about.is_some(), V::DIM) {
+                        (false, _) => {}
+                        (true, 2) => out.push(tau[2]),
+                        (true, _) => out.extend(tau),
+                    }
+                }
                 ProbeSpec::Pressure { at, .. } => {
                     out.push(interpolate::<V, K>(p, V::from_fn(|a| at[a]), |k| vec![p.p[k]])[0]);
                 }

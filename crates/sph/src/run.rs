@@ -76,6 +76,34 @@ pub fn keep_series_rows(path: &Path, snapshots: u64) -> std::io::Result<()> {
     vtk::write_atomic(path, format!("{}\n", kept.join("\n")).as_bytes())
 }
 
+/// Sets the pressure and sound speed of every fluid particle of a solver that has not
+/// stepped yet from its equation of state: the state as built has none until the first
+/// evaluation, so the first snapshot and the first row of the probes showed zero pressures
+/// (regression test `the_first_row_has_the_pressure_of_the_state_as_built`). The first step
+/// recomputes both from the same densities before it uses them, so the run's bits do not
+/// change.
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
+pub fn initial_pressures<V, K, E, T, G, M>(solver: &mut Solver<V, K, E, T, G, M>)
+where
+    V: sph_core::Vector,
+    K: PairKernel<V>,
+    E: sph_core::eos::EquationOfState,
+    T: PairTerm<V>,
+    G: sph_core::GhostSource<V>,
+    M: sph_core::material::Material<V>,
+{
+    if solver.step_count() > 0 {
+        return;
+    }
+    let eos = *solver.eos();
+    let p = solver.particles_mut();
+    for k in 0..p.n_fluid() {
+        p.p[k] = eos.pressure(p.rho[k], p.u[k]);
+        p.c[k] = eos.sound_speed(p.rho[k], p.u[k]);
+    }
+}
+
 /// How a run ended.
 ///
 /// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
@@ -245,7 +273,8 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>> Run<'_, V, 
     fn go(mut self, resume: bool) -> Result<Outcome, RunError> {
         let out = self.opts.out.clone();
         std::fs::create_dir_all(&out).map_err(io(&out))?;
-        let probes = Probes::new(&self.scene.file, self.solver.particles());
+        let probes =
+            Probes::new(&self.scene.file, self.solver.particles(), self.solver.ghosts().bodies(), &self.parts.outlines);
         let series_path = out.join(SERIES);
         let mut log = std::fs::OpenOptions::new().create(true).append(true).open(out.join(LOG)).map_err(io(&out))?;
         let mut series;
@@ -270,6 +299,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>> Run<'_, V, 
             )
             .map_err(io(&out))?;
         } else {
+            initial_pressures(&mut self.solver);
             vtk::write_atomic(&out.join(SCENE_COPY), self.scene.text.as_bytes()).map_err(io(&out))?;
             series = std::fs::File::create(&series_path).map_err(io(&series_path))?;
             let header = probes.header(V::DIM);
@@ -301,7 +331,8 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>> Run<'_, V, 
         loop {
             if self.solver.time() + 1e-12 >= self.next {
                 self.snapshot(&out)?;
-                let row = probes.values::<V, K>(self.solver.particles());
+                let placed = crate::wall_force::placements(self.solver.ghosts().bodies(), self.solver.time());
+                let row = probes.values::<V, K>(self.solver.particles(), &placed);
                 let cells: Vec<String> =
                     core::iter::once(self.solver.time()).chain(row).map(|v| v.to_string()).collect();
                 writeln!(series, "{}", cells.join(",")).map_err(io(&series_path))?;

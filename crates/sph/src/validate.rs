@@ -179,6 +179,25 @@ pub fn validate(s: &SceneFile, dir: &Path) -> Result<(), Invalid> {
                 }
             }
             ProbeSpec::KineticEnergy { .. } => {}
+            ProbeSpec::WallForce { wall, about, .. } => {
+                let names: Vec<String> = s
+                    .walls
+                    .iter()
+                    .enumerate()
+                    .map(|(k, w)| w.name.clone().unwrap_or_else(|| format!("wall-{k}")))
+                    .collect();
+                if !names.contains(wall) {
+                    return at.key("wall").fail(format!("no [[wall]] is named `{wall}` (the walls: {names:?})"));
+                }
+                if let Some(c) = about {
+                    if s.scene.dimension == Dimension::Rz {
+                        return at.key("about").fail(
+                            "an r–z body has no torque about any point (it is zero by symmetry): leave `about` out",
+                        );
+                    }
+                    at.key("about").vector(c, dim)?;
+                }
+            }
         }
     }
     Ok(())

@@ -6,6 +6,7 @@ use sph::build::{WallDim, placed_outlines};
 use sph::dispatch::{Job, Parts, SceneWalls, dispatch};
 use sph::probes::Probes;
 use sph::run::{CHECKPOINT, SCENE_COPY, SERIES};
+use sph::wall_force::{Placement, placements};
 use sph_core::eos::{EquationOfState, Tait};
 use sph_core::kernel::PairKernel;
 use sph_core::material::Material;
@@ -192,7 +193,7 @@ impl Job for RunJob<'_> {
         let output = Output {
             name: s.scene.name.clone(),
             interval: s.output.interval.unwrap_or(end / 50.0),
-            probes: Some(Probes::new(s, solver.particles())),
+            probes: Some(Probes::new(s, solver.particles(), solver.ghosts().bodies(), &parts.outlines)),
             folder: Some(Folder {
                 text: scene.text.clone(),
                 checkpoint_every: u64::from(s.output.checkpoint_every),
@@ -200,7 +201,7 @@ impl Job for RunJob<'_> {
             }),
         };
         let outlines = parts.outlines;
-        let walls = move |w: &G, t| placed_outlines(w.bodies(), &outlines, t);
+        let walls = move |w: &G, t| (placed_outlines(w.bodies(), &outlines, t), placements(w.bodies(), t));
         drive(solver, self.comm, (end, output), self.common, Some(&walls))
     }
 }
@@ -249,7 +250,7 @@ where
 }
 
 /// The walls of the inner ghost source `G` placed at a time, for the output.
-type WallsOf<G> = dyn Fn(&G, f64) -> sph_mpi::Walls;
+type WallsOf<G> = dyn Fn(&G, f64) -> (sph_mpi::Walls, Vec<Placement>);
 
 /// What `--out` writes: the collection's name and the simulated time between snapshots.
 struct Output {
@@ -288,6 +289,8 @@ where
     G: GhostSource<V>,
     M: Material<V, State = ()>,
 {
+    let mut solver = solver;
+    sph::run::initial_pressures(&mut solver);
     let mut dist = Distributed::new(solver, comm.clone())?;
     dist.set_balance(match common.balance {
         BalanceArg::Particles => Balance::Particles,
@@ -346,9 +349,10 @@ where
         let Some(vtk) = &mut vtk else { break };
         let time = dist.solver().time();
         let placed = walls.map(|w| w(dist.solver().ghosts().inner(), time));
-        vtk.snapshot(&**comm, dist.solver().particles(), time, placed.as_ref())?;
+        vtk.snapshot(&**comm, dist.solver().particles(), time, placed.as_ref().map(|p| &p.0))?;
         if let (Some(probes), Some(dir)) = (&output.probes, &common.out) {
-            series(&mut dist, probes, &dir.join(SERIES))?;
+            let bodies = placed.as_ref().map_or(&[][..], |p| &p.1[..]);
+            series(&mut dist, probes, bodies, &dir.join(SERIES))?;
         }
         frame += 1;
         if let (Some(log), Some(dir), Some(f)) = (&mut log, &common.out, &output.folder) {
@@ -402,6 +406,7 @@ where
 fn series<V, K, E, T, G, M, C>(
     dist: &mut Distributed<V, K, E, T, G, M, C>,
     probes: &Probes,
+    placed: &[Placement],
     path: &std::path::Path,
 ) -> Result<(), DistError>
 where
@@ -424,7 +429,7 @@ where
             if fresh {
                 writeln!(f, "t,{}", probes.header(V::DIM).join(","))?;
             }
-            let row: Vec<String> = probes.values::<V, K>(&all).iter().map(|v| format!("{v:e}")).collect();
+            let row: Vec<String> = probes.values::<V, K>(&all, placed).iter().map(|v| format!("{v:e}")).collect();
             writeln!(f, "{time:e},{}", row.join(","))
         })(),
     };

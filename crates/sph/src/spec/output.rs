@@ -85,6 +85,19 @@ pub enum ProbeSpec {
         #[serde(default)]
         within: Option<f64>,
     },
+    /// The force of the fluid on a wall body, `−∮ p n dA` over its surfaces (2D: per unit
+    /// depth; r–z: the axial force on the body of revolution), and with `about` its torque
+    /// about that point.
+    WallForce {
+        /// Column name (suffixed `_fx`, `_fy`, `_fz`, and `_torque` in 2D or `_tx`, `_ty`,
+        /// `_tz` in 3D).
+        name: String,
+        /// The `[[wall]]` body's `name` (or `wall-N` for the N-th unnamed one).
+        wall: String,
+        /// The point the torque is taken about (none: no torque columns; not in r–z).
+        #[serde(default)]
+        about: Option<Vec<f64>>,
+    },
     /// The fluid's kinetic energy.
     KineticEnergy {
         /// Column name.
