@@ -5,7 +5,8 @@
 //! The file's vectors are `[r, z]`; its blocks, walls and probes are those of a 2D scene drawn
 //! in the half-plane `r ≥ 0`. What differs is checked here ([`validate`]) and composed here
 //! ([`dispatch`]): the ring kernel is the only kernel, the artificial viscosity and the
-//! density diffusion have their ring forms (no laminar viscosity or Molteni diffusion yet),
+//! density diffusion have their ring forms (no laminar viscosity, Molteni diffusion or particle
+//! shifting yet),
 //! gravity acts along z only, and only z may be periodic.
 
 use crate::dispatch::{FromScene, Job, Parts, SceneWalls};
@@ -64,6 +65,11 @@ pub fn validate(s: &SceneFile) -> Result<(), Invalid> {
     if s.scheme.density_diffusion.model == DiffusionModel::Molteni {
         return scheme.key("density_diffusion").key("model").fail(
             "an r–z scene diffuses density with `fourtakas` (its ring form) or `none`; `molteni` has no ring form here",
+        );
+    }
+    if s.scheme.shifting.is_some() {
+        return scheme.key("shifting").fail(
+            "particle shifting has no verified ring form yet (its concentration gradient and anti-clustering term are Cartesian); leave it out of an r–z scene",
         );
     }
     if let Some(g) = &s.liquid.gravity

@@ -224,6 +224,10 @@ fn scheme(at: &At, s: &SchemeSpec) -> Result<(), Invalid> {
         v.key("nu").non_negative(nu)?;
     }
     at.key("density_diffusion").key("delta").non_negative(s.density_diffusion.delta)?;
+    if let Some(sh) = &s.shifting {
+        at.key("shifting").key("a").non_negative(sh.a)?;
+        at.key("shifting").key("max_fraction").positive(sh.max_fraction)?;
+    }
     if let Some(r) = &s.wall_repulsion {
         let w = at.key("wall_repulsion");
         if let Some(x) = r.range {

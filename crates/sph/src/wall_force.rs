@@ -10,9 +10,10 @@
 //! a kernel support, `p(x) ≈ a + b·(x_j − x)` weighted by `V_j W(x − x_j)`, whose `a` is the
 //! wall's pressure: it reproduces a linear (hydrostatic) field exactly, where the Shepard
 //! average of a half-empty support would read the pressure of a point about half a support
-//! inside the fluid. Where the fit is ill-posed (a few particles in a line) the Shepard
-//! average is taken; where no fluid reaches, the pressure is zero (a dry wall carries
-//! nothing). The force is per unit depth in 2D; in r–z each piece is the ring it sweeps,
+//! inside the fluid. Where the fluid covers the point thinly (a splash, the contact line) or
+//! the fit is ill-posed the Shepard average is taken, and the fit reaches beyond the
+//! pressures it fits by at most half their spread; where no fluid reaches, the pressure is
+//! zero (a dry wall carries nothing). The force is per unit depth in 2D; in r–z each piece is the ring it sweeps,
 //! `dA = 2π r ds`, and only the axial force survives (its radial parts cancel round the ring).
 
 use crate::build::Outline;
@@ -192,6 +193,7 @@ fn wall_pressure<V: Vector, K: PairKernel<V>>(p: &Particles<V>, buckets: &Bucket
     let d1 = V::DIM + 1;
     let xv = V::from_fn(|a| x[a]);
     let (mut m, mut r) = ([[0.0; N]; N], [0.0; N]);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for k in buckets.near(x, V::DIM) {
         let d = xv - p.x[k];
         let r2 = d.norm2();
@@ -217,12 +219,23 @@ fn wall_pressure<V: Vector, K: PairKernel<V>>(p: &Particles<V>, buckets: &Bucket
             }
             r[a] += w * basis[a] * p.p[k];
         }
+        lo = lo.min(p.p[k]);
+        hi = hi.max(p.p[k]);
     }
     if m[0][0] <= 0.0 {
         return 0.0;
     }
     let shepard = r[0] / m[0][0];
-    solve(m, r, d1, 1e-6 * m[0][0]).map_or(shepard, |c| c[0])
+    // A point the fluid covers thinly (a splash, a jet's edge, the contact line: the kernel
+    // sum below half a wall's half-support share) takes the average: a linear fit there
+    // extrapolates past the free surface. Elsewhere the fit may reach beyond the pressures
+    // it fits by at most half their spread, which keeps a hydrostatic wall value (half a
+    // spacing beyond the deepest particle, a fraction of the spread) and bounds the rest.
+    if m[0][0] < 0.25 {
+        return shepard;
+    }
+    let spread = hi - lo;
+    solve(m, r, d1, 1e-3 * m[0][0]).map_or(shepard, |c| c[0].clamp(lo - 0.5 * spread, hi + 0.5 * spread))
 }
 
 /// Gaussian elimination with partial pivoting on the leading `n × n` block; `None` when a

@@ -150,3 +150,27 @@ fn the_example_dam_break_is_the_built_in_one() {
     assert_eq!(s.blocks, vec![3200]);
     assert!((s.h - 1.3 * 0.025).abs() < 1e-15);
 }
+
+#[test]
+fn a_scene_with_particle_shifting_shifts_and_resumes_bitwise() {
+    // The dam break with shifting and its free-surface treatment: the particles end
+    // elsewhere than without it (the shift is applied), and an interrupted run resumes to
+    // the uninterrupted one's bits (the shift's state is the particles').
+    let with = |extra: &[&str]| {
+        let text = examples::get("dam-break-2d").unwrap();
+        let mut sets =
+            vec!["scheme.dx=0.1".to_string(), "scene.end_time=0.2".to_string(), "output.interval=0.1".to_string()];
+        sets.extend(extra.iter().map(|s| s.to_string()));
+        load_str(text, "dam-break-2d.toml", Path::new("."), &sets).unwrap()
+    };
+    let shifted = with(&["scheme.shifting={ a = 2.0 }"]);
+    let last = |out: &Path| vtk::read_particles(&out.join("particles_00002.vtu")).unwrap();
+    let (a, b, c) = (out_dir("shift-on"), out_dir("shift-off"), out_dir("shift-cut"));
+    assert!(matches!(run(&shifted, Mode::Run, &a, None), Outcome::Finished { .. }));
+    assert!(matches!(run(&with(&[]), Mode::Run, &b, None), Outcome::Finished { .. }));
+    let (on, off) = (last(&a), last(&b));
+    assert_ne!(array(&on.1, "Points"), array(&off.1, "Points"), "shifting moved nothing");
+    assert!(matches!(run(&shifted, Mode::Run, &c, Some(7)), Outcome::Interrupted { .. }));
+    assert!(matches!(run(&shifted, Mode::Resume, &c, None), Outcome::Finished { .. }));
+    assert_eq!(array(&last(&c).1, "Points"), array(&on.1, "Points"));
+}

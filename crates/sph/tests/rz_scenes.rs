@@ -179,6 +179,13 @@ fn terms_without_a_ring_form_are_refused() {
 }
 
 #[test]
+fn particle_shifting_in_rz_is_refused() {
+    let text = BASE.replace("viscosity = {", "shifting = { a = 2.0 }\nviscosity = {");
+    let (line, message) = refused(&text);
+    assert_eq!(line, line_of(&text, "shifting"), "{message}");
+}
+
+#[test]
 fn radial_gravity_and_a_periodic_r_are_refused() {
     let text = BASE.replace("gravity = [0.0, -1.0]", "gravity = [-1.0, 0.0]");
     let (line, message) = refused(&text);

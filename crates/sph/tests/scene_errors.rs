@@ -101,6 +101,14 @@ fn an_unknown_kernel_is_named() {
 }
 
 #[test]
+fn a_negative_shifting_coefficient_is_located() {
+    let text = BASE.replace("dx = 0.1", "dx = 0.1\nshifting = { a = -1.0 }");
+    let (line, _, message) = located(&text);
+    assert_eq!(line, line_of(&text, "shifting"), "{message}");
+    assert!(message.contains("scheme.shifting.a"), "{message}");
+}
+
+#[test]
 fn a_non_finite_number_is_located() {
     let text = BASE.replace("rho0 = 1.0", "rho0 = nan");
     let (line, _, message) = located(&text);

@@ -108,7 +108,7 @@ fn still_water_loads_the_floor_and_the_side_walls_of_a_2d_tank() {
         close("floor", column(&h, row, "floor_fy"), -2.0, tol);
         close("left", column(&h, row, "left_fx"), -0.5, 2.0 * tol);
         close("right", column(&h, row, "right_fx"), 0.5, 2.0 * tol);
-        close("torque", column(&h, row, "right_torque"), -1.0 / 6.0, 3.0 * tol);
+        close("torque", column(&h, row, "right_torque"), -1.0 / 6.0, 4.0 * tol);
         assert!(column(&h, row, "floor_fx").abs() < 1e-3 && column(&h, row, "right_fy").abs() < 1e-3);
     }
 }

@@ -198,6 +198,20 @@ fn config<V: Vector, K: PairKernel<V>>(scene: &Scene, liquid: &Liquid<V>) -> Res
         // wall: the ring kernel already sees the whole neighbourhood across it.
         domain.mirror_below[0] = Some(0.0);
     }
+    let shifting = match &s.scheme.shifting {
+        None => None,
+        Some(sh) => {
+            let at = At::root().key("scheme").key("shifting");
+            let mut shift = sph_core::shifting::ParticleShifting::new(sh.a, 1.0 / s.scheme.h_over_dx)
+                .map_err(|e| scene.error(crate::validate::Invalid { path: at.0.clone(), message: e.to_string() }))?;
+            if sh.free_surface {
+                shift = shift.with_free_surface();
+            }
+            shift.correct_fields = sh.correct_fields;
+            shift.max_fraction = sh.max_fraction;
+            Some(shift)
+        }
+    };
     let gravity = liquid.gravity();
     let has_gravity = (0..V::DIM).any(|a| gravity.get(a) != 0.0);
     Ok(SolverConfig::<V> {
@@ -209,6 +223,7 @@ fn config<V: Vector, K: PairKernel<V>>(scene: &Scene, liquid: &Liquid<V>) -> Res
             IntegratorName::PredictorCorrector => Integrator::PredictorCorrector,
         },
         resort_interval: s.scheme.resort_interval,
+        shifting,
         health: HealthLimits { density_band: Some((liquid.rho0(), 0.5, 2.0)), max_speed: Some(10.0 * liquid.c0()) },
         ..SolverConfig::default()
     })

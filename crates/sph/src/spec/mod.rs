@@ -133,6 +133,10 @@ pub struct SchemeSpec {
     /// The wall guard force (Monaghan's repulsion from ghosts closer than `range`).
     #[serde(default)]
     pub wall_repulsion: Option<RepulsionSpec>,
+    /// Particle shifting after each step (default none): Fickian shifting with
+    /// anti-clustering, optionally with the free-surface treatment.
+    #[serde(default)]
+    pub shifting: Option<ShiftingSpec>,
     /// The integrator.
     #[serde(default)]
     pub integrator: IntegratorName,
@@ -261,6 +265,39 @@ pub struct RepulsionSpec {
     /// Strength D, an acceleration times a length (> 0; default 0.01 c0²).
     #[serde(default)]
     pub strength: Option<f64>,
+}
+
+/// `shifting = { a = 2.0, free_surface = true, … }`: Lind et al.'s Fickian shifting with
+/// anti-clustering (docs page `shifting.md`).
+///
+/// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ShiftingSpec {
+    /// Diffusion coefficient A (≥ 0, default 2).
+    #[serde(default = "default_shift_a")]
+    pub a: f64,
+    /// Sun et al.'s free-surface treatment (no shift in a splash, shifts along the surface
+    /// near it); default true, false for flows without a free surface.
+    #[serde(default = "default_true")]
+    pub free_surface: bool,
+    /// Correct a shifted particle's velocity and density by their gradients (default true;
+    /// without it shifting diffuses momentum).
+    #[serde(default = "default_true")]
+    pub correct_fields: bool,
+    /// Largest shift per step as a fraction of h (> 0, default 0.1).
+    #[serde(default = "default_max_fraction")]
+    pub max_fraction: f64,
+}
+
+fn default_shift_a() -> f64 {
+    2.0
+}
+fn default_true() -> bool {
+    true
+}
+fn default_max_fraction() -> f64 {
+    0.1
 }
 
 /// The integrators.
