@@ -127,6 +127,8 @@ fn still_water_loads_the_floor_of_a_round_tank_in_rz() {
     let text = TANK_2D
         .replace("\"2d\"", "\"rz\"")
         .replace("h_over_dx = 1.5", "h_over_dx = 1.2")
+        // Ten rings across: the ring kernel is costly in the unoptimised test build.
+        .replace("dx = 0.05", "dx = 0.1")
         .replace("max = [2.0, 1.0]", "max = [1.0, 1.0]")
         .replace("b = [2.0, 0.0]", "b = [1.0, 0.0]")
         .replace("a = [2.0, 0.0], b = [2.0, 1.5]", "a = [1.0, 0.0], b = [1.0, 1.5]")
