@@ -4,22 +4,11 @@
 
 use crate::comm::Comm;
 use crate::distributed::{DistError, agree};
-use sph::vtk::{self, Array};
+use sph::snapshot_fields::SnapshotFields;
+use sph::vtk;
 use sph_core::{Particles, Vector};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-/// The point arrays of a piece, with their VTK types and components (the `.pvtu` names the
-/// same), as the `sph` command writes them, and the rank.
-const ARRAYS: [(&str, &str, usize); 7] = [
-    ("id", "Int64", 1),
-    ("rank", "Int64", 1),
-    ("velocity", "Float64", 3),
-    ("speed", "Float64", 1),
-    ("density", "Float64", 1),
-    ("pressure", "Float64", 1),
-    ("mass", "Float64", 1),
-];
 
 /// A run's parallel VTK output in a folder.
 ///
@@ -28,6 +17,8 @@ const ARRAYS: [(&str, &str, usize); 7] = [
 pub struct ParallelVtk {
     dir: PathBuf,
     name: String,
+    /// The pieces' point arrays (the scene's `output.fields`; the rank's own added).
+    fields: SnapshotFields,
     entries: Vec<(f64, String, usize)>,
     frames: usize,
 }
@@ -38,17 +29,30 @@ pub struct ParallelVtk {
 pub type Walls = sph::build::PlacedOutlines;
 
 impl ParallelVtk {
-    /// Output named `name` (the `.pvd`'s stem) in `dir`, which rank 0 creates. Collective.
-    pub fn create<C: Comm + ?Sized>(comm: &C, dir: &Path, name: &str) -> Result<Self, DistError> {
+    /// Output named `name` (the `.pvd`'s stem) in `dir`, which rank 0 creates, its pieces
+    /// holding `fields` (with this rank's). Collective.
+    pub fn create<C: Comm + ?Sized>(
+        comm: &C,
+        dir: &Path,
+        name: &str,
+        fields: &SnapshotFields,
+    ) -> Result<Self, DistError> {
         let made = if comm.rank() == 0 { std::fs::create_dir_all(dir) } else { Ok(()) };
         agree(comm, made.map_err(|e| format!("{}: {e}", dir.display())))?;
-        Ok(Self { dir: dir.to_path_buf(), name: name.to_string(), entries: Vec::new(), frames: 0 })
+        let fields = fields.on_rank(comm.rank());
+        Ok(Self { dir: dir.to_path_buf(), name: name.to_string(), fields, entries: Vec::new(), frames: 0 })
     }
 
     /// The output in `dir` of a run resumed after `frames` snapshots: the `.pvd` keeps the
     /// entries of those (the next snapshot is `frames`, written over any later one of the
     /// interrupted run). Collective.
-    pub fn resume<C: Comm + ?Sized>(comm: &C, dir: &Path, name: &str, frames: u64) -> Result<Self, DistError> {
+    pub fn resume<C: Comm + ?Sized>(
+        comm: &C,
+        dir: &Path,
+        name: &str,
+        frames: u64,
+        fields: &SnapshotFields,
+    ) -> Result<Self, DistError> {
         let collection = dir.join(format!("{name}.pvd"));
         let read = if comm.rank() == 0 { vtk::read_collection(&collection) } else { Ok(Vec::new()) };
         let mut entries = agree(comm, read)?;
@@ -61,7 +65,8 @@ impl ParallelVtk {
             format!("{}: lists {listed} snapshots, the checkpoint follows {frames}", collection.display())
         });
         agree(comm, complete)?;
-        Ok(Self { dir: dir.to_path_buf(), name: name.to_string(), entries, frames: frames as usize })
+        let fields = fields.on_rank(comm.rank());
+        Ok(Self { dir: dir.to_path_buf(), name: name.to_string(), fields, entries, frames: frames as usize })
     }
 
     /// Writes this rank's fluid at `time` as piece `rank` of the next snapshot; once every
@@ -80,7 +85,7 @@ impl ParallelVtk {
         let (k, rank) = (self.frames, comm.rank());
         let piece = |r: usize| format!("particles_{k:05}_r{r}.vtu");
         let path = self.dir.join(piece(rank));
-        let written = write_piece(&path, p, rank);
+        let written = write_piece(&path, p, &self.fields);
         agree(comm, written.map_err(|e| format!("{}: {e}", path.display())))?;
         self.frames += 1;
         let index = if rank == 0 {
@@ -94,7 +99,7 @@ impl ParallelVtk {
             let pieces: Vec<String> = (0..comm.size()).map(piece).collect();
             let collection = self.dir.join(format!("{}.pvd", self.name));
             walls
-                .and_then(|()| vtk::write_atomic(&self.dir.join(&pvtu), pvtu_text(&pieces).as_bytes()))
+                .and_then(|()| vtk::write_atomic(&self.dir.join(&pvtu), pvtu_text(&pieces, &self.fields).as_bytes()))
                 .and_then(|()| vtk::collection(&collection, &self.entries))
                 .map_err(|e| format!("{}: {e}", self.dir.display()))
         } else {
@@ -105,30 +110,20 @@ impl ParallelVtk {
 }
 
 /// One rank's piece: its fluid particles and their fields.
-fn write_piece<V: Vector>(path: &Path, p: &Particles<V>, rank: usize) -> std::io::Result<()> {
-    let n = p.n_fluid();
+fn write_piece<V: Vector>(path: &Path, p: &Particles<V>, fields: &SnapshotFields) -> std::io::Result<()> {
     let c3 = |v: V| -> [f64; 3] { core::array::from_fn(|a| if a < V::DIM { v.get(a) } else { 0.0 }) };
-    let fields = [
-        Array::I64("id", p.id[..n].iter().map(|&i| i as i64).collect()),
-        Array::I64("rank", vec![rank as i64; n]),
-        Array::Vec3("velocity", p.v[..n].iter().map(|&v| c3(v)).collect()),
-        Array::F64("speed", p.v[..n].iter().map(|v| v.norm()).collect()),
-        Array::F64("density", p.rho[..n].to_vec()),
-        Array::F64("pressure", p.p[..n].to_vec()),
-        Array::F64("mass", p.m[..n].to_vec()),
-    ];
-    let points: Vec<[f64; 3]> = p.x[..n].iter().map(|&x| c3(x)).collect();
-    vtk::particles(path, &points, &fields)
+    let points: Vec<[f64; 3]> = p.x[..p.n_fluid()].iter().map(|&x| c3(x)).collect();
+    vtk::particles(path, &points, &fields.arrays(p))
 }
 
 /// The `.pvtu` naming `pieces`, with the arrays every piece holds.
-fn pvtu_text(pieces: &[String]) -> String {
+fn pvtu_text(pieces: &[String], fields: &SnapshotFields) -> String {
     let mut x = String::from("<?xml version=\"1.0\"?>\n");
     x.push_str(
         "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n",
     );
     x.push_str("<PUnstructuredGrid GhostLevel=\"0\">\n<PPointData>\n");
-    for (name, ty, comps) in ARRAYS {
+    for (name, ty, comps) in fields.header() {
         let _ = writeln!(x, "<PDataArray type=\"{ty}\" Name=\"{name}\" NumberOfComponents=\"{comps}\"/>");
     }
     x.push_str("</PPointData>\n<PPoints>\n<PDataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"/>\n</PPoints>\n");

@@ -15,6 +15,7 @@ pub mod load;
 pub mod probes;
 pub mod run;
 pub mod rz;
+pub mod snapshot_fields;
 pub mod spec;
 pub mod validate;
 pub mod vtk;

@@ -7,6 +7,7 @@ use crate::checkpoint::{self, RunCheckpoint};
 use crate::dispatch::{Job, Parts, SceneWalls};
 use crate::load::{Scene, SceneError};
 use crate::probes::Probes;
+use crate::snapshot_fields::SnapshotFields;
 use crate::vtk;
 use indicatif::{ProgressBar, ProgressStyle};
 use sph_core::eos::Tait;
@@ -449,31 +450,10 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>> Run<'_, V, 
 
     fn particles_vtu(&self, path: &Path) -> Result<(), RunError> {
         let p = self.solver.particles();
-        let n = p.n_fluid();
+        let fields = SnapshotFields::new(self.scene.file.output.fields.as_deref(), &self.parts.counts, None);
         let c3 = |v: V| -> [f64; 3] { core::array::from_fn(|a| if a < V::DIM { v.get(a) } else { 0.0 }) };
-        // Particles are numbered block after block at construction; ids travel with them.
-        let ends: Vec<u64> = self
-            .parts
-            .counts
-            .iter()
-            .scan(0u64, |e, &c| {
-                *e += c as u64;
-                Some(*e)
-            })
-            .collect();
-        let block = |id: u64| ends.iter().take_while(|&&e| e <= id).count() as i64;
-        let fields = [
-            vtk::Array::I64("id", p.id[..n].iter().map(|&i| i as i64).collect()),
-            vtk::Array::I64("block", p.id[..n].iter().map(|&i| block(i)).collect()),
-            vtk::Array::Vec3("velocity", p.v[..n].iter().map(|&v| c3(v)).collect()),
-            vtk::Array::F64("speed", p.v[..n].iter().map(|v| v.norm()).collect()),
-            vtk::Array::F64("density", p.rho[..n].to_vec()),
-            vtk::Array::F64("pressure", p.p[..n].to_vec()),
-            vtk::Array::F64("mass", p.m[..n].to_vec()),
-            vtk::Array::F64("smoothing_length", p.h[..n].to_vec()),
-        ];
-        let points: Vec<[f64; 3]> = p.x[..n].iter().map(|&x| c3(x)).collect();
-        vtk::particles(path, &points, &fields).map_err(io(path))
+        let points: Vec<[f64; 3]> = p.x[..p.n_fluid()].iter().map(|&x| c3(x)).collect();
+        vtk::particles(path, &points, &fields.arrays(p)).map_err(io(path))
     }
 
     fn walls_vtp(&self, path: &Path, t: f64) -> Result<(), RunError> {

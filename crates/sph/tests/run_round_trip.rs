@@ -174,3 +174,24 @@ fn a_scene_with_particle_shifting_shifts_and_resumes_bitwise() {
     assert!(matches!(run(&shifted, Mode::Resume, &c, None), Outcome::Finished { .. }));
     assert_eq!(array(&last(&c).1, "Points"), array(&on.1, "Points"));
 }
+
+#[test]
+fn a_scene_that_chooses_its_fields_writes_only_those() {
+    let text = examples::get("dam-break-2d").unwrap();
+    let sets = [
+        "scheme.dx=0.1".to_string(),
+        "scene.end_time=0.05".to_string(),
+        "output.fields=[\"pressure\", \"speed\"]".to_string(),
+    ];
+    let scene = load_str(text, "dam-break-2d.toml", Path::new("."), &sets).unwrap();
+    let out = out_dir("fields");
+    assert!(matches!(run(&scene, Mode::Run, &out, None), Outcome::Finished { .. }));
+    let (n, arrays) = vtk::read_particles(&out.join("particles_00000.vtu")).unwrap();
+    let names: Vec<&str> = arrays.iter().map(|a| a.0.as_str()).collect();
+    assert!(n > 0 && names.contains(&"pressure") && names.contains(&"speed"), "{names:?}");
+    for absent in ["id", "block", "velocity", "density", "mass", "smoothing_length", "rank"] {
+        assert!(!names.contains(&absent), "{absent} written: {names:?}");
+    }
+    // The state as built already has its pressures (regression of the zero first snapshot).
+    assert!(array(&arrays, "pressure").iter().any(|&p| p > 0.1), "no hydrostatic pressure in the first snapshot");
+}

@@ -6,6 +6,7 @@ use sph::build::{WallDim, placed_outlines};
 use sph::dispatch::{Job, Parts, SceneWalls, dispatch};
 use sph::probes::Probes;
 use sph::run::{CHECKPOINT, SCENE_COPY, SERIES};
+use sph::snapshot_fields::SnapshotFields;
 use sph::wall_force::{Placement, placements};
 use sph_core::eos::{EquationOfState, Tait};
 use sph_core::kernel::PairKernel;
@@ -151,7 +152,8 @@ fn main() -> ExitCode {
             .map_err(|e| DistError::Rank { rank: 0, message: e.to_string() })
             .and_then(|checked| checked),
         Command::TaylorGreen { side, shifting, common } => {
-            let output = Output { name: "taylor-green".into(), interval: 0.02, probes: None, folder: None };
+            let fields = SnapshotFields::new(None, &[], Some(0));
+            let output = Output { name: "taylor-green".into(), interval: 0.02, probes: None, folder: None, fields };
             let none: Option<&WallsOf<sph_core::NoGhosts>> = None;
             agree(&*comm, cases::taylor_green(side, shifting))
                 .and_then(|solver| drive(solver, &comm, (1.0, output), &common, none))
@@ -194,6 +196,7 @@ impl Job for RunJob<'_> {
             name: s.scene.name.clone(),
             interval: s.output.interval.unwrap_or(end / 50.0),
             probes: Some(Probes::new(s, solver.particles(), solver.ghosts().bodies(), &parts.outlines)),
+            fields: SnapshotFields::new(s.output.fields.as_deref(), &parts.counts, Some(0)),
             folder: Some(Folder {
                 text: scene.text.clone(),
                 checkpoint_every: u64::from(s.output.checkpoint_every),
@@ -260,6 +263,8 @@ struct Output {
     probes: Option<Probes>,
     /// A scene's run folder (`--out`): its copy of the scene, log and checkpoints.
     folder: Option<Folder>,
+    /// The snapshots' point arrays.
+    fields: SnapshotFields,
 }
 
 /// A scene's run folder, as `sph run` writes it.
@@ -312,8 +317,8 @@ where
         _ => None,
     };
     let mut vtk = match (&common.out, resumed) {
-        (Some(dir), Some(frames)) => Some(ParallelVtk::resume(&**comm, dir, &output.name, frames)?),
-        (Some(dir), None) => Some(ParallelVtk::create(&**comm, dir, &output.name)?),
+        (Some(dir), Some(frames)) => Some(ParallelVtk::resume(&**comm, dir, &output.name, frames, &output.fields)?),
+        (Some(dir), None) => Some(ParallelVtk::create(&**comm, dir, &output.name, &output.fields)?),
         (None, _) => None,
     };
     let mut log = match (&common.out, &output.folder, resumed) {

@@ -33,12 +33,41 @@ pub struct OutputSpec {
     /// The time series' probes (a row per snapshot in `series.csv`).
     #[serde(default, rename = "probe")]
     pub probes: Vec<ProbeSpec>,
+    /// The snapshots' point arrays (default all of them).
+    #[serde(default)]
+    pub fields: Option<Vec<FieldName>>,
 }
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        Self { interval: None, checkpoint_every: 1, probes: Vec::new() }
+        Self { interval: None, checkpoint_every: 1, probes: Vec::new(), fields: None }
     }
+}
+
+/// A point array of the snapshots.
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum FieldName {
+    /// The particle's id (its place in the blocks' order at the start).
+    Id,
+    /// Its block (0 for the first `[[block]]`).
+    Block,
+    /// The rank that holds it (distributed runs only).
+    Rank,
+    /// Velocity (3 components).
+    Velocity,
+    /// Speed.
+    Speed,
+    /// Density.
+    Density,
+    /// Pressure.
+    Pressure,
+    /// Mass (in r–z the whole ring's).
+    Mass,
+    /// Smoothing length h.
+    SmoothingLength,
 }
 
 fn default_one() -> u32 {

@@ -1,0 +1,83 @@
+//! The point arrays of a snapshot, chosen by `output.fields` (docs page `scene-files.md` §3):
+//! one list for `sph run`'s `.vtu` files and for a distributed run's pieces and `.pvtu`.
+
+use crate::spec::FieldName;
+use crate::vtk::Array;
+use sph_core::{Particles, Vector};
+
+/// Every field, in the order a snapshot holds them, with its VTK type and components.
+const TABLE: [(FieldName, &str, &str, usize); 9] = [
+    (FieldName::Id, "id", "Int64", 1),
+    (FieldName::Block, "block", "Int64", 1),
+    (FieldName::Rank, "rank", "Int64", 1),
+    (FieldName::Velocity, "velocity", "Float64", 3),
+    (FieldName::Speed, "speed", "Float64", 1),
+    (FieldName::Density, "density", "Float64", 1),
+    (FieldName::Pressure, "pressure", "Float64", 1),
+    (FieldName::Mass, "mass", "Float64", 1),
+    (FieldName::SmoothingLength, "smoothing_length", "Float64", 1),
+];
+
+/// What a run's snapshots hold: the chosen fields (all by default) in the table's order,
+/// the blocks' ends (for `block`: particles are numbered block after block at the start,
+/// and ids travel with them) and the rank (for `rank`; none outside a distributed run,
+/// which then writes no rank).
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SnapshotFields {
+    fields: Vec<FieldName>,
+    ends: Vec<u64>,
+    rank: Option<usize>,
+}
+
+impl SnapshotFields {
+    /// The fields `chosen` (`None`: all), for blocks of `counts` particles, on `rank`.
+    pub fn new(chosen: Option<&[FieldName]>, counts: &[usize], rank: Option<usize>) -> Self {
+        let fields = TABLE
+            .iter()
+            .map(|t| t.0)
+            .filter(|f| chosen.is_none_or(|c| c.contains(f)))
+            .filter(|f| *f != FieldName::Rank || rank.is_some())
+            .collect();
+        let ends = counts
+            .iter()
+            .scan(0u64, |e, &c| {
+                *e += c as u64;
+                Some(*e)
+            })
+            .collect();
+        Self { fields, ends, rank }
+    }
+
+    /// The point arrays of the fluid of `p`.
+    pub fn arrays<V: Vector>(&self, p: &Particles<V>) -> Vec<Array<'static>> {
+        let n = p.n_fluid();
+        let c3 = |v: V| -> [f64; 3] { core::array::from_fn(|a| if a < V::DIM { v.get(a) } else { 0.0 }) };
+        let block = |id: u64| self.ends.iter().take_while(|&&e| e <= id).count() as i64;
+        self.fields
+            .iter()
+            .map(|f| match f {
+                FieldName::Id => Array::I64("id", p.id[..n].iter().map(|&i| i as i64).collect()),
+                FieldName::Block => Array::I64("block", p.id[..n].iter().map(|&i| block(i)).collect()),
+                FieldName::Rank => Array::I64("rank", vec![self.rank.unwrap_or(0) as i64; n]),
+                FieldName::Velocity => Array::Vec3("velocity", p.v[..n].iter().map(|&v| c3(v)).collect()),
+                FieldName::Speed => Array::F64("speed", p.v[..n].iter().map(|v| v.norm()).collect()),
+                FieldName::Density => Array::F64("density", p.rho[..n].to_vec()),
+                FieldName::Pressure => Array::F64("pressure", p.p[..n].to_vec()),
+                FieldName::Mass => Array::F64("mass", p.m[..n].to_vec()),
+                FieldName::SmoothingLength => Array::F64("smoothing_length", p.h[..n].to_vec()),
+            })
+            .collect()
+    }
+
+    /// The arrays' names, VTK types and components (what a `.pvtu` lists).
+    pub fn header(&self) -> Vec<(&'static str, &'static str, usize)> {
+        TABLE.iter().filter(|t| self.fields.contains(&t.0)).map(|t| (t.1, t.2, t.3)).collect()
+    }
+
+    /// The same fields on another rank.
+    pub fn on_rank(&self, rank: usize) -> Self {
+        Self { rank: Some(rank), ..self.clone() }
+    }
+}
