@@ -85,7 +85,7 @@ impl ParallelVtk {
         let (k, rank) = (self.frames, comm.rank());
         let piece = |r: usize| format!("particles_{k:05}_r{r}.vtu");
         let path = self.dir.join(piece(rank));
-        let written = write_piece(&path, p, &self.fields);
+        let written = self.fields.write(&path, p);
         agree(comm, written.map_err(|e| format!("{}: {e}", path.display())))?;
         self.frames += 1;
         let index = if rank == 0 {
@@ -107,13 +107,6 @@ impl ParallelVtk {
         };
         agree(comm, index)
     }
-}
-
-/// One rank's piece: its fluid particles and their fields.
-fn write_piece<V: Vector>(path: &Path, p: &Particles<V>, fields: &SnapshotFields) -> std::io::Result<()> {
-    let c3 = |v: V| -> [f64; 3] { core::array::from_fn(|a| if a < V::DIM { v.get(a) } else { 0.0 }) };
-    let points: Vec<[f64; 3]> = p.x[..p.n_fluid()].iter().map(|&x| c3(x)).collect();
-    vtk::particles(path, &points, &fields.arrays(p))
 }
 
 /// The `.pvtu` naming `pieces`, with the arrays every piece holds.

@@ -451,9 +451,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>> Run<'_, V, 
     fn particles_vtu(&self, path: &Path) -> Result<(), RunError> {
         let p = self.solver.particles();
         let fields = SnapshotFields::new(self.scene.file.output.fields.as_deref(), &self.parts.counts, None);
-        let c3 = |v: V| -> [f64; 3] { core::array::from_fn(|a| if a < V::DIM { v.get(a) } else { 0.0 }) };
-        let points: Vec<[f64; 3]> = p.x[..p.n_fluid()].iter().map(|&x| c3(x)).collect();
-        vtk::particles(path, &points, &fields.arrays(p)).map_err(io(path))
+        fields.write(path, p).map_err(io(path))
     }
 
     fn walls_vtp(&self, path: &Path, t: f64) -> Result<(), RunError> {

@@ -89,15 +89,17 @@ pub fn validate(s: &SceneFile) -> Result<(), Invalid> {
     let radius = |at: &At, r: f64| {
         if r < 0.0 { at.fail(format!("r = {r} < 0: an r–z scene lies at r ≥ 0")) } else { Ok(()) }
     };
+    let radii = |at: &At, points: &[Vec<f64>]| -> Result<(), Invalid> {
+        for (j, p) in points.iter().enumerate() {
+            radius(&at.key("points").index(j).index(0), p[0])?;
+        }
+        Ok(())
+    };
     for (k, b) in s.blocks.iter().enumerate() {
         let at = root.key("block").index(k);
         match b.shape().or_else(|m| at.fail(m))? {
             BlockShape::Box(x) => radius(&at.key("box").key("min").index(0), x.min[0])?,
-            BlockShape::Polygon(x) => {
-                for (j, p) in x.points.iter().enumerate() {
-                    radius(&at.key("polygon").key("points").index(j).index(0), p[0])?;
-                }
-            }
+            BlockShape::Polygon(x) => radii(&at.key("polygon"), &x.points)?,
             BlockShape::Sphere(x) => radius(&at.key("sphere").key("centre").index(0), x.centre[0])?,
             BlockShape::Cylinder(_) => {
                 return at.key("cylinder").fail(
@@ -110,19 +112,16 @@ pub fn validate(s: &SceneFile) -> Result<(), Invalid> {
     }
     for (k, w) in s.walls.iter().enumerate() {
         let at = root.key("wall").index(k);
-        match w.shape().or_else(|m| at.fail(m))? {
+        let shape = w.shape().or_else(|m| at.fail(m))?;
+        match shape {
             WallShape::Tank(x) | WallShape::Box(x) | WallShape::Obstacle(x) => {
-                radius(&at.key(w.shape().map(|s| s.key()).unwrap_or("box")).key("min").index(0), x.min[0])?
+                radius(&at.key(shape.key()).key("min").index(0), x.min[0])?
             }
             WallShape::Segment(x) => {
                 radius(&at.key("segment").key("a").index(0), x.a[0])?;
                 radius(&at.key("segment").key("b").index(0), x.b[0])?;
             }
-            WallShape::Polygon(x) => {
-                for (j, p) in x.points.iter().enumerate() {
-                    radius(&at.key("polygon").key("points").index(j).index(0), p[0])?;
-                }
-            }
+            WallShape::Polygon(x) => radii(&at.key("polygon"), &x.points)?,
             WallShape::Circle(x) => {
                 let at = at.key("circle").key("centre").index(0);
                 radius(&at, x.centre[0])?;

@@ -71,6 +71,13 @@ impl SnapshotFields {
             .collect()
     }
 
+    /// Writes the fluid of `p` with these arrays as a `.vtu` at `path`.
+    pub fn write<V: Vector>(&self, path: &std::path::Path, p: &Particles<V>) -> std::io::Result<()> {
+        let c3 = |v: V| -> [f64; 3] { core::array::from_fn(|a| if a < V::DIM { v.get(a) } else { 0.0 }) };
+        let points: Vec<[f64; 3]> = p.x[..p.n_fluid()].iter().map(|&x| c3(x)).collect();
+        crate::vtk::particles(path, &points, &self.arrays(p))
+    }
+
     /// The arrays' names, VTK types and components (what a `.pvtu` lists).
     pub fn header(&self) -> Vec<(&'static str, &'static str, usize)> {
         TABLE.iter().filter(|t| self.fields.contains(&t.0)).map(|t| (t.1, t.2, t.3)).collect()
