@@ -25,6 +25,9 @@ impl State<DVec2> for Gradient {
     fn component(&self, k: usize) -> f64 {
         self.0[k]
     }
+    fn from_components(c: &[f64]) -> Self {
+        Gradient(core::array::from_fn(|k| c[k]))
+    }
     fn advance(&self, rate: &Self, dt: f64) -> Self {
         Gradient(core::array::from_fn(|k| self.0[k] + rate.0[k] * dt))
     }

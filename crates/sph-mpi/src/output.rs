@@ -85,7 +85,7 @@ impl ParallelVtk {
         let (k, rank) = (self.frames, comm.rank());
         let piece = |r: usize| format!("particles_{k:05}_r{r}.vtu");
         let path = self.dir.join(piece(rank));
-        let written = self.fields.write(&path, p);
+        let written = self.fields.write::<V, ()>(&path, p, &[]);
         agree(comm, written.map_err(|e| format!("{}: {e}", path.display())))?;
         self.frames += 1;
         let index = if rank == 0 {

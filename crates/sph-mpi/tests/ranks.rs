@@ -296,3 +296,15 @@ fn three_ranks_of_sph_run_write_the_one_rank_series_and_parallel_vtk_that_vtk_re
     assert!(said.starts_with("points 800 "), "{said}");
     assert!((ours - theirs).abs() <= 1e-9 * ours, "{ours} against {theirs}");
 }
+
+/// A solid scene is not distributed yet: every rank refuses it by name, at once, without a
+/// hang (its state does not travel between ranks).
+#[test]
+fn a_solid_scene_is_refused_by_name_on_every_rank() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../sph/scenes/taylor-bar-rz.toml");
+    let out = scratch("solid").display().to_string();
+    let run = mpirun(2, &["run", scene, "--out", &out], Duration::from_secs(120));
+    assert!(!run.status.success());
+    let said = String::from_utf8_lossy(&run.stderr);
+    assert!(said.contains("solid scenes") && said.contains("sph run"), "{said}");
+}

@@ -28,6 +28,9 @@ impl State<DVec2> for Tensor {
     fn component(&self, k: usize) -> f64 {
         self.0.get(k / 2, k % 2)
     }
+    fn from_components(c: &[f64]) -> Self {
+        Tensor(DMat2::from_fn(|r, col| c[2 * r + col]))
+    }
     fn advance(&self, rate: &Self, dt: f64) -> Self {
         Tensor(self.0 + rate.0 * dt)
     }

@@ -4,9 +4,12 @@
 //!
 //! Layout: `SPHCKPT1`, the dimension, the particle count, time, step, snapshots written,
 //! then per particle id, x, v, m, ρ, P, c, u, h, then a flag and, if set, per particle
-//! dρ/dt, dv/dt, du/dt.
+//! dρ/dt, dv/dt, du/dt; a material with a state (a solid) adds per particle its state's
+//! components, then a flag and, if set, per particle their rates (a fluid's file has none
+//! of this part).
 
 use crate::vtk::write_atomic;
+use sph_core::material::State;
 use sph_core::terms::Rate;
 use sph_core::{Checkpoint, ParticleInit, Particles, Vector};
 use std::path::Path;
@@ -17,9 +20,9 @@ const MAGIC: &[u8; 8] = b"SPHCKPT1";
 ///
 /// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
 #[derive(Clone, Debug, PartialEq)]
-pub struct RunCheckpoint<V: Vector> {
+pub struct RunCheckpoint<V: Vector, S = ()> {
     /// The solver's part.
-    pub solver: Checkpoint<V>,
+    pub solver: Checkpoint<V, S>,
     /// Snapshots written before it.
     pub frames: u64,
 }
@@ -27,7 +30,7 @@ pub struct RunCheckpoint<V: Vector> {
 /// Writes `cp` to `path`.
 ///
 /// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
-pub fn write<V: Vector>(path: &Path, cp: &RunCheckpoint<V>) -> std::io::Result<()> {
+pub fn write<V: Vector, S: State<V>>(path: &Path, cp: &RunCheckpoint<V, S>) -> std::io::Result<()> {
     let p = &cp.solver.particles;
     let n = p.n_fluid();
     let mut b = Vec::with_capacity(64 + n * (8 * (8 + 2 * V::DIM)));
@@ -62,13 +65,28 @@ pub fn write<V: Vector>(path: &Path, cp: &RunCheckpoint<V>) -> std::io::Result<(
         }
         None => b.push(0),
     }
+    if !S::FIELDS.is_empty() {
+        let record = |b: &mut Vec<u8>, s: &S| {
+            for k in 0..S::FIELDS.len() {
+                b.extend(s.component(k).to_le_bytes());
+            }
+        };
+        cp.solver.state.iter().for_each(|s| record(&mut b, s));
+        match &cp.solver.state_rates {
+            Some(r) => {
+                b.push(1);
+                r.iter().for_each(|s| record(&mut b, s));
+            }
+            None => b.push(0),
+        }
+    }
     write_atomic(path, &b)
 }
 
 /// Reads a checkpoint of dimension `V` from `path`.
 ///
 /// [docs: scene-files.md §4](sph-docs:scene-files.html#4-checkpoints-resume-interruptions).
-pub fn read<V: Vector>(path: &Path) -> Result<RunCheckpoint<V>, String> {
+pub fn read<V: Vector, S: State<V>>(path: &Path) -> Result<RunCheckpoint<V, S>, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let bad = |what: &str| format!("{}: not a checkpoint of this run ({what})", path.display());
     let mut at = 0usize;
@@ -128,12 +146,39 @@ pub fn read<V: Vector>(path: &Path) -> Result<RunCheckpoint<V>, String> {
     } else {
         None
     };
+    let (state, state_rates) = if S::FIELDS.is_empty() {
+        (Vec::new(), None)
+    } else {
+        let state = records::<V, S>(&bytes, &mut at, n).ok_or_else(|| bad("truncated state"))?;
+        let flag = bytes.get(at).copied().ok_or_else(|| bad("truncated state"))?;
+        at += 1;
+        let rates = if flag == 1 {
+            Some(records::<V, S>(&bytes, &mut at, n).ok_or_else(|| bad("truncated state rates"))?)
+        } else {
+            None
+        };
+        (state, rates)
+    };
     let mut particles = Particles::from_init(&init).map_err(|e| format!("{}: {e}", path.display()))?;
     for (k, (id, (p, c))) in ids.into_iter().zip(pc).enumerate() {
         particles.id[k] = id;
         particles.p[k] = p;
         particles.c[k] = c;
     }
-    let solver = Checkpoint { particles, rates, state: Vec::new(), state_rates: None, time, step };
+    let solver = Checkpoint { particles, rates, state, state_rates, time, step };
     Ok(RunCheckpoint { solver, frames })
+}
+
+/// `n` state records from `bytes` at `*at` (none if the bytes end first).
+fn records<V: Vector, S: State<V>>(bytes: &[u8], at: &mut usize, n: usize) -> Option<Vec<S>> {
+    let mut c = vec![0.0; S::FIELDS.len()];
+    let mut out = Vec::with_capacity(n);
+    for _ in 0..n {
+        for x in c.iter_mut() {
+            *x = f64::from_le_bytes(bytes.get(*at..*at + 8)?.try_into().ok()?);
+            *at += 8;
+        }
+        out.push(S::from_components(&c));
+    }
+    Some(out)
 }

@@ -121,6 +121,14 @@ pub trait Job {
         solver: Solver<V, K, Tait, T, G>,
         parts: Parts,
     ) -> Self::Output;
+    /// Runs a solid scene's solver ([`crate::solid`]): its equation of state and material
+    /// are the solid's, the rest as [`Job::run`].
+    fn run_solid<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>>(
+        self,
+        scene: &Scene,
+        solver: Solver<V, K, crate::solid::SolidEquation, T, G, crate::solid::SceneSolid>,
+        parts: Parts,
+    ) -> Self::Output;
 }
 
 /// The built parts of a scene besides the solver.
@@ -140,6 +148,9 @@ pub struct Parts {
 ///
 /// [docs: scene-files.md §6](sph-docs:scene-files.html#6-what-the-file-chooses-and-what-it-costs).
 pub fn dispatch<J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> {
+    if scene.file.solid.is_some() {
+        return crate::solid::dispatch(scene, job);
+    }
     match scene.file.scene.dimension {
         Dimension::Two => kernel::<DVec2, J>(scene, job),
         Dimension::Three => kernel::<DVec3, J>(scene, job),
@@ -212,6 +223,12 @@ pub(crate) fn repulsion<V: Vector>(s: &SceneFile, liquid: &Liquid<V>) -> Result<
     WallRepulsion::new(range, strength).or_else(|x| At::root().key("scheme").key("wall_repulsion").fail(x.to_string()))
 }
 
+/// What a fluid scene's build says when it finds no liquid (the validation refuses such a
+/// file before it is built).
+pub(crate) fn no_liquid() -> Invalid {
+    Invalid { path: vec![], message: "a fluid scene needs a `[liquid]` table".into() }
+}
+
 /// The solver of `scene` with the given types (the dispatch's last step, public so that a
 /// benchmark can compare it with the same scene built in Rust).
 ///
@@ -227,6 +244,7 @@ where
     let Built { particles, counts, walls, outlines, liquid, config } = build::<V, K>(scene)?;
     let s = &scene.file;
     let e = |i: Invalid| scene.error(i);
+    let liquid = liquid.ok_or_else(|| e(no_liquid()))?;
     let repulsion = repulsion(s, &liquid).map_err(e)?;
     let terms = (
         Continuity(SigmaTwo),

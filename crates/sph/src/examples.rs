@@ -11,6 +11,8 @@ pub const ALL: &[(&str, &str)] = &[
     ("dam-break-obstacle-2d.toml", include_str!("../scenes/dam-break-obstacle-2d.toml")),
     ("lid-driven-cavity-2d.toml", include_str!("../scenes/lid-driven-cavity-2d.toml")),
     ("column-collapse-rz.toml", include_str!("../scenes/column-collapse-rz.toml")),
+    ("taylor-bar-rz.toml", include_str!("../scenes/taylor-bar-rz.toml")),
+    ("taylor-bar-3d.toml", include_str!("../scenes/taylor-bar-3d.toml")),
 ];
 
 /// The example named `name` (with or without `.toml`).

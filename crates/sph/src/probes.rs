@@ -61,6 +61,7 @@ impl Probes {
                         (true, _) => out.extend((0..3).map(|a| format!("{name}_t{}", axes[a]))),
                     }
                 }
+                ProbeSpec::Profile { name, layers, .. } => out.extend((0..*layers).map(|k| format!("{name}_{k}"))),
                 ProbeSpec::Pressure { name, .. }
                 | ProbeSpec::SurfaceHeight { name, .. }
                 | ProbeSpec::Front { name, .. }
@@ -123,11 +124,34 @@ impl Probes {
                         .fold(0.0f64, f64::max);
                     out.push(front);
                 }
+                ProbeSpec::Profile { from, to, layers, .. } => out.extend(profile(p, *from, *to, *layers)),
                 ProbeSpec::KineticEnergy { .. } => out.push(p.fluid_kinetic_energy()),
             }
         }
         out
     }
+}
+
+/// The profile probe's values: per layer of the last coordinate in `[from, to)`, the largest
+/// distance of a particle from the last axis (NaN for an empty layer).
+fn profile<V: Vector>(p: &Particles<V>, from: f64, to: f64, layers: usize) -> Vec<f64> {
+    let mut out = vec![f64::NAN; layers];
+    let width = (to - from) / layers as f64;
+    for k in 0..p.n_fluid() {
+        let x = p.x[k];
+        let layer = (x.get(V::DIM - 1) - from) / width;
+        if !(layer >= 0.0 && layer < layers as f64) {
+            continue;
+        }
+        let distance = match V::DIM {
+            3 => x.get(0).hypot(x.get(1)),
+            _ => x.get(0),
+        };
+        let slot = &mut out[layer as usize];
+        // NaN.max(d) is d: the first particle of a layer sets it.
+        *slot = slot.max(distance);
+    }
+    out
 }
 
 /// The Shepard-normalised kernel interpolation of `f` (a few components per particle) at

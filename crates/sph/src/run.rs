@@ -7,11 +7,13 @@ use crate::checkpoint::{self, RunCheckpoint};
 use crate::dispatch::{Job, Parts, SceneWalls};
 use crate::load::{Scene, SceneError};
 use crate::probes::Probes;
-use crate::snapshot_fields::SnapshotFields;
+use crate::snapshot_fields::{SnapshotFields, StateArrays};
+use crate::solid::{SceneSolid, SolidEquation};
 use crate::vtk;
 use indicatif::{ProgressBar, ProgressStyle};
-use sph_core::eos::Tait;
+use sph_core::eos::{EquationOfState, Tait};
 use sph_core::kernel::PairKernel;
+use sph_core::material::Material;
 use sph_core::terms::PairTerm;
 use sph_core::{Solver, SphError};
 use std::io::Write;
@@ -89,10 +91,10 @@ pub fn initial_pressures<V, K, E, T, G, M>(solver: &mut Solver<V, K, E, T, G, M>
 where
     V: sph_core::Vector,
     K: PairKernel<V>,
-    E: sph_core::eos::EquationOfState,
+    E: EquationOfState,
     T: PairTerm<V>,
     G: sph_core::GhostSource<V>,
-    M: sph_core::material::Material<V>,
+    M: Material<V>,
 {
     if solver.step_count() > 0 {
         return;
@@ -208,6 +210,34 @@ impl Job for Runner {
         solver: Solver<V, K, Tait, T, G>,
         parts: Parts,
     ) -> Self::Output {
+        self.start(scene, solver, parts)
+    }
+    fn run_solid<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>>(
+        self,
+        scene: &Scene,
+        solver: Solver<V, K, SolidEquation, T, G, SceneSolid>,
+        parts: Parts,
+    ) -> Self::Output {
+        self.start(scene, solver, parts)
+    }
+}
+
+impl Runner {
+    /// The one loop of every scene's solver, fluid or solid.
+    fn start<V, K, E, T, G, M>(
+        self,
+        scene: &Scene,
+        solver: Solver<V, K, E, T, G, M>,
+        parts: Parts,
+    ) -> Result<Outcome, RunError>
+    where
+        V: WallDim,
+        K: PairKernel<V>,
+        E: EquationOfState,
+        T: PairTerm<V>,
+        G: SceneWalls<V>,
+        M: Material<V, State: StateArrays<V>>,
+    {
         let run = Run { scene, solver, parts, opts: self.options, frames: 0, next: 0.0, pvd: Vec::new() };
         match self.mode {
             Mode::Check => run.check(),
@@ -218,9 +248,9 @@ impl Job for Runner {
 }
 
 /// A run in progress.
-struct Run<'a, V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>> {
+struct Run<'a, V: WallDim, K: PairKernel<V>, E: EquationOfState, T: PairTerm<V>, G: SceneWalls<V>, M: Material<V>> {
     scene: &'a Scene,
-    solver: Solver<V, K, Tait, T, G>,
+    solver: Solver<V, K, E, T, G, M>,
     parts: Parts,
     opts: RunOptions,
     /// Snapshots written.
@@ -235,7 +265,15 @@ fn io<E: std::fmt::Display>(what: &Path) -> impl Fn(E) -> RunError + '_ {
     move |e| RunError::Io(format!("{}: {e}", what.display()))
 }
 
-impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>> Run<'_, V, K, T, G> {
+impl<V, K, E, T, G, M> Run<'_, V, K, E, T, G, M>
+where
+    V: WallDim,
+    K: PairKernel<V>,
+    E: EquationOfState,
+    T: PairTerm<V>,
+    G: SceneWalls<V>,
+    M: Material<V, State: StateArrays<V>>,
+{
     fn interval(&self) -> f64 {
         let s = &self.scene.file;
         s.output.interval.unwrap_or(s.scene.end_time / 50.0)
@@ -264,7 +302,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>> Run<'_, V, 
             ghosts,
             h,
             kernel: self.parts.kernel,
-            c0: self.scene.file.liquid.c0,
+            c0: self.scene.file.sound_speed(),
             dt,
             steps,
             seconds: steps * per_step,
@@ -280,7 +318,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>> Run<'_, V, 
         let mut log = std::fs::OpenOptions::new().create(true).append(true).open(out.join(LOG)).map_err(io(&out))?;
         let mut series;
         if resume {
-            let cp: RunCheckpoint<V> = checkpoint::read(&out.join(CHECKPOINT)).map_err(RunError::Io)?;
+            let cp: RunCheckpoint<V, M::State> = checkpoint::read(&out.join(CHECKPOINT)).map_err(RunError::Io)?;
             self.solver.restore(&cp.solver).map_err(|e| RunError::Io(e.to_string()))?;
             self.frames = cp.frames;
             self.check_interval(&out)?;
@@ -315,7 +353,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>> Run<'_, V, 
                 self.parts.counts.len(),
                 self.parts.kernel,
                 p.h[0],
-                self.scene.file.liquid.c0,
+                self.scene.file.sound_speed(),
                 self.scene.file.scene.end_time
             )
             .map_err(io(&out))?;
@@ -451,7 +489,7 @@ impl<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>> Run<'_, V, 
     fn particles_vtu(&self, path: &Path) -> Result<(), RunError> {
         let p = self.solver.particles();
         let fields = SnapshotFields::new(self.scene.file.output.fields.as_deref(), &self.parts.counts, None);
-        fields.write(path, p).map_err(io(path))
+        fields.write(path, p, self.solver.state()).map_err(io(path))
     }
 
     fn walls_vtp(&self, path: &Path, t: f64) -> Result<(), RunError> {

@@ -72,11 +72,11 @@ pub fn validate(s: &SceneFile) -> Result<(), Invalid> {
             "particle shifting has no verified ring form yet (its concentration gradient and anti-clustering term are Cartesian); leave it out of an r–z scene",
         );
     }
-    if let Some(g) = &s.liquid.gravity
+    if let (Some(g), table) = s.gravity()
         && g[0] != 0.0
     {
         return root
-            .key("liquid")
+            .key(table)
             .key("gravity")
             .index(0)
             .fail(format!("{}: gravity in r–z acts along z only (a radial body force is not axisymmetric)", g[0]));
@@ -178,6 +178,7 @@ pub fn rz_solver<A: FromScene<DVec2>, D: FromScene<DVec2>>(
     let s = &scene.file;
     let e = |i: Invalid| scene.error(i);
     let whole = |m: String| e(Invalid { path: vec![], message: m });
+    let liquid = liquid.ok_or_else(|| e(crate::dispatch::no_liquid()))?;
     let repulsion = crate::dispatch::repulsion(s, &liquid).map_err(e)?;
     let terms = (
         RingContinuity,

@@ -3,6 +3,7 @@
 
 use crate::spec::FieldName;
 use crate::vtk::Array;
+use sph_core::material::{SolidState, State};
 use sph_core::{Particles, Vector};
 
 /// Every field, in the order a snapshot holds them, with its VTK type and components.
@@ -27,6 +28,8 @@ const TABLE: [(FieldName, &str, &str, usize); 9] = [
 #[derive(Clone, Debug, PartialEq)]
 pub struct SnapshotFields {
     fields: Vec<FieldName>,
+    /// The material state's arrays (`stress`), chosen or by default.
+    stress: bool,
     ends: Vec<u64>,
     rank: Option<usize>,
 }
@@ -47,7 +50,8 @@ impl SnapshotFields {
                 Some(*e)
             })
             .collect();
-        Self { fields, ends, rank }
+        let stress = chosen.is_none_or(|c| c.contains(&FieldName::Stress));
+        Self { fields, ends, rank, stress }
     }
 
     /// The point arrays of the fluid of `p`.
@@ -57,25 +61,42 @@ impl SnapshotFields {
         let block = |id: u64| self.ends.iter().take_while(|&&e| e <= id).count() as i64;
         self.fields
             .iter()
-            .map(|f| match f {
-                FieldName::Id => Array::I64("id", p.id[..n].iter().map(|&i| i as i64).collect()),
-                FieldName::Block => Array::I64("block", p.id[..n].iter().map(|&i| block(i)).collect()),
-                FieldName::Rank => Array::I64("rank", vec![self.rank.unwrap_or(0) as i64; n]),
-                FieldName::Velocity => Array::Vec3("velocity", p.v[..n].iter().map(|&v| c3(v)).collect()),
-                FieldName::Speed => Array::F64("speed", p.v[..n].iter().map(|v| v.norm()).collect()),
-                FieldName::Density => Array::F64("density", p.rho[..n].to_vec()),
-                FieldName::Pressure => Array::F64("pressure", p.p[..n].to_vec()),
-                FieldName::Mass => Array::F64("mass", p.m[..n].to_vec()),
-                FieldName::SmoothingLength => Array::F64("smoothing_length", p.h[..n].to_vec()),
+            .filter_map(|f| {
+                Some(match f {
+                    FieldName::Id => Array::I64("id", p.id[..n].iter().map(|&i| i as i64).collect()),
+                    FieldName::Block => Array::I64("block", p.id[..n].iter().map(|&i| block(i)).collect()),
+                    FieldName::Rank => Array::I64("rank", vec![self.rank.unwrap_or(0) as i64; n]),
+                    FieldName::Velocity => Array::Vec3("velocity", p.v[..n].iter().map(|&v| c3(v)).collect()),
+                    FieldName::Speed => Array::F64("speed", p.v[..n].iter().map(|v| v.norm()).collect()),
+                    FieldName::Density => Array::F64("density", p.rho[..n].to_vec()),
+                    FieldName::Pressure => Array::F64("pressure", p.p[..n].to_vec()),
+                    FieldName::Mass => Array::F64("mass", p.m[..n].to_vec()),
+                    FieldName::SmoothingLength => Array::F64("smoothing_length", p.h[..n].to_vec()),
+                    // The material's arrays ([`SnapshotFields::state_arrays`]).
+                    FieldName::Stress => return None,
+                })
             })
             .collect()
     }
 
-    /// Writes the fluid of `p` with these arrays as a `.vtu` at `path`.
-    pub fn write<V: Vector>(&self, path: &std::path::Path, p: &Particles<V>) -> std::io::Result<()> {
+    /// The material state's arrays (`stress`: a solid's, nothing for a fluid's `()`).
+    pub fn state_arrays<V: Vector, S: StateArrays<V>>(&self, state: &[S]) -> Vec<Array<'static>> {
+        if self.stress { S::arrays(state) } else { Vec::new() }
+    }
+
+    /// Writes the fluid of `p` with these arrays, and its material's `state` (one record a
+    /// fluid particle, or none), as a `.vtu` at `path`.
+    pub fn write<V: Vector, S: StateArrays<V>>(
+        &self,
+        path: &std::path::Path,
+        p: &Particles<V>,
+        state: &[S],
+    ) -> std::io::Result<()> {
         let c3 = |v: V| -> [f64; 3] { core::array::from_fn(|a| if a < V::DIM { v.get(a) } else { 0.0 }) };
         let points: Vec<[f64; 3]> = p.x[..p.n_fluid()].iter().map(|&x| c3(x)).collect();
-        crate::vtk::particles(path, &points, &self.arrays(p))
+        let mut arrays = self.arrays(p);
+        arrays.extend(self.state_arrays(state));
+        crate::vtk::particles(path, &points, &arrays)
     }
 
     /// The arrays' names, VTK types and components (what a `.pvtu` lists).
@@ -86,5 +107,33 @@ impl SnapshotFields {
     /// The same fields on another rank.
     pub fn on_rank(&self, rank: usize) -> Self {
         Self { rank: Some(rank), ..self.clone() }
+    }
+}
+
+/// A material state's point arrays in a snapshot: none for a fluid, a solid's deviatoric
+/// stress components, von Mises stress and plastic strain.
+///
+/// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
+pub trait StateArrays<V: Vector>: State<V> {
+    /// The arrays of `state` (one record a particle).
+    fn arrays(state: &[Self]) -> Vec<Array<'static>>;
+}
+
+impl<V: Vector> StateArrays<V> for () {
+    fn arrays(_state: &[Self]) -> Vec<Array<'static>> {
+        Vec::new()
+    }
+}
+
+impl<V: Vector> StateArrays<V> for SolidState<V> {
+    fn arrays(state: &[Self]) -> Vec<Array<'static>> {
+        let fields = <Self as State<V>>::FIELDS;
+        let mut out: Vec<Array<'static>> = fields
+            .iter()
+            .enumerate()
+            .map(|(k, name)| Array::F64(name, state.iter().map(|s| s.component(k)).collect()))
+            .collect();
+        out.push(Array::F64("von_mises", state.iter().map(|s| s.equivalent_stress()).collect()));
+        out
     }
 }

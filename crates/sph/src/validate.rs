@@ -109,13 +109,24 @@ pub fn validate(s: &SceneFile, dir: &Path) -> Result<(), Invalid> {
     if s.scene.threads == Some(0) {
         return scene.key("threads").fail("0 threads: give at least 1, or leave it out for all cores");
     }
-    let liquid = root.key("liquid");
-    liquid.key("rho0").positive(s.liquid.rho0)?;
-    liquid.key("c0").positive(s.liquid.c0)?;
-    liquid.key("gamma").positive(s.liquid.gamma)?;
-    liquid.key("p0").finite(s.liquid.p0)?;
-    if let Some(g) = &s.liquid.gravity {
-        liquid.key("gravity").vector(g, dim)?;
+    match (&s.liquid, &s.solid) {
+        (Some(l), None) => {
+            let liquid = root.key("liquid");
+            liquid.key("rho0").positive(l.rho0)?;
+            liquid.key("c0").positive(l.c0)?;
+            liquid.key("gamma").positive(l.gamma)?;
+            liquid.key("p0").finite(l.p0)?;
+            if let Some(g) = &l.gravity {
+                liquid.key("gravity").vector(g, dim)?;
+            }
+        }
+        (None, Some(solid)) => crate::solid::validate(s, solid)?,
+        (Some(_), Some(_)) => {
+            return root
+                .key("solid")
+                .fail("a scene is of a liquid or of a solid: give `[liquid]` or `[solid]`, not both");
+        }
+        (None, None) => return root.fail("the scene has no medium: give a `[liquid]` or a `[solid]` table"),
     }
     scheme(&root.key("scheme"), &s.scheme)?;
     let rz = s.scene.dimension == Dimension::Rz;
@@ -179,6 +190,16 @@ pub fn validate(s: &SceneFile, dir: &Path) -> Result<(), Invalid> {
                 }
             }
             ProbeSpec::KineticEnergy { .. } => {}
+            ProbeSpec::Profile { from, to, layers, .. } => {
+                at.key("from").finite(*from)?;
+                at.key("to").finite(*to)?;
+                if to <= from {
+                    return at.key("to").fail(format!("{to} must lie above `from` = {from}"));
+                }
+                if !(1..=10_000).contains(layers) {
+                    return at.key("layers").fail(format!("{layers}: give 1 to 10,000 layers"));
+                }
+            }
             ProbeSpec::WallForce { wall, about, .. } => {
                 let names: Vec<String> = s
                     .walls
@@ -283,6 +304,9 @@ fn block(at: &At, b: &BlockSpec, dim: usize, dir: &Path) -> Result<(), Invalid> 
     }
     if let Some(Hydrostatic::Surface(h)) = b.hydrostatic {
         at.key("hydrostatic").finite(h)?;
+    }
+    if let Some(w) = &b.within {
+        at.key("within").boxed(&w.min, &w.max, dim)?;
     }
     Ok(())
 }

@@ -2,7 +2,7 @@
 //! headlessly from the scene's own output.
 //!
 //! Each scene of `crates/sph/scenes/` runs through the `sph` command this workspace builds,
-//! as shipped (`sph run SCENE.toml`, under two minutes for all seven on two cores), and its
+//! as shipped (`sph run SCENE.toml`, about two minutes for all eight on two cores), and its
 //! VTK output is read back and drawn: four output times per scene, the
 //! particles coloured by speed or pressure, the walls at their positions of that time, the
 //! time in each panel's corner, the colour bar and the command and commit at the bottom. The
@@ -39,13 +39,14 @@ struct Shot {
     animate: Option<usize>,
 }
 
-const SHOTS: [Shot; 6] = [
+const SHOTS: [Shot; 7] = [
     Shot { file: "dam-break-2d.toml", field: "speed", times: [0.0, 1.0, 2.0, 4.0], animate: Some(1) },
     Shot { file: "dam-break-3d.toml", field: "speed", times: [0.0, 1.0, 2.0, 4.0], animate: None },
     Shot { file: "flap-2d.toml", field: "speed", times: [2.5, 5.0, 7.5, 10.0], animate: Some(2) },
     Shot { file: "sloshing-tank-2d.toml", field: "speed", times: [2.5, 5.0, 7.5, 10.0], animate: None },
     Shot { file: "dam-break-obstacle-2d.toml", field: "pressure", times: [0.5, 1.0, 1.5, 2.5], animate: None },
     Shot { file: "lid-driven-cavity-2d.toml", field: "speed", times: [0.5, 2.0, 5.0, 20.0], animate: None },
+    Shot { file: "taylor-bar-rz.toml", field: "plastic_strain", times: [0.0, 16e-6, 40e-6, 80e-6], animate: None },
 ];
 
 /// Panel width in pixels.

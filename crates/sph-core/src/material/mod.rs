@@ -35,6 +35,10 @@ pub trait State<V: Vector>: Copy + core::fmt::Debug + Default + PartialEq + Send
     const FIELDS: &'static [&'static str];
     /// Component `k` of [`State::FIELDS`].
     fn component(&self, k: usize) -> f64;
+    /// The record whose components are `c` (one per [`State::FIELDS`], in order): the
+    /// inverse of [`State::component`], so that a record written out component by component
+    /// (a checkpoint file) reads back with the same bits.
+    fn from_components(c: &[f64]) -> Self;
     /// `self + rate · dt`, component by component: the integrators' update (the same
     /// operations as the density's, `ρ + dρ/dt · dt`).
     fn advance(&self, rate: &Self, dt: f64) -> Self;
@@ -49,6 +53,8 @@ impl<V: Vector> State<V> for () {
     fn component(&self, _k: usize) -> f64 {
         0.0
     }
+    #[inline(always)]
+    fn from_components(_c: &[f64]) -> Self {}
     #[inline(always)]
     fn advance(&self, _rate: &Self, _dt: f64) -> Self {}
     #[inline(always)]

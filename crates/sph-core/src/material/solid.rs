@@ -63,6 +63,14 @@ impl<V: Vector> State<V> for SolidState<V> {
             None => self.plastic_strain,
         }
     }
+    fn from_components(c: &[f64]) -> Self {
+        let upper = UPPER[V::DIM - 1];
+        let entry = |r: usize, col: usize| {
+            let k = upper.iter().position(|&u| u == (r.min(col), r.max(col)));
+            k.and_then(|k| c.get(k)).copied().unwrap_or(0.0)
+        };
+        Self { deviator: V::Matrix::from_fn(entry), plastic_strain: c.get(upper.len()).copied().unwrap_or(0.0) }
+    }
     #[inline]
     fn advance(&self, rate: &Self, dt: f64) -> Self {
         Self {

@@ -7,6 +7,7 @@ use sph::dispatch::{Job, Parts, SceneWalls, dispatch};
 use sph::probes::Probes;
 use sph::run::{CHECKPOINT, SCENE_COPY, SERIES};
 use sph::snapshot_fields::SnapshotFields;
+use sph::solid::{SceneSolid, SolidEquation};
 use sph::wall_force::{Placement, placements};
 use sph_core::eos::{EquationOfState, Tait};
 use sph_core::kernel::PairKernel;
@@ -207,6 +208,16 @@ impl Job for RunJob<'_> {
         let walls = move |w: &G, t| (placed_outlines(w.bodies(), &outlines, t), placements(w.bodies(), t));
         drive(solver, self.comm, (end, output), self.common, Some(&walls))
     }
+
+    fn run_solid<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>>(
+        self,
+        _scene: &Scene,
+        _solver: Solver<V, K, SolidEquation, T, G, SceneSolid>,
+        _parts: Parts,
+    ) -> Self::Output {
+        let why = "a solid's stress and plastic strain do not yet travel with its particles between ranks or into the halo; run it with `sph run` on one machine";
+        Err(DistError::Unsupported { what: "solid scenes", why })
+    }
 }
 
 /// The partition report of a scene's solver on `ranks`.
@@ -221,6 +232,15 @@ impl Job for CheckJob {
         self,
         scene: &Scene,
         solver: Solver<V, K, Tait, T, G>,
+        _parts: Parts,
+    ) -> Self::Output {
+        check(&scene.file.scene.name, &solver, self.ranks)
+    }
+
+    fn run_solid<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>>(
+        self,
+        scene: &Scene,
+        solver: Solver<V, K, SolidEquation, T, G, SceneSolid>,
         _parts: Parts,
     ) -> Self::Output {
         check(&scene.file.scene.name, &solver, self.ranks)

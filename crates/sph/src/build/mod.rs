@@ -26,8 +26,8 @@ pub struct Built<V: Vector> {
     pub walls: Walls<V>,
     /// Each body's surfaces' outlines in its frame, for the output.
     pub outlines: Vec<Vec<Outline>>,
-    /// The liquid's constants.
-    pub liquid: Liquid<V>,
+    /// The liquid's constants (none for a solid scene).
+    pub liquid: Option<Liquid<V>>,
     /// The solver's configuration.
     pub config: SolverConfig<V>,
 }
@@ -95,17 +95,24 @@ pub fn build<V: WallDim, K: PairKernel<V>>(scene: &Scene) -> Result<Built<V>, Sc
     let (init, counts) = particles::particles::<V>(s, &scene.dir).map_err(|e| scene.error(e))?;
     let particles = Particles::from_init(&init)
         .map_err(|e| scene.error(crate::validate::Invalid { path: vec![], message: e.to_string() }))?;
-    let gravity = s.liquid.gravity.as_ref().map_or(V::zero(), |g| V::from_fn(|a| g[a]));
-    let liquid = Liquid::new(s.liquid.rho0, s.liquid.c0, s.liquid.gamma, gravity)
-        .and_then(|l| l.with_background_pressure(s.liquid.p0))
-        .map_err(|e| {
-            scene.error(crate::validate::Invalid {
-                path: vec![crate::validate::PathSeg::Key("liquid".into())],
-                message: e.to_string(),
-            })
-        })?;
-    let mut walls = Walls::for_liquid(K::CUTOFF, &liquid)
-        .map_err(|e| scene.error(crate::validate::Invalid { path: vec![], message: e.to_string() }))?;
+    let gravity = s.gravity().0.map_or(V::zero(), |g| V::from_fn(|a| g[a]));
+    let fail =
+        |path: Vec<crate::validate::PathSeg>, e: String| scene.error(crate::validate::Invalid { path, message: e });
+    let liquid = match &s.liquid {
+        Some(l) => Some(
+            Liquid::new(l.rho0, l.c0, l.gamma, gravity)
+                .and_then(|x| x.with_background_pressure(l.p0))
+                .map_err(|e| fail(At::root().key("liquid").0, e.to_string()))?,
+        ),
+        None => None,
+    };
+    // A liquid's ghosts take the Tait density of their depth; a solid's mirror the density
+    // of their image (Libersky & Petschek's rigid wall: docs solids.md §9).
+    let walls = match &liquid {
+        Some(l) => Walls::for_liquid(K::CUTOFF, l),
+        None => Walls::new(K::CUTOFF, gravity, sph_walls::GhostDensity::Mirror),
+    };
+    let mut walls = walls.map_err(|e| fail(vec![], e.to_string()))?;
     let mut outlines = Vec::new();
     let mut bodies: Vec<WallBody<V>> = Vec::new();
     for (k, w) in s.walls.iter().enumerate() {
@@ -119,7 +126,7 @@ pub fn build<V: WallDim, K: PairKernel<V>>(scene: &Scene) -> Result<Built<V>, Sc
     for b in bodies {
         walls = walls.with_body(b);
     }
-    let config = config::<V, K>(scene, &liquid)?;
+    let config = config::<V, K>(scene, gravity)?;
     Ok(Built { particles, counts, walls, outlines, liquid, config })
 }
 
@@ -172,7 +179,7 @@ fn walls_clear_of_blocks<V: Vector>(
 }
 
 /// The solver's configuration.
-fn config<V: Vector, K: PairKernel<V>>(scene: &Scene, liquid: &Liquid<V>) -> Result<SolverConfig<V>, SceneError> {
+fn config<V: Vector, K: PairKernel<V>>(scene: &Scene, gravity: V) -> Result<SolverConfig<V>, SceneError> {
     let s = &scene.file;
     let mut domain = Domain::OPEN;
     if let Some(p) = &s.periodic {
@@ -212,11 +219,10 @@ fn config<V: Vector, K: PairKernel<V>>(scene: &Scene, liquid: &Liquid<V>) -> Res
             Some(shift)
         }
     };
-    let gravity = liquid.gravity();
     let has_gravity = (0..V::DIM).any(|a| gravity.get(a) != 0.0);
     Ok(SolverConfig::<V> {
         domain,
-        body_force: has_gravity.then(|| liquid.gravity()),
+        body_force: has_gravity.then_some(gravity),
         timestep: TimeStepControl { cfl: s.scheme.cfl, ..TimeStepControl::default() },
         integrator: match s.scheme.integrator {
             IntegratorName::Leapfrog => Integrator::Leapfrog,
@@ -224,7 +230,7 @@ fn config<V: Vector, K: PairKernel<V>>(scene: &Scene, liquid: &Liquid<V>) -> Res
         },
         resort_interval: s.scheme.resort_interval,
         shifting,
-        health: HealthLimits { density_band: Some((liquid.rho0(), 0.5, 2.0)), max_speed: Some(10.0 * liquid.c0()) },
+        health: HealthLimits { density_band: Some((s.rho0(), 0.5, 2.0)), max_speed: Some(10.0 * s.sound_speed()) },
         ..SolverConfig::default()
     })
 }

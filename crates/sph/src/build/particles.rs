@@ -22,6 +22,9 @@ pub fn particles<V: Vector>(s: &SceneFile, dir: &Path) -> Result<(Vec<ParticleIn
         let at = At::root().key("block").index(k);
         let shape = b.shape().or_else(|m| at.fail(m))?;
         let mut points = points::<V>(&at.key(shape.key()), shape, dx, dir)?;
+        if let Some(w) = &b.within {
+            points.retain(|x| (0..V::DIM).all(|a| x.get(a) >= w.min[a] && x.get(a) <= w.max[a]));
+        }
         if rings {
             // The meridional half-plane: a sphere about a point of the axis keeps its half at
             // r > 0 (a ball); every other shape must lie there already.
@@ -49,12 +52,19 @@ pub fn particles<V: Vector>(s: &SceneFile, dir: &Path) -> Result<(Vec<ParticleIn
             Some(Hydrostatic::Surface(z)) => Some(z),
         };
         let v = b.velocity.as_ref().map_or(V::zero(), |v| V::from_fn(|a| v[a]));
-        let g = s.liquid.gravity.as_ref().map_or(0.0, |g| -g[V::DIM - 1]);
-        let l = &s.liquid;
-        let tait = Tait::new(l.rho0, l.c0, l.gamma, l.p0).or_else(|e| At::root().key("liquid").fail(e.to_string()))?;
+        let g = s.gravity().0.map_or(0.0, |g| -g[V::DIM - 1]);
+        // A liquid block may start hydrostatic (the validation refuses it for a solid).
+        let tait = match (&s.liquid, surface) {
+            (Some(l), Some(z)) => Some((
+                Tait::new(l.rho0, l.c0, l.gamma, l.p0).or_else(|e| At::root().key("liquid").fail(e.to_string()))?,
+                z,
+            )),
+            _ => None,
+        };
+        let rho0 = s.rho0();
         counts.push(points.len());
         all.extend(points.into_iter().map(|x| {
-            let rho = surface.map_or(l.rho0, |z| tait.hydrostatic_density(g, z - x.get(V::DIM - 1)));
+            let rho = tait.map_or(rho0, |(tait, z)| tait.hydrostatic_density(g, z - x.get(V::DIM - 1)));
             // A ring's volume is 2π r times its meridional area dx².
             let volume = dx.powi(V::DIM as i32) * if rings { core::f64::consts::TAU * x.get(0) } else { 1.0 };
             ParticleInit { x, v, m: rho * volume, rho, h, u: 0.0 }

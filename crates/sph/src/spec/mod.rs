@@ -8,9 +8,11 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 mod output;
+mod solid;
 mod walls;
 
 pub use output::*;
+pub use solid::*;
 pub use walls::*;
 
 /// A whole scene file.
@@ -21,8 +23,12 @@ pub use walls::*;
 pub struct SceneFile {
     /// Name, dimension, end time, threads.
     pub scene: SceneMeta,
-    /// The liquid: reference density, sound speed, Tait exponent, gravity.
-    pub liquid: LiquidSpec,
+    /// The liquid: reference density, sound speed, Tait exponent, gravity (a fluid scene).
+    #[serde(default)]
+    pub liquid: Option<LiquidSpec>,
+    /// The solid: density, elastic moduli, plasticity (a solid scene, instead of `liquid`).
+    #[serde(default)]
+    pub solid: Option<SolidSpec>,
     /// The discretisation and the physics terms.
     pub scheme: SchemeSpec,
     /// Blocks of fluid particles.
@@ -37,6 +43,35 @@ pub struct SceneFile {
     /// What is written and when.
     #[serde(default)]
     pub output: OutputSpec,
+}
+
+impl SceneFile {
+    /// The reference density of the scene's medium (its liquid's or its solid's).
+    pub fn rho0(&self) -> f64 {
+        match (&self.liquid, &self.solid) {
+            (Some(l), _) => l.rho0,
+            (None, Some(s)) => s.rho0,
+            (None, None) => f64::NAN,
+        }
+    }
+    /// The gravity the file gives its medium, and the table it is under.
+    pub fn gravity(&self) -> (Option<&Vec<f64>>, &'static str) {
+        match (&self.liquid, &self.solid) {
+            (Some(l), _) => (l.gravity.as_ref(), "liquid"),
+            (None, Some(s)) => (s.gravity.as_ref(), "solid"),
+            (None, None) => (None, "liquid"),
+        }
+    }
+    /// The medium's reference sound speed: the liquid's c0, or the solid's longitudinal
+    /// wave speed (`ElasticModuli::longitudinal_speed`, what the time step uses).
+    pub fn sound_speed(&self) -> f64 {
+        match (&self.liquid, &self.solid) {
+            (Some(l), _) => l.c0,
+            (None, Some(s)) => sph_core::eos::ElasticModuli::from_young_poisson(s.young, s.poisson)
+                .map_or(f64::NAN, |m| m.longitudinal_speed(s.rho0)),
+            (None, None) => f64::NAN,
+        }
+    }
 }
 
 /// `[scene]`.
@@ -335,6 +370,10 @@ pub struct BlockSpec {
     /// Particles listed in a CSV file.
     #[serde(default)]
     pub csv: Option<CsvSpec>,
+    /// Keep only the shape's lattice points inside this box (`{ min, max }`): a block cut
+    /// by symmetry planes, as the quarter of a bar (default: the whole shape).
+    #[serde(default)]
+    pub within: Option<BoxSpec>,
     /// Initial velocity (default at rest).
     #[serde(default)]
     pub velocity: Option<Vec<f64>>,

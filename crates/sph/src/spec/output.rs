@@ -68,6 +68,12 @@ pub enum FieldName {
     Mass,
     /// Smoothing length h.
     SmoothingLength,
+    /// A solid's stress and plastic strain: the deviatoric stress components (`s_xx`,
+    /// `s_xy`, …; in r–z `s_xx` is S_rr, `s_xy` S_rz and `s_yy` S_zz), the von Mises
+    /// equivalent stress `von_mises` of the whole 3D deviator (the out-of-plane and hoop
+    /// components included) and the effective plastic strain `plastic_strain` (a fluid has
+    /// none of these).
+    Stress,
 }
 
 fn default_one() -> u32 {
@@ -126,6 +132,20 @@ pub enum ProbeSpec {
         /// The point the torque is taken about (none: no torque columns; not in r–z).
         #[serde(default)]
         about: Option<Vec<f64>>,
+    },
+    /// A profile of the medium's width along the last axis: in each of `layers` equal
+    /// layers from `from` to `to` of the last coordinate, the largest distance of a
+    /// particle from the last axis (r in r–z, x in 2D, √(x² + y²) in 3D; NaN where the
+    /// layer is empty): a Taylor bar's radius against its height.
+    Profile {
+        /// Column name (suffixed `_0`, `_1`, … from the lowest layer).
+        name: String,
+        /// The bottom of the lowest layer.
+        from: f64,
+        /// The top of the highest layer (> `from`).
+        to: f64,
+        /// The number of layers (1 to 10,000).
+        layers: usize,
     },
     /// The fluid's kinetic energy.
     KineticEnergy {
