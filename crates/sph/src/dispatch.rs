@@ -4,9 +4,9 @@
 //! The choice is made once per run, so the hot loop is the one a Rust scene with the same
 //! types compiles to: a term the file leaves out is `()` in the tuple, which adds nothing and
 //! costs nothing. The combinations are 2 dimensions × 5 kernels × 3 viscosities × 3
-//! diffusions = 90 instantiations in 2D and 3D, and 2 viscosities × 2 diffusions = 4 in r–z
-//! ([`crate::rz`]), all compiled into the `sph` binary (docs page `scene-files.md`, "What the
-//! file chooses, and what it costs").
+//! diffusions = 90 instantiations in 2D and 3D, 2 viscosities × 2 diffusions = 4 in r–z
+//! ([`crate::rz`]) and 9 for solids ([`crate::solid`]), all compiled into the `sph` binary
+//! (docs page `scene-files.md`, "What the file chooses, and what it costs").
 
 use crate::build::{Built, WallDim, build};
 use crate::load::{Scene, SceneError};

@@ -13,6 +13,8 @@ pub const ALL: &[(&str, &str)] = &[
     ("column-collapse-rz.toml", include_str!("../scenes/column-collapse-rz.toml")),
     ("taylor-bar-rz.toml", include_str!("../scenes/taylor-bar-rz.toml")),
     ("taylor-bar-3d.toml", include_str!("../scenes/taylor-bar-3d.toml")),
+    ("rubber-rings-2d.toml", include_str!("../scenes/rubber-rings-2d.toml")),
+    ("cantilever-2d.toml", include_str!("../scenes/cantilever-2d.toml")),
 ];
 
 /// The example named `name` (with or without `.toml`).

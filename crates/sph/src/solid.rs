@@ -208,6 +208,9 @@ pub fn validate(s: &SceneFile, solid: &SolidSpec) -> Result<(), Invalid> {
             kernel.key()
         ));
     }
+    if s.blocks.iter().all(|b| b.clamped) {
+        return At::root().key("block").index(0).key("clamped").fail("every block is clamped: nothing could move");
+    }
     for (k, b) in s.blocks.iter().enumerate() {
         if b.hydrostatic.is_some() {
             return At::root()

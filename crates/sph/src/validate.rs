@@ -151,6 +151,11 @@ pub fn validate(s: &SceneFile, dir: &Path) -> Result<(), Invalid> {
     }
     for (k, b) in s.blocks.iter().enumerate() {
         block(&root.key("block").index(k), b, dim, dir)?;
+        if b.clamped && s.solid.is_none() {
+            return root.key("block").index(k).key("clamped").fail(
+                "clamping holds a solid's particles (a cantilever's root); a liquid's fixed boundary is a [[wall]]",
+            );
+        }
     }
     for (k, w) in s.walls.iter().enumerate() {
         wall(&root.key("wall").index(k), w, dim, dir)?;

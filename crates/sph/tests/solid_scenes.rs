@@ -346,3 +346,92 @@ fn sph_check_reports_the_longitudinal_wave_speed() {
     assert!((s.c0 - m.longitudinal_speed(1000.0)).abs() < 1e-9 * s.c0, "{}", s.c0);
     assert_eq!(s.blocks, vec![50]);
 }
+
+#[test]
+fn the_example_rubber_rings_are_the_study_scheme() {
+    // The shipped rings at 4 particles across a ring's thickness: the file's solver and one
+    // built in Rust from the same particles with the study `solids/rubber-rings`' scheme
+    // (continuity, stress divergence, Monaghan α = β = 1, the artificial stress ε = 0.3,
+    // n = 4, an elastic solid, no walls) take the same 30 steps, to the bit.
+    let file = load_str(
+        examples::get("rubber-rings-2d").unwrap(),
+        "rubber-rings-2d.toml",
+        Path::new("."),
+        &["scheme.dx=0.25".into()],
+    )
+    .unwrap();
+    let (mut ours, parts) = solid_solver::<DVec2, CubicSpline, ArtificialStress<CubicSpline>>(&file).unwrap();
+    assert_eq!(parts.counts.len(), 2);
+    let moduli = ElasticModuli::from_young_poisson(1.0, 0.4).unwrap();
+    let terms = (
+        Continuity(SigmaTwo),
+        StressDivergence,
+        MonaghanViscosity::<false>::new(1.0, 1.0).unwrap(),
+        ArtificialStress::<CubicSpline>::new(0.3, 4, 1.0 / 1.3, 2).unwrap(),
+    );
+    let material = sph_core::material::Elastic::new(moduli.shear, sph_core::material::NoYield).unwrap();
+    let eos = SolidEos::linear(1.0, moduli).unwrap();
+    let mut rust = Solver::<DVec2, CubicSpline, _, _, _, _>::with_material(
+        ours.particles().clone(),
+        SolverConfig::default(),
+        eos,
+        terms,
+        sph_core::NoGhosts,
+        material,
+    )
+    .unwrap();
+    for _ in 0..30 {
+        ours.step(None).unwrap();
+        rust.step(None).unwrap();
+    }
+    let (p, q) = (ours.particles(), rust.particles());
+    assert_eq!(p.x[..p.n_fluid()], q.x[..q.n_fluid()]);
+    assert_eq!(p.v[..p.n_fluid()], q.v[..q.n_fluid()]);
+    assert_eq!(ours.state(), rust.state());
+    assert!(ours.state().iter().any(|s| s.equivalent_stress() > 0.0), "no stress yet: an empty comparison");
+}
+
+#[test]
+fn the_clamped_root_of_the_example_cantilever_holds() {
+    // At 4 particles across the plate the root is two columns (8 particles): clamped, they
+    // stay where they were with zero velocity while the plate sags under gravity.
+    let file = load_str(
+        examples::get("cantilever-2d").unwrap(),
+        "cantilever-2d.toml",
+        Path::new("."),
+        &["scheme.dx=0.005".into()],
+    )
+    .unwrap();
+    let (mut s, parts) = solid_solver::<DVec2, WendlandC2, ()>(&file).unwrap();
+    assert_eq!(parts.counts, vec![8, 160]);
+    assert_eq!(s.particles().n_clamped(), 8);
+    let root: Vec<DVec2> = s.particles().x[..8].to_vec();
+    for _ in 0..200 {
+        s.step(None).unwrap();
+    }
+    let p = s.particles();
+    let mut held = 0;
+    for k in 0..p.n_fluid() {
+        if p.id[k] < 8 {
+            held += 1;
+            assert_eq!(p.x[k], root[p.id[k] as usize], "a clamped particle moved");
+            assert_eq!(p.v[k], DVec2::ZERO);
+        }
+    }
+    assert_eq!(held, 8);
+    let tip = (0..p.n_fluid()).filter(|&k| p.id[k] >= 8).map(|k| p.v[k].y).fold(0.0, f64::min);
+    assert!(tip < -1e-3, "the plate does not fall ({tip})");
+    // Clamping is for solids: a liquid's block may not be clamped.
+    let liquid = BASE
+        .replace(
+            "[solid]\nrho0 = 1000.0\nyoung = 1e7\npoisson = 0.4\nartificial_stress = { epsilon = 0.3 }",
+            "[liquid]\nrho0 = 1000.0\nc0 = 50.0",
+        )
+        .replace("velocity = [0.0, -5.0]", "clamped = true");
+    let (line, message) = refused(
+        &liquid
+            .replace("viscosity = { alpha = 1.0, beta = 2.0 }", "viscosity = { alpha = 0.1 }")
+            .replace("kernel = \"cubic-spline\"\n", ""),
+    );
+    assert!(message.contains("clamp"), "{line}: {message}");
+}

@@ -2,7 +2,7 @@
 //! headlessly from the scene's own output.
 //!
 //! Each scene of `crates/sph/scenes/` runs through the `sph` command this workspace builds,
-//! as shipped (`sph run SCENE.toml`, about two minutes for all eight on two cores), and its
+//! as shipped (`sph run SCENE.toml`, about three and a half minutes for all eleven on two cores), and its
 //! VTK output is read back and drawn: four output times per scene, the
 //! particles coloured by speed or pressure, the walls at their positions of that time, the
 //! time in each panel's corner, the colour bar and the command and commit at the bottom. The
@@ -37,16 +37,81 @@ struct Shot {
     times: [f64; 4],
     /// Also an animation of every `n`-th frame.
     animate: Option<usize>,
+    /// How the particles are drawn.
+    view: View,
 }
 
-const SHOTS: [Shot; 7] = [
-    Shot { file: "dam-break-2d.toml", field: "speed", times: [0.0, 1.0, 2.0, 4.0], animate: Some(1) },
-    Shot { file: "dam-break-3d.toml", field: "speed", times: [0.0, 1.0, 2.0, 4.0], animate: None },
-    Shot { file: "flap-2d.toml", field: "speed", times: [2.5, 5.0, 7.5, 10.0], animate: Some(2) },
-    Shot { file: "sloshing-tank-2d.toml", field: "speed", times: [2.5, 5.0, 7.5, 10.0], animate: None },
-    Shot { file: "dam-break-obstacle-2d.toml", field: "pressure", times: [0.5, 1.0, 1.5, 2.5], animate: None },
-    Shot { file: "lid-driven-cavity-2d.toml", field: "speed", times: [0.5, 2.0, 5.0, 20.0], animate: None },
-    Shot { file: "taylor-bar-rz.toml", field: "plastic_strain", times: [0.0, 16e-6, 40e-6, 80e-6], animate: None },
+/// How a shot draws its particles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum View {
+    /// 2D or 3D as they lie, fitted to the walls (to the particles where there are none).
+    Scene,
+    /// An r–z run of spacing `dx` as its meridional section (each ring at ±r), fitted to the
+    /// particles: a body smaller than its walls (a bar on a wide anvil).
+    Section { dx: f64 },
+    /// 3D fitted to the particles, the walls left out (a solid in a box of symmetry planes).
+    Body,
+}
+
+const SHOTS: [Shot; 10] = [
+    Shot {
+        file: "dam-break-2d.toml",
+        field: "speed",
+        times: [0.0, 1.0, 2.0, 4.0],
+        animate: Some(1),
+        view: View::Scene,
+    },
+    Shot { file: "dam-break-3d.toml", field: "speed", times: [0.0, 1.0, 2.0, 4.0], animate: None, view: View::Scene },
+    Shot { file: "flap-2d.toml", field: "speed", times: [2.5, 5.0, 7.5, 10.0], animate: Some(2), view: View::Scene },
+    Shot {
+        file: "sloshing-tank-2d.toml",
+        field: "speed",
+        times: [2.5, 5.0, 7.5, 10.0],
+        animate: None,
+        view: View::Scene,
+    },
+    Shot {
+        file: "dam-break-obstacle-2d.toml",
+        field: "pressure",
+        times: [0.5, 1.0, 1.5, 2.5],
+        animate: None,
+        view: View::Scene,
+    },
+    Shot {
+        file: "lid-driven-cavity-2d.toml",
+        field: "speed",
+        times: [0.5, 2.0, 5.0, 20.0],
+        animate: None,
+        view: View::Scene,
+    },
+    Shot {
+        file: "taylor-bar-rz.toml",
+        field: "plastic_strain",
+        times: [0.0, 16e-6, 40e-6, 80e-6],
+        animate: None,
+        view: View::Section { dx: 4e-4 },
+    },
+    Shot {
+        file: "taylor-bar-3d.toml",
+        field: "plastic_strain",
+        times: [0.0, 16e-6, 40e-6, 80e-6],
+        animate: None,
+        view: View::Body,
+    },
+    Shot {
+        file: "rubber-rings-2d.toml",
+        field: "von_mises",
+        times: [0.0, 30.0, 48.0, 80.0],
+        animate: None,
+        view: View::Scene,
+    },
+    Shot {
+        file: "cantilever-2d.toml",
+        field: "von_mises",
+        times: [0.0, 0.02, 0.05, 0.2],
+        animate: None,
+        view: View::Scene,
+    },
 ];
 
 /// Panel width in pixels.
@@ -67,12 +132,31 @@ pub fn run(out: &Path, stamp: &str) -> Result<(), String> {
             return Err(format!("sph run {} failed", shot.file));
         }
         eprintln!("gallery: {name} run in {:.1} s", started.elapsed().as_secs_f64());
-        let frames = read_run(&dir, name, shot.field)?;
+        let mut frames = read_run(&dir, name, shot.field)?;
+        if let View::Section { dx } = shot.view {
+            // A ring's m/ρ is its whole volume, 2π r dx², not dx².
+            frames.iter_mut().for_each(|f| f.dx = dx);
+        }
         let picked: Vec<&Frame> = shot.times.iter().map(|&t| nearest(&frames, t)).collect();
         let label = shot.field;
         let range = range(&picked, label);
         let three_d = frames[0].points.iter().any(|p| p[2] != 0.0);
-        let stills: Vec<Canvas> = if three_d {
+        let stills: Vec<Canvas> = if let View::Section { dx } = shot.view {
+            let (r, z) =
+                picked.iter().flat_map(|f| &f.points).fold((0.0f64, 0.0f64), |m, p| (m.0.max(p[0]), m.1.max(p[1])));
+            let (lo, hi) = ([-r - 2.0 * dx, -2.0 * dx], [r + 2.0 * dx, z + 2.0 * dx]);
+            let width = PANEL / 2;
+            let height = ((width as f64 - 24.0) * (hi[1] - lo[1]) / (hi[0] - lo[0]) + 24.0).clamp(100.0, 420.0);
+            let size = (width, height as usize);
+            let map = Map2::fit(lo, hi, size, 12.0);
+            panels(&picked, size, |c, f| view::draw_meridional(c, &map, f, range))
+        } else if shot.view == View::Body {
+            let camera = Camera { az: 0.6, el: 0.35 };
+            panels(&picked, (PANEL / 2, 3 * PANEL / 4), |c, f| {
+                let pts: Vec<([f64; 3], f64)> = f.points.iter().copied().zip(f.value.iter().copied()).collect();
+                view::draw3(c, camera, &pts, f.dx, &[], range);
+            })
+        } else if three_d {
             let camera = Camera { az: 0.35, el: 0.45 };
             panels(&picked, (PANEL, 3 * PANEL / 4), |c, f| {
                 let pts: Vec<([f64; 3], f64)> = f.points.iter().copied().zip(f.value.iter().copied()).collect();
@@ -208,7 +292,10 @@ fn panels(frames: &[&Frame], size: (usize, usize), draw: impl Fn(&mut Canvas, &F
         .map(|f| {
             let mut c = Canvas::new(size.0, size.1);
             draw(&mut c, f);
-            c.text(6, 6, &format!("t = {:.2}", f.time), BLACK, 1);
+            // Two decimals, or three digits for a run of microseconds (the Taylor bars).
+            let t =
+                if f.time != 0.0 && f.time.abs() < 0.01 { format!("{:.2e}", f.time) } else { format!("{:.2}", f.time) };
+            c.text(6, 6, &format!("t = {t}"), BLACK, 1);
             c
         })
         .collect()

@@ -185,6 +185,19 @@ mod tests {
     use glam::{DMat2, DMat3, DVec2, DVec3};
 
     #[test]
+    fn a_state_is_built_back_from_its_components() {
+        fn round_trip<V: Vector>(s: SolidState<V>) {
+            let c: Vec<f64> = (0..<SolidState<V> as State<V>>::FIELDS.len()).map(|k| s.component(k)).collect();
+            assert_eq!(<SolidState<V> as State<V>>::from_components(&c), s);
+        }
+        round_trip::<f64>(SolidState { deviator: 2.5, plastic_strain: 0.125 });
+        let d2 = DMat2::from_cols(DVec2::new(1.0, -0.25), DVec2::new(-0.25, 3.0));
+        round_trip::<DVec2>(SolidState { deviator: d2, plastic_strain: 0.5 });
+        let d3 = DMat3::from_cols(DVec3::new(1.0, 2.0, 3.0), DVec3::new(2.0, -4.0, 5.0), DVec3::new(3.0, 5.0, 3.0));
+        round_trip::<DVec3>(SolidState { deviator: d3, plastic_strain: 1.0 });
+    }
+
+    #[test]
     fn a_rigid_rotation_carries_the_deviator_with_the_body() {
         // v = ω × x: L = [[0, −ω], [ω, 0]]; S(t) = R(ωt) S0 R(ωt)ᵀ. Midpoint steps: error O(dt²).
         let omega = 2.0;

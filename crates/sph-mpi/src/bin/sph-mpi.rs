@@ -322,7 +322,7 @@ where
         BalanceArg::Cost => Balance::MeasuredCost,
     });
     if let Some(path) = &common.restart {
-        let cp = agree(&**comm, sph::checkpoint::read::<V>(path).map_err(|e| format!("{}: {e}", path.display())))?;
+        let cp = agree(&**comm, sph::checkpoint::read::<V, ()>(path).map_err(|e| format!("{}: {e}", path.display())))?;
         dist.restore(&cp.solver)?;
     }
     let me = comm.rank();
@@ -330,7 +330,8 @@ where
     let resumed = match (&common.out, &output.folder) {
         (Some(dir), Some(f)) if f.resume => {
             let path = dir.join(CHECKPOINT);
-            let cp = agree(&**comm, sph::checkpoint::read::<V>(&path).map_err(|e| format!("{}: {e}", path.display())))?;
+            let cp =
+                agree(&**comm, sph::checkpoint::read::<V, ()>(&path).map_err(|e| format!("{}: {e}", path.display())))?;
             dist.restore(&cp.solver)?;
             Some(cp.frames)
         }

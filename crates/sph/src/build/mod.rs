@@ -93,8 +93,18 @@ pub fn build<V: WallDim, K: PairKernel<V>>(scene: &Scene) -> Result<Built<V>, Sc
         }));
     }
     let (init, counts) = particles::particles::<V>(s, &scene.dir).map_err(|e| scene.error(e))?;
-    let particles = Particles::from_init(&init)
+    let mut particles = Particles::from_init(&init)
         .map_err(|e| scene.error(crate::validate::Invalid { path: vec![], message: e.to_string() }))?;
+    // The clamped blocks' particles (numbered block after block, as built).
+    let ends: Vec<usize> = counts
+        .iter()
+        .scan(0, |end, &c| {
+            *end += c;
+            Some(*end)
+        })
+        .collect();
+    let clamped = |k: usize| ends.iter().position(|&e| k < e).is_some_and(|b| s.blocks[b].clamped);
+    particles.clamp(|k, _| clamped(k));
     let gravity = s.gravity().0.map_or(V::zero(), |g| V::from_fn(|a| g[a]));
     let fail =
         |path: Vec<crate::validate::PathSeg>, e: String| scene.error(crate::validate::Invalid { path, message: e });

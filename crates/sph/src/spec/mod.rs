@@ -377,6 +377,10 @@ pub struct BlockSpec {
     /// Initial velocity (default at rest).
     #[serde(default)]
     pub velocity: Option<Vec<f64>>,
+    /// Hold the block's particles in place (a solid's clamped root, as of a cantilever):
+    /// they stay in every sum, their acceleration is zero and their velocity stays zero.
+    #[serde(default)]
+    pub clamped: bool,
     /// Hydrostatic initial density below the free surface at this height (along the last
     /// axis, against gravity): `hydrostatic = 2.0`; `true` takes the block's top.
     #[serde(default)]
