@@ -3,8 +3,11 @@
 //! shipped column collapse is the same run as the set-up written in Rust against sph-axisym,
 //! and the errors only an r–z scene can have, each at its line.
 
+mod common;
+
+use common::{line_of, refused, scene};
 use sph::rz::rz_solver;
-use sph::{SceneError, examples, load_str, run::Mode, run::RunOptions, run::run_scene};
+use sph::{SceneError, examples, load_str};
 use sph_axisym::{
     KAPPA, RingContinuity, RingFourtakasDiffusion, RingKernel, RingLattice, RingMonaghanViscosity, RingPressure,
     RingWalls, axis_domain, cylinder_tank, ring_particles,
@@ -39,28 +42,6 @@ hydrostatic = true
 name = "tank"
 tank = { min = [0.0, 0.0], max = [2.0, 2.0] }
 "#;
-
-fn scene(text: &str) -> sph::Scene {
-    load_str(text, "scene.toml", Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// The (line, message) of a scene refused when loaded or built.
-fn refused(text: &str) -> (usize, String) {
-    let built = load_str(text, "scene.toml", Path::new("."), &[]).and_then(|scene| {
-        let options =
-            RunOptions { out: std::env::temp_dir(), progress: false, interrupt: Default::default(), stop_after: None };
-        run_scene(&scene, Mode::Check, options).map(|_| ())
-    });
-    match built {
-        Ok(()) => panic!("accepted:\n{text}"),
-        Err(SceneError::Invalid { line, key, message, .. }) => (line, format!("{key}{message}")),
-        Err(other) => panic!("not located: {other}"),
-    }
-}
-
-fn line_of(text: &str, needle: &str) -> usize {
-    text.lines().position(|l| l.contains(needle)).map(|k| k + 1).unwrap_or_else(|| panic!("no `{needle}`"))
-}
 
 #[test]
 fn a_ball_about_the_axis_holds_the_mass_of_a_ball() {

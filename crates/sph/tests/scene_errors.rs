@@ -1,6 +1,9 @@
 //! Every kind of bad scene gives an error naming the key, with its line and column in the
 //! file (docs page `scene-files.md`, "Errors"), and nothing panics on a mutated file.
 
+mod common;
+
+use common::error_of;
 use proptest::prelude::*;
 use sph::{SceneError, load_str, run::Mode, run::RunOptions, run::run_scene};
 use std::path::Path;
@@ -28,20 +31,6 @@ hydrostatic = true
 name = "tank"
 tank = { min = [0.0, 0.0], max = [2.0, 2.0] }
 "#;
-
-/// Loads `text` and builds it (the errors found only when the particles and walls are made
-/// come from the build), returning the error.
-fn error_of(text: &str) -> SceneError {
-    let built = load_str(text, "scene.toml", Path::new("."), &[]).and_then(|scene| {
-        let options =
-            RunOptions { out: std::env::temp_dir(), progress: false, interrupt: Default::default(), stop_after: None };
-        run_scene(&scene, Mode::Check, options).map(|_| ())
-    });
-    match built {
-        Ok(()) => panic!("accepted:\n{text}"),
-        Err(e) => e,
-    }
-}
 
 /// The (line, column, message) of an invalid scene.
 fn located(text: &str) -> (usize, usize, String) {

@@ -3,8 +3,11 @@
 //! with the artificial stress runs, writes its stress and resumes bitwise, and what a solid
 //! cannot have is refused at its line.
 
+mod common;
+
+use common::{line_of, refused, scene};
 use sph::solid::{SceneFlow, rz_solid_solver, solid_solver};
-use sph::{SceneError, examples, load_str, run::Mode, run::Outcome, run::RunOptions, run::run_scene, vtk};
+use sph::{examples, load_str, run::Mode, run::Outcome, run::RunOptions, run::run_scene, vtk};
 use sph_axisym::{
     KAPPA, RingContinuity, RingKernel, RingLattice, RingMonaghanViscosity, RingStressDivergence, RingWalls,
     axis_domain, ring_particles,
@@ -48,28 +51,6 @@ segment = { a = [-0.1, 0.0], b = [0.2, 0.0], normal = [0.0, 1.0] }
 interval = 2.5e-4
 "#;
 
-fn scene(text: &str) -> sph::Scene {
-    load_str(text, "scene.toml", Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// The (line, message) of a scene refused when loaded or built.
-fn refused(text: &str) -> (usize, String) {
-    let built = load_str(text, "scene.toml", Path::new("."), &[]).and_then(|scene| {
-        let options =
-            RunOptions { out: std::env::temp_dir(), progress: false, interrupt: Default::default(), stop_after: None };
-        run_scene(&scene, Mode::Check, options).map(|_| ())
-    });
-    match built {
-        Ok(()) => panic!("accepted:\n{text}"),
-        Err(SceneError::Invalid { line, key, message, .. }) => (line, format!("{key}{message}")),
-        Err(other) => panic!("not located: {other}"),
-    }
-}
-
-fn line_of(text: &str, needle: &str) -> usize {
-    text.lines().position(|l| l.contains(needle)).map(|k| k + 1).unwrap_or_else(|| panic!("no `{needle}`"))
-}
-
 fn out_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("sph-solid-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -79,6 +60,19 @@ fn out_dir(name: &str) -> PathBuf {
 fn run(scene: &sph::Scene, mode: Mode, out: &Path, stop_after: Option<u64>) -> Outcome {
     let options = RunOptions { out: out.to_path_buf(), progress: false, interrupt: Default::default(), stop_after };
     run_scene(scene, mode, options).unwrap_or_else(|e| panic!("{e}")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Kamoulakos's copper bar as the study `axisym/taylor-bar` sets it: length, radius, speed,
+/// density, and its equation of state and material (linear hardening from the tangent
+/// modulus 100 MPa, H = E E_t/(E − E_t)).
+const BAR: (f64, f64, f64, f64) = (32.4e-3, 3.2e-3, 227.0, 8930.0);
+
+fn copper() -> (SolidEos<LinearEos>, ElasticPlastic<LinearHardening>) {
+    let (young, poisson, yield_stress, tangent) = (117e9, 0.35, 400e6, 100e6);
+    let moduli = ElasticModuli::from_young_poisson(young, poisson).unwrap();
+    let eos = SolidEos::<LinearEos>::linear(BAR.3, moduli).unwrap();
+    let flow = LinearHardening::new(yield_stress, young * tangent / (young - tangent)).unwrap();
+    (eos, ElasticPlastic::new(moduli.shear, flow).unwrap())
 }
 
 /// The study `axisym/taylor-bar`'s set-up at `n` rings across the bar (its function
@@ -93,8 +87,7 @@ fn taylor_bar_in_rust(
     RingWalls,
     ElasticPlastic<LinearHardening>,
 > {
-    let (length, radius, speed, rho0) = (32.4e-3, 3.2e-3, 227.0, 8930.0);
-    let (young, poisson, yield_stress, tangent) = (117e9, 0.35, 400e6, 100e6);
+    let (length, radius, speed, rho0) = BAR;
     let dx = radius / n as f64;
     let nz = (length / dx).round();
     let lattice = RingLattice { r_max: radius, z_min: 0.0, z_max: nz * dx, dx, eta: 1.2, rho0, u0: 0.0 };
@@ -102,10 +95,7 @@ fn taylor_bar_in_rust(
     for p in &mut init {
         p.v = DVec2::new(0.0, -speed);
     }
-    let moduli = ElasticModuli::from_young_poisson(young, poisson).unwrap();
-    let eos = SolidEos::<LinearEos>::linear(rho0, moduli).unwrap();
-    let flow = LinearHardening::new(yield_stress, young * tangent / (young - tangent)).unwrap();
-    let material = ElasticPlastic::new(moduli.shear, flow).unwrap();
+    let (eos, material) = copper();
     let terms = (RingContinuity, RingStressDivergence::<false>, RingMonaghanViscosity::<false>::new(1.0, 2.0).unwrap());
     let floor = Segment::new("wall", DVec2::ZERO, DVec2::new(6.0 * radius, 0.0), DVec2::Y).unwrap();
     let walls = Walls::new(KAPPA, DVec2::ZERO, GhostDensity::Mirror)
@@ -214,8 +204,7 @@ fn quarter_bar_in_rust(
     Walls<DVec3>,
     ElasticPlastic<LinearHardening>,
 > {
-    let (length, radius, speed, rho0) = (32.4e-3, 3.2e-3, 227.0, 8930.0);
-    let (young, poisson, yield_stress, tangent) = (117e9, 0.35, 400e6, 100e6);
+    let (length, radius, speed, rho0) = BAR;
     let dx = radius / n as f64;
     let nz = (length / dx).round();
     let hi = DVec3::new(radius, radius, nz * dx);
@@ -232,10 +221,7 @@ fn quarter_bar_in_rust(
             u: 0.0,
         })
         .collect();
-    let moduli = ElasticModuli::from_young_poisson(young, poisson).unwrap();
-    let eos = SolidEos::<LinearEos>::linear(rho0, moduli).unwrap();
-    let flow = LinearHardening::new(yield_stress, young * tangent / (young - tangent)).unwrap();
-    let material = ElasticPlastic::new(moduli.shear, flow).unwrap();
+    let (eos, material) = copper();
     let terms = (Continuity(SigmaTwo), StressDivergence, MonaghanViscosity::<false>::new(1.0, 2.0).unwrap());
     let (wide, tall) = (6.0 * radius, 2.0 * length);
     let plane =

@@ -1,0 +1,39 @@
+//! What the scene-file tests share: a scene loaded from text, and the error of one refused
+//! (when loaded, or when built as `sph check` builds it) at its line.
+#![allow(dead_code)]
+
+use sph::run::{Mode, RunOptions, run_scene};
+use sph::{SceneError, load_str};
+use std::path::Path;
+
+/// The scene of `text` (read relative to the working folder).
+pub fn scene(text: &str) -> sph::Scene {
+    load_str(text, "scene.toml", Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Loads `text` and builds it (the errors found only when the particles and walls are made
+/// come from the build), returning the error.
+pub fn error_of(text: &str) -> SceneError {
+    let built = load_str(text, "scene.toml", Path::new("."), &[]).and_then(|scene| {
+        let options =
+            RunOptions { out: std::env::temp_dir(), progress: false, interrupt: Default::default(), stop_after: None };
+        run_scene(&scene, Mode::Check, options).map(|_| ())
+    });
+    match built {
+        Ok(()) => panic!("accepted:\n{text}"),
+        Err(e) => e,
+    }
+}
+
+/// The (line, key and message) of a refused scene.
+pub fn refused(text: &str) -> (usize, String) {
+    match error_of(text) {
+        SceneError::Invalid { line, key, message, .. } => (line, format!("{key}{message}")),
+        other => panic!("not located: {other}"),
+    }
+}
+
+/// The line (from 1) of the first line of `text` that holds `needle`.
+pub fn line_of(text: &str, needle: &str) -> usize {
+    text.lines().position(|l| l.contains(needle)).map(|k| k + 1).unwrap_or_else(|| panic!("no `{needle}`"))
+}
