@@ -82,14 +82,17 @@ fn main() -> ExitCode {
     }
 }
 
-fn threads(n: Option<usize>) -> Result<(), String> {
-    if let Some(n) = n {
-        if n == 0 {
-            return Err("--threads 0: give at least 1".into());
-        }
-        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().map_err(|e| e.to_string())?;
+/// The run's own thread pool: `n` threads (default all cores). The run goes inside it
+/// (`ThreadPool::install`), so the loop's thread is one of the pool's workers and a pass
+/// starts on it without a hand-over: from outside (the global pool) every parallel pass
+/// woke a worker and waited for it on a futex, about half of a small scene's run time (the
+/// 672-particle cantilever on one thread: 1.9× faster inside; docs benchmarks.md, "The pool
+/// the run is in").
+fn pool(n: Option<usize>) -> Result<rayon::ThreadPool, String> {
+    if n == Some(0) {
+        return Err("--threads 0: give at least 1".into());
     }
-    Ok(())
+    rayon::ThreadPoolBuilder::new().num_threads(n.unwrap_or(0)).build().map_err(|e| e.to_string())
 }
 
 /// The Ctrl-C flag: the run stops at its next step with a snapshot and a checkpoint.
@@ -116,16 +119,14 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                     t.or(scene.file.scene.threads),
                 );
             }
-            threads(t.or(scene.file.scene.threads))?;
-            go(&scene, Mode::Run, out, quiet)
+            pool(t.or(scene.file.scene.threads))?.install(|| go(&scene, Mode::Run, out, quiet))
         }
         Cmd::Resume { dir, threads: t, quiet } => {
             if let Some((variable, value)) = launcher::launched_by_mpi() {
                 return launcher::resume_distributed((variable, &value), &dir, t);
             }
             let scene = load_file(&dir.join(sph::run::SCENE_COPY), &[]).map_err(e)?;
-            threads(t.or(scene.file.scene.threads))?;
-            go(&scene, Mode::Resume, dir, quiet)
+            pool(t.or(scene.file.scene.threads))?.install(|| go(&scene, Mode::Resume, dir, quiet))
         }
         Cmd::Check { scene: path, sets, ranks } => {
             if ranks == Some(0) {
@@ -134,7 +135,10 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             let scene = load_file(&path, &sets).map_err(e)?;
             let options =
                 RunOptions { out: PathBuf::new(), progress: false, interrupt: Arc::default(), stop_after: None };
-            match run_scene(&scene, Mode::Check, options).map_err(e)? {
+            // In the pool the run would have, so that its two timed steps are the run's.
+            let pool = pool(scene.file.scene.threads)?;
+            let checked = pool.install(|| run_scene(&scene, Mode::Check, options));
+            match checked.map_err(e)? {
                 Ok(Outcome::Checked(s)) => {
                     let total: usize = s.blocks.iter().sum();
                     println!("{}: valid", scene.file.scene.name);
@@ -144,7 +148,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                         "  time step {:.3e}: about {:.0} steps to t = {}",
                         s.dt, s.steps, scene.file.scene.end_time
                     );
-                    println!("  estimated run time {:.0} s on {} threads", s.seconds, rayon::current_num_threads());
+                    println!("  estimated run time {:.0} s on {} threads", s.seconds, pool.current_num_threads());
                     if let Some(ranks) = ranks {
                         launcher::check_partition(&path, &sets, ranks)?;
                     }
