@@ -161,13 +161,17 @@ pub fn validate(s: &SceneFile, solid: &SolidSpec) -> Result<(), Invalid> {
                 .key("artificial_stress")
                 .fail("the artificial stress has no ring form yet: leave it out of an r–z solid");
         }
-        at.key("artificial_stress").key("epsilon").positive(a.epsilon)?;
-        if a.exponent == 0 || a.exponent > 16 {
-            return at
-                .key("artificial_stress")
-                .key("exponent")
-                .fail(format!("{}: give 1 to 16 (4 is usual)", a.exponent));
-        }
+        // The term's own checks (0 < ε ≤ 1, n ≥ 1, the spacing inside the support) with the
+        // file's kernel, so that a bad value is refused at load time.
+        let dp_over_h = 1.0 / s.scheme.h_over_dx;
+        let dim = s.scene.dimension.axes();
+        let made = match s.scheme.kernel(s.scene.dimension) {
+            KernelName::CubicSpline => {
+                ArtificialStress::<CubicSpline>::new(a.epsilon, a.exponent, dp_over_h, dim).map(|_| ())
+            }
+            _ => ArtificialStress::<WendlandC2>::new(a.epsilon, a.exponent, dp_over_h, dim).map(|_| ()),
+        };
+        made.or_else(|e| at.key("artificial_stress").fail(e.to_string()))?;
     }
     if let Some(g) = &solid.gravity {
         at.key("gravity").vector(g, s.scene.dimension.axes())?;

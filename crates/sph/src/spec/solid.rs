@@ -61,7 +61,7 @@ pub struct JohnsonCookSpec {
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ArtificialStressSpec {
-    /// ε (> 0; 0.2–0.3 is Gray et al.'s choice).
+    /// ε (0 < ε ≤ 1; 0.2–0.3 is Gray et al.'s choice).
     pub epsilon: f64,
     /// The exponent n of `f = (W(r)/W(Δp))^n` (≥ 1; default 4).
     #[serde(default = "default_exponent")]
