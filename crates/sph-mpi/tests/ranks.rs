@@ -308,3 +308,13 @@ fn a_solid_scene_is_refused_by_name_on_every_rank() {
     let said = String::from_utf8_lossy(&run.stderr);
     assert!(said.contains("solid scenes") && said.contains("sph run"), "{said}");
 }
+
+#[test]
+fn a_gas_scene_is_refused_by_name_on_every_rank() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../sph/scenes/sedov-blast-2d.toml");
+    let out = scratch("gas").display().to_string();
+    let run = mpirun(2, &["run", scene, "--out", &out], Duration::from_secs(120));
+    assert!(!run.status.success());
+    let said = String::from_utf8_lossy(&run.stderr);
+    assert!(said.contains("gas scenes") && said.contains("sph run"), "{said}");
+}

@@ -5,16 +5,19 @@
 //! types compiles to: a term the file leaves out is `()` in the tuple, which adds nothing and
 //! costs nothing. The combinations are 2 dimensions × 5 kernels × 3 viscosities × 3
 //! diffusions = 90 instantiations in 2D and 3D, 2 viscosities × 2 diffusions = 4 in r–z
-//! ([`crate::rz`]) and 9 for solids ([`crate::solid`]), all compiled into the `sph` binary
+//! ([`crate::rz`]), 9 for solids ([`crate::solid`]) and 10 for gases ([`crate::gas`]), all
+//! compiled into the `sph` binary
 //! (docs page `scene-files.md`, "What the file chooses, and what it costs").
 
 use crate::build::{Built, WallDim, build};
 use crate::load::{Scene, SceneError};
+use crate::snapshot_fields::StateArrays;
 use crate::spec::{DiffusionModel, Dimension, KernelName, SceneFile};
 use crate::validate::{At, Invalid};
-use sph_core::eos::Tait;
+use sph_core::eos::{EquationOfState, Tait};
 use sph_core::glam::{DVec2, DVec3};
 use sph_core::kernel::{CubicSpline, PairKernel, QuinticSpline, TruncatedGaussian, WendlandC2, WendlandC4};
+use sph_core::material::Material;
 use sph_core::terms::{
     Continuity, FourtakasDiffusion, MolteniColagrossiDiffusion, MonaghanViscosity, MorrisViscosity, PairTerm, Pressure,
     SigmaTwo,
@@ -121,14 +124,46 @@ pub trait Job {
         solver: Solver<V, K, Tait, T, G>,
         parts: Parts,
     ) -> Self::Output;
-    /// Runs a solid scene's solver ([`crate::solid`]): its equation of state and material
-    /// are the solid's, the rest as [`Job::run`].
-    fn run_solid<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>>(
+    /// Runs the solver of a scene of another medium, a solid's ([`crate::solid`]) or a
+    /// gas's ([`crate::gas`]): its equation of state and material are the medium's
+    /// (`parts.medium` says which), the rest as [`Job::run`].
+    fn run_medium<V, K, E, T, G, M>(
         self,
         scene: &Scene,
-        solver: Solver<V, K, crate::solid::SolidEquation, T, G, crate::solid::SceneSolid>,
+        solver: Solver<V, K, E, T, G, M>,
         parts: Parts,
-    ) -> Self::Output;
+    ) -> Self::Output
+    where
+        V: WallDim,
+        K: PairKernel<V>,
+        E: EquationOfState,
+        T: PairTerm<V>,
+        G: SceneWalls<V>,
+        M: Material<V, State: StateArrays<V>>;
+}
+
+/// What a scene is of: the table that gives its medium.
+///
+/// [docs: scene-files.md §6](sph-docs:scene-files.html#6-what-the-file-chooses-and-what-it-costs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Medium {
+    /// `[liquid]`: the Tait liquid.
+    Liquid,
+    /// `[solid]`: the elastic–plastic solid.
+    Solid,
+    /// `[gas]`: the ideal gas.
+    Gas,
+}
+
+impl Medium {
+    /// The table's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Medium::Liquid => "liquid",
+            Medium::Solid => "solid",
+            Medium::Gas => "gas",
+        }
+    }
 }
 
 /// The built parts of a scene besides the solver.
@@ -142,6 +177,11 @@ pub struct Parts {
     pub outlines: Vec<Vec<crate::build::Outline>>,
     /// The kernel's name.
     pub kernel: &'static str,
+    /// The scene's medium.
+    pub medium: Medium,
+    /// How the smoothing lengths follow the density between steps (a gas's
+    /// `scheme.adaptive_h`; none: fixed).
+    pub smoothing: Option<crate::gas::SmoothingRule>,
 }
 
 /// Builds the scene's solver (its types from the file) and hands it to `job`.
@@ -150,6 +190,9 @@ pub struct Parts {
 pub fn dispatch<J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> {
     if scene.file.solid.is_some() {
         return crate::solid::dispatch(scene, job);
+    }
+    if scene.file.gas.is_some() {
+        return crate::gas::dispatch(scene, job);
     }
     match scene.file.scene.dimension {
         Dimension::Two => kernel::<DVec2, J>(scene, job),
@@ -258,5 +301,6 @@ where
     let eos = liquid.tait().map_err(|x| e(Invalid { path: vec![], message: x.to_string() }))?;
     let solver = Solver::new(particles, config, eos, terms, walls)
         .map_err(|x| e(Invalid { path: vec![], message: x.to_string() }))?;
-    Ok((solver, Parts { counts, outlines, kernel: <K as sph_core::kernel::Kernel>::NAME }))
+    let kernel = <K as sph_core::kernel::Kernel>::NAME;
+    Ok((solver, Parts { counts, outlines, kernel, medium: Medium::Liquid, smoothing: None }))
 }

@@ -15,6 +15,9 @@ pub const ALL: &[(&str, &str)] = &[
     ("taylor-bar-3d.toml", include_str!("../scenes/taylor-bar-3d.toml")),
     ("rubber-rings-2d.toml", include_str!("../scenes/rubber-rings-2d.toml")),
     ("cantilever-2d.toml", include_str!("../scenes/cantilever-2d.toml")),
+    ("sedov-blast-rz.toml", include_str!("../scenes/sedov-blast-rz.toml")),
+    ("noh-implosion-rz.toml", include_str!("../scenes/noh-implosion-rz.toml")),
+    ("sedov-blast-2d.toml", include_str!("../scenes/sedov-blast-2d.toml")),
 ];
 
 /// The example named `name` (with or without `.toml`).

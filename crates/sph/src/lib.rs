@@ -11,6 +11,7 @@ pub mod build;
 pub mod checkpoint;
 pub mod dispatch;
 pub mod examples;
+pub mod gas;
 pub mod load;
 pub mod probes;
 pub mod run;

@@ -8,7 +8,6 @@ use crate::dispatch::{Job, Parts, SceneWalls};
 use crate::load::{Scene, SceneError};
 use crate::probes::Probes;
 use crate::snapshot_fields::{SnapshotFields, StateArrays};
-use crate::solid::{SceneSolid, SolidEquation};
 use crate::vtk;
 use indicatif::{ProgressBar, ProgressStyle};
 use sph_core::eos::{EquationOfState, Tait};
@@ -182,7 +181,7 @@ pub enum RunError {
 }
 
 /// Runs `scene` in `mode`: the one dispatch of `sph run`, `sph resume` and `sph check`, and
-/// the one place its 103 solver types are instantiated (a caller in another crate, the binary
+/// the one place its 113 solver types are instantiated (a caller in another crate, the binary
 /// or a test, calls this plain function and compiles none of them again). The outer error is
 /// a scene that cannot be built, the inner one a run that failed.
 ///
@@ -212,18 +211,21 @@ impl Job for Runner {
     ) -> Self::Output {
         self.start(scene, solver, parts)
     }
-    fn run_solid<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>>(
-        self,
-        scene: &Scene,
-        solver: Solver<V, K, SolidEquation, T, G, SceneSolid>,
-        parts: Parts,
-    ) -> Self::Output {
+    fn run_medium<V, K, E, T, G, M>(self, scene: &Scene, solver: Solver<V, K, E, T, G, M>, parts: Parts) -> Self::Output
+    where
+        V: WallDim,
+        K: PairKernel<V>,
+        E: EquationOfState,
+        T: PairTerm<V>,
+        G: SceneWalls<V>,
+        M: Material<V, State: StateArrays<V>>,
+    {
         self.start(scene, solver, parts)
     }
 }
 
 impl Runner {
-    /// The one loop of every scene's solver, fluid or solid.
+    /// The one loop of every scene's solver, liquid, solid or gas.
     fn start<V, K, E, T, G, M>(
         self,
         scene: &Scene,
@@ -294,6 +296,7 @@ where
         let t0 = Instant::now();
         for _ in 0..2 {
             self.solver.step(None).map_err(solver_err)?;
+            self.follow_density();
         }
         let per_step = t0.elapsed().as_secs_f64() / 2.0;
         let steps = self.scene.file.scene.end_time / dt;
@@ -398,7 +401,7 @@ where
             let target = self.next.min(t_end);
             loop {
                 match self.solver.step_towards(target) {
-                    Ok(Some(_)) => {}
+                    Ok(Some(_)) => self.follow_density(),
                     Ok(None) => break,
                     Err(error) => {
                         bar.abandon();
@@ -434,6 +437,14 @@ where
         )
         .map_err(io(&out))?;
         Ok(Outcome::Finished { steps: self.solver.step_count(), frames: self.frames, seconds })
+    }
+
+    /// The smoothing lengths from the densities, where the scene asks (after every step, as
+    /// the shock studies' driver sets them: the next step evaluates afresh with them).
+    fn follow_density(&mut self) {
+        if let Some(rule) = self.parts.smoothing {
+            rule.apply(self.solver.particles_mut());
+        }
     }
 
     /// On resume: the checkpoint's time must follow the last snapshot at the interval of
@@ -488,7 +499,8 @@ where
 
     fn particles_vtu(&self, path: &Path) -> Result<(), RunError> {
         let p = self.solver.particles();
-        let fields = SnapshotFields::new(self.scene.file.output.fields.as_deref(), &self.parts.counts, None);
+        let fields = SnapshotFields::new(self.scene.file.output.fields.as_deref(), &self.parts.counts, None)
+            .energy(E::NEEDS_ENERGY);
         fields.write(path, p, self.solver.state()).map_err(io(path))
     }
 

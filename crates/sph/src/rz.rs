@@ -109,6 +109,15 @@ pub fn validate(s: &SceneFile) -> Result<(), Invalid> {
             // Checked per point as the block is built.
             BlockShape::Csv(_) => {}
         }
+        if let Some(crate::spec::VelocitySpec::Radial(v)) = &b.velocity
+            && let Some(c) = &v.centre
+            && c[0] != 0.0
+        {
+            return at.key("velocity").key("centre").index(0).fail(format!(
+                "r = {}: a radial velocity in r–z points from a centre on the axis (r = 0); off it the flow is not axisymmetric",
+                c[0]
+            ));
+        }
     }
     for (k, w) in s.walls.iter().enumerate() {
         let at = root.key("wall").index(k);
@@ -191,5 +200,6 @@ pub fn rz_solver<A: FromScene<DVec2>, D: FromScene<DVec2>>(
     let walls =
         RingWalls::new(walls).map_err(|x| e(Invalid { path: At::root().key("wall").0, message: x.to_string() }))?;
     let solver = Solver::new(particles, config, eos, terms, walls).map_err(|x| whole(x.to_string()))?;
-    Ok((solver, Parts { counts, outlines, kernel: "ring" }))
+    let medium = crate::dispatch::Medium::Liquid;
+    Ok((solver, Parts { counts, outlines, kernel: "ring", medium, smoothing: None }))
 }

@@ -7,7 +7,7 @@ use sph_core::material::{SolidState, State};
 use sph_core::{Particles, Vector};
 
 /// Every field, in the order a snapshot holds them, with its VTK type and components.
-const TABLE: [(FieldName, &str, &str, usize); 9] = [
+const TABLE: [(FieldName, &str, &str, usize); 10] = [
     (FieldName::Id, "id", "Int64", 1),
     (FieldName::Block, "block", "Int64", 1),
     (FieldName::Rank, "rank", "Int64", 1),
@@ -15,6 +15,7 @@ const TABLE: [(FieldName, &str, &str, usize); 9] = [
     (FieldName::Speed, "speed", "Float64", 1),
     (FieldName::Density, "density", "Float64", 1),
     (FieldName::Pressure, "pressure", "Float64", 1),
+    (FieldName::Energy, "energy", "Float64", 1),
     (FieldName::Mass, "mass", "Float64", 1),
     (FieldName::SmoothingLength, "smoothing_length", "Float64", 1),
 ];
@@ -30,6 +31,9 @@ pub struct SnapshotFields {
     fields: Vec<FieldName>,
     /// The material state's arrays (`stress`), chosen or by default.
     stress: bool,
+    /// Whether `energy` is chosen (or all are): written only where the scene integrates
+    /// it ([`SnapshotFields::energy`]).
+    energy: bool,
     ends: Vec<u64>,
     rank: Option<usize>,
 }
@@ -42,6 +46,7 @@ impl SnapshotFields {
             .map(|t| t.0)
             .filter(|f| chosen.is_none_or(|c| c.contains(f)))
             .filter(|f| *f != FieldName::Rank || rank.is_some())
+            .filter(|f| *f != FieldName::Energy)
             .collect();
         let ends = counts
             .iter()
@@ -51,7 +56,20 @@ impl SnapshotFields {
             })
             .collect();
         let stress = chosen.is_none_or(|c| c.contains(&FieldName::Stress));
-        Self { fields, ends, rank, stress }
+        let energy = chosen.is_none_or(|c| c.contains(&FieldName::Energy));
+        Self { fields, ends, rank, stress, energy }
+    }
+
+    /// With the specific internal energy `energy`, if chosen, where the scene integrates it
+    /// (a gas's; a liquid's and a solid's is not a field of theirs).
+    pub fn energy(mut self, integrated: bool) -> Self {
+        if integrated && self.energy && !self.fields.contains(&FieldName::Energy) {
+            // In the table's order: after every chosen field that comes before it.
+            let place = |f: &FieldName| TABLE.iter().position(|t| t.0 == *f);
+            let at = self.fields.iter().filter(|f| place(f) < place(&FieldName::Energy)).count();
+            self.fields.insert(at, FieldName::Energy);
+        }
+        self
     }
 
     /// The point arrays of the fluid of `p`.
@@ -70,6 +88,7 @@ impl SnapshotFields {
                     FieldName::Speed => Array::F64("speed", p.v[..n].iter().map(|v| v.norm()).collect()),
                     FieldName::Density => Array::F64("density", p.rho[..n].to_vec()),
                     FieldName::Pressure => Array::F64("pressure", p.p[..n].to_vec()),
+                    FieldName::Energy => Array::F64("energy", p.u[..n].to_vec()),
                     FieldName::Mass => Array::F64("mass", p.m[..n].to_vec()),
                     FieldName::SmoothingLength => Array::F64("smoothing_length", p.h[..n].to_vec()),
                     // The material's arrays ([`SnapshotFields::state_arrays`]).

@@ -10,7 +10,7 @@
 //! instantiations.
 
 use crate::build::{Built, WallDim, build};
-use crate::dispatch::{Job, Parts};
+use crate::dispatch::{Job, Medium, Parts};
 use crate::load::{Scene, SceneError};
 use crate::spec::{Dimension, KernelName, ProbeSpec, SceneFile, SolidSpec};
 use crate::validate::{At, Invalid};
@@ -269,7 +269,7 @@ pub fn dispatch<J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> 
         Dimension::Three => kernel::<DVec3, J>(scene, job),
         Dimension::Rz => {
             let (solver, parts) = rz_solid_solver(scene)?;
-            Ok(job.run_solid(scene, solver, parts))
+            Ok(job.run_medium(scene, solver, parts))
         }
     }
 }
@@ -286,10 +286,10 @@ fn stress<V: WallDim, K: Kernel, J: Job>(scene: &Scene, job: J) -> Result<J::Out
     let stress = scene.file.solid.as_ref().is_some_and(|s| s.artificial_stress.is_some());
     if stress {
         let (solver, parts) = solid_solver::<V, K, ArtificialStress<K>>(scene)?;
-        Ok(job.run_solid(scene, solver, parts))
+        Ok(job.run_medium(scene, solver, parts))
     } else {
         let (solver, parts) = solid_solver::<V, K, ()>(scene)?;
-        Ok(job.run_solid(scene, solver, parts))
+        Ok(job.run_medium(scene, solver, parts))
     }
 }
 
@@ -339,7 +339,7 @@ pub fn solid_solver<V: WallDim, K: Kernel, S: FromSolid<V>>(
     let (eos, material) = material(scene)?;
     let solver = Solver::with_material(particles, config, eos, terms, walls, material)
         .map_err(|x| e(Invalid { path: vec![], message: x.to_string() }))?;
-    Ok((solver, Parts { counts, outlines, kernel: <K as Kernel>::NAME }))
+    Ok((solver, Parts { counts, outlines, kernel: <K as Kernel>::NAME, medium: Medium::Solid, smoothing: None }))
 }
 
 /// The r–z solid solver of `scene`.
@@ -359,5 +359,5 @@ pub fn rz_solid_solver(scene: &Scene) -> Result<(RzSolidSolver, Parts), SceneErr
         RingWalls::new(walls).map_err(|x| e(Invalid { path: At::root().key("wall").0, message: x.to_string() }))?;
     let solver = Solver::with_material(particles, config, eos, terms, walls, material)
         .map_err(|x| e(Invalid { path: vec![], message: x.to_string() }))?;
-    Ok((solver, Parts { counts, outlines, kernel: "ring" }))
+    Ok((solver, Parts { counts, outlines, kernel: "ring", medium: Medium::Solid, smoothing: None }))
 }

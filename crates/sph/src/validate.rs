@@ -109,8 +109,8 @@ pub fn validate(s: &SceneFile, dir: &Path) -> Result<(), Invalid> {
     if s.scene.threads == Some(0) {
         return scene.key("threads").fail("0 threads: give at least 1, or leave it out for all cores");
     }
-    match (&s.liquid, &s.solid) {
-        (Some(l), None) => {
+    match (&s.liquid, &s.solid, &s.gas) {
+        (Some(l), None, None) => {
             let liquid = root.key("liquid");
             liquid.key("rho0").positive(l.rho0)?;
             liquid.key("c0").positive(l.c0)?;
@@ -120,13 +120,37 @@ pub fn validate(s: &SceneFile, dir: &Path) -> Result<(), Invalid> {
                 liquid.key("gravity").vector(g, dim)?;
             }
         }
-        (None, Some(solid)) => crate::solid::validate(s, solid)?,
-        (Some(_), Some(_)) => {
-            return root
-                .key("solid")
-                .fail("a scene is of a liquid or of a solid: give `[liquid]` or `[solid]`, not both");
+        (None, Some(solid), None) => crate::solid::validate(s, solid)?,
+        (None, None, Some(gas)) => crate::gas::validate(s, gas)?,
+        (None, None, None) => {
+            return root.fail("the scene has no medium: give a `[liquid]`, a `[solid]` or a `[gas]` table");
         }
-        (None, None) => return root.fail("the scene has no medium: give a `[liquid]` or a `[solid]` table"),
+        _ => {
+            let second = if s.gas.is_some() { "gas" } else { "solid" };
+            return root.key(second).fail("a scene is of one medium: give `[liquid]`, `[solid]` or `[gas]`, not both");
+        }
+    }
+    if s.gas.is_none() {
+        let scheme = root.key("scheme");
+        if s.scheme.conductivity.is_some() {
+            return scheme
+                .key("conductivity")
+                .fail("the artificial conductivity diffuses a gas's internal energy: for `[gas]` scenes");
+        }
+        if s.scheme.adaptive_h.is_some() {
+            return scheme.key("adaptive_h").fail(
+                "smoothing lengths that follow the density are for `[gas]` scenes (a liquid's and a solid's density stays near its reference)",
+            );
+        }
+        for (k, b) in s.blocks.iter().enumerate() {
+            let at = root.key("block").index(k);
+            if b.density.is_some() {
+                return at.key("density").fail("a block's own density is for a `[gas]` scene (a liquid or a solid starts at its `rho0`, or hydrostatic)");
+            }
+            if b.pressure.is_some() {
+                return at.key("pressure").fail("a block's own pressure is for a `[gas]` scene");
+            }
+        }
     }
     scheme(&root.key("scheme"), &s.scheme)?;
     let rz = s.scene.dimension == Dimension::Rz;
@@ -175,6 +199,12 @@ pub fn validate(s: &SceneFile, dir: &Path) -> Result<(), Invalid> {
     let out = root.key("output");
     if let Some(dt) = s.output.interval {
         out.key("interval").positive(dt)?;
+    }
+    if let Some(fields) = &s.output.fields
+        && let Some(k) = fields.iter().position(|f| *f == FieldName::Energy)
+        && s.gas.is_none()
+    {
+        return out.key("fields").index(k).fail("`energy` is a gas's internal energy: for `[gas]` scenes");
     }
     if s.output.checkpoint_every == 0 {
         return out.key("checkpoint_every").fail("0: give at least 1");
@@ -304,8 +334,21 @@ fn block(at: &At, b: &BlockSpec, dim: usize, dir: &Path) -> Result<(), Invalid> 
         }
         BlockShape::Csv(x) => s.key("file").file(&x.file, dir)?,
     }
-    if let Some(v) = &b.velocity {
-        at.key("velocity").vector(v, dim)?;
+    match &b.velocity {
+        None => {}
+        Some(VelocitySpec::Uniform(v)) => at.key("velocity").vector(v, dim)?,
+        Some(VelocitySpec::Radial(r)) => {
+            at.key("velocity").key("radial").finite(r.radial)?;
+            if let Some(c) = &r.centre {
+                at.key("velocity").key("centre").vector(c, dim)?;
+            }
+        }
+    }
+    if let Some(d) = b.density {
+        at.key("density").positive(d)?;
+    }
+    if let Some(p) = b.pressure {
+        at.key("pressure").non_negative(p)?;
     }
     if let Some(Hydrostatic::Surface(h)) = b.hydrostatic {
         at.key("hydrostatic").finite(h)?;

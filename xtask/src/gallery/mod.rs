@@ -2,7 +2,7 @@
 //! headlessly from the scene's own output.
 //!
 //! Each scene of `crates/sph/scenes/` runs through the `sph` command this workspace builds,
-//! as shipped (`sph run SCENE.toml`, about three and a half minutes for all eleven on two cores), and its
+//! as shipped (`sph run SCENE.toml`, about four and a half minutes for all fourteen on two cores), and its
 //! VTK output is read back and drawn: four output times per scene, the
 //! particles coloured by speed or pressure, the walls at their positions of that time, the
 //! time in each panel's corner, the colour bar and the command and commit at the bottom. The
@@ -53,7 +53,7 @@ enum View {
     Body,
 }
 
-const SHOTS: [Shot; 10] = [
+const SHOTS: [Shot; 13] = [
     Shot {
         file: "dam-break-2d.toml",
         field: "speed",
@@ -112,6 +112,27 @@ const SHOTS: [Shot; 10] = [
         animate: None,
         view: View::Scene,
     },
+    Shot {
+        file: "sedov-blast-rz.toml",
+        field: "density",
+        times: [0.00669, 0.02007, 0.04014, 0.0669],
+        animate: None,
+        view: View::Section { dx: 0.01 },
+    },
+    Shot {
+        file: "noh-implosion-rz.toml",
+        field: "density",
+        times: [0.09, 0.21, 0.39, 0.6],
+        animate: None,
+        view: View::Section { dx: 0.025 },
+    },
+    Shot {
+        file: "sedov-blast-2d.toml",
+        field: "density",
+        times: [0.01215, 0.03645, 0.0729, 0.1215],
+        animate: None,
+        view: View::Scene,
+    },
 ];
 
 /// Panel width in pixels.
@@ -142,9 +163,14 @@ pub fn run(out: &Path, stamp: &str) -> Result<(), String> {
         let range = range(&picked, label);
         let three_d = frames[0].points.iter().any(|p| p[2] != 0.0);
         let stills: Vec<Canvas> = if let View::Section { dx } = shot.view {
-            let (r, z) =
-                picked.iter().flat_map(|f| &f.points).fold((0.0f64, 0.0f64), |m, p| (m.0.max(p[0]), m.1.max(p[1])));
-            let (lo, hi) = ([-r - 2.0 * dx, -2.0 * dx], [r + 2.0 * dx, z + 2.0 * dx]);
+            // The body's extent: r from the axis, z from its lowest ring (a bar on its anvil
+            // starts at z = 0, a ball about the origin below it).
+            let (r, z0, z1) = picked
+                .iter()
+                .flat_map(|f| &f.points)
+                .fold((0.0f64, f64::INFINITY, f64::NEG_INFINITY), |m, p| (m.0.max(p[0]), m.1.min(p[1]), m.2.max(p[1])));
+            let z0 = z0.min(0.0);
+            let (lo, hi) = ([-r - 2.0 * dx, z0 - 2.0 * dx], [r + 2.0 * dx, z1 + 2.0 * dx]);
             let width = PANEL / 2;
             let height = ((width as f64 - 24.0) * (hi[1] - lo[1]) / (hi[0] - lo[0]) + 24.0).clamp(100.0, 420.0);
             let size = (width, height as usize);

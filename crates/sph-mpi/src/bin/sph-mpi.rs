@@ -3,11 +3,10 @@
 use clap::{Parser, Subcommand};
 use sph::Scene;
 use sph::build::{WallDim, placed_outlines};
-use sph::dispatch::{Job, Parts, SceneWalls, dispatch};
+use sph::dispatch::{Job, Medium, Parts, SceneWalls, dispatch};
 use sph::probes::Probes;
 use sph::run::{CHECKPOINT, SCENE_COPY, SERIES};
-use sph::snapshot_fields::SnapshotFields;
-use sph::solid::{SceneSolid, SolidEquation};
+use sph::snapshot_fields::{SnapshotFields, StateArrays};
 use sph::wall_force::{Placement, placements};
 use sph_core::eos::{EquationOfState, Tait};
 use sph_core::kernel::PairKernel;
@@ -209,14 +208,30 @@ impl Job for RunJob<'_> {
         drive(solver, self.comm, (end, output), self.common, Some(&walls))
     }
 
-    fn run_solid<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>>(
+    fn run_medium<V, K, E, T, G, M>(
         self,
         _scene: &Scene,
-        _solver: Solver<V, K, SolidEquation, T, G, SceneSolid>,
-        _parts: Parts,
-    ) -> Self::Output {
-        let why = "a solid's stress and plastic strain do not yet travel with its particles between ranks or into the halo; run it with `sph run` on one machine";
-        Err(DistError::Unsupported { what: "solid scenes", why })
+        _solver: Solver<V, K, E, T, G, M>,
+        parts: Parts,
+    ) -> Self::Output
+    where
+        V: WallDim,
+        K: PairKernel<V>,
+        E: EquationOfState,
+        T: PairTerm<V>,
+        G: SceneWalls<V>,
+        M: Material<V, State: StateArrays<V>>,
+    {
+        Err(match parts.medium {
+            Medium::Gas => DistError::Unsupported {
+                what: "gas scenes",
+                why: "a gas's smoothing lengths follow its density, and variable smoothing lengths are not yet distributed (the halo's reach would follow the largest); run it with `sph run` on one machine",
+            },
+            _ => DistError::Unsupported {
+                what: "solid scenes",
+                why: "a solid's stress and plastic strain do not yet travel with its particles between ranks or into the halo; run it with `sph run` on one machine",
+            },
+        })
     }
 }
 
@@ -237,12 +252,20 @@ impl Job for CheckJob {
         check(&scene.file.scene.name, &solver, self.ranks)
     }
 
-    fn run_solid<V: WallDim, K: PairKernel<V>, T: PairTerm<V>, G: SceneWalls<V>>(
+    fn run_medium<V, K, E, T, G, M>(
         self,
         scene: &Scene,
-        solver: Solver<V, K, SolidEquation, T, G, SceneSolid>,
+        solver: Solver<V, K, E, T, G, M>,
         _parts: Parts,
-    ) -> Self::Output {
+    ) -> Self::Output
+    where
+        V: WallDim,
+        K: PairKernel<V>,
+        E: EquationOfState,
+        T: PairTerm<V>,
+        G: SceneWalls<V>,
+        M: Material<V, State: StateArrays<V>>,
+    {
         check(&scene.file.scene.name, &solver, self.ranks)
     }
 }

@@ -2,9 +2,9 @@
 //! velocity, hydrostatic density and mass; overlapping blocks and empty ones refused. In r–z
 //! each point is a ring: its mass is that of the whole ring, `ρ 2π r dx²`.
 
-use crate::spec::{BlockShape, Dimension, Hydrostatic, SceneFile};
+use crate::spec::{BlockShape, Dimension, Hydrostatic, SceneFile, VelocitySpec};
 use crate::validate::{At, Invalid};
-use sph_core::eos::Tait;
+use sph_core::eos::{IdealGas, Tait};
 use sph_core::{ParticleInit, Vector, lattice};
 use std::collections::HashMap;
 use std::path::Path;
@@ -51,7 +51,7 @@ pub fn particles<V: Vector>(s: &SceneFile, dir: &Path) -> Result<(Vec<ParticleIn
             Some(Hydrostatic::Top(true)) => Some(top),
             Some(Hydrostatic::Surface(z)) => Some(z),
         };
-        let v = b.velocity.as_ref().map_or(V::zero(), |v| V::from_fn(|a| v[a]));
+        let velocity = velocity_field::<V>(b.velocity.as_ref());
         let g = s.gravity().0.map_or(0.0, |g| -g[V::DIM - 1]);
         // A liquid block may start hydrostatic (the validation refuses it for a solid).
         let tait = match (&s.liquid, surface) {
@@ -61,17 +61,47 @@ pub fn particles<V: Vector>(s: &SceneFile, dir: &Path) -> Result<(Vec<ParticleIn
             )),
             _ => None,
         };
-        let rho0 = s.rho0();
+        // A gas block's own density and pressure, its internal energy u = P/((γ − 1) ρ).
+        let (rho0, u) = match &s.gas {
+            Some(gas) => {
+                let rho = b.density.unwrap_or(gas.rho0);
+                let eos =
+                    IdealGas::new(gas.gamma).or_else(|e| At::root().key("gas").key("gamma").fail(e.to_string()))?;
+                (rho, eos.energy(rho, b.pressure.unwrap_or(gas.pressure)))
+            }
+            None => (s.rho0(), 0.0),
+        };
         counts.push(points.len());
         all.extend(points.into_iter().map(|x| {
             let rho = tait.map_or(rho0, |(tait, z)| tait.hydrostatic_density(g, z - x.get(V::DIM - 1)));
             // A ring's volume is 2π r times its meridional area dx².
             let volume = dx.powi(V::DIM as i32) * if rings { core::f64::consts::TAU * x.get(0) } else { 1.0 };
-            ParticleInit { x, v, m: rho * volume, rho, h, u: 0.0 }
+            ParticleInit { x, v: velocity(x), m: rho * volume, rho, h, u }
         }));
     }
     no_overlap::<V>(&all, &counts, dx)?;
     Ok((all, counts))
+}
+
+/// A block's initial velocity at each point: its vector, or `radial (x − c)/|x − c|` (zero
+/// at the centre itself).
+fn velocity_field<V: Vector>(spec: Option<&VelocitySpec>) -> impl Fn(V) -> V {
+    let (uniform, radial) = match spec {
+        None => (V::zero(), None),
+        Some(VelocitySpec::Uniform(v)) => (V::from_fn(|a| v[a]), None),
+        Some(VelocitySpec::Radial(r)) => {
+            let c = r.centre.as_ref().map_or(V::zero(), |c| V::from_fn(|a| c[a]));
+            (V::zero(), Some((r.radial, c)))
+        }
+    };
+    move |x| match radial {
+        None => uniform,
+        Some((speed, c)) => {
+            let d = x - c;
+            let n = d.norm();
+            if n > 0.0 { V::from_fn(|a| d.get(a) / n * speed) } else { V::zero() }
+        }
+    }
 }
 
 /// The lattice points of one block.

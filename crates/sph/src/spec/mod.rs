@@ -7,10 +7,12 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+mod gas;
 mod output;
 mod solid;
 mod walls;
 
+pub use gas::*;
 pub use output::*;
 pub use solid::*;
 pub use walls::*;
@@ -29,6 +31,10 @@ pub struct SceneFile {
     /// The solid: density, elastic moduli, plasticity (a solid scene, instead of `liquid`).
     #[serde(default)]
     pub solid: Option<SolidSpec>,
+    /// The gas: ratio of specific heats, density, pressure, a blast (a gas scene, instead of
+    /// `liquid`).
+    #[serde(default)]
+    pub gas: Option<GasSpec>,
     /// The discretisation and the physics terms.
     pub scheme: SchemeSpec,
     /// Blocks of fluid particles.
@@ -46,30 +52,38 @@ pub struct SceneFile {
 }
 
 impl SceneFile {
-    /// The reference density of the scene's medium (its liquid's or its solid's).
+    /// The reference density of the scene's medium (its liquid's, its solid's or its gas's).
     pub fn rho0(&self) -> f64 {
-        match (&self.liquid, &self.solid) {
-            (Some(l), _) => l.rho0,
-            (None, Some(s)) => s.rho0,
-            (None, None) => f64::NAN,
+        match (&self.liquid, &self.solid, &self.gas) {
+            (Some(l), _, _) => l.rho0,
+            (None, Some(s), _) => s.rho0,
+            (None, None, Some(g)) => g.rho0,
+            (None, None, None) => f64::NAN,
         }
     }
     /// The gravity the file gives its medium, and the table it is under.
     pub fn gravity(&self) -> (Option<&Vec<f64>>, &'static str) {
-        match (&self.liquid, &self.solid) {
-            (Some(l), _) => (l.gravity.as_ref(), "liquid"),
-            (None, Some(s)) => (s.gravity.as_ref(), "solid"),
-            (None, None) => (None, "liquid"),
+        match (&self.liquid, &self.solid, &self.gas) {
+            (Some(l), _, _) => (l.gravity.as_ref(), "liquid"),
+            (None, Some(s), _) => (s.gravity.as_ref(), "solid"),
+            (None, None, Some(g)) => (g.gravity.as_ref(), "gas"),
+            (None, None, None) => (None, "liquid"),
         }
     }
-    /// The medium's reference sound speed: the liquid's c0, or the solid's longitudinal
-    /// wave speed (`ElasticModuli::longitudinal_speed`, what the time step uses).
+    /// The medium's reference sound speed: the liquid's c0, the solid's longitudinal wave
+    /// speed (`ElasticModuli::longitudinal_speed`, what the time step uses), or the gas's
+    /// largest initial `√(γ P/ρ)` over its blocks (before a blast).
     pub fn sound_speed(&self) -> f64 {
-        match (&self.liquid, &self.solid) {
-            (Some(l), _) => l.c0,
-            (None, Some(s)) => sph_core::eos::ElasticModuli::from_young_poisson(s.young, s.poisson)
+        match (&self.liquid, &self.solid, &self.gas) {
+            (Some(l), _, _) => l.c0,
+            (None, Some(s), _) => sph_core::eos::ElasticModuli::from_young_poisson(s.young, s.poisson)
                 .map_or(f64::NAN, |m| m.longitudinal_speed(s.rho0)),
-            (None, None) => f64::NAN,
+            (None, None, Some(g)) => self
+                .blocks
+                .iter()
+                .map(|b| (g.gamma * b.pressure.unwrap_or(g.pressure) / b.density.unwrap_or(g.rho0)).sqrt())
+                .fold(0.0, f64::max),
+            (None, None, None) => f64::NAN,
         }
     }
 }
@@ -181,6 +195,13 @@ pub struct SchemeSpec {
     /// Re-sort the fluid by cell every this many steps (0: never; default 10).
     #[serde(default = "default_resort")]
     pub resort_interval: u32,
+    /// Price's artificial conductivity α_u of a gas's internal energy (≥ 0; 1 is his value;
+    /// default none).
+    #[serde(default)]
+    pub conductivity: Option<f64>,
+    /// Smoothing lengths that follow the density (a gas's; default: fixed).
+    #[serde(default)]
+    pub adaptive_h: Option<AdaptiveHSpec>,
 }
 
 fn default_h_over_dx() -> f64 {
@@ -374,9 +395,15 @@ pub struct BlockSpec {
     /// by symmetry planes, as the quarter of a bar (default: the whole shape).
     #[serde(default)]
     pub within: Option<BoxSpec>,
-    /// Initial velocity (default at rest).
+    /// Initial velocity (default at rest): a vector, or radial from a centre.
     #[serde(default)]
-    pub velocity: Option<Vec<f64>>,
+    pub velocity: Option<VelocitySpec>,
+    /// A gas block's density (> 0; default the gas's `rho0`).
+    #[serde(default)]
+    pub density: Option<f64>,
+    /// A gas block's pressure (≥ 0; default the gas's `pressure`).
+    #[serde(default)]
+    pub pressure: Option<f64>,
     /// Hold the block's particles in place (a solid's clamped root, as of a cantilever):
     /// they stay in every sum, their acceleration is zero and their velocity stays zero.
     #[serde(default)]

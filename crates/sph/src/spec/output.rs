@@ -64,6 +64,8 @@ pub enum FieldName {
     Density,
     /// Pressure.
     Pressure,
+    /// Specific internal energy u (a gas scene's).
+    Energy,
     /// Mass (in r–z the whole ring's).
     Mass,
     /// Smoothing length h.

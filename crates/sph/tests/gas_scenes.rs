@@ -1,0 +1,310 @@
+//! Gas scene files (`[gas]`, docs page `scene-files.md` §9): the shipped Sedov blasts and
+//! Noh implosion are the studies' set-ups written in Rust against sph-core and sph-axisym, a
+//! gas run writes its internal energy and resumes bitwise with its smoothing lengths following
+//! the density, and what a gas cannot have is refused at its line.
+
+mod common;
+
+use common::{line_of, refused, scene};
+use sph::gas::{SmoothingRule, gas_solver, rz_gas_solver};
+use sph::{examples, load_str, run::Mode, run::Outcome, run::RunOptions, run::run_scene, vtk};
+use sph_axisym::setup::ring_smoothing_length;
+use sph_axisym::{
+    RingArtificialConductivity, RingKernel, RingLattice, RingMonaghanViscosity, RingPressure, axis_domain,
+    ring_particles,
+};
+use sph_core::eos::IdealGas;
+use sph_core::glam::DVec2;
+use sph_core::kernel::{Kernel, WendlandC2};
+use sph_core::terms::{ArtificialConductivity, MonaghanViscosity, PairTerm, Pressure, SigmaTwo};
+use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, TimeStepControl, lattice};
+use std::path::{Path, PathBuf};
+
+const GAMMA: f64 = 1.4;
+const P_AMBIENT: f64 = 1e-6;
+
+/// The studies' deposit (`core/sedov`, `axisym/sedov`): E into the particles within 2h of
+/// the centre, in proportion to m w(r).
+fn deposit(init: &mut [ParticleInit<DVec2>], h: f64, w: impl Fn(f64) -> f64) {
+    let r = |p: &ParticleInit<DVec2>| p.x.length();
+    let inside: Vec<usize> = (0..init.len()).filter(|&k| r(&init[k]) < 2.0 * h).collect();
+    let total: f64 = inside.iter().map(|&k| init[k].m * w(r(&init[k]))).sum();
+    for &k in &inside {
+        init[k].u += w(r(&init[k])) / total;
+    }
+}
+
+fn config(domain: Domain) -> SolverConfig<DVec2> {
+    SolverConfig::<DVec2> {
+        domain,
+        integrator: Integrator::PredictorCorrector,
+        timestep: TimeStepControl { cfl: 0.3, ..Default::default() },
+        ..Default::default()
+    }
+}
+
+/// The study `axisym/sedov`'s spherical blast at `n` rings across the radius 0.5 (its
+/// function `blast_rz`, written again here).
+fn rz_blast_in_rust(
+    n: usize,
+) -> (Solver<DVec2, RingKernel, IdealGas, impl PairTerm<DVec2>, NoGhosts>, impl Fn(f64, f64, DVec2) -> f64) {
+    let dx = 0.5 / n as f64;
+    let (eta, h) = (1.2, 1.2 * dx);
+    let u0 = P_AMBIENT / (GAMMA - 1.0);
+    let lattice = RingLattice { r_max: 0.5, z_min: -0.5, z_max: 0.5, dx, eta, rho0: 1.0, u0 };
+    let mut init: Vec<_> = lattice.build().unwrap().into_iter().filter(|p| p.x.length() <= 0.5).collect();
+    deposit(&mut init, h, |r| (-(r * r) / (h * h)).exp());
+    let terms = (
+        RingPressure::<true>,
+        RingMonaghanViscosity::<true>::new(1.0, 2.0).unwrap(),
+        RingArtificialConductivity::new(1.0).unwrap(),
+    );
+    let eos = IdealGas::new(GAMMA).unwrap();
+    let solver = Solver::new(ring_particles(&init).unwrap(), config(axis_domain()), eos, terms, NoGhosts).unwrap();
+    let floor = 1e-3 * dx;
+    (solver, move |m: f64, rho: f64, x: DVec2| ring_smoothing_length(m, rho, x.x, eta, floor).clamp(0.5 * h, 2.0 * h))
+}
+
+/// Steps both solvers `steps` times, each followed by its smoothing rule, and returns the
+/// largest difference of positions (over `dx`), densities and energies (relative to their
+/// largest), by particle id; and whether the blast's energy has moved particles.
+fn compare<K1, K2, T1, T2>(
+    (ours, rule): (&mut Solver<DVec2, K1, IdealGas, T1, NoGhosts>, SmoothingRule),
+    (rust, theirs): (&mut Solver<DVec2, K2, IdealGas, T2, NoGhosts>, &dyn Fn(f64, f64, DVec2) -> f64),
+    steps: usize,
+    dx: f64,
+) -> f64
+where
+    K1: sph_core::kernel::PairKernel<DVec2>,
+    K2: sph_core::kernel::PairKernel<DVec2>,
+    T1: PairTerm<DVec2>,
+    T2: PairTerm<DVec2>,
+{
+    assert_eq!(ours.particles().n_fluid(), rust.particles().n_fluid());
+    for _ in 0..steps {
+        ours.step(None).unwrap();
+        rule.apply(ours.particles_mut());
+        rust.step(None).unwrap();
+        let p = rust.particles_mut();
+        for k in 0..p.n_fluid() {
+            p.h[k] = theirs(p.m[k], p.rho[k], p.x[k]);
+        }
+    }
+    assert!((ours.time() - rust.time()).abs() < 1e-12 * rust.time());
+    let record = |p: &Particles<DVec2>| {
+        let mut r: Vec<_> = (0..p.n_fluid()).map(|k| (p.id[k], p.x[k], p.rho[k], p.u[k], p.h[k])).collect();
+        r.sort_by_key(|e| e.0);
+        r
+    };
+    let (a, b) = (record(ours.particles()), record(rust.particles()));
+    let rho_max = b.iter().map(|e| e.2).fold(0.0, f64::max);
+    let u_max = b.iter().map(|e| e.3).fold(0.0, f64::max);
+    let moved = b.iter().any(|e| e.4 != b[0].4);
+    assert!(moved, "every h is the same: the comparison would not reach the rule");
+    a.iter()
+        .zip(&b)
+        .map(|(x, y)| {
+            ((x.1 - y.1).length() / dx)
+                .max((x.2 - y.2).abs() / rho_max)
+                .max((x.3 - y.3).abs() / u_max)
+                .max((x.4 - y.4).abs() / dx)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_example_rz_blast_is_the_study_set_up() {
+    // The shipped spherical blast at 20 rings across the radius against the study's set-up:
+    // the same rings and energies, the same state after 30 steps up to round-off.
+    let text = examples::get("sedov-blast-rz").unwrap();
+    let file = load_str(text, "sedov-blast-rz.toml", Path::new("."), &["scheme.dx=0.025".into()]).unwrap();
+    let (mut ours, parts) = rz_gas_solver::<RingArtificialConductivity>(&file).unwrap();
+    assert_eq!(parts.kernel, "ring");
+    let rule = parts.smoothing.expect("the file asks for adaptive h");
+    let (mut rust, theirs) = rz_blast_in_rust(20);
+    let worst = compare((&mut ours, rule), (&mut rust, &theirs), 30, 0.025);
+    eprintln!("worst difference {worst:e}");
+    assert!(worst < 1e-11, "the file's blast and the study's differ by {worst} (relative)");
+}
+
+#[test]
+fn the_example_2d_blast_is_the_study_set_up() {
+    // `core/sedov` at 20 particles per unit length (its function `blast_2d`, written again).
+    let n = 20;
+    let dx = 1.0 / n as f64;
+    let h = 1.3 * dx;
+    let lo = DVec2::splat(-0.5);
+    let u0 = P_AMBIENT / (GAMMA - 1.0);
+    let mut init: Vec<ParticleInit<DVec2>> = lattice::regular(lo, -lo, dx)
+        .unwrap()
+        .into_iter()
+        .map(|x| ParticleInit { x, v: DVec2::ZERO, m: dx * dx, rho: 1.0, h, u: u0 })
+        .collect();
+    deposit(&mut init, h, |r| WendlandC2::value::<DVec2, f64>(r, h));
+    let terms = (
+        Pressure::<_, true>(SigmaTwo),
+        MonaghanViscosity::<true>::new(1.0, 2.0).unwrap(),
+        ArtificialConductivity::new(1.0).unwrap(),
+    );
+    let domain = Domain::periodic_box(lo, -lo).unwrap();
+    let eos = IdealGas::new(GAMMA).unwrap();
+    let mut rust = Solver::<DVec2, WendlandC2, _, _, NoGhosts>::new(
+        Particles::from_init(&init).unwrap(),
+        config(domain),
+        eos,
+        terms,
+        NoGhosts,
+    )
+    .unwrap();
+    let theirs = move |m: f64, rho: f64, _: DVec2| (1.3 * (m / rho).sqrt()).clamp(0.5 * h, 2.0 * h);
+    let text = examples::get("sedov-blast-2d").unwrap();
+    let file = load_str(text, "sedov-blast-2d.toml", Path::new("."), &[format!("scheme.dx={dx}")]).unwrap();
+    let (mut ours, parts) = gas_solver::<DVec2, WendlandC2, ArtificialConductivity>(&file).unwrap();
+    assert_eq!(parts.kernel, "wendland-c2");
+    let worst = compare((&mut ours, parts.smoothing.unwrap()), (&mut rust, &theirs), 30, dx);
+    eprintln!("worst difference {worst:e}");
+    assert!(worst < 1e-11, "the file's blast and the study's differ by {worst} (relative)");
+}
+
+#[test]
+fn the_example_implosion_streams_in_radially() {
+    // Noh's inflow: every ring at unit speed towards the origin, at zero pressure.
+    let file = scene(examples::get("noh-implosion-rz").unwrap());
+    let (solver, parts) = rz_gas_solver::<RingArtificialConductivity>(&file).unwrap();
+    let rule = parts.smoothing.unwrap();
+    // Capped at the initial h, never floored.
+    assert_eq!((rule.min, rule.max), (0.0, 1.2 * 0.025));
+    let p = solver.particles();
+    assert!(p.n_fluid() > 2000);
+    for k in 0..p.n_fluid() {
+        let v = p.v[k];
+        assert_eq!(v, -p.x[k] / p.x[k].length(), "ring {k}");
+        assert_eq!(p.u[k], 0.0);
+    }
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sph-gas-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run(scene: &sph::Scene, mode: Mode, out: &Path, stop_after: Option<u64>) -> Outcome {
+    let options = RunOptions { out: out.to_path_buf(), progress: false, interrupt: Default::default(), stop_after };
+    run_scene(scene, mode, options).unwrap_or_else(|e| panic!("{e}")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The 2D blast, small and short: 20 × 20 particles to t = 0.01, a snapshot every 0.0025.
+fn small_blast() -> String {
+    examples::get("sedov-blast-2d")
+        .unwrap()
+        .replace("dx = 0.01 ", "dx = 0.05 ")
+        .replace("end_time = 0.1215", "end_time = 0.01")
+        .replace("interval = 0.01215", "interval = 0.0025")
+}
+
+#[test]
+fn a_blast_writes_its_energy_and_resumes_bitwise() {
+    let text = small_blast();
+    let file = scene(&text);
+    let whole = out_dir("whole");
+    assert!(matches!(run(&file, Mode::Run, &whole, None), Outcome::Finished { .. }));
+    let (n, arrays) = vtk::read_particles(&whole.join("particles_00004.vtu")).unwrap();
+    assert_eq!(n, 400);
+    let get =
+        |name: &str| arrays.iter().find(|a| a.0 == name).map(|a| a.2.clone()).unwrap_or_else(|| panic!("no {name}"));
+    let (u, h) = (get("energy"), get("smoothing_length"));
+    // The blast's energy is spread (the hottest particle holds less than it did) and the
+    // smoothing lengths have followed the rarefied centre.
+    let (u_max, h_max) = (u.iter().cloned().fold(0.0, f64::max), h.iter().cloned().fold(0.0, f64::max));
+    assert!(u_max.is_finite() && u_max > 10.0 * P_AMBIENT, "{u_max}");
+    assert!(h_max > 1.3 * 0.05 * 1.01, "no smoothing length grew: {h_max}");
+    let cut = out_dir("cut");
+    let Outcome::Interrupted { .. } = run(&file, Mode::Run, &cut, Some(4)) else { panic!("not interrupted") };
+    let text = std::fs::read_to_string(cut.join("scene.toml")).unwrap();
+    let again = load_str(&text, "scene.toml", &cut, &[]).unwrap();
+    assert!(matches!(run(&again, Mode::Resume, &cut, None), Outcome::Finished { .. }));
+    let read = |d: &Path, f: &str| std::fs::read(d.join(f)).unwrap();
+    for k in 0..5 {
+        let f = format!("particles_{k:05}.vtu");
+        assert!(read(&whole, &f) == read(&cut, &f), "{f} differs after the resume");
+    }
+    assert_eq!(read(&whole, "series.csv"), read(&cut, "series.csv"));
+}
+
+#[test]
+fn a_liquid_writes_no_energy() {
+    // The `energy` array is a gas's: a liquid's snapshot is as it was.
+    let text = examples::get("dam-break-2d").unwrap();
+    let file =
+        load_str(text, "dam-break-2d.toml", Path::new("."), &["scheme.dx=0.1".into(), "scene.end_time=0.01".into()])
+            .unwrap();
+    let out = out_dir("liquid");
+    assert!(matches!(run(&file, Mode::Run, &out, Some(1)), Outcome::Interrupted { .. }));
+    let (_, arrays) = vtk::read_particles(&out.join("particles_00000.vtu")).unwrap();
+    assert!(arrays.iter().all(|a| a.0 != "energy"));
+}
+
+#[test]
+fn sph_check_reports_the_gas() {
+    let options = RunOptions { out: PathBuf::new(), progress: false, interrupt: Default::default(), stop_after: None };
+    let Ok(Outcome::Checked(s)) = run_scene(&scene(&small_blast()), Mode::Check, options).unwrap() else {
+        panic!("no summary")
+    };
+    assert_eq!(s.blocks, vec![400]);
+    // The ambient sound speed √(γ P/ρ).
+    assert!((s.c0 - (GAMMA * P_AMBIENT).sqrt()).abs() < 1e-15, "{}", s.c0);
+    // The blast's sound speed sets the step: far below the ambient gas's h/c.
+    assert!(s.dt > 0.0 && s.dt < 1e-2, "{}", s.dt);
+}
+
+#[test]
+fn bad_gases_are_refused_at_their_line() {
+    let base = small_blast();
+    let cases: [(&str, &str, &str); 11] = [
+        ("gamma = 1.4", "gamma = 1.0", "gamma"),
+        ("rho0 = 1.0", "rho0 = -1.0", "rho0"),
+        ("pressure = 1e-6", "pressure = -1.0", "pressure ="),
+        ("energy = 1.0 }", "energy = 0.0 }", "blast = {"),
+        ("conductivity = 1.0", "conductivity = -1.0", "conductivity"),
+        ("{ min = 0.5, max = 2.0 }", "{ min = 2.0, max = 0.5 }", "adaptive_h"),
+        ("{ min = 0.5, max = 2.0 }", "{ max = 8.0 }", "adaptive_h"),
+        ("{ alpha = 1.0, beta = 2.0 }", "{ alpha = 1.0, nu = 1e-3 }", "viscosity"),
+        ("kernel = \"wendland-c2\"", "kernel = \"quintic-spline\"", "kernel"),
+        ("viscosity = {", "shifting = { a = 2.0 }\nviscosity = {", "shifting"),
+        ("[periodic]", "[[wall]]\ntank = { min = [-0.6, -0.6], max = [0.6, 0.6] }\n\n[periodic]", "[[wall]]"),
+    ];
+    for (from, to, key) in cases {
+        let text = base.replace(from, to);
+        assert_ne!(text, base, "{from}");
+        let (line, message) = refused(&text);
+        assert_eq!(line, line_of(&text, key), "{key}: {message}");
+    }
+    // A blast with no particle within 2h of its centre.
+    let far = base.replace("blast = { centre = [0.0, 0.0]", "blast = { centre = [3.0, 3.0]");
+    let (line, message) = refused(&far);
+    assert_eq!(line, line_of(&far, "blast = {"), "{message}");
+    // A liquid and a gas.
+    let both = base.replace("[scheme]", "[liquid]\nrho0 = 1.0\nc0 = 10.0\n\n[scheme]");
+    let (_, message) = refused(&both);
+    assert!(message.contains("not both"), "{message}");
+    // An r–z blast off the axis, a radial inflow about a point off it.
+    let rz = examples::get("sedov-blast-rz").unwrap();
+    let off = rz.replace("centre = [0.0, 0.0], energy", "centre = [0.1, 0.0], energy");
+    assert_eq!(refused(&off).0, line_of(&off, "blast = {"));
+    let noh = examples::get("noh-implosion-rz").unwrap();
+    let off = noh.replace("{ radial = -1.0 }", "{ radial = -1.0, centre = [0.2, 0.0] }");
+    assert_eq!(refused(&off).0, line_of(&off, "radial"));
+    // What only a gas has, in a liquid's file.
+    let dam = examples::get("dam-break-2d").unwrap();
+    for (from, to, key) in [
+        ("viscosity = {", "conductivity = 1.0\nviscosity = {", "conductivity"),
+        ("viscosity = {", "adaptive_h = { max = 2.0 }\nviscosity = {", "adaptive_h"),
+        ("[[block]]\n", "[[block]]\ndensity = 2.0\n", "density = 2.0"),
+    ] {
+        let text = dam.replacen(from, to, 1);
+        assert_ne!(text, dam, "{from}");
+        let (line, message) = refused(&text);
+        assert_eq!(line, line_of(&text, key), "{key}: {message}");
+    }
+}
