@@ -1,6 +1,7 @@
 //! The point arrays of a snapshot, chosen by `output.fields` (docs page `scene-files.md` §3):
 //! one list for `sph run`'s `.vtu` files and for a distributed run's pieces and `.pvtu`.
 
+use crate::build::BlockEnds;
 use crate::spec::FieldName;
 use crate::vtk::Array;
 use sph_core::material::{SolidState, State};
@@ -34,7 +35,7 @@ pub struct SnapshotFields {
     /// Whether `energy` is chosen (or all are): written only where the scene integrates
     /// it ([`SnapshotFields::energy`]).
     energy: bool,
-    ends: Vec<u64>,
+    ends: BlockEnds,
     rank: Option<usize>,
 }
 
@@ -48,13 +49,7 @@ impl SnapshotFields {
             .filter(|f| *f != FieldName::Rank || rank.is_some())
             .filter(|f| *f != FieldName::Energy)
             .collect();
-        let ends = counts
-            .iter()
-            .scan(0u64, |e, &c| {
-                *e += c as u64;
-                Some(*e)
-            })
-            .collect();
+        let ends = BlockEnds::new(counts);
         let stress = chosen.is_none_or(|c| c.contains(&FieldName::Stress));
         let energy = chosen.is_none_or(|c| c.contains(&FieldName::Energy));
         Self { fields, ends, rank, stress, energy }
@@ -76,7 +71,7 @@ impl SnapshotFields {
     pub fn arrays<V: Vector>(&self, p: &Particles<V>) -> Vec<Array<'static>> {
         let n = p.n_fluid();
         let c3 = |v: V| -> [f64; 3] { core::array::from_fn(|a| if a < V::DIM { v.get(a) } else { 0.0 }) };
-        let block = |id: u64| self.ends.iter().take_while(|&&e| e <= id).count() as i64;
+        let block = |id: u64| self.ends.block_of(id) as i64;
         self.fields
             .iter()
             .filter_map(|f| {

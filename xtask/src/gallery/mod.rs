@@ -2,7 +2,7 @@
 //! headlessly from the scene's own output.
 //!
 //! Each scene of `crates/sph/scenes/` runs through the `sph` command this workspace builds,
-//! as shipped (`sph run SCENE.toml`, about four and a half minutes for all fourteen on two cores), and its
+//! as shipped (`sph run SCENE.toml`, about three minutes for all fourteen on two cores), and its
 //! VTK output is read back and drawn: four output times per scene, the
 //! particles coloured by speed or pressure, the walls at their positions of that time, the
 //! time in each panel's corner, the colour bar and the command and commit at the bottom. The

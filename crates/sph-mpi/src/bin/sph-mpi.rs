@@ -118,7 +118,20 @@ fn main() -> ExitCode {
     };
     let comm = Arc::new(Mpi::world(universe.world()));
     let cli = Cli::parse();
-    let outcome = match cli.command {
+    // The run inside its own rayon pool with this thread one of its workers
+    // (`use_current_thread`): a parallel pass starts on the loop's thread without waking
+    // another and waiting for it (the hand-over `sph run`'s pool removed: docs
+    // benchmarks.md, "The pool the run is in"), and every MPI call stays on the thread that
+    // initialised MPI, as `Funneled` requires. Its size is rayon's default
+    // (`RAYON_NUM_THREADS`, else one a core).
+    let pool = match rayon::ThreadPoolBuilder::new().use_current_thread().build() {
+        Ok(pool) => pool,
+        Err(e) => {
+            eprintln!("sph-mpi: no thread pool: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let outcome = pool.install(|| match cli.command {
         Command::Run { scene, sets, common } => {
             let path =
                 if common.test_bad_input_rank == Some(comm.rank()) { scene.with_extension("missing") } else { scene };
@@ -158,7 +171,7 @@ fn main() -> ExitCode {
             agree(&*comm, cases::taylor_green(side, shifting))
                 .and_then(|solver| drive(solver, &comm, (1.0, output), &common, none))
         }
-    };
+    });
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

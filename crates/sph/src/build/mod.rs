@@ -32,6 +32,33 @@ pub struct Built<V: Vector> {
     pub config: SolverConfig<V>,
 }
 
+/// Which block a particle came from: particles are numbered block after block as they are
+/// built (and their ids keep the numbers), so particle `k` is in the block whose end is the
+/// first above `k`.
+///
+/// [docs: scene-files.md §2.4](sph-docs:scene-files.html#24-block-fluid-particles).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BlockEnds(Vec<u64>);
+
+impl BlockEnds {
+    /// The ends of blocks of `counts` particles.
+    pub fn new(counts: &[usize]) -> Self {
+        Self(
+            counts
+                .iter()
+                .scan(0u64, |end, &c| {
+                    *end += c as u64;
+                    Some(*end)
+                })
+                .collect(),
+        )
+    }
+    /// The block of particle `k` (the number of blocks, past the last one).
+    pub fn block_of(&self, k: u64) -> usize {
+        self.0.partition_point(|&end| end <= k)
+    }
+}
+
 /// Bytes a fluid particle costs in a run (its fields, the cell list's copies, the solver's
 /// scratch and rates, the pair pass's sums), with a margin; ghosts and the neighbour blocks
 /// are extra but smaller.
@@ -95,15 +122,9 @@ pub fn build<V: WallDim, K: PairKernel<V>>(scene: &Scene) -> Result<Built<V>, Sc
     let (init, counts) = particles::particles::<V>(s, &scene.dir).map_err(|e| scene.error(e))?;
     let mut particles = Particles::from_init(&init)
         .map_err(|e| scene.error(crate::validate::Invalid { path: vec![], message: e.to_string() }))?;
-    // The clamped blocks' particles (numbered block after block, as built).
-    let ends: Vec<usize> = counts
-        .iter()
-        .scan(0, |end, &c| {
-            *end += c;
-            Some(*end)
-        })
-        .collect();
-    let clamped = |k: usize| ends.iter().position(|&e| k < e).is_some_and(|b| s.blocks[b].clamped);
+    // The clamped blocks' particles.
+    let ends = BlockEnds::new(&counts);
+    let clamped = |k: usize| s.blocks.get(ends.block_of(k as u64)).is_some_and(|b| b.clamped);
     particles.clamp(|k, _| clamped(k));
     let gravity = s.gravity().0.map_or(V::zero(), |g| V::from_fn(|a| g[a]));
     let fail =
@@ -165,12 +186,7 @@ fn walls_clear_of_blocks<V: Vector>(
                     && proj.distance < 0.25 * dx
                     && proj.distance > -support
                 {
-                    // Particles are numbered block after block at construction.
-                    let block = counts.iter().scan(0, |end, &n| {
-                        *end += n;
-                        Some(*end)
-                    });
-                    let block = block.take_while(|&end| end <= i).count();
+                    let block = BlockEnds::new(counts).block_of(i as u64);
                     let side = if proj.distance <= 0.0 { "behind" } else { "too close to" };
                     return Err(scene.error(crate::validate::Invalid {
                         path: At::root().key("wall").index(k).0,

@@ -61,30 +61,3 @@ pub struct AdaptiveHSpec {
 fn default_max() -> f64 {
     2.0
 }
-
-/// A block's initial velocity: `velocity = [u, v]` (one component per axis), or
-/// `velocity = { radial = -1.0, centre = [0, 0] }`, a speed along the direction from the
-/// centre (negative: towards it, as in Noh's implosion).
-///
-/// [docs: scene-files.md §2.4](sph-docs:scene-files.html#24-block-fluid-particles).
-#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
-#[serde(untagged)]
-pub enum VelocitySpec {
-    /// One component per axis.
-    Uniform(Vec<f64>),
-    /// Along the direction from a centre.
-    Radial(RadialVelocity),
-}
-
-/// `{ radial = …, centre = … }`.
-///
-/// [docs: scene-files.md §2.4](sph-docs:scene-files.html#24-block-fluid-particles).
-#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct RadialVelocity {
-    /// The speed along `(x − c)/|x − c|` (any sign).
-    pub radial: f64,
-    /// The centre c (default the origin; in r–z a point of the axis).
-    #[serde(default)]
-    pub centre: Option<Vec<f64>>,
-}
