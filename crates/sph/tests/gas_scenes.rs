@@ -21,6 +21,12 @@ use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, So
 use std::path::{Path, PathBuf};
 
 const GAMMA: f64 = 1.4;
+
+/// A gas solver without walls.
+type Gas<K, T> = Solver<DVec2, K, IdealGas, T, NoGhosts>;
+
+/// A study's smoothing-length rule, `h(m, ρ, x)`.
+type HRule = dyn Fn(f64, f64, DVec2) -> f64;
 const P_AMBIENT: f64 = 1e-6;
 
 /// The studies' deposit (`core/sedov`, `axisym/sedov`): E into the particles within 2h of
@@ -45,9 +51,7 @@ fn config(domain: Domain) -> SolverConfig<DVec2> {
 
 /// The study `axisym/sedov`'s spherical blast at `n` rings across the radius 0.5 (its
 /// function `blast_rz`, written again here).
-fn rz_blast_in_rust(
-    n: usize,
-) -> (Solver<DVec2, RingKernel, IdealGas, impl PairTerm<DVec2>, NoGhosts>, impl Fn(f64, f64, DVec2) -> f64) {
+fn rz_blast_in_rust(n: usize) -> (Gas<RingKernel, impl PairTerm<DVec2>>, Box<HRule>) {
     let dx = 0.5 / n as f64;
     let (eta, h) = (1.2, 1.2 * dx);
     let u0 = P_AMBIENT / (GAMMA - 1.0);
@@ -62,15 +66,16 @@ fn rz_blast_in_rust(
     let eos = IdealGas::new(GAMMA).unwrap();
     let solver = Solver::new(ring_particles(&init).unwrap(), config(axis_domain()), eos, terms, NoGhosts).unwrap();
     let floor = 1e-3 * dx;
-    (solver, move |m: f64, rho: f64, x: DVec2| ring_smoothing_length(m, rho, x.x, eta, floor).clamp(0.5 * h, 2.0 * h))
+    let rule = move |m: f64, rho: f64, x: DVec2| ring_smoothing_length(m, rho, x.x, eta, floor).clamp(0.5 * h, 2.0 * h);
+    (solver, Box::new(rule))
 }
 
 /// Steps both solvers `steps` times, each followed by its smoothing rule, and returns the
 /// largest difference of positions (over `dx`), densities and energies (relative to their
 /// largest), by particle id; and whether the blast's energy has moved particles.
 fn compare<K1, K2, T1, T2>(
-    (ours, rule): (&mut Solver<DVec2, K1, IdealGas, T1, NoGhosts>, SmoothingRule),
-    (rust, theirs): (&mut Solver<DVec2, K2, IdealGas, T2, NoGhosts>, &dyn Fn(f64, f64, DVec2) -> f64),
+    (ours, rule): (&mut Gas<K1, T1>, SmoothingRule),
+    (rust, theirs): (&mut Gas<K2, T2>, &HRule),
     steps: usize,
     dx: f64,
 ) -> f64
@@ -122,7 +127,7 @@ fn the_example_rz_blast_is_the_study_set_up() {
     assert_eq!(parts.kernel, "ring");
     let rule = parts.smoothing.expect("the file asks for adaptive h");
     let (mut rust, theirs) = rz_blast_in_rust(20);
-    let worst = compare((&mut ours, rule), (&mut rust, &theirs), 30, 0.025);
+    let worst = compare((&mut ours, rule), (&mut rust, &*theirs), 30, 0.025);
     eprintln!("worst difference {worst:e}");
     assert!(worst < 1e-11, "the file's blast and the study's differ by {worst} (relative)");
 }
