@@ -60,6 +60,19 @@ pub trait LanePair<A>: Sync {
     /// pass that runs ([`crate::lanes`]).
     fn pair<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc: &mut A);
 
+    /// Chunks of [`LANES`] neighbours a call takes: 1 ([`LanePair::pair`]) or 2
+    /// ([`LanePair::pair_two`], the eight f32 lanes of the single-precision pass). A pass
+    /// constant, so the loop that walks the chunks is compiled for one of them.
+    const CHUNKS: usize = 1;
+
+    /// Two consecutive chunks at once (the second all padding past the end of the stream),
+    /// when [`LanePair::CHUNKS`] is 2. The default takes them one after the other.
+    #[inline(always)]
+    fn pair_two<S: F64x4>(&self, i: usize, n: &[NeighbourLanes<S>; 2], acc: &mut A) {
+        self.pair::<S>(i, &n[0], acc);
+        self.pair::<S>(i, &n[1], acc);
+    }
+
     /// `Some(h)` when every particle of the pass has smoothing length `h` (bit for bit):
     /// the pass then gives every lane `h_ij = h` without reading the neighbours' lengths,
     /// the same bits as reading them. The default, `None`, reads them.
@@ -230,12 +243,20 @@ where
     #[inline(always)]
     fn flush<S: F64x4>(&self, block: &mut LaneBlock, i: usize, hi: f64, acc: &mut A) {
         let mut k = 0;
+        let at = (hi, self.nb.h, self.pair.uniform_h());
         while k < block.n {
             // k is a multiple of LANES below LANE_BLOCK (a multiple of LANES); `lanes` masks
             // it so, which keeps that visible to the compiler (no bounds checks).
-            let n = block.lanes::<V, S>(k, i, (hi, self.nb.h, self.pair.uniform_h()), self.support);
-            self.pair.pair::<S>(i, &n, acc);
-            k += LANES;
+            if P::CHUNKS == 2 {
+                // k + LANES < LANE_BLOCK (a multiple of 2 LANES); past n its lanes are padding.
+                let n = [block.lanes::<V, S>(k, i, at, self.support), block.lanes::<V, S>(k + LANES, i, at, self.support)];
+                self.pair.pair_two::<S>(i, &n, acc);
+                k += 2 * LANES;
+            } else {
+                let n = block.lanes::<V, S>(k, i, at, self.support);
+                self.pair.pair::<S>(i, &n, acc);
+                k += LANES;
+            }
         }
         block.n = 0;
     }

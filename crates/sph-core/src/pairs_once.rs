@@ -60,6 +60,14 @@ pub trait LanePairBoth<A: LaneSums>: LanePair<A> {
     /// to its neighbour `j_l` to lane `l` of `acc_j` (every valid lane is a fluid particle
     /// after `i` in the cell order).
     fn both<S: F64x4>(&self, i: usize, n: &NeighbourLanes<S>, acc_i: &mut A, acc_j: &mut A);
+    /// Two consecutive chunks at once, when [`LanePair::CHUNKS`] is 2: chunk `c`'s
+    /// neighbours' sides into `acc_j[c]`. The default takes them one after the other.
+    #[inline(always)]
+    fn both_two<S: F64x4>(&self, i: usize, n: &[NeighbourLanes<S>; 2], acc_i: &mut A, acc_j: &mut [A; 2]) {
+        let [j0, j1] = acc_j;
+        self.both::<S>(i, &n[0], acc_i, j0);
+        self.both::<S>(i, &n[1], acc_i, j1);
+    }
     /// True when a target's pair with itself adds something (a kernel whose gradient does
     /// not vanish at `x_ij = 0`: the ring kernel's self-ring has `∂Wc/∂r_i ≠ 0`). The pass
     /// then takes it one-sided, first, for every target; a radial kernel's is zero and is
@@ -402,22 +410,23 @@ impl<V: Vector, A: LaneSums, P: LanePairBoth<A>> OncePass<'_, '_, V, A, P> {
         base: usize,
     ) {
         let mut k = 0;
+        let at = (hi, self.nb.h, self.pair.uniform_h());
         while k < b.fluid.n {
-            let n = b.fluid.lanes::<V, S>(k, i, (hi, self.nb.h, self.pair.uniform_h()), self.support);
-            let mut acc_j = A::default();
-            self.pair.both::<S>(i, &n, acc, &mut acc_j);
-            let bits = n.mask.to_bits();
-            let k0 = k & (LANE_BLOCK - LANES);
-            for l in 0..LANES {
-                // Every valid lane is a later particle of this window (the slab argument of
-                // the module docs), so the lookup always succeeds.
-                if bits[l] != 0
-                    && let Some(s) = buf.get_mut((b.q[k0 + l] as usize).wrapping_sub(base))
-                {
-                    acc_j.add_lane_to(l, s);
-                }
+            if P::CHUNKS == 2 {
+                // k + LANES < LANE_BLOCK (a multiple of 2 LANES); past n its lanes are padding.
+                let n = [b.fluid.lanes::<V, S>(k, i, at, self.support), b.fluid.lanes::<V, S>(k + LANES, i, at, self.support)];
+                let mut acc_j = [A::default(), A::default()];
+                self.pair.both_two::<S>(i, &n, acc, &mut acc_j);
+                scatter(&b.q, (k, &n[0]), &acc_j[0], buf, base);
+                scatter(&b.q, (k + LANES, &n[1]), &acc_j[1], buf, base);
+                k += 2 * LANES;
+            } else {
+                let n = b.fluid.lanes::<V, S>(k, i, at, self.support);
+                let mut acc_j = A::default();
+                self.pair.both::<S>(i, &n, acc, &mut acc_j);
+                scatter(&b.q, (k, &n), &acc_j, buf, base);
+                k += LANES;
             }
-            k += LANES;
         }
         b.fluid.n = 0;
     }
@@ -426,12 +435,43 @@ impl<V: Vector, A: LaneSums, P: LanePairBoth<A>> OncePass<'_, '_, V, A, P> {
     #[inline(always)]
     fn flush_ghost<S: F64x4>(&self, block: &mut LaneBlock, i: usize, hi: f64, acc: &mut A) {
         let mut k = 0;
+        let at = (hi, self.nb.h, self.pair.uniform_h());
         while k < block.n {
-            let n = block.lanes::<V, S>(k, i, (hi, self.nb.h, self.pair.uniform_h()), self.support);
-            self.pair.pair::<S>(i, &n, acc);
-            k += LANES;
+            if P::CHUNKS == 2 {
+                let n = [block.lanes::<V, S>(k, i, at, self.support), block.lanes::<V, S>(k + LANES, i, at, self.support)];
+                self.pair.pair_two::<S>(i, &n, acc);
+                k += 2 * LANES;
+            } else {
+                let n = block.lanes::<V, S>(k, i, at, self.support);
+                self.pair.pair::<S>(i, &n, acc);
+                k += LANES;
+            }
         }
         block.n = 0;
+    }
+}
+
+/// The neighbours' sides of the fluid chunk at `k` (`q`: the block's positions in the cell
+/// order) into their sums, which `buf` holds from position `base`. A function, not a
+/// closure, so that it is inlined into each copy of the pass with the copy's features.
+#[inline(always)]
+fn scatter<S: F64x4, A: LaneSums>(
+    q: &[u32; crate::fill::LANE_SLOTS],
+    (k, n): (usize, &NeighbourLanes<S>),
+    acc_j: &A,
+    buf: &mut [A::Total],
+    base: usize,
+) {
+    let bits = n.mask.to_bits();
+    let k0 = k & (LANE_BLOCK - LANES);
+    for l in 0..LANES {
+        // Every valid lane is a later particle of this window (the slab argument of the
+        // module docs), so the lookup always succeeds.
+        if bits[l] != 0
+            && let Some(s) = buf.get_mut((q[k0 + l] as usize).wrapping_sub(base))
+        {
+            acc_j.add_lane_to(l, s);
+        }
     }
 }
 

@@ -10,7 +10,7 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 
 /// [`F64x4`] in one AVX2 register (see the module docs).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Avx2(__m256d);
+pub(crate) struct Avx2(pub(super) __m256d);
 
 // SAFETY (every `unsafe` block in this module): an `Avx2` value exists only inside the AVX2
 // copy of a pass, which runs after `is_x86_feature_detected!("avx2")` (see the module docs),
@@ -132,6 +132,19 @@ impl Real for Avx2 {
 
 impl F64x4 for Avx2 {
     const PACKED: bool = true;
+    type Single = super::Avx2F32;
+    #[inline(always)]
+    fn narrow(lo: Self, hi: Self) -> Self::Single {
+        Self::narrow_avx2(lo, hi)
+    }
+    #[inline(always)]
+    fn narrow_mask(lo: Self, hi: Self) -> Self::Single {
+        Self::narrow_mask_avx2(lo, hi)
+    }
+    #[inline(always)]
+    fn widen(x: Self::Single) -> [Self; 2] {
+        Self::widen_avx2(x)
+    }
     #[inline(always)]
     fn from_array(a: Lane) -> Self {
         unsafe { Avx2(_mm256_loadu_pd(a.as_ptr())) }

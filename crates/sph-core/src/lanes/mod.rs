@@ -14,9 +14,15 @@
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
+#[cfg(target_arch = "x86_64")]
+mod avx2_single;
+mod single;
 
 #[cfg(target_arch = "x86_64")]
 pub(crate) use avx2::Avx2;
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx2_single::Avx2F32;
+pub use single::{PortableF32, SINGLE_LANES, Single};
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
 /// Pairs per chunk of the lane passes (four f64: one AVX2 register, two SSE2 registers).
@@ -83,13 +89,16 @@ pub trait Real:
     fn lane(self, l: usize) -> f64;
     /// Every lane at once, in an array of [`LANES`] (zero past `WIDTH`): one store where a
     /// loop over [`Real::lane`] would make one a lane.
+    /// Only for types of at most [`LANES`] lanes (a build error for the eight f32 lanes).
     #[inline(always)]
     fn to_lanes(self) -> Lane {
+        const { assert!(Self::WIDTH <= LANES, "to_lanes: at most four lanes") };
         core::array::from_fn(|l| if l < Self::WIDTH { self.lane(l) } else { 0.0 })
     }
-    /// The first `WIDTH` entries of `a` as lanes.
+    /// The first `WIDTH` entries of `a` as lanes (at most [`LANES`], as `to_lanes`).
     #[inline(always)]
     fn from_lanes(a: &Lane) -> Self {
+        const { assert!(Self::WIDTH <= LANES, "from_lanes: at most four lanes") };
         Self::from_fn(|l| a[l])
     }
     /// `√x` per lane.
@@ -133,8 +142,10 @@ pub trait Real:
     /// first is `rows[l][0]`, of the second `rows[l][1]` (entries past `WIDTH` unread).
     /// The AVX2 type loads each row whole and transposes, half the loads of two
     /// [`Real::from_fn`] (the ring kernel's Bessel tables, docs page `benchmarks.md`).
+    /// At most [`LANES`] lanes, as `to_lanes`.
     #[inline(always)]
     fn from_rows(rows: &[&[f64; 2]; LANES]) -> [Self; 2] {
+        const { assert!(Self::WIDTH <= LANES, "from_rows: at most four lanes") };
         [Self::from_fn(|l| rows[l][0]), Self::from_fn(|l| rows[l][1])]
     }
     /// `s[j[l]]` per lane.
@@ -261,6 +272,15 @@ pub trait F64x4: Real<Index = [usize; LANES]> {
     fn from_bits(m: [u64; LANES]) -> Self;
     /// The lanes' bit patterns.
     fn to_bits(self) -> [u64; LANES];
+    /// The eight f32 lanes of this copy of a pass (the single-precision pass,
+    /// [`crate::terms::SinglePrecision`]).
+    type Single: Single;
+    /// Two chunks as one chunk of f32 lanes (`lo` first), each value rounded to nearest.
+    fn narrow(lo: Self, hi: Self) -> Self::Single;
+    /// Two masks as one mask of f32 lanes (all ones or zero per lane, as the inputs).
+    fn narrow_mask(lo: Self, hi: Self) -> Self::Single;
+    /// One chunk of f32 lanes as two chunks (`lo` first), exactly.
+    fn widen(x: Self::Single) -> [Self; 2];
 }
 
 /// [`F64x4`] as an array: the baseline copy of a pass.
@@ -381,6 +401,23 @@ impl Real for Portable {
 
 impl F64x4 for Portable {
     const PACKED: bool = false;
+    type Single = PortableF32;
+    #[inline(always)]
+    fn narrow(lo: Self, hi: Self) -> PortableF32 {
+        let (lo, hi) = (lo.0.map(|x| x as f32), hi.0.map(|x| x as f32));
+        PortableF32([lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]])
+    }
+    #[inline(always)]
+    fn narrow_mask(lo: Self, hi: Self) -> PortableF32 {
+        // The low 32 bits of each lane's pattern: all ones or zero, as the input.
+        let (lo, hi) = (lo.to_bits().map(|b| b as u32), hi.to_bits().map(|b| b as u32));
+        PortableF32::from_bits([lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]])
+    }
+    #[inline(always)]
+    fn widen(x: PortableF32) -> [Self; 2] {
+        let w = x.0.map(f64::from);
+        [Portable([w[0], w[1], w[2], w[3]]), Portable([w[4], w[5], w[6], w[7]])]
+    }
     #[inline(always)]
     fn from_array(a: Lane) -> Self {
         Portable(a)

@@ -6,10 +6,10 @@
 use crate::cpu::Simd;
 use crate::gather::{LanePair, NeighbourLanes, Neighbourhood, gather_lanes};
 use crate::kernel::{PairKernel, UniformScale};
-use crate::lanes::{F64x4, LANES, lane_mask};
+use crate::lanes::{F64x4, LANES, Real, SINGLE_LANES, Single, lane_mask};
 use crate::pairs_once::{LanePairBoth, PairsOnceScratch, pairs_once};
 use crate::particles::{ParticleKind, Particles};
-use crate::terms::{Fields, PairTerm, Pairs, Rate, RateLanes};
+use crate::terms::{Fields, PairTerm, Pairs, Rate, RateLanes, Rates};
 use crate::vector::Vector;
 
 /// The pair pass of the terms: `rates[i] = Σ_j terms(i, j)` (plus the body force on `dv`)
@@ -83,6 +83,15 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePair<RateLanes<V>> for Ter
     fn uniform_h(&self) -> Option<f64> {
         self.uniform.map(|s| s.h)
     }
+    const CHUNKS: usize = if T::SINGLE { 2 } else { 1 };
+    /// The single-precision pass: both chunks as eight f32 lanes, added to the f64 sums.
+    #[inline(always)]
+    fn pair_two<S: F64x4>(&self, i: usize, n: &[NeighbourLanes<S>; 2], acc: &mut RateLanes<V>) {
+        let lanes = self.single_lanes::<S, true>(i, n);
+        let mut r = Rates::<S::Single>::default();
+        self.terms.pair(&lanes, &mut r);
+        acc.add_single::<S>(&r);
+    }
 }
 
 impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePairBoth<RateLanes<V>> for TermPass<'_, V, K, T> {
@@ -96,6 +105,20 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePairBoth<RateLanes<V>> for
         self.terms.pair_both(&lanes, &mut ri, &mut rj);
         acc_i.store(&ri);
         acc_j.store(&rj);
+    }
+    #[inline(always)]
+    fn both_two<S: F64x4>(
+        &self,
+        i: usize,
+        n: &[NeighbourLanes<S>; 2],
+        acc_i: &mut RateLanes<V>,
+        acc_j: &mut [RateLanes<V>; 2],
+    ) {
+        let lanes = self.single_lanes::<S, false>(i, n);
+        let (mut ri, mut rj) = (Rates::<S::Single>::default(), Rates::<S::Single>::default());
+        self.terms.pair_both(&lanes, &mut ri, &mut rj);
+        acc_i.add_single::<S>(&ri);
+        *acc_j = RateLanes::from_single::<S>(&rj);
     }
 }
 
@@ -159,6 +182,73 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
             inv_rho_j: S::from_array(inv_rho_j),
             p_j: S::from_array(p_j),
             c_j: S::from_array(c_j),
+            f,
+        }
+    }
+}
+
+impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
+    /// [`TermPass::lanes`] of two chunks as eight f32 lanes: the separations, `r²` and `h` of
+    /// the fill rounded from f64, the neighbours' fields and the velocity differences formed
+    /// in f64 and rounded once, then the kernel gradients in f32.
+    #[inline(always)]
+    fn single_lanes<S: F64x4, const GHOSTS: bool>(&self, i: usize, n: &[NeighbourLanes<S>; 2]) -> Pairs<'_, V, S::Single> {
+        const W: usize = SINGLE_LANES;
+        let f = self.fields;
+        let vi = f.v[i];
+        let j: [usize; W] = core::array::from_fn(|l| n[l / LANES].j[l % LANES]);
+        let mut v_ij = [[0.0f32; W]; 3];
+        let (mut m_j, mut rho_j, mut inv_rho_j, mut p_j, mut c_j) = ([0.0f32; W], [0.0; W], [0.0; W], [0.0; W], [0.0; W]);
+        let mut ghost_mask = [0u32; W];
+        for l in 0..W {
+            let jl = j[l];
+            // SAFETY: as in `lanes`: every j is an entry of the cell order (or the target).
+            let vj = unsafe {
+                m_j[l] = *f.m.get_unchecked(jl) as f32;
+                rho_j[l] = *f.rho.get_unchecked(jl) as f32;
+                inv_rho_j[l] = *f.inv_rho.get_unchecked(jl) as f32;
+                p_j[l] = *f.p.get_unchecked(jl) as f32;
+                c_j[l] = *f.c.get_unchecked(jl) as f32;
+                if GHOSTS {
+                    ghost_mask[l] = lane_mask(*f.kind.get_unchecked(jl) == ParticleKind::Ghost) as u32;
+                }
+                *f.v.get_unchecked(jl)
+            };
+            for a in 0..V::DIM {
+                v_ij[a][l] = (vi.get(a) - vj.get(a)) as f32;
+            }
+        }
+        type L<S> = <S as F64x4>::Single;
+        let mask = S::narrow_mask(n[0].mask, n[1].mask);
+        let narrow = |a: usize| S::narrow(n[0].x_ij[a], n[1].x_ij[a]);
+        let x_ij = [narrow(0), narrow(1), narrow(2)];
+        let (r2, h) = (S::narrow(n[0].r2, n[1].r2), S::narrow(n[0].h, n[1].h));
+        let [mut grad, mut grad_j] = match &self.uniform {
+            Some(scale) => K::pair_gradients_uniform::<L<S>>(f.x[i], &x_ij, r2, scale),
+            None => K::pair_gradients::<L<S>>(f.x[i], &x_ij, r2, h),
+        };
+        let zero = L::<S>::splat(0.0);
+        for a in 0..V::DIM {
+            grad[a] = mask.select(grad[a], zero);
+            grad_j[a] = if K::ANTISYMMETRIC { -grad[a] } else { mask.select(grad_j[a], zero) };
+        }
+        let lanes = |a: [f32; W]| L::<S>::from_array(a);
+        Pairs {
+            i,
+            j,
+            mask,
+            ghost_mask: mask.and(L::<S>::from_bits(ghost_mask)),
+            x_ij,
+            r2,
+            h,
+            grad,
+            grad_j,
+            v_ij: [lanes(v_ij[0]), lanes(v_ij[1]), lanes(v_ij[2])],
+            m_j: lanes(m_j),
+            rho_j: lanes(rho_j),
+            inv_rho_j: lanes(inv_rho_j),
+            p_j: lanes(p_j),
+            c_j: lanes(c_j),
             f,
         }
     }

@@ -22,6 +22,7 @@ mod monaghan1992_viscosity;
 mod morris1997_viscosity;
 mod pairs;
 mod price2008_conductivity;
+mod single_precision;
 mod stress_divergence;
 mod zhang2017_riemann;
 
@@ -35,6 +36,7 @@ pub use pairs::{
     Fields, OnePair, Pair, Pairs, Rate, RateLanes, Rates, add_pair, each_lane, gather_entry, mul_vec, pair_rate,
 };
 pub use price2008_conductivity::ArtificialConductivity;
+pub use single_precision::SinglePrecision;
 pub use stress_divergence::{StressDivergence, StressDivergenceWithWork};
 pub use zhang2017_riemann::{RiemannContinuity, RiemannContinuityReconstructed, RiemannPressure};
 
@@ -74,6 +76,11 @@ pub trait PairTerm<V: Vector>: Copy + Send + Sync + core::fmt::Debug {
     ///
     /// Derivation: [docs: benchmarks.md, Each fluid pair once](sph-docs:benchmarks.html#each-fluid-pair-once).
     const BOTH_READS_GRAD_J: bool = false;
+    /// True when the pair pass computes the terms on eight f32 lanes ([`SinglePrecision`]);
+    /// a tuple does when one of its members does.
+    ///
+    /// Explained in [docs: benchmarks.md, A single-precision pair pass](sph-docs:benchmarks.html#a-single-precision-pair-pass).
+    const SINGLE: bool = false;
     /// Adds the contributions of the [`Real::WIDTH`] pairs of `p` to the lane partial sums
     /// of particle `i`'s rates. Padding lanes must add nothing (see [`Pairs`]).
     fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>);
@@ -123,6 +130,7 @@ macro_rules! tuple_terms {
             const NEEDS_RECONSTRUCTION: bool = false $(|| $t::NEEDS_RECONSTRUCTION)+;
             const TWO_SIDED: bool = true $(&& $t::TWO_SIDED)+;
             const BOTH_READS_GRAD_J: bool = true $(&& $t::BOTH_READS_GRAD_J)+;
+            const SINGLE: bool = false $(|| $t::SINGLE)+;
             #[inline(always)]
             fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
                 $(self.$n.pair(p, acc);)+

@@ -418,6 +418,44 @@ impl<V: Vector> RateLanes<V> {
         self.dv = [r.dv[0].to_array(), r.dv[1].to_array(), r.dv[2].to_array()];
         self.du = r.du.to_array();
     }
+
+    /// Adds the eight f32 lanes of `r` (two chunks of the single-precision pass), widened
+    /// exactly: partial sum `l` gets lane `l`, then lane `l + 4`, in f64.
+    ///
+    /// Explained in [docs: benchmarks.md, A single-precision pair pass](sph-docs:benchmarks.html#a-single-precision-pair-pass).
+    #[inline(always)]
+    pub fn add_single<S: F64x4>(&mut self, r: &Rates<S::Single>) {
+        let mut a = self.load::<S>();
+        let add = |x: S, y: S::Single| {
+            let [lo, hi] = S::widen(y);
+            (x + lo) + hi
+        };
+        a.drho = add(a.drho, r.drho);
+        a.du = add(a.du, r.du);
+        for c in 0..V::DIM {
+            a.dv[c] = add(a.dv[c], r.dv[c]);
+        }
+        self.store(&a);
+    }
+
+    /// The eight f32 lanes of `r` widened exactly into two sets of partial sums (lanes 0–3,
+    /// then 4–7): the neighbours' sides of a chunk pair in the single-precision once-pass.
+    ///
+    /// Explained in [docs: benchmarks.md, A single-precision pair pass](sph-docs:benchmarks.html#a-single-precision-pair-pass).
+    #[inline(always)]
+    pub fn from_single<S: F64x4>(r: &Rates<S::Single>) -> [Self; 2] {
+        let zero = S::splat(0.0);
+        let (mut lo, mut hi) = (Rates { drho: zero, dv: [zero; 3], du: zero }, Rates { drho: zero, dv: [zero; 3], du: zero });
+        [lo.drho, hi.drho] = S::widen(r.drho);
+        [lo.du, hi.du] = S::widen(r.du);
+        for c in 0..V::DIM {
+            [lo.dv[c], hi.dv[c]] = S::widen(r.dv[c]);
+        }
+        let (mut a, mut b) = (Self::default(), Self::default());
+        a.store(&lo);
+        b.store(&hi);
+        [a, b]
+    }
 }
 
 impl<V: Vector> LaneSums for RateLanes<V> {
