@@ -249,7 +249,8 @@ where
             // it so, which keeps that visible to the compiler (no bounds checks).
             if P::CHUNKS == 2 {
                 // k + LANES < LANE_BLOCK (a multiple of 2 LANES); past n its lanes are padding.
-                let n = [block.lanes::<V, S>(k, i, at, self.support), block.lanes::<V, S>(k + LANES, i, at, self.support)];
+                let n =
+                    [block.lanes::<V, S>(k, i, at, self.support), block.lanes::<V, S>(k + LANES, i, at, self.support)];
                 self.pair.pair_two::<S>(i, &n, acc);
                 k += 2 * LANES;
             } else {

@@ -414,7 +414,10 @@ impl<V: Vector, A: LaneSums, P: LanePairBoth<A>> OncePass<'_, '_, V, A, P> {
         while k < b.fluid.n {
             if P::CHUNKS == 2 {
                 // k + LANES < LANE_BLOCK (a multiple of 2 LANES); past n its lanes are padding.
-                let n = [b.fluid.lanes::<V, S>(k, i, at, self.support), b.fluid.lanes::<V, S>(k + LANES, i, at, self.support)];
+                let n = [
+                    b.fluid.lanes::<V, S>(k, i, at, self.support),
+                    b.fluid.lanes::<V, S>(k + LANES, i, at, self.support),
+                ];
                 let mut acc_j = [A::default(), A::default()];
                 self.pair.both_two::<S>(i, &n, acc, &mut acc_j);
                 scatter(&b.q, (k, &n[0]), &acc_j[0], buf, base);
@@ -438,7 +441,8 @@ impl<V: Vector, A: LaneSums, P: LanePairBoth<A>> OncePass<'_, '_, V, A, P> {
         let at = (hi, self.nb.h, self.pair.uniform_h());
         while k < block.n {
             if P::CHUNKS == 2 {
-                let n = [block.lanes::<V, S>(k, i, at, self.support), block.lanes::<V, S>(k + LANES, i, at, self.support)];
+                let n =
+                    [block.lanes::<V, S>(k, i, at, self.support), block.lanes::<V, S>(k + LANES, i, at, self.support)];
                 self.pair.pair_two::<S>(i, &n, acc);
                 k += 2 * LANES;
             } else {

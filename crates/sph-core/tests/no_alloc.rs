@@ -11,7 +11,7 @@ use sph_core::eos::Tait;
 use sph_core::kernel::WendlandC2;
 use sph_core::lattice;
 use sph_core::shifting::ParticleShifting;
-use sph_core::terms::{AntuonoDiffusion, Continuity, MonaghanViscosity, PairTerm, Pressure, SigmaTwo};
+use sph_core::terms::{AntuonoDiffusion, Continuity, MonaghanViscosity, PairTerm, Pressure, SigmaTwo, SinglePrecision};
 use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::Mutex;
@@ -123,4 +123,14 @@ fn warm_predictor_corrector_step_with_diffusion_and_shifting_allocates_nothing()
         (Continuity(SigmaTwo), Pressure::<SigmaTwo, false>(SigmaTwo), av(), AntuonoDiffusion::new(0.1, 20.0).unwrap());
     let n = allocations_of_warm_steps(config, terms, 12, 25);
     assert_eq!(n[2..], [0, 0], "allocations in four batches of 25 warm predictor–corrector steps: {n:?}");
+}
+
+/// The single-precision pair pass (eight f32 lanes from two chunks, both passes' sums in f64)
+/// allocates nothing either.
+#[test]
+fn warm_single_precision_step_allocates_nothing() {
+    let config = SolverConfig { domain: Domain::periodic_box(DVec2::ZERO, DVec2::ONE).unwrap(), ..Default::default() };
+    let terms = SinglePrecision((Continuity(SigmaTwo), Pressure::<SigmaTwo, false>(SigmaTwo), av()));
+    let n = allocations_of_warm_steps(config, terms, 12, 25);
+    assert_eq!(n[2..], [0, 0], "allocations in four batches of 25 warm single-precision steps: {n:?}");
 }

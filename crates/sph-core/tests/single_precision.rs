@@ -33,17 +33,25 @@ fn particles<V: Vector>(dx: f64, h_over_dx: f64) -> Particles<V> {
             let mut v = V::zero();
             v.set(0, (6.0 * x.get(1)).sin());
             v.set(1, -(5.0 * x.get(0)).cos());
-            ParticleInit { x, v, m: dx.powi(V::DIM as i32), rho: 1.0 + 0.01 * (7.0 * x.get(0)).sin(), h: h_over_dx * dx, u: 0.0 }
+            ParticleInit {
+                x,
+                v,
+                m: dx.powi(V::DIM as i32),
+                rho: 1.0 + 0.01 * (7.0 * x.get(0)).sin(),
+                h: h_over_dx * dx,
+                u: 0.0,
+            }
         })
         .collect();
     Particles::from_init(&init).unwrap()
 }
 
-/// The dam break's terms with lane forms, with gravity along the last axis.
-fn terms<V: Vector>() -> (
-    (Continuity<SigmaTwo>, Pressure<SigmaTwo, true>, MonaghanViscosity<true>, FourtakasDiffusion<V>, MorrisViscosity),
-    V,
-) {
+/// The dam break's terms with lane forms.
+type DamTerms<V> =
+    (Continuity<SigmaTwo>, Pressure<SigmaTwo, true>, MonaghanViscosity<true>, FourtakasDiffusion<V>, MorrisViscosity);
+
+/// [`DamTerms`] with gravity along the last axis.
+fn terms<V: Vector>() -> (DamTerms<V>, V) {
     let mut g = V::zero();
     g.set(V::DIM - 1, -1.0);
     let t = (
@@ -63,7 +71,8 @@ fn rates<V: Vector, K: Kernel, T: PairTerm<V>>(
     (dx, h_over_dx): (f64, f64),
     (simd, pass): (Simd, PairPass),
 ) -> Vec<Rate<V>> {
-    let cfg = SolverConfig::<V> { domain: Domain::OPEN, body_force: Some(g), pair_pass: pass, simd, ..Default::default() };
+    let cfg =
+        SolverConfig::<V> { domain: Domain::OPEN, body_force: Some(g), pair_pass: pass, simd, ..Default::default() };
     let eos = Tait::new(1.0, 20.0, 7.0, 0.0).unwrap();
     let mut s = Solver::<V, K, _, _, _>::new(particles::<V>(dx, h_over_dx), cfg, eos, t, NoGhosts).unwrap();
     s.evaluate().unwrap();
@@ -81,7 +90,8 @@ fn bits<V: Vector>(r: &[Rate<V>]) -> Vec<u64> {
 fn relative_differences<V: Vector>(single: &[Rate<V>], double: &[Rate<V>]) -> [f64; 3] {
     let max = |f: &dyn Fn(&Rate<V>) -> f64, r: &[Rate<V>]| r.iter().map(f).fold(0.0f64, f64::max);
     let diff = |f: &dyn Fn(&Rate<V>) -> f64| {
-        single.iter().zip(double).map(|(a, b)| (f(a) - f(b)).abs()).fold(0.0f64, f64::max) / max(&|r| f(r).abs(), double)
+        single.iter().zip(double).map(|(a, b)| (f(a) - f(b)).abs()).fold(0.0f64, f64::max)
+            / max(&|r| f(r).abs(), double)
     };
     [diff(&|r| r.drho), diff(&|r| (r.dv - V::zero()).norm2().sqrt()).max(diff(&|r| r.dv.get(0))), diff(&|r| r.du)]
 }
@@ -131,9 +141,14 @@ fn single_run_gives_the_same_bits_on_any_thread_count() {
             let (t, g) = terms::<DVec2>();
             let cfg = SolverConfig::<DVec2> { domain: Domain::OPEN, body_force: Some(g), ..Default::default() };
             let eos = Tait::new(1.0, 20.0, 7.0, 0.0).unwrap();
-            let mut s =
-                Solver::<DVec2, WendlandC2, _, _, _>::new(particles(0.02, 1.41), cfg, eos, SinglePrecision(t), NoGhosts)
-                    .unwrap();
+            let mut s = Solver::<DVec2, WendlandC2, _, _, _>::new(
+                particles(0.02, 1.41),
+                cfg,
+                eos,
+                SinglePrecision(t),
+                NoGhosts,
+            )
+            .unwrap();
             for _ in 0..5 {
                 s.step(None).unwrap();
             }
@@ -146,4 +161,57 @@ fn single_run_gives_the_same_bits_on_any_thread_count() {
     };
     let one = run(1);
     assert!(one == run(2) && one == run(3), "the single pass's bits depend on the thread count");
+}
+
+/// A run, not one evaluation: a Taylor–Green vortex in the periodic unit square (σ = 2
+/// continuity and pressure, Monaghan viscosity) for 200 steps, in f64 and with the terms in
+/// f32. The kinetic energies differ by far less than the vortex's own decay over the run
+/// (a few per cent), so single precision is no error the run can see; a broken pass would
+/// change it by the decay's order or blow up.
+#[test]
+fn single_run_follows_the_double_run() {
+    const TWO_PI: f64 = 2.0 * core::f64::consts::PI;
+    let (side, steps) = (40, 200);
+    let dx = 1.0 / side as f64;
+    let mut x = lattice::regular(DVec2::ZERO, DVec2::ONE, dx).unwrap();
+    lattice::perturb(&mut x, dx, 0.05, 5);
+    let init: Vec<_> = x
+        .iter()
+        .map(|&x| ParticleInit {
+            x,
+            v: DVec2::new((TWO_PI * x.x).sin() * (TWO_PI * x.y).cos(), -(TWO_PI * x.x).cos() * (TWO_PI * x.y).sin()),
+            m: 1000.0 * dx * dx,
+            rho: 1000.0,
+            h: 1.3 * dx,
+            u: 0.0,
+        })
+        .collect();
+    fn energy_after<T: PairTerm<DVec2>>(init: &[ParticleInit<DVec2>], terms: T, steps: usize) -> f64 {
+        let domain = Domain::periodic_box(DVec2::ZERO, DVec2::ONE).unwrap();
+        let eos = Tait::new(1000.0, 10.0, 7.0, 0.0).unwrap();
+        let p = Particles::from_init(init).unwrap();
+        let mut s = Solver::<DVec2, WendlandC2, _, _, _>::new(
+            p,
+            SolverConfig { domain, ..Default::default() },
+            eos,
+            terms,
+            NoGhosts,
+        )
+        .unwrap();
+        for _ in 0..steps {
+            s.step(None).unwrap();
+        }
+        let p = s.particles();
+        p.v.iter().zip(&p.m).map(|(v, m)| 0.5 * m * v.length_squared()).sum()
+    }
+    let terms = (
+        Continuity(SigmaTwo),
+        Pressure::<SigmaTwo, false>(SigmaTwo),
+        MonaghanViscosity::<false>::new(0.1, 0.0).unwrap(),
+    );
+    let e0: f64 = init.iter().map(|q| 0.5 * q.m * q.v.length_squared()).sum();
+    let (double, single) = (energy_after(&init, terms, steps), energy_after(&init, SinglePrecision(terms), steps));
+    let (decay, gap) = ((e0 - double) / e0, (single - double).abs() / double);
+    assert!(decay > 1e-3, "the vortex should decay visibly: {decay:e}");
+    assert!(gap < 1e-3 * decay, "f32 against f64 kinetic energy: {gap:e} (the decay {decay:e})");
 }

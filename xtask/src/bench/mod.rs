@@ -138,18 +138,19 @@ fn markdown(r: &Report) -> String {
         );
         let _ = writeln!(
             s,
-            "| case | kernel | h/dx | fluid N | ghosts | neighbours | threads | M particle-steps/s | ns/particle-step | M pairs/s (pair pass) | neighbours % | ghosts % | density+EOS % | pairs % | other % |"
+            "| case | kernel | h/dx | pair pass | fluid N | ghosts | neighbours | threads | M particle-steps/s | ns/particle-step | M pairs/s (pair pass) | neighbours % | ghosts % | density+EOS % | pairs % | other % |"
         );
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
         for t in &r.throughput {
             let st = t.particle_steps_per_s;
             let sp = t.split;
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {:.1} | {} | {:.2} ({:.2}–{:.2}) | {:.0} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} |",
+                "| {} | {} | {} | {} | {} | {} | {:.1} | {} | {:.2} ({:.2}–{:.2}) | {:.0} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} |",
                 t.case,
                 t.kernel,
                 t.h_over_dx,
+                t.precision,
                 t.particles,
                 t.ghosts,
                 t.neighbours,
@@ -167,30 +168,48 @@ fn markdown(r: &Report) -> String {
             );
         }
         let _ = writeln!(s, "\n### Scaling\n");
-        for dim in ["2D", "3D"] {
+        for (dim, precision) in [("2D", "f64"), ("2D", "f32"), ("3D", "f64"), ("3D", "f32")] {
             for threads in [1, 2] {
-                let rows: Vec<_> = r.throughput.iter().filter(|t| t.dim == dim && t.threads == threads).collect();
+                let rows: Vec<_> = r
+                    .throughput
+                    .iter()
+                    .filter(|t| t.dim == dim && t.threads == threads && t.precision == precision)
+                    .collect();
                 if rows.len() >= 2 {
                     let (lo, hi) = rows.iter().fold((f64::MAX, f64::MIN), |a, t| {
                         (a.0.min(t.ns_per_particle_step), a.1.max(t.ns_per_particle_step))
                     });
                     let _ = writeln!(
                         s,
-                        "- {dim}, {threads} thread(s): cost per particle-step varies by {:.0}% over N = {}–{} (target ≤ 25%).",
+                        "- {dim} {precision}, {threads} thread(s): cost per particle-step varies by {:.0}% over N = {}–{} (target ≤ 25%).",
                         100.0 * (hi / lo - 1.0),
                         rows.iter().map(|t| t.particles).min().unwrap_or(0),
                         rows.iter().map(|t| t.particles).max().unwrap_or(0)
                     );
                 }
             }
-            for t2 in r.throughput.iter().filter(|t| t.dim == dim && t.threads == 2) {
+            for t2 in r.throughput.iter().filter(|t| t.dim == dim && t.threads == 2 && t.precision == precision) {
                 if let Some(sp) = t2.speed_up {
                     let _ = writeln!(
                         s,
-                        "- {}: speed-up 1 → 2 threads {:.2}× ({:.2}–{:.2}; the ratios of adjacent repetitions) (target ≥ 1.8×).",
+                        "- {} {precision}: speed-up 1 → 2 threads {:.2}× ({:.2}–{:.2}; the ratios of adjacent repetitions) (target ≥ 1.8×).",
                         t2.case, sp.median, sp.min, sp.max
                     );
                 }
+            }
+        }
+        for t32 in r.throughput.iter().filter(|t| t.precision == "f32") {
+            let f64_row =
+                r.throughput.iter().find(|t| t.precision == "f64" && t.case == t32.case && t.threads == t32.threads);
+            if let Some(t64) = f64_row {
+                let _ = writeln!(
+                    s,
+                    "- {}, {} thread(s): the f32 pair pass {:.2}× the f64 step's throughput (medians; the pair pass alone {:.2}×).",
+                    t32.case,
+                    t32.threads,
+                    t32.particle_steps_per_s.median / t64.particle_steps_per_s.median,
+                    t32.pairs_per_s / t64.pairs_per_s
+                );
             }
         }
         let _ = writeln!(

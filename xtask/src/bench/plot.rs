@@ -29,20 +29,20 @@ pub fn scaling(dir: &Path, rows: &[ThroughputRow]) -> PlotResult {
         .y_label_area_size(70)
         .build_cartesian_2d((nmin / 1.5..nmax * 1.5).log_scale(), (tmin / 1.5..tmax * 1.5).log_scale())?;
     chart.configure_mesh().x_desc("fluid particles").y_desc("ns per particle-step").draw()?;
-    let mut keys: Vec<(String, usize)> = rows.iter().map(|r| (r.dim.clone(), r.threads)).collect();
-    keys.dedup();
+    let mut keys: Vec<(String, String, usize)> =
+        rows.iter().map(|r| (r.dim.clone(), r.precision.clone(), r.threads)).collect();
     keys.sort();
     keys.dedup();
-    for (k, (dim, threads)) in keys.iter().enumerate() {
+    for (k, (dim, precision, threads)) in keys.iter().enumerate() {
         let color = Palette99::pick(k).to_rgba();
         let data: Vec<(f64, f64)> = rows
             .iter()
-            .filter(|r| &r.dim == dim && r.threads == *threads)
+            .filter(|r| &r.dim == dim && &r.precision == precision && r.threads == *threads)
             .map(|r| (r.particles as f64, r.ns_per_particle_step))
             .collect();
         chart
             .draw_series(LineSeries::new(data.clone(), color.stroke_width(2)))?
-            .label(format!("{dim}, {threads} thread(s)"))
+            .label(format!("{dim} {precision}, {threads} thread(s)"))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
         chart.draw_series(data.iter().map(|&(x, y)| Circle::new((x, y), 4, color.filled())))?;
     }

@@ -4,7 +4,7 @@
 //! pair count printed at the end (instructions per pair of the pair pass).
 
 use super::measure::{neighbours_per_particle, pool};
-use super::throughput::{cases, dam_2d, dam_3d};
+use super::throughput::{cases, dam_2d, dam_2d_single, dam_3d, dam_3d_single};
 use sph_core::eos::EquationOfState;
 use sph_core::kernel::PairKernel;
 use sph_core::terms::PairTerm;
@@ -47,15 +47,19 @@ pub fn run(case: &str, steps: usize, threads: usize) -> Result<bool, String> {
             )
             .map(|()| true);
     }
+    // `CASE-f32`: the case with the single-precision pair pass.
+    let (case, single) = match case.strip_suffix("-f32") {
+        Some(c) => (c, true),
+        None => (case, false),
+    };
     let Some(c) = cases(false).into_iter().find(|c| c.name.contains(case)) else {
         return Err(format!("no throughput case matches `{case}`"));
     };
-    pool.install(|| {
-        if c.dim == 2 {
-            steps_of(&mut dam_2d(c.target)?.1, c.name, steps)
-        } else {
-            steps_of(&mut dam_3d(c.target)?.1, c.name, steps)
-        }
+    pool.install(|| match (c.dim, single) {
+        (2, false) => steps_of(&mut dam_2d(c.target)?.1, c.name, steps),
+        (2, true) => steps_of(&mut dam_2d_single(c.target)?.1, c.name, steps),
+        (_, false) => steps_of(&mut dam_3d(c.target)?.1, c.name, steps),
+        (_, true) => steps_of(&mut dam_3d_single(c.target)?.1, c.name, steps),
     })?;
     Ok(true)
 }

@@ -8,7 +8,7 @@ use glam::{DVec2, DVec3};
 use serde::Serialize;
 use sph_core::eos::Tait;
 use sph_core::kernel::{CubicSpline, PairKernel, WendlandC2};
-use sph_core::terms::PairTerm;
+use sph_core::terms::{PairTerm, SinglePrecision};
 use sph_core::{GhostSource, Solver, Vector};
 use sph_walls::Walls;
 
@@ -29,6 +29,9 @@ pub struct ThroughputRow {
     pub ghosts: usize,
     /// Mean neighbours per fluid particle (itself and ghosts included).
     pub neighbours: f64,
+    /// Precision of the pair pass: "f64", or "f32" (`SinglePrecision`: eight f32 lanes,
+    /// f64 sums and particles).
+    pub precision: String,
     /// Threads.
     pub threads: usize,
     /// Steps per repetition.
@@ -113,12 +116,17 @@ pub fn run(quick: bool, reps: usize, wanted: &(dyn Fn(&str) -> bool + Sync)) -> 
         if !wanted(name) {
             continue;
         }
+        // Each case in f64, then with the single-precision pair pass.
         if dim == 2 {
             let (d, mut s) = dam_2d(target)?;
-            rows.extend(measure(&mut s, name, "2D", "Wendland C2", d.h_over_dx, reps)?);
+            rows.extend(measure(&mut s, name, ("2D", "Wendland C2"), d.h_over_dx, reps)?);
+            let (d, mut s) = dam_2d_single(target)?;
+            rows.extend(measure(&mut s, name, ("2D", "Wendland C2"), d.h_over_dx, reps)?);
         } else {
             let (d, mut s) = dam_3d(target)?;
-            rows.extend(measure(&mut s, name, "3D", "cubic spline", d.h_over_dx, reps)?);
+            rows.extend(measure(&mut s, name, ("3D", "cubic spline"), d.h_over_dx, reps)?);
+            let (d, mut s) = dam_3d_single(target)?;
+            rows.extend(measure(&mut s, name, ("3D", "cubic spline"), d.h_over_dx, reps)?);
         }
     }
     Ok(rows)
@@ -135,6 +143,27 @@ pub fn steps_for(n: usize, dim: usize) -> usize {
 pub type Dam2 = Solver<DVec2, WendlandC2, Tait, FullTerms<DVec2>, Walls<DVec2>>;
 /// The 3D throughput scene (cubic spline, h = 1.73 dx).
 pub type Dam3 = Solver<DVec3, CubicSpline, Tait, FullTerms<DVec3>, Walls<DVec3>>;
+
+/// [`Dam2`] with the single-precision pair pass.
+pub type Dam2Single = Solver<DVec2, WendlandC2, Tait, SinglePrecision<FullTerms<DVec2>>, Walls<DVec2>>;
+/// [`Dam3`] with the single-precision pair pass.
+pub type Dam3Single = Solver<DVec3, CubicSpline, Tait, SinglePrecision<FullTerms<DVec3>>, Walls<DVec3>>;
+
+/// Builds [`Dam2Single`]: [`dam_2d`]'s scene, its terms computed in f32.
+pub fn dam_2d_single(target: f64) -> Result<(DamBreak, Dam2Single), String> {
+    let d = DamBreak::for_particles(target, 2, 1.41);
+    let terms = SinglePrecision(d.full_terms::<DVec2>()?);
+    let s = solver(&d, DamBreak::EXTENT_2D, true, terms, d.walls_2d::<WendlandC2>()?)?;
+    Ok((d, s))
+}
+
+/// Builds [`Dam3Single`].
+pub fn dam_3d_single(target: f64) -> Result<(DamBreak, Dam3Single), String> {
+    let d = DamBreak::for_particles(target, 3, 1.73);
+    let terms = SinglePrecision(d.full_terms::<DVec3>()?);
+    let s = solver(&d, DamBreak::EXTENT_3D, true, terms, d.walls_3d::<CubicSpline>()?)?;
+    Ok((d, s))
+}
 
 /// Builds [`Dam2`] (shared by the throughput cases and `cargo xtask profile`).
 pub fn dam_2d(target: f64) -> Result<(DamBreak, Dam2), String> {
@@ -153,8 +182,7 @@ pub fn dam_3d(target: f64) -> Result<(DamBreak, Dam3), String> {
 fn measure<V, K, T, G>(
     s: &mut Solver<V, K, Tait, T, G>,
     case: &str,
-    dim: &str,
-    kernel: &str,
+    (dim, kernel): (&str, &str),
     h_over_dx: f64,
     reps: usize,
 ) -> Result<Vec<ThroughputRow>, String>
@@ -166,6 +194,7 @@ where
 {
     let n = s.particles().n_fluid();
     let steps = steps_for(n, V::DIM);
+    let precision = if T::SINGLE { "f32" } else { "f64" };
     let pools = [pool(1)?, pool(2)?];
     // Warm-up: first evaluation, buffers sized, caches and page tables touched.
     pools[1].install(|| time_steps(s, 2))?;
@@ -199,6 +228,7 @@ where
             dim: dim.into(),
             kernel: kernel.into(),
             h_over_dx,
+            precision: precision.into(),
             particles: n,
             ghosts,
             neighbours: nbrs,
@@ -211,7 +241,7 @@ where
             speed_up: (k == 1).then(|| Stats::of(&paired)),
         });
         eprintln!(
-            "  {dim} {kernel} h/dx = {h_over_dx}: N = {n}, {} thread(s): {:.2} M particle-steps/s (min {:.2}, max {:.2}), {:.0} neighbours, pair pass {:.0}%",
+            "  {dim} {kernel} h/dx = {h_over_dx} {precision}: N = {n}, {} thread(s): {:.2} M particle-steps/s (min {:.2}, max {:.2}), {:.0} neighbours, pair pass {:.0}%",
             k + 1,
             st.median / 1e6,
             st.min / 1e6,

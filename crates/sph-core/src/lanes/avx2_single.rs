@@ -1,7 +1,7 @@
 //! [`Avx2F32`], eight f32 lanes in one AVX2 register: the AVX2 copy of the single-precision
 //! pass's lanes ([`super::single`]). Crate-private, as [`super::Avx2`], for the same reason.
 
-use super::single::{SINGLE_LANES, Single};
+use super::single::{REFUSED, SINGLE_LANES, Single};
 use super::{Avx2, Real};
 use core::arch::x86_64::*;
 use core::ops::{Add, Div, Mul, Neg, Sub};
@@ -110,6 +110,22 @@ impl Real for Avx2F32 {
     #[inline(always)]
     fn is_set(self, l: usize) -> bool {
         self.to_bits()[l] != 0
+    }
+    /// Eight lanes have no four-lane array: refused (the pair pass never asks, test
+    /// `single_precision`; the ring kernel, the one user, is refused at compile time).
+    #[inline(always)]
+    fn to_lanes(self) -> super::Lane {
+        panic!("{REFUSED}")
+    }
+    /// As `to_lanes`.
+    #[inline(always)]
+    fn from_lanes(_a: &super::Lane) -> Self {
+        panic!("{REFUSED}")
+    }
+    /// As `to_lanes`.
+    #[inline(always)]
+    fn from_rows(_rows: &[&[f64; 2]; super::LANES]) -> [Self; 2] {
+        panic!("{REFUSED}")
     }
 }
 

@@ -22,8 +22,8 @@ mod single;
 pub(crate) use avx2::Avx2;
 #[cfg(target_arch = "x86_64")]
 pub(crate) use avx2_single::Avx2F32;
-pub use single::{PortableF32, SINGLE_LANES, Single};
 use core::ops::{Add, Div, Mul, Neg, Sub};
+pub use single::{PortableF32, SINGLE_LANES, Single};
 
 /// Pairs per chunk of the lane passes (four f64: one AVX2 register, two SSE2 registers).
 ///
@@ -89,16 +89,14 @@ pub trait Real:
     fn lane(self, l: usize) -> f64;
     /// Every lane at once, in an array of [`LANES`] (zero past `WIDTH`): one store where a
     /// loop over [`Real::lane`] would make one a lane.
-    /// Only for types of at most [`LANES`] lanes (a build error for the eight f32 lanes).
+    /// Only for types of at most [`LANES`] lanes (the eight f32 lanes refuse it).
     #[inline(always)]
     fn to_lanes(self) -> Lane {
-        const { assert!(Self::WIDTH <= LANES, "to_lanes: at most four lanes") };
         core::array::from_fn(|l| if l < Self::WIDTH { self.lane(l) } else { 0.0 })
     }
-    /// The first `WIDTH` entries of `a` as lanes (at most [`LANES`], as `to_lanes`).
+    /// The first `WIDTH` entries of `a` as lanes (at most [`LANES`] lanes, as `to_lanes`).
     #[inline(always)]
     fn from_lanes(a: &Lane) -> Self {
-        const { assert!(Self::WIDTH <= LANES, "from_lanes: at most four lanes") };
         Self::from_fn(|l| a[l])
     }
     /// `√x` per lane.
@@ -145,7 +143,6 @@ pub trait Real:
     /// At most [`LANES`] lanes, as `to_lanes`.
     #[inline(always)]
     fn from_rows(rows: &[&[f64; 2]; LANES]) -> [Self; 2] {
-        const { assert!(Self::WIDTH <= LANES, "from_rows: at most four lanes") };
         [Self::from_fn(|l| rows[l][0]), Self::from_fn(|l| rows[l][1])]
     }
     /// `s[j[l]]` per lane.

@@ -31,6 +31,10 @@ pub trait Single: Real<Index = [usize; SINGLE_LANES]> {
     fn to_bits(self) -> [u32; SINGLE_LANES];
 }
 
+/// What the eight f32 lanes say when asked for a four-lane array.
+pub(super) const REFUSED: &str =
+    "the eight f32 lanes have no four-lane form: the ring kernel and terms written a pair at a time run in f64";
+
 /// The mask value of a condition in f32 bits (all ones or zero).
 #[inline(always)]
 fn bit(c: bool) -> f32 {
@@ -162,6 +166,22 @@ impl Real for PortableF32 {
     fn is_set(self, l: usize) -> bool {
         self.0[l].to_bits() != 0
     }
+    /// Eight lanes have no four-lane array: refused (the pair pass never asks, test
+    /// `single_precision`; the ring kernel, the one user, is refused at compile time).
+    #[inline(always)]
+    fn to_lanes(self) -> super::Lane {
+        panic!("{REFUSED}")
+    }
+    /// As `to_lanes`.
+    #[inline(always)]
+    fn from_lanes(_a: &super::Lane) -> Self {
+        panic!("{REFUSED}")
+    }
+    /// As `to_lanes`.
+    #[inline(always)]
+    fn from_rows(_rows: &[&[f64; 2]; LANES]) -> [Self; 2] {
+        panic!("{REFUSED}")
+    }
 }
 
 impl Single for PortableF32 {
@@ -189,7 +209,8 @@ mod tests {
     use crate::lanes::{F64x4, Portable};
 
     /// IEEE corners in f32: signed zeros, infinities, NaN, subnormals, overflow of a product.
-    const VALUES: [f64; 12] = [0.0, -0.0, 1.0, -2.5, 1e-40, -1e-40, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 3.0e38, -7.25, 0.1];
+    const VALUES: [f64; 12] =
+        [0.0, -0.0, 1.0, -2.5, 1e-40, -1e-40, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 3.0e38, -7.25, 0.1];
 
     /// Every operation of an eight-lane type as bits (every NaN as one pattern).
     fn ops<S: Single>(a: [f64; 8], b: [f64; 8]) -> Vec<Vec<u32>> {
@@ -197,8 +218,16 @@ mod tests {
         let (x, y) = (S::from_fn(|l| a[l]), S::from_fn(|l| b[l]));
         let m = x.lt(y);
         let values = [x + y, x - y, x * y, x / y, -x, x.sqrt(), x.min_of(y), x.max_of(y), x.abs(), S::splat(1.5) * x];
-        let masks =
-            [x.le(y), x.lt(y), x.gt(y), x.ge(y), x.ne(y), m.and(x.ge(S::splat(0.0))), m.or(x.ne(S::splat(0.0))), m.select(x, y)];
+        let masks = [
+            x.le(y),
+            x.lt(y),
+            x.gt(y),
+            x.ge(y),
+            x.ne(y),
+            m.and(x.ge(S::splat(0.0))),
+            m.or(x.ne(S::splat(0.0))),
+            m.select(x, y),
+        ];
         values
             .into_iter()
             .map(canon)
@@ -252,8 +281,10 @@ mod tests {
             let p = Portable::narrow(Portable::from_array(al), Portable::from_array(ah));
             let q = Avx2::narrow(Avx2::from_array(al), Avx2::from_array(ah));
             assert_eq!(canon(p.to_array()), canon(q.to_array()));
-            let (pm, qm) = (Portable::from_array(al).lt(Portable::from_array(bl)), Avx2::from_array(al).lt(Avx2::from_array(bl)));
-            let (pm2, qm2) = (Portable::from_array(ah).lt(Portable::from_array(bh)), Avx2::from_array(ah).lt(Avx2::from_array(bh)));
+            let (pm, qm) =
+                (Portable::from_array(al).lt(Portable::from_array(bl)), Avx2::from_array(al).lt(Avx2::from_array(bl)));
+            let (pm2, qm2) =
+                (Portable::from_array(ah).lt(Portable::from_array(bh)), Avx2::from_array(ah).lt(Avx2::from_array(bh)));
             assert_eq!(Portable::narrow_mask(pm, pm2).to_bits(), Avx2::narrow_mask(qm, qm2).to_bits());
             let [pl, ph] = Portable::widen(p);
             let [ql, qh] = Avx2::widen(q);

@@ -37,6 +37,12 @@ pub(super) fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
         .chain([fields.p.len(), fields.c.len(), fields.kind.len(), nb.h.len(), nb.x.len()])
         .all(|len| len >= n);
     assert!(sized && rates.len() <= n, "pair pass: the fields must cover the cell list's {n} particles");
+    const {
+        assert!(
+            !T::SINGLE || K::ANTISYMMETRIC,
+            "SinglePrecision: the single-precision pair pass is for radial kernels (the ring kernel's tables are f64)"
+        )
+    };
     // `uniform_h`: `uniform_smoothing` of every particle's length (the caller's scan).
     let uniform = uniform_h.map(K::uniform_scale);
     let pass = TermPass::<V, K, T> { fields, terms, uniform, _kernel: core::marker::PhantomData };
@@ -192,30 +198,36 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
     /// the fill rounded from f64, the neighbours' fields and the velocity differences formed
     /// in f64 and rounded once, then the kernel gradients in f32.
     #[inline(always)]
-    fn single_lanes<S: F64x4, const GHOSTS: bool>(&self, i: usize, n: &[NeighbourLanes<S>; 2]) -> Pairs<'_, V, S::Single> {
+    fn single_lanes<S: F64x4, const GHOSTS: bool>(
+        &self,
+        i: usize,
+        n: &[NeighbourLanes<S>; 2],
+    ) -> Pairs<'_, V, S::Single> {
         const W: usize = SINGLE_LANES;
         let f = self.fields;
         let vi = f.v[i];
         let j: [usize; W] = core::array::from_fn(|l| n[l / LANES].j[l % LANES]);
-        let mut v_ij = [[0.0f32; W]; 3];
-        let (mut m_j, mut rho_j, mut inv_rho_j, mut p_j, mut c_j) = ([0.0f32; W], [0.0; W], [0.0; W], [0.0; W], [0.0; W]);
+        // Gathered in f64 (as `lanes` does), then each field narrowed by two packed
+        // conversions: a conversion a lane would cost more than the gather.
+        let mut v_ij = [[0.0; W]; 3];
+        let (mut m_j, mut rho_j, mut inv_rho_j, mut p_j, mut c_j) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W], [0.0; W]);
         let mut ghost_mask = [0u32; W];
         for l in 0..W {
             let jl = j[l];
             // SAFETY: as in `lanes`: every j is an entry of the cell order (or the target).
             let vj = unsafe {
-                m_j[l] = *f.m.get_unchecked(jl) as f32;
-                rho_j[l] = *f.rho.get_unchecked(jl) as f32;
-                inv_rho_j[l] = *f.inv_rho.get_unchecked(jl) as f32;
-                p_j[l] = *f.p.get_unchecked(jl) as f32;
-                c_j[l] = *f.c.get_unchecked(jl) as f32;
+                m_j[l] = *f.m.get_unchecked(jl);
+                rho_j[l] = *f.rho.get_unchecked(jl);
+                inv_rho_j[l] = *f.inv_rho.get_unchecked(jl);
+                p_j[l] = *f.p.get_unchecked(jl);
+                c_j[l] = *f.c.get_unchecked(jl);
                 if GHOSTS {
                     ghost_mask[l] = lane_mask(*f.kind.get_unchecked(jl) == ParticleKind::Ghost) as u32;
                 }
                 *f.v.get_unchecked(jl)
             };
             for a in 0..V::DIM {
-                v_ij[a][l] = (vi.get(a) - vj.get(a)) as f32;
+                v_ij[a][l] = vi.get(a) - vj.get(a);
             }
         }
         type L<S> = <S as F64x4>::Single;
@@ -232,7 +244,8 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
             grad[a] = mask.select(grad[a], zero);
             grad_j[a] = if K::ANTISYMMETRIC { -grad[a] } else { mask.select(grad_j[a], zero) };
         }
-        let lanes = |a: [f32; W]| L::<S>::from_array(a);
+        let lanes =
+            |a: [f64; W]| S::narrow(S::from_array([a[0], a[1], a[2], a[3]]), S::from_array([a[4], a[5], a[6], a[7]]));
         Pairs {
             i,
             j,

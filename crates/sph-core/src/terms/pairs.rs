@@ -445,7 +445,8 @@ impl<V: Vector> RateLanes<V> {
     #[inline(always)]
     pub fn from_single<S: F64x4>(r: &Rates<S::Single>) -> [Self; 2] {
         let zero = S::splat(0.0);
-        let (mut lo, mut hi) = (Rates { drho: zero, dv: [zero; 3], du: zero }, Rates { drho: zero, dv: [zero; 3], du: zero });
+        let (mut lo, mut hi) =
+            (Rates { drho: zero, dv: [zero; 3], du: zero }, Rates { drho: zero, dv: [zero; 3], du: zero });
         [lo.drho, hi.drho] = S::widen(r.drho);
         [lo.du, hi.du] = S::widen(r.du);
         for c in 0..V::DIM {
