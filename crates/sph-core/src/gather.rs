@@ -247,7 +247,9 @@ where
         while k < block.n {
             // k is a multiple of LANES below LANE_BLOCK (a multiple of LANES); `lanes` masks
             // it so, which keeps that visible to the compiler (no bounds checks).
-            if P::CHUNKS == 2 {
+            // A pass constant: `if const`, so a pass of one chunk a call compiles no
+            // two-chunk arm (nor the f32 terms it would instantiate).
+            if const { P::CHUNKS == 2 } {
                 // k + LANES < LANE_BLOCK (a multiple of 2 LANES); past n its lanes are padding.
                 let n =
                     [block.lanes::<V, S>(k, i, at, self.support), block.lanes::<V, S>(k + LANES, i, at, self.support)];

@@ -412,7 +412,9 @@ impl<V: Vector, A: LaneSums, P: LanePairBoth<A>> OncePass<'_, '_, V, A, P> {
         let mut k = 0;
         let at = (hi, self.nb.h, self.pair.uniform_h());
         while k < b.fluid.n {
-            if P::CHUNKS == 2 {
+            // A pass constant: `if const`, so a pass of one chunk a call compiles no
+            // two-chunk arm (nor the f32 terms it would instantiate).
+            if const { P::CHUNKS == 2 } {
                 // k + LANES < LANE_BLOCK (a multiple of 2 LANES); past n its lanes are padding.
                 let n = [
                     b.fluid.lanes::<V, S>(k, i, at, self.support),
@@ -440,7 +442,9 @@ impl<V: Vector, A: LaneSums, P: LanePairBoth<A>> OncePass<'_, '_, V, A, P> {
         let mut k = 0;
         let at = (hi, self.nb.h, self.pair.uniform_h());
         while k < block.n {
-            if P::CHUNKS == 2 {
+            // A pass constant: `if const`, so a pass of one chunk a call compiles no
+            // two-chunk arm (nor the f32 terms it would instantiate).
+            if const { P::CHUNKS == 2 } {
                 let n =
                     [block.lanes::<V, S>(k, i, at, self.support), block.lanes::<V, S>(k + LANES, i, at, self.support)];
                 self.pair.pair_two::<S>(i, &n, acc);

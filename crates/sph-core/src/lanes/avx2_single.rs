@@ -150,6 +150,55 @@ impl Single for Avx2F32 {
         unsafe { _mm256_storeu_si256(a.as_mut_ptr().cast(), _mm256_castps_si256(self.0)) };
         a
     }
+    /// One load a record, then the 8 × 8 transpose: pairs of rows interleaved, pairs of
+    /// pairs shuffled, the halves exchanged (24 shuffles for 64 values).
+    #[inline(always)]
+    fn from_records(rows: [&[f32; SINGLE_LANES]; SINGLE_LANES]) -> [Self; SINGLE_LANES] {
+        unsafe {
+            // Written out: a closure would not get the copy's target features.
+            let r = [
+                _mm256_loadu_ps(rows[0].as_ptr()),
+                _mm256_loadu_ps(rows[1].as_ptr()),
+                _mm256_loadu_ps(rows[2].as_ptr()),
+                _mm256_loadu_ps(rows[3].as_ptr()),
+                _mm256_loadu_ps(rows[4].as_ptr()),
+                _mm256_loadu_ps(rows[5].as_ptr()),
+                _mm256_loadu_ps(rows[6].as_ptr()),
+                _mm256_loadu_ps(rows[7].as_ptr()),
+            ];
+            let t = [
+                _mm256_unpacklo_ps(r[0], r[1]),
+                _mm256_unpackhi_ps(r[0], r[1]),
+                _mm256_unpacklo_ps(r[2], r[3]),
+                _mm256_unpackhi_ps(r[2], r[3]),
+                _mm256_unpacklo_ps(r[4], r[5]),
+                _mm256_unpackhi_ps(r[4], r[5]),
+                _mm256_unpacklo_ps(r[6], r[7]),
+                _mm256_unpackhi_ps(r[6], r[7]),
+            ];
+            // Fields (k, k + 4) of rows 0–3 (`q[k]`) and of rows 4–7 (`q[k + 4]`).
+            let q = [
+                _mm256_shuffle_ps::<0x44>(t[0], t[2]),
+                _mm256_shuffle_ps::<0xEE>(t[0], t[2]),
+                _mm256_shuffle_ps::<0x44>(t[1], t[3]),
+                _mm256_shuffle_ps::<0xEE>(t[1], t[3]),
+                _mm256_shuffle_ps::<0x44>(t[4], t[6]),
+                _mm256_shuffle_ps::<0xEE>(t[4], t[6]),
+                _mm256_shuffle_ps::<0x44>(t[5], t[7]),
+                _mm256_shuffle_ps::<0xEE>(t[5], t[7]),
+            ];
+            [
+                Avx2F32(_mm256_permute2f128_ps::<0x20>(q[0], q[4])),
+                Avx2F32(_mm256_permute2f128_ps::<0x20>(q[1], q[5])),
+                Avx2F32(_mm256_permute2f128_ps::<0x20>(q[2], q[6])),
+                Avx2F32(_mm256_permute2f128_ps::<0x20>(q[3], q[7])),
+                Avx2F32(_mm256_permute2f128_ps::<0x31>(q[0], q[4])),
+                Avx2F32(_mm256_permute2f128_ps::<0x31>(q[1], q[5])),
+                Avx2F32(_mm256_permute2f128_ps::<0x31>(q[2], q[6])),
+                Avx2F32(_mm256_permute2f128_ps::<0x31>(q[3], q[7])),
+            ]
+        }
+    }
 }
 
 /// The conversions between the AVX2 copy's two widths.

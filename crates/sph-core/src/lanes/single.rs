@@ -29,6 +29,9 @@ pub trait Single: Real<Index = [usize; SINGLE_LANES]> {
     fn from_bits(m: [u32; SINGLE_LANES]) -> Self;
     /// The lanes' bit patterns.
     fn to_bits(self) -> [u32; SINGLE_LANES];
+    /// Eight records of eight f32 as their eight fields: lane `l` of vector `k` is
+    /// `rows[l][k]` (a transpose; the AVX2 copy loads each record whole and shuffles).
+    fn from_records(rows: [&[f32; SINGLE_LANES]; SINGLE_LANES]) -> [Self; SINGLE_LANES];
 }
 
 /// What the eight f32 lanes say when asked for a four-lane array.
@@ -201,6 +204,10 @@ impl Single for PortableF32 {
     fn to_bits(self) -> [u32; SINGLE_LANES] {
         self.0.map(f32::to_bits)
     }
+    #[inline(always)]
+    fn from_records(rows: [&[f32; SINGLE_LANES]; SINGLE_LANES]) -> [Self; SINGLE_LANES] {
+        eight(|k| PortableF32(eight(|l| rows[l][k])))
+    }
 }
 
 #[cfg(test)]
@@ -290,6 +297,19 @@ mod tests {
             let [ql, qh] = Avx2::widen(q);
             let wide = |v: [f64; 4]| v.map(|x| if x.is_nan() { u64::MAX - 1 } else { x.to_bits() });
             assert_eq!((wide(pl.to_array()), wide(ph.to_array())), (wide(ql.to_array()), wide(qh.to_array())));
+        }
+    }
+
+    /// Records read as fields: the transpose, on both copies.
+    #[test]
+    fn records_are_read_field_by_field() {
+        let rows: Vec<[f32; 8]> = (0..8).map(|l| core::array::from_fn(|k| (10 * l + k) as f32)).collect();
+        let refs: [&[f32; 8]; 8] = core::array::from_fn(|l| &rows[(l * 3) % 8]);
+        let want: [[f32; 8]; 8] = core::array::from_fn(|k| core::array::from_fn(|l| (10 * ((l * 3) % 8) + k) as f32));
+        assert_eq!(PortableF32::from_records(refs).map(|v| v.0), want);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            assert_eq!(crate::lanes::Avx2F32::from_records(refs).map(|v| v.to_array()), want);
         }
     }
 

@@ -14,8 +14,9 @@ use crate::kernel::PairKernel;
 use crate::material::{Material, State};
 use crate::particles::ParticleKind;
 use crate::step_phases::{self, Lengths};
-use crate::terms::{Fields, PairTerm, Rate};
+use crate::terms::{Fields, PairTerm, Rate, single_record};
 use crate::vector::Vector;
+use rayon::prelude::*;
 use std::time::Instant;
 
 impl<V, K, E, T, G, M> Solver<V, K, E, T, G, M>
@@ -103,7 +104,14 @@ where
         }
         self.times.density += lap(&mut clock);
 
-        // The pair pass.
+        // The pair pass (its records first, when it runs in single precision).
+        if T::SINGLE {
+            let (p, inv) = (&self.particles, &self.scratch.inv_rho);
+            self.scratch.single.resize(p.len(), [0.0; 8]);
+            self.scratch.single.par_iter_mut().with_min_len(4096).enumerate().for_each(|(k, r)| {
+                *r = single_record((p.m[k], p.rho[k], inv[k]), (p.p[k], p.c[k]), p.v[k]);
+            });
+        }
         let p = &self.particles;
         let fields = Fields {
             x: &p.x,
@@ -123,6 +131,7 @@ where
             stress: &self.scratch.stress,
             artificial_stress: &self.scratch.artificial_stress,
             kind: &p.kind,
+            single: &self.scratch.single,
         };
         let nb = Neighbourhood { grid: &self.grid, x: &p.x, m: &p.m, rho: &p.rho, h: &p.h };
         let g = self.config.body_force;

@@ -59,6 +59,8 @@ struct Scratch<V: Vector, S> {
     state_tmp: Vec<S>,
     rho_tmp: Vec<f64>,
     inv_rho: Vec<f64>,
+    /// The single-precision pass's records (empty unless the terms run in f32).
+    single: Vec<crate::terms::SingleRecord>,
     once: PairsOnceScratch<Rate<V>>,
 }
 
@@ -82,6 +84,7 @@ impl<V: Vector, S> Default for Scratch<V, S> {
             state_tmp: Vec::new(),
             rho_tmp: Vec::new(),
             inv_rho: Vec::new(),
+            single: Vec::new(),
             once: PairsOnceScratch::default(),
         }
     }

@@ -35,7 +35,8 @@ pub(super) fn pair_pass<V: Vector, K: PairKernel<V>, T: PairTerm<V>>(
     let sized = [fields.x.len(), fields.v.len(), fields.m.len(), fields.rho.len(), fields.inv_rho.len()]
         .into_iter()
         .chain([fields.p.len(), fields.c.len(), fields.kind.len(), nb.h.len(), nb.x.len()])
-        .all(|len| len >= n);
+        .all(|len| len >= n)
+        && (!T::SINGLE || fields.single.len() >= n);
     assert!(sized && rates.len() <= n, "pair pass: the fields must cover the cell list's {n} particles");
     const {
         assert!(
@@ -195,8 +196,9 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
 
 impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
     /// [`TermPass::lanes`] of two chunks as eight f32 lanes: the separations, `r²` and `h` of
-    /// the fill rounded from f64, the neighbours' fields and the velocity differences formed
-    /// in f64 and rounded once, then the kernel gradients in f32.
+    /// the fill rounded from f64, the neighbours' fields from their records
+    /// ([`Fields::single`], one load a neighbour and a transpose), `v_ij` from the rounded
+    /// velocities, then the kernel gradients in f32.
     #[inline(always)]
     fn single_lanes<S: F64x4, const GHOSTS: bool>(
         &self,
@@ -204,33 +206,29 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
         n: &[NeighbourLanes<S>; 2],
     ) -> Pairs<'_, V, S::Single> {
         const W: usize = SINGLE_LANES;
+        type L<S> = <S as F64x4>::Single;
         let f = self.fields;
-        let vi = f.v[i];
-        let j: [usize; W] = core::array::from_fn(|l| n[l / LANES].j[l % LANES]);
-        // Gathered in f64 (as `lanes` does), then each field narrowed by two packed
-        // conversions: a conversion a lane would cost more than the gather.
-        let mut v_ij = [[0.0; W]; 3];
-        let (mut m_j, mut rho_j, mut inv_rho_j, mut p_j, mut c_j) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W], [0.0; W]);
+        let j: [usize; W] = [n[0].j[0], n[0].j[1], n[0].j[2], n[0].j[3], n[1].j[0], n[1].j[1], n[1].j[2], n[1].j[3]];
+        // SAFETY: as in `lanes`: every j is an entry of the cell order (or the target), below
+        // the length of every field, the records' included (checked once in `pair_pass`).
+        let rec = |l: usize| unsafe { f.single.get_unchecked(j[l]) };
+        let [m_j, rho_j, inv_rho_j, p_j, c_j, vx, vy, vz] =
+            L::<S>::from_records([rec(0), rec(1), rec(2), rec(3), rec(4), rec(5), rec(6), rec(7)]);
         let mut ghost_mask = [0u32; W];
-        for l in 0..W {
-            let jl = j[l];
-            // SAFETY: as in `lanes`: every j is an entry of the cell order (or the target).
-            let vj = unsafe {
-                m_j[l] = *f.m.get_unchecked(jl);
-                rho_j[l] = *f.rho.get_unchecked(jl);
-                inv_rho_j[l] = *f.inv_rho.get_unchecked(jl);
-                p_j[l] = *f.p.get_unchecked(jl);
-                c_j[l] = *f.c.get_unchecked(jl);
-                if GHOSTS {
-                    ghost_mask[l] = lane_mask(*f.kind.get_unchecked(jl) == ParticleKind::Ghost) as u32;
-                }
-                *f.v.get_unchecked(jl)
-            };
-            for a in 0..V::DIM {
-                v_ij[a][l] = vi.get(a) - vj.get(a);
+        if GHOSTS {
+            for l in 0..W {
+                // SAFETY: as above.
+                ghost_mask[l] = lane_mask(unsafe { *f.kind.get_unchecked(j[l]) } == ParticleKind::Ghost) as u32;
             }
         }
-        type L<S> = <S as F64x4>::Single;
+        // SAFETY: i is a target, below every field's length.
+        let own = unsafe { f.single.get_unchecked(i) };
+        let vj = [vx, vy, vz];
+        let zero = L::<S>::splat(0.0);
+        let mut v_ij = [zero; 3];
+        for a in 0..V::DIM {
+            v_ij[a] = L::<S>::splat(f64::from(own[5 + a])) - vj[a];
+        }
         let mask = S::narrow_mask(n[0].mask, n[1].mask);
         let narrow = |a: usize| S::narrow(n[0].x_ij[a], n[1].x_ij[a]);
         let x_ij = [narrow(0), narrow(1), narrow(2)];
@@ -239,13 +237,10 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
             Some(scale) => K::pair_gradients_uniform::<L<S>>(f.x[i], &x_ij, r2, scale),
             None => K::pair_gradients::<L<S>>(f.x[i], &x_ij, r2, h),
         };
-        let zero = L::<S>::splat(0.0);
         for a in 0..V::DIM {
             grad[a] = mask.select(grad[a], zero);
             grad_j[a] = if K::ANTISYMMETRIC { -grad[a] } else { mask.select(grad_j[a], zero) };
         }
-        let lanes =
-            |a: [f64; W]| S::narrow(S::from_array([a[0], a[1], a[2], a[3]]), S::from_array([a[4], a[5], a[6], a[7]]));
         Pairs {
             i,
             j,
@@ -256,12 +251,12 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
             h,
             grad,
             grad_j,
-            v_ij: [lanes(v_ij[0]), lanes(v_ij[1]), lanes(v_ij[2])],
-            m_j: lanes(m_j),
-            rho_j: lanes(rho_j),
-            inv_rho_j: lanes(inv_rho_j),
-            p_j: lanes(p_j),
-            c_j: lanes(c_j),
+            v_ij,
+            m_j,
+            rho_j,
+            inv_rho_j,
+            p_j,
+            c_j,
             f,
         }
     }

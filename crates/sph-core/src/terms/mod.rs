@@ -33,7 +33,8 @@ pub use momentum::{Pressure, Sigma, SigmaForm, SigmaOne, SigmaTwo};
 pub use monaghan1992_viscosity::MonaghanViscosity;
 pub use morris1997_viscosity::MorrisViscosity;
 pub use pairs::{
-    Fields, OnePair, Pair, Pairs, Rate, RateLanes, Rates, add_pair, each_lane, gather_entry, mul_vec, pair_rate,
+    Fields, OnePair, Pair, Pairs, Rate, RateLanes, Rates, SingleRecord, add_pair, each_lane, gather_entry, mul_vec,
+    pair_rate, single_record,
 };
 pub use price2008_conductivity::ArtificialConductivity;
 pub use single_precision::SinglePrecision;

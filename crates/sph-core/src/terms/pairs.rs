@@ -59,6 +59,25 @@ pub struct Fields<'a, V: Vector> {
     pub artificial_stress: &'a [V::Matrix],
     /// Particle kinds (fluid or ghost), for terms that treat boundary pairs differently.
     pub kind: &'a [ParticleKind],
+    /// Every particle's [`SingleRecord`] (empty unless the terms run in single precision,
+    /// [`super::PairTerm::SINGLE`]): what the single-precision pass gathers a neighbour by.
+    pub single: &'a [SingleRecord],
+}
+
+/// A particle as the single-precision pair pass reads a neighbour: `m, ρ, 1/ρ, P, c` and the
+/// velocity's three components, each rounded once to f32, in one 32-byte record (one load a
+/// neighbour where the f64 pass makes seven).
+///
+/// Explained in [docs: benchmarks.md, A single-precision pair pass](sph-docs:benchmarks.html#a-single-precision-pair-pass).
+pub type SingleRecord = [f32; 8];
+
+/// The [`SingleRecord`] of one particle.
+///
+/// Explained in [docs: benchmarks.md, A single-precision pair pass](sph-docs:benchmarks.html#a-single-precision-pair-pass).
+#[inline]
+pub fn single_record<V: Vector>((m, rho, inv_rho): (f64, f64, f64), (p, c): (f64, f64), v: V) -> SingleRecord {
+    let va = |a: usize| if a < V::DIM { v.get(a) as f32 } else { 0.0 };
+    [m as f32, rho as f32, inv_rho as f32, p as f32, c as f32, va(0), va(1), va(2)]
 }
 
 /// One interacting pair in vector form, as seen from particle `i`: what a term written one
@@ -313,18 +332,20 @@ pub trait OnePair<V: Vector> {
 /// Explained in [docs: benchmarks.md, The hot path](sph-docs:benchmarks.html#the-hot-path).
 #[inline(always)]
 pub fn each_lane<V: Vector, S: Real, T: OnePair<V>>(t: &T, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
-    const { assert!(S::WIDTH <= LANES) };
-    // Every field out of the vectors once, then the pairs one at a time from the arrays.
-    let vec = |c: &[S; 3]| [c[0].to_lanes(), c[1].to_lanes(), c[2].to_lanes()];
+    // Every lane's fields out of the vectors (up to eight lanes: the f32 lanes too), then
+    // the pairs one at a time.
+    const MAX: usize = crate::lanes::SINGLE_LANES;
+    let lanes = |x: S| -> [f64; MAX] { core::array::from_fn(|l| if l < S::WIDTH { x.lane(l) } else { 0.0 }) };
+    let vec = |c: &[S; 3]| [lanes(c[0]), lanes(c[1]), lanes(c[2])];
     let (x_ij, grad, grad_j, v_ij) = (vec(&p.x_ij), vec(&p.grad), vec(&p.grad_j), vec(&p.v_ij));
-    let (r2, h, mask) = (p.r2.to_lanes(), p.h.to_lanes(), p.mask.to_lanes());
-    let (mut drho, mut dv, mut du) = (acc.drho.to_lanes(), vec(&acc.dv), acc.du.to_lanes());
+    let (r2, h) = (lanes(p.r2), lanes(p.h));
+    let (mut drho, mut dv, mut du) = (lanes(acc.drho), vec(&acc.dv), lanes(acc.du));
     let j = p.j.as_ref();
     for l in 0..S::WIDTH {
-        if mask[l].to_bits() == 0 {
+        if !p.mask.is_set(l) {
             continue;
         }
-        let at = |c: &LaneVector| V::from_fn(|a| c[a][l]);
+        let at = |c: &[[f64; MAX]; 3]| V::from_fn(|a| c[a][l]);
         let pair = Pair {
             i: p.i,
             j: j[l],
@@ -343,10 +364,10 @@ pub fn each_lane<V: Vector, S: Real, T: OnePair<V>>(t: &T, p: &Pairs<'_, V, S>, 
             d[l] = r.dv.get(a);
         }
     }
-    acc.drho = S::from_lanes(&drho);
-    acc.du = S::from_lanes(&du);
+    acc.drho = S::from_fn(|l| drho[l]);
+    acc.du = S::from_fn(|l| du[l]);
     for a in 0..V::DIM {
-        acc.dv[a] = S::from_lanes(&dv[a]);
+        acc.dv[a] = S::from_fn(|l| dv[a][l]);
     }
 }
 
