@@ -112,6 +112,7 @@ fn check_against_double<V: Vector, K: Kernel>(dx: f64, h_over_dx: f64) {
 
 #[test]
 fn single_rates_are_the_double_rates_to_f32_round_off() {
+    check_against_double::<f64, CubicSpline>(0.002, 2.0);
     check_against_double::<DVec2, WendlandC2>(0.02, 1.41);
     check_against_double::<DVec3, CubicSpline>(0.1, 1.73);
     // More neighbours than a lane block holds: the block's carry-over, in pairs of chunks.
@@ -128,6 +129,7 @@ fn single_avx2_and_baseline_copies_agree_bit_for_bit() {
             assert!(auto == base && avx2 == base, "{}D {pass:?}: the copies of the single pass differ", V::DIM);
         }
     }
+    case::<f64, CubicSpline>(0.002, 2.0);
     case::<DVec2, WendlandC2>(0.02, 1.41);
     case::<DVec3, CubicSpline>(0.1, 1.73);
     case::<DVec3, CubicSpline>(0.1, 2.6);

@@ -15,6 +15,7 @@ mod interpolation;
 mod kernel_moments;
 pub(crate) mod lattice_field;
 pub mod sedov;
+mod single_precision;
 pub mod sod;
 pub mod solids_elastic_wave;
 mod solids_oscillating_plate;
@@ -44,6 +45,7 @@ pub fn all() -> Vec<Study> {
         sod::STUDY,
         sedov::CARTESIAN,
         taylor_green::STUDY,
+        single_precision::STUDY,
         axisym_ring_kernel::STUDY,
         axisym_interpolation::STUDY,
         axisym_strain_rates::STUDY,

@@ -7,7 +7,7 @@ use sph_core::kernel::{Kernel, QuinticSpline};
 use sph_core::shifting::ParticleShifting;
 use sph_core::terms::{
     Continuity, MolteniColagrossiDiffusion, MorrisViscosity, PairTerm, Pressure, RiemannContinuity,
-    RiemannContinuityReconstructed, RiemannPressure, SigmaForm, SigmaOne,
+    RiemannContinuityReconstructed, RiemannPressure, SigmaForm, SigmaOne, SinglePrecision,
 };
 use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, lattice};
 use std::f64::consts::PI;
@@ -117,6 +117,16 @@ pub fn run_tgv_general<K: Kernel, S: SigmaForm>(
         MolteniColagrossiDiffusion::new(DELTA, c0).map_err(|e| e.to_string())?,
     );
     finish::<K, _>(particles, config, eos, terms)
+}
+
+/// [`run_tgv`] (σ = 1, leapfrog) with its terms computed by the single-precision pair pass
+/// (`SinglePrecision`; the study `core/single-precision`).
+pub fn run_tgv_single<K: Kernel>(nx: usize, c0: f64) -> Result<TgvRun, String> {
+    let (particles, config, eos) = setup(nx, c0, Integrator::Leapfrog, 0.0, 0)?;
+    let visc = MorrisViscosity::new(U / RE).map_err(|e| e.to_string())?;
+    let delta = MolteniColagrossiDiffusion::new(DELTA, c0).map_err(|e| e.to_string())?;
+    let terms = (Continuity(SigmaOne), Pressure::<SigmaOne, false>(SigmaOne), visc, delta);
+    finish::<K, _>(particles, config, eos, SinglePrecision(terms))
 }
 
 /// The vortex's particles, configuration (periodic box, shifting) and equation of state.
