@@ -14,37 +14,12 @@ use glam::{DVec2, DVec3};
 use sph_core::cpu::Simd;
 use sph_core::eos::Tait;
 use sph_core::kernel::{CubicSpline, Kernel, WendlandC2};
-use sph_core::lattice;
 use sph_core::solver::PairPass;
 use sph_core::terms::{Continuity, FourtakasDiffusion, MonaghanViscosity, MorrisViscosity, Pressure, SigmaTwo};
-use sph_core::{Domain, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, Vector};
+use sph_core::{Domain, NoGhosts, Solver, SolverConfig, Vector};
 
-/// A jittered lattice in the unit box with a swirling velocity and a density that varies.
-fn particles<V: Vector>(dx: f64, h_over_dx: f64) -> Particles<V> {
-    let mut hi = V::zero();
-    for a in 0..V::DIM {
-        hi.set(a, 1.0);
-    }
-    let mut x = lattice::regular(V::zero(), hi, dx).unwrap();
-    lattice::perturb(&mut x, dx, 0.2, 11);
-    let init: Vec<_> = x
-        .iter()
-        .map(|&x| {
-            let mut v = V::zero();
-            v.set(0, (6.0 * x.get(1)).sin());
-            v.set(1, -(5.0 * x.get(0)).cos());
-            ParticleInit {
-                x,
-                v,
-                m: dx.powi(V::DIM as i32),
-                rho: 1.0 + 0.01 * (7.0 * x.get(0)).sin(),
-                h: h_over_dx * dx,
-                u: 0.0,
-            }
-        })
-        .collect();
-    Particles::from_init(&init).unwrap()
-}
+mod common;
+use common::particles;
 
 fn rates_bits<V: Vector, K: Kernel>(dx: f64, h_over_dx: f64, simd: bool) -> Vec<u64> {
     rates_bits_with::<V, K>(dx, h_over_dx, (simd, true), PairPass::Auto)

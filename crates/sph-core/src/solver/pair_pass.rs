@@ -130,6 +130,24 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> LanePairBoth<RateLanes<V>> for
 }
 
 impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
+    /// Both kernel gradients of the lanes (of any width), zero on the invalid lanes (a
+    /// non-radial kernel need not vanish at x_ij = 0), so the terms need no masks there (see
+    /// `Pairs`).
+    #[inline(always)]
+    fn gradients<S: Real>(&self, xi: V, (x_ij, r2, h): (&[S; 3], S, S), mask: S) -> [[S; 3]; 2] {
+        let [mut grad, mut grad_j] = match &self.uniform {
+            Some(scale) => K::pair_gradients_uniform::<S>(xi, x_ij, r2, scale),
+            None => K::pair_gradients::<S>(xi, x_ij, r2, h),
+        };
+        for a in 0..V::DIM {
+            grad[a] = mask.select(grad[a], S::splat(0.0));
+            // An antisymmetric kernel's second gradient is the first negated: from the masked
+            // one, so no select more (and nothing at all where no term reads it).
+            grad_j[a] = if K::ANTISYMMETRIC { -grad[a] } else { mask.select(grad_j[a], S::splat(0.0)) };
+        }
+        [grad, grad_j]
+    }
+
     /// The lanes' fields, kernel gradients and velocity differences; the ghost mask only
     /// when `GHOSTS` (else no lane is a ghost).
     #[inline(always)]
@@ -161,18 +179,7 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
         }
         let vec = |c: &[[f64; LANES]; 3]| [S::from_array(c[0]), S::from_array(c[1]), S::from_array(c[2])];
         let (mask, x_ij, r2, h) = (n.mask, n.x_ij, n.r2, n.h);
-        // Zero on the invalid lanes (a non-radial kernel need not vanish at x_ij = 0), so
-        // the terms need no masks there (see `Pairs`).
-        let [mut grad, mut grad_j] = match &self.uniform {
-            Some(scale) => K::pair_gradients_uniform::<S>(f.x[i], &x_ij, r2, scale),
-            None => K::pair_gradients::<S>(f.x[i], &x_ij, r2, h),
-        };
-        for a in 0..V::DIM {
-            grad[a] = mask.select(grad[a], S::splat(0.0));
-            // An antisymmetric kernel's second gradient is the first negated: from the masked
-            // one, so no select more (and nothing at all where no term reads it).
-            grad_j[a] = if K::ANTISYMMETRIC { -grad[a] } else { mask.select(grad_j[a], S::splat(0.0)) };
-        }
+        let [grad, grad_j] = self.gradients(f.x[i], (&x_ij, r2, h), mask);
         Pairs {
             i,
             j: n.j,
@@ -233,14 +240,7 @@ impl<V: Vector, K: PairKernel<V>, T: PairTerm<V>> TermPass<'_, V, K, T> {
         let narrow = |a: usize| S::narrow(n[0].x_ij[a], n[1].x_ij[a]);
         let x_ij = [narrow(0), narrow(1), narrow(2)];
         let (r2, h) = (S::narrow(n[0].r2, n[1].r2), S::narrow(n[0].h, n[1].h));
-        let [mut grad, mut grad_j] = match &self.uniform {
-            Some(scale) => K::pair_gradients_uniform::<L<S>>(f.x[i], &x_ij, r2, scale),
-            None => K::pair_gradients::<L<S>>(f.x[i], &x_ij, r2, h),
-        };
-        for a in 0..V::DIM {
-            grad[a] = mask.select(grad[a], zero);
-            grad_j[a] = if K::ANTISYMMETRIC { -grad[a] } else { mask.select(grad_j[a], zero) };
-        }
+        let [grad, grad_j] = self.gradients(f.x[i], (&x_ij, r2, h), mask);
         Pairs {
             i,
             j,
