@@ -42,9 +42,27 @@ pub enum SmoothingLength {
     /// Keep the initial `h` of every particle.
     Fixed,
     /// `h_i = η (m_i/ρ_i)^(1/d)`, updated from the current density before each evaluation.
+    /// With summation density that density is the last evaluation's, at the positions of the
+    /// step before: `h` lags the particles by a step, and that lag drives a grid-scale
+    /// instability where the viscosity is weak (α ≲ 0.3 in a 1D gas at rest:
+    /// [docs: shocks.md §5](sph-docs:shocks.html#5-viscosity-switches)); [`SmoothingLength::Consistent`] removes it.
     Adaptive {
         /// η = h/Δx (1.2–1.5 for the cubic spline).
         eta: f64,
+    },
+    /// `h_i = η (m_i/ρ_i)^(1/d)` with `ρ_i` the summation density at the current positions
+    /// computed with `h_i` itself: starting from [`SmoothingLength::Adaptive`]'s `h`, each
+    /// iteration sets `h` from the last densities and sums them again, until no `h` changed
+    /// by more than `tolerance` (relative) in the last iteration, and at least once. With an
+    /// integrated density it is [`SmoothingLength::Adaptive`] (that density is current).
+    /// Ghosts keep the lengths they were made with.
+    ///
+    /// Derivation: [docs: shocks.md §5](sph-docs:shocks.html#5-viscosity-switches).
+    Consistent {
+        /// η = h/Δx.
+        eta: f64,
+        /// The largest relative change of any `h` in the last iteration (0 < tolerance < 1).
+        tolerance: f64,
     },
 }
 
@@ -161,8 +179,14 @@ pub(crate) fn validate<V: Vector>(particles: &mut Particles<V>, config: &SolverC
     if let Some(dt) = ts.fixed {
         crate::error::positive("fixed dt", dt)?;
     }
-    if let SmoothingLength::Adaptive { eta } = config.smoothing {
+    if let SmoothingLength::Adaptive { eta } | SmoothingLength::Consistent { eta, .. } = config.smoothing {
         crate::error::positive("eta", eta)?;
+    }
+    if let SmoothingLength::Consistent { tolerance, .. } = config.smoothing
+        && !(tolerance > 0.0 && tolerance < 1.0)
+    {
+        let reason = "the smoothing lengths' tolerance must lie in (0, 1)";
+        return Err(SphError::InvalidParameter { name: "tolerance", value: tolerance, reason });
     }
     if let Some(g) = config.body_force {
         for a in 0..V::DIM {

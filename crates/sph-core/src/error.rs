@@ -93,6 +93,18 @@ pub enum SphError {
         /// What is missing.
         reason: String,
     },
+    /// Consistent smoothing lengths (`SmoothingLength::Consistent`) did not settle.
+    #[error(
+        "the smoothing lengths did not converge to their densities in {iterations} iterations (largest relative change {change}, tolerance {tolerance})"
+    )]
+    SmoothingLengths {
+        /// Iterations made.
+        iterations: usize,
+        /// The largest relative change of the last iteration.
+        change: f64,
+        /// The tolerance asked for.
+        tolerance: f64,
+    },
     /// A time step could not be chosen (no finite criterion, or below the floor).
     #[error("time step {dt} at t = {time} is not usable ({reason})")]
     BadTimeStep {

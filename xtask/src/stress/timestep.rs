@@ -3,12 +3,12 @@
 
 use super::scenes::{DamSpec, TankSpec, run_dam, run_tank};
 use super::{Case, Ctx, Outcome, Plot, Table};
-use crate::studies::sod::{SodRun, run_sod_cfl, run_sod_terms};
+use crate::studies::sod::{SodRun, run_sod_cfl, run_sod_switched, run_sod_terms};
 use crate::verify::Check;
 use crate::verify::plot::Line;
 use sph_core::kernel::CubicSpline;
 use sph_core::terms::RiemannPressure;
-use sph_core::{Integrator, TimeStepControl};
+use sph_core::{Integrator, SmoothingLength, TimeStepControl};
 
 pub const CASE: Case = Case {
     id: "timestep",
@@ -166,6 +166,14 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
                 Box::new(move |cfl| {
                     let terms = (RiemannPressure::<true>::full(),);
                     sod_probe(run_sod_terms::<CubicSpline, _>(sod_n, 2.0, integrator, cfl, terms))
+                }),
+            ),
+            (
+                "Sod, viscosity switch",
+                "L1 density error",
+                Box::new(move |cfl| {
+                    let smoothing = SmoothingLength::Consistent { eta: 2.0, tolerance: 1e-3 };
+                    sod_probe(run_sod_switched::<CubicSpline>(sod_n, smoothing, (integrator, cfl)))
                 }),
             ),
         ];

@@ -3,24 +3,28 @@
 use crate::exact::riemann::{Riemann, State};
 use crate::verify::{Check, Ctx, Outcome, Series, Study};
 use sph_core::eos::IdealGas;
-use sph_core::kernel::{CubicSpline, Kernel};
+use sph_core::kernel::{CubicSpline, Kernel, QuinticSpline};
+use sph_core::material::{Inviscid, Material, MorrisMonaghanSwitch};
 use sph_core::terms::{
     ArtificialConductivity, MonaghanViscosity, PairTerm, Pressure, RiemannPressure, SigmaForm, SigmaTwo,
 };
 use sph_core::{
-    GhostSource, Integrator, ParticleInit, Particles, SmoothingLength, Solver, SolverConfig, TimeStepControl,
+    GhostImage, GhostSource, Integrator, ParticleInit, Particles, SmoothingLength, Solver, SolverConfig,
+    TimeStepControl,
 };
 use std::time::Instant;
 
 pub const STUDY: Study = Study {
     id: "core/sod",
-    description: "Sod shock tube (1D ideal gas γ = 1.4, Monaghan viscosity α = 1, β = 2, summation density, adaptive h, energy equation) at t = 0.2 against the exact Riemann solution: volume-weighted L1 density error over [−0.5, 0.5], expected order about 1.",
+    description: "Sod shock tube (1D ideal gas γ = 1.4, Monaghan viscosity α = 1, β = 2, summation density, adaptive h, energy equation) at t = 0.2 against the exact Riemann solution: volume-weighted L1 density error over [−0.5, 0.5], expected order about 1; and the same with Morris & Monaghan's viscosity switch (α ∈ [0.1, 1]) and consistent smoothing lengths, held to L1 ≤ 1e-3 at N = 1600.",
     full_only: false,
     run,
 };
 
 const GAMMA: f64 = 1.4;
 const T_END: f64 = 0.2;
+/// The study's integrator and CFL coefficient.
+const LEAPFROG_05: (Integrator, f64) = (Integrator::Leapfrog, 0.5);
 
 /// Result of one Sod run.
 pub struct SodRun {
@@ -39,15 +43,30 @@ pub struct SodRun {
 /// Fixed particles at both ends of the tube: they hold the undisturbed left and right
 /// states (neither wave reaches them by t = 0.2), so the fluid near the ends keeps a full
 /// kernel and its smoothing length stays bounded.
+/// A material's state on a buffer particle (a switch's α) is that of the fluid's end
+/// particle on its side (identity images): the undisturbed state's.
 #[derive(Clone, Debug)]
-struct FixedBuffer(Vec<ParticleInit<f64>>);
+struct FixedBuffer(Vec<ParticleInit<f64>>, Vec<GhostImage<f64>>);
 
 impl GhostSource<f64> for FixedBuffer {
     fn generate(&mut self, _time: f64, particles: &mut Particles<f64>) -> sph_core::Result<()> {
+        let nf = particles.n_fluid();
+        let end = |further: fn(f64, f64) -> bool| {
+            (0..nf).fold(0, |best, k| if further(particles.x[k], particles.x[best]) { k } else { best })
+        };
+        let (left, right) = (end(|a, b| a < b), end(|a, b| a > b));
+        self.1.clear();
         for (k, p) in self.0.iter().enumerate() {
             particles.push_ghost(k as u64, p);
+            self.1.push(GhostImage { source: if p.x < 0.0 { left } else { right }, map: 1.0 });
         }
         Ok(())
+    }
+    fn record_images(&mut self) -> bool {
+        true
+    }
+    fn images(&self) -> &[GhostImage<f64>] {
+        &self.1
     }
 }
 
@@ -113,6 +132,41 @@ pub fn run_sod_terms<K: Kernel, T: PairTerm<f64> + 'static>(
     cfl: f64,
     terms: T,
 ) -> Result<SodRun, String> {
+    let smoothing = SmoothingLength::Adaptive { eta };
+    run_sod_material::<K, T, Inviscid>(n, (smoothing, integrator, cfl), terms, Inviscid)
+}
+
+/// The switch of the Sod runs: α in [0.1, 1], decay ℓ = 0.1 (Morris & Monaghan's values).
+pub fn sod_switch() -> Result<MorrisMonaghanSwitch, String> {
+    MorrisMonaghanSwitch::new(0.1, 1.0, 0.1).map_err(|e| e.to_string())
+}
+
+/// Sod with Morris & Monaghan's viscosity switch ([`sod_switch`], docs `shocks.md` §5): the
+/// σ = 2 pressure and the switched viscosity (β = 2α, heating), leapfrog, CFL 0.5, with the
+/// smoothing lengths `smoothing` (`Consistent` for a stable run, `Adaptive` shows the lag's
+/// instability), the integrator and CFL coefficient given (the study: leapfrog, 0.5).
+pub fn run_sod_switched<K: Kernel>(
+    n: usize,
+    smoothing: SmoothingLength,
+    (integrator, cfl): (Integrator, f64),
+) -> Result<SodRun, String> {
+    let switch = sod_switch()?;
+    let terms = (Pressure::<SigmaTwo, true>(SigmaTwo), switch.viscosity::<true>(2.0).map_err(|e| e.to_string())?);
+    run_sod_material::<K, _, _>(n, (smoothing, integrator, cfl), terms, switch)
+}
+
+/// Sod with the terms and the material given (a switch's state beside the particles); `η`
+/// is that of `smoothing` (the initial `h = η Δx`).
+pub fn run_sod_material<K: Kernel, T: PairTerm<f64> + 'static, M: Material<f64>>(
+    n: usize,
+    (smoothing, integrator, cfl): (SmoothingLength, Integrator, f64),
+    terms: T,
+    material: M,
+) -> Result<SodRun, String> {
+    let eta = match smoothing {
+        SmoothingLength::Adaptive { eta } | SmoothingLength::Consistent { eta, .. } => eta,
+        SmoothingLength::Fixed => return Err("the Sod runs adapt their smoothing lengths".into()),
+    };
     let nl = 8 * n / 9;
     let nr = n - nl;
     let (dxl, dxr) = (0.5 / nl as f64, 0.5 / nr as f64);
@@ -130,13 +184,15 @@ pub fn run_sod_terms<K: Kernel, T: PairTerm<f64> + 'static>(
     buffer.extend((fr..fr + br).map(|k| right(0.5 * dxr + k as f64 * dxr)));
     let particles = Particles::from_init(&init).map_err(|e| e.to_string())?;
     let config = SolverConfig::<f64> {
-        smoothing: SmoothingLength::Adaptive { eta },
+        smoothing,
         integrator,
         timestep: TimeStepControl { cfl, ..Default::default() },
         ..Default::default()
     };
-    let mut solver = Solver::<f64, K, _, _, FixedBuffer>::new(particles, config, eos, terms, FixedBuffer(buffer))
-        .map_err(|e| e.to_string())?;
+    let buffer = FixedBuffer(buffer, Vec::new());
+    let mut solver =
+        Solver::<f64, K, _, _, FixedBuffer, M>::with_material(particles, config, eos, terms, buffer, material)
+            .map_err(|e| e.to_string())?;
     let t0 = Instant::now();
     solver.run_until(T_END, |_| {}).map_err(|e| e.to_string())?;
     // Density at the final positions (summation density of the final state).
@@ -206,19 +262,54 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
         let terms = (RiemannPressure::<true>::full().reconstructed(),);
         run_sod_terms::<CubicSpline, _>(n, 2.0, Integrator::Leapfrog, 0.5, terms)
     })?;
+    // Morris & Monaghan's switch with consistent smoothing lengths (the lagged ones of the
+    // other series make the weakly damped state unstable: the series after it).
+    let consistent = |eta| SmoothingLength::Consistent { eta, tolerance: 1e-3 };
+    let errs_switch = reported(&ns, &mut notes, "switch, consistent h, cubic η = 2", |n| {
+        run_sod_switched::<CubicSpline>(n, consistent(2.0), LEAPFROG_05)
+    })?;
+    // The quintic spline with the switch (the lowest error here; --full only: its runs take
+    // twice the steps of the cubic's).
+    let errs_quintic = if ctx.full {
+        reported(&ns, &mut notes, "switch, consistent h, quintic η = 1", |n| {
+            run_sod_switched::<QuinticSpline>(n, consistent(1.0), LEAPFROG_05)
+        })?
+    } else {
+        Vec::new()
+    };
+    let errs_lagged = reported(&ns, &mut notes, "switch, lagged h (SmoothingLength::Adaptive), cubic η = 2", |n| {
+        run_sod_switched::<CubicSpline>(n, SmoothingLength::Adaptive { eta: 2.0 }, LEAPFROG_05)
+    })?;
     let res: Vec<f64> = ns.iter().map(|&n| n as f64).collect();
-    let finest_1600 = ns.iter().position(|&n| n == 1600).map(|k| errs[k]).unwrap_or(f64::NAN);
+    let at_1600 = |e: &[f64]| ns.iter().position(|&n| n == 1600).map(|k| e[k]).unwrap_or(f64::NAN);
+    let (finest_1600, switch_1600) = (at_1600(&errs), at_1600(&errs_switch));
+    let quiet = switch_1600 / at_1600(&errs_lagged);
     Ok(Outcome {
-        series: vec![
+        series: [
             Series::ordered("cubic spline, η = 2, leapfrog", res.clone(), errs, 1.0, 0.7),
             // Reported: conductivity diffuses u across the shock and the rarefaction and widens
             // the contact's density jump (docs shocks.md §1).
             Series::informational("the same with artificial conductivity α_u = 1", res.clone(), errs_ac),
             Series::informational("Riemann-solver SPH, β = 1 (docs shocks.md §3)", res.clone(), errs_riemann),
-            Series::informational("Riemann-solver SPH, MUSCL reconstruction", res, errs_muscl),
-        ],
+            Series::informational("Riemann-solver SPH, MUSCL reconstruction", res.clone(), errs_muscl),
+            Series::ordered(
+                "Morris–Monaghan switch α ∈ [0.1, 1], consistent h (docs shocks.md §5)",
+                res.clone(),
+                errs_switch,
+                1.0,
+                0.7,
+            ),
+            Series::informational("the switch with lagged h (unstable at N = 1600)", res.clone(), errs_lagged),
+        ]
+        .into_iter()
+        .chain(ctx.full.then(|| {
+            Series::informational("the switch with the quintic spline, η = 1, consistent h (--full)", res, errs_quintic)
+        }))
+        .collect(),
         checks: vec![
             Check::at_most("L1 density error at N = 1600", finest_1600, 2.5e-3),
+            Check::at_most("L1 density error at N = 1600, switch and consistent h", switch_1600, 1.0e-3),
+            Check::at_most("the same over the switch with lagged h (the lag's instability)", quiet, 0.5),
             Check::at_most("wall seconds of the finest quick run", last_wall, 5.0),
         ],
         notes,

@@ -16,10 +16,12 @@
 //! and `adding-a-material.md`.
 
 mod fluids;
+mod morris1997_switch;
 pub mod plasticity;
 mod solid;
 
 pub use fluids::{Inviscid, Newtonian};
+pub use morris1997_switch::{MorrisMonaghanSwitch, SwitchState};
 pub use plasticity::{FlowStress, JohnsonCook, LinearHardening, NoYield, radial_return};
 pub use solid::{Elastic, ElasticPlastic, SolidState, jaumann_rate};
 
@@ -84,6 +86,8 @@ pub struct ParticleAt<'a, V: Vector, S> {
     pub c: f64,
     /// Specific internal energy.
     pub u: f64,
+    /// Smoothing length.
+    pub h: f64,
     /// The velocity gradient `(∇v)_ab = ∂v_a/∂x_b` of the viscous velocities, renormalised
     /// (docs `gradients.md` §5) or plain ([`Material::RENORMALISED_VELOCITY_GRADIENT`]),
     /// when the material asks for it
@@ -121,6 +125,11 @@ pub trait Material<V: Vector>: Copy + Send + Sync + core::fmt::Debug + 'static {
     /// the discrete adjoint of the stress divergence, so that the stress's work and the
     /// kinetic energy balance pair by pair: what a solid needs, docs `solids.md` §3).
     const RENORMALISED_VELOCITY_GRADIENT: bool = true;
+    /// True when the material's state carries a per-particle artificial-viscosity
+    /// coefficient ([`Material::alpha`]), what a switched viscosity reads
+    /// (`Fields::alpha`, [`crate::terms::SwitchedViscosity`]); a scene whose terms read it
+    /// with a material that has none does not compile.
+    const SWITCHED: bool = false;
     /// The Cauchy stress `σ` of the particle (tension positive, what `Fields::stress` holds)
     /// and the rate of its state `dS/dt` (read for fluid particles only).
     fn evaluate(&self, at: &ParticleAt<'_, V, Self::State>) -> (V::Matrix, Self::State);
@@ -128,6 +137,17 @@ pub trait Material<V: Vector>: Copy + Send + Sync + core::fmt::Debug + 'static {
     /// yield surface, say). The default leaves it as it is.
     #[inline(always)]
     fn constrain(&self, _state: &mut Self::State) {}
+    /// The state a fluid particle starts with (the solver's construction; the default
+    /// record unless the material says otherwise: a switch starts at its α_min).
+    fn initial_state(&self) -> Self::State {
+        Self::State::default()
+    }
+    /// The particle's artificial-viscosity coefficient α from its state, for a
+    /// [`Material::SWITCHED`] material (1 otherwise, never read).
+    #[inline(always)]
+    fn alpha(&self, _state: &Self::State) -> f64 {
+        1.0
+    }
     /// The largest dynamic viscosity `μ` the material applies (for the viscous time-step
     /// criterion, `ν = μ/ρ`).
     fn dynamic_viscosity(&self) -> f64 {

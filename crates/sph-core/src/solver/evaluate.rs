@@ -37,7 +37,7 @@ where
         let mut clock = Instant::now();
         let nf = self.particles.n_fluid();
         self.particles.clear_ghosts();
-        if let SmoothingLength::Adaptive { eta } = self.config.smoothing {
+        if let SmoothingLength::Adaptive { eta } | SmoothingLength::Consistent { eta, .. } = self.config.smoothing {
             step_phases::adapt_smoothing(&mut self.particles, nf, eta);
         }
         self.times.other += lap(&mut clock);
@@ -50,7 +50,7 @@ where
         // One scan of the lengths gives both the passes' shortcut and the search radius.
         let lengths = Lengths::of(&self.particles.h);
         self.lengths = Some(lengths);
-        let (simd, uniform_h) = (self.config.simd, lengths.uniform.filter(|_| self.config.uniform_h_shortcut));
+        let (simd, mut uniform_h) = (self.config.simd, lengths.uniform.filter(|_| self.config.uniform_h_shortcut));
         let radius = K::CUTOFF * lengths.max;
         if T::INTEGRATES_DENSITY {
             // The densities are the integrated ones (the ghosts carry theirs), so the
@@ -71,6 +71,9 @@ where
             let mut rho = core::mem::take(&mut self.scratch.rho_tmp);
             rho.resize(nf, 0.0);
             step_phases::summation_density::<V, K>(&self.grid, &self.particles, &mut rho, (uniform_h, simd));
+            if let SmoothingLength::Consistent { eta, tolerance } = self.config.smoothing {
+                uniform_h = self.consistent_smoothing((eta, tolerance), radius, &mut rho)?;
+            }
             self.particles.rho[..nf].copy_from_slice(&rho);
             self.scratch.rho_tmp = rho;
             self.times.density += lap(&mut clock);
@@ -102,6 +105,20 @@ where
             let material = (&self.material, &self.state[..]);
             pre_pass::<V, K, M>((&self.grid, &self.particles), material, needs, (uniform_h, simd), out);
         }
+        if T::NEEDS_ALPHA {
+            // The switched viscosity's coefficients, fluid and ghosts (their mirrored states).
+            const {
+                assert!(
+                    !T::NEEDS_ALPHA || M::SWITCHED,
+                    "a term reads the viscosity coefficient α: the material must be switched"
+                )
+            };
+            let (material, state) = (&self.material, &self.state);
+            self.scratch.alpha.resize(state.len(), 0.0);
+            self.scratch.alpha.par_iter_mut().with_min_len(4096).zip(state.par_iter()).for_each(|(a, s)| {
+                *a = material.alpha(s);
+            });
+        }
         self.times.density += lap(&mut clock);
 
         // The pair pass (its records first, when it runs in single precision).
@@ -130,6 +147,7 @@ where
             grad_v: &self.scratch.grad_v,
             stress: &self.scratch.stress,
             artificial_stress: &self.scratch.artificial_stress,
+            alpha: &self.scratch.alpha,
             kind: &p.kind,
             single: &self.scratch.single,
         };
@@ -153,6 +171,49 @@ where
         self.times.pairs += lap(&mut clock);
         self.times.evaluations += 1;
         Ok(())
+    }
+
+    /// Iterates the fluid's smoothing lengths to their summation densities
+    /// (`SmoothingLength::Consistent`): `rho` holds the densities of the current lengths on
+    /// entry and those of the final lengths on return; the cell list is rebuilt when a length
+    /// outgrows its search radius `radius`. Returns the uniform-length shortcut for the passes
+    /// that follow (the lengths have changed).
+    fn consistent_smoothing(
+        &mut self,
+        (eta, tolerance): (f64, f64),
+        mut radius: f64,
+        rho: &mut [f64],
+    ) -> Result<Option<f64>> {
+        const MOST_ITERATIONS: usize = 32;
+        let nf = self.particles.n_fluid();
+        let inv_d = 1.0 / V::DIM as f64;
+        let mut change = f64::INFINITY;
+        for _ in 0..MOST_ITERATIONS {
+            let p = &mut self.particles;
+            // The largest relative change, a maximum: the same on any thread count.
+            change = p.h[..nf]
+                .par_iter_mut()
+                .zip(p.m[..nf].par_iter().zip(rho.par_iter()))
+                .map(|(h, (m, r))| {
+                    let new = eta * (m / r).powf(inv_d);
+                    let c = ((new - *h) / *h).abs();
+                    *h = new;
+                    c
+                })
+                .reduce(|| 0.0, f64::max);
+            let lengths = Lengths::of(&p.h);
+            self.lengths = Some(lengths);
+            if K::CUTOFF * lengths.max > radius {
+                radius = K::CUTOFF * lengths.max;
+                self.grid.build_in(&p.x, radius, &self.config.domain, self.ghosts.grid_frame())?;
+            }
+            let uniform_h = lengths.uniform.filter(|_| self.config.uniform_h_shortcut);
+            step_phases::summation_density::<V, K>(&self.grid, &self.particles, rho, (uniform_h, self.config.simd));
+            if change <= tolerance {
+                return Ok(uniform_h);
+            }
+        }
+        Err(SphError::SmoothingLengths { iterations: MOST_ITERATIONS, change, tolerance })
     }
 
     /// Each ghost's material state: its source's record seen through the ghost's mirror

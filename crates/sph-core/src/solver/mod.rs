@@ -51,6 +51,9 @@ struct Scratch<V: Vector, S> {
     grad_v: Vec<V::Matrix>,
     stress: Vec<V::Matrix>,
     artificial_stress: Vec<V::Matrix>,
+    /// Every particle's viscosity coefficient α from a switched material's state
+    /// (`PairTerm::NEEDS_ALPHA`).
+    alpha: Vec<f64>,
     /// The neighbour sums of shifting and of the renormalised pre-passes.
     sums: SumsScratch<V>,
     perm: Vec<u32>,
@@ -77,6 +80,7 @@ impl<V: Vector, S> Default for Scratch<V, S> {
             grad_v: Vec::new(),
             stress: Vec::new(),
             artificial_stress: Vec::new(),
+            alpha: Vec::new(),
             sums: SumsScratch::default(),
             perm: Vec::new(),
             permute: PermuteScratch::default(),
@@ -145,8 +149,9 @@ where
     /// Whether the material keeps per-particle state.
     const HAS_STATE: bool = has_state::<V, M>();
 
-    /// Builds a solver with the material `material`; its state starts at the default
-    /// record of every fluid particle ([`Solver::state_mut`] sets it). A material with state
+    /// Builds a solver with the material `material`; its state starts at the material's
+    /// initial record ([`Material::initial_state`]) on every fluid particle
+    /// ([`Solver::state_mut`] sets it). A material with state
     /// needs a ghost source that records its ghosts' images ([`GhostSource::record_images`]).
     pub fn with_material(
         mut particles: Particles<V>,
@@ -169,7 +174,7 @@ where
             terms,
             ghosts,
             material,
-            state: vec![M::State::default(); if Self::HAS_STATE { n } else { 0 }],
+            state: vec![material.initial_state(); if Self::HAS_STATE { n } else { 0 }],
             state_rates: Vec::new(),
             grid: CellGrid::new(),
             rates: vec![Rate::default(); n],

@@ -132,6 +132,7 @@ pub(super) fn pre_pass<V: Vector, K: PairKernel<V>, M: Material<V>>(
             p: p.p[k],
             c: p.c[k],
             u: p.u[k],
+            h: p.h[k],
             velocity_gradient,
             out_of_plane_strain_rate,
             density_gradient,

@@ -30,7 +30,7 @@ pub use continuity::Continuity;
 pub use delta_sph::{AntuonoDiffusion, FourtakasDiffusion, MolteniColagrossiDiffusion, TaitRoot};
 pub use gray2001_artificial_stress::{ArtificialStress, artificial_stress_tensor, symmetric_eigen};
 pub use momentum::{Pressure, Sigma, SigmaForm, SigmaOne, SigmaTwo};
-pub use monaghan1992_viscosity::MonaghanViscosity;
+pub use monaghan1992_viscosity::{MonaghanViscosity, SwitchedViscosity};
 pub use morris1997_viscosity::MorrisViscosity;
 pub use pairs::{
     Fields, OnePair, Pair, Pairs, Rate, RateLanes, Rates, SingleRecord, add_pair, each_lane, gather_entry, mul_vec,
@@ -61,6 +61,9 @@ pub trait PairTerm<V: Vector>: Copy + Send + Sync + core::fmt::Debug {
     /// pressure and velocity gradients of every particle (a reconstruction of the pair's
     /// left and right states: the solver then computes them in its pre-pass).
     const NEEDS_RECONSTRUCTION: bool = false;
+    /// True when the term reads [`Fields::alpha`], the per-particle viscosity coefficient of
+    /// a switched material (`material::Material::SWITCHED`, which the scene must then use).
+    const NEEDS_ALPHA: bool = false;
     /// True when the term integrates density (a continuity equation); with none, the solver
     /// uses summation density.
     const INTEGRATES_DENSITY: bool = false;
@@ -129,6 +132,7 @@ macro_rules! tuple_terms {
             const INTEGRATES_DENSITY: bool = false $(|| $t::INTEGRATES_DENSITY)+;
             const NEEDS_ARTIFICIAL_STRESS: bool = false $(|| $t::NEEDS_ARTIFICIAL_STRESS)+;
             const NEEDS_RECONSTRUCTION: bool = false $(|| $t::NEEDS_RECONSTRUCTION)+;
+            const NEEDS_ALPHA: bool = false $(|| $t::NEEDS_ALPHA)+;
             const TWO_SIDED: bool = true $(&& $t::TWO_SIDED)+;
             const BOTH_READS_GRAD_J: bool = true $(&& $t::BOTH_READS_GRAD_J)+;
             const SINGLE: bool = false $(|| $t::SINGLE)+;

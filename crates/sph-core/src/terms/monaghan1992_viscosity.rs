@@ -37,20 +37,56 @@ impl<const ENERGY: bool> MonaghanViscosity<ENERGY> {
     /// sph-axisym too).
     #[inline(always)]
     pub fn pi_ij<V: Vector, S: Real>(&self, p: &Pairs<'_, V, S>, v_ij: &[S; 3]) -> S {
-        let f = p.f;
-        let vr = Pairs::<V, S>::dot(v_ij, &p.x_ij).min_of(S::splat(0.0)); // approaching pairs only
-        let (c_i, rho_i) = (f.c[p.i], f.rho[p.i]);
-        let c_bar = S::splat(0.5) * (S::splat(c_i) + p.c_j);
-        let rho_bar = S::splat(0.5) * (S::splat(rho_i) + p.rho_j);
-        // μ = h vr/D with D = r² + 0.01h²; (−α c̄ μ + β μ²)/ρ̄ written over one division.
-        let h = p.h;
-        let d = p.r2 + S::splat(0.01) * h * h;
-        let hv = h * vr;
-        hv * (S::splat(self.beta) * hv - S::splat(self.alpha) * c_bar * d) / (d * d * rho_bar)
+        pi_with(p, v_ij, (S::splat(self.alpha), S::splat(self.beta)))
     }
     /// `(α, β)`.
     pub fn coefficients(&self) -> (f64, f64) {
         (self.alpha, self.beta)
+    }
+}
+
+/// `Π_ij` of seed eqs. 53–54 with the pair's coefficients `(α, β)` on every lane: the one
+/// body of the fixed and the switched viscosity.
+#[inline(always)]
+fn pi_with<V: Vector, S: Real>(p: &Pairs<'_, V, S>, v_ij: &[S; 3], (alpha, beta): (S, S)) -> S {
+    let f = p.f;
+    let vr = Pairs::<V, S>::dot(v_ij, &p.x_ij).min_of(S::splat(0.0)); // approaching pairs only
+    let (c_i, rho_i) = (f.c[p.i], f.rho[p.i]);
+    let c_bar = S::splat(0.5) * (S::splat(c_i) + p.c_j);
+    let rho_bar = S::splat(0.5) * (S::splat(rho_i) + p.rho_j);
+    // μ = h vr/D with D = r² + 0.01h²; (−α c̄ μ + β μ²)/ρ̄ written over one division.
+    let h = p.h;
+    let d = p.r2 + S::splat(0.01) * h * h;
+    let hv = h * vr;
+    hv * (beta * hv - alpha * c_bar * d) / (d * d * rho_bar)
+}
+
+/// The viscosity's momentum and heating for `Π_ij` on i's side (`acc`), and with `m_i` on
+/// j's (`both`), one body for the fixed and the switched coefficients.
+#[inline(always)]
+fn add_viscosity<V: Vector, S: Real, const ENERGY: bool>(
+    p: &Pairs<'_, V, S>,
+    (v_ij, pi_ij): (&[S; 3], S),
+    acc: &mut Rates<S>,
+    both: Option<&mut Rates<S>>,
+) {
+    // No masks: ∇W = 0 (and Π = 0) on the invalid lanes.
+    acc.add_dv::<V>(&p.grad, p.m_j * pi_ij, true);
+    match both {
+        None if ENERGY => {
+            let vg = Pairs::<V, S>::dot(v_ij, &p.grad);
+            acc.du = acc.du + S::splat(0.5) * p.m_j * pi_ij * vg;
+        }
+        None => {}
+        Some(acc_j) => {
+            let m_i = S::splat(p.f.m[p.i]);
+            acc_j.add_dv::<V>(&p.grad, m_i * pi_ij, false);
+            if ENERGY {
+                let half_vg = S::splat(0.5) * pi_ij * Pairs::<V, S>::dot(v_ij, &p.grad);
+                acc.du = acc.du + p.m_j * half_vg;
+                acc_j.du = acc_j.du + m_i * half_vg;
+            }
+        }
     }
 }
 
@@ -61,12 +97,7 @@ impl<V: Vector, const ENERGY: bool> PairTerm<V> for MonaghanViscosity<ENERGY> {
         // The neighbours' viscous velocities: a no-slip ghost's no-slip image (walls.md §3.6).
         let v_ij = p.v_ij_viscous();
         let pi_ij = self.pi_ij(p, &v_ij);
-        // No masks: ∇W = 0 (and Π = 0) on the invalid lanes.
-        acc.add_dv::<V>(&p.grad, p.m_j * pi_ij, true);
-        if ENERGY {
-            let vg = Pairs::<V, S>::dot(&v_ij, &p.grad);
-            acc.du = acc.du + S::splat(0.5) * p.m_j * pi_ij * vg;
-        }
+        add_viscosity::<V, S, ENERGY>(p, (&v_ij, pi_ij), acc, None);
     }
     /// `Π_ij` is symmetric under i ↔ j and `∇_j W_ji = −∇_i W_ij`: j gets
     /// `+m_i Π_ij ∇_i W_ij` (and the same heating with `m_i`).
@@ -75,16 +106,64 @@ impl<V: Vector, const ENERGY: bool> PairTerm<V> for MonaghanViscosity<ENERGY> {
         // Fluid pairs only: the viscous velocity is the velocity.
         let v_ij = p.v_ij;
         let pi_ij = self.pi_ij(p, &v_ij);
-        let m_i = S::splat(p.f.m[p.i]);
-        acc_i.add_dv::<V>(&p.grad, p.m_j * pi_ij, true);
-        acc_j.add_dv::<V>(&p.grad, m_i * pi_ij, false);
-        if ENERGY {
-            let half_vg = S::splat(0.5) * pi_ij * Pairs::<V, S>::dot(&v_ij, &p.grad);
-            acc_i.du = acc_i.du + p.m_j * half_vg;
-            acc_j.du = acc_j.du + m_i * half_vg;
-        }
+        add_viscosity::<V, S, ENERGY>(p, (&v_ij, pi_ij), acc_i, Some(acc_j));
     }
     fn artificial_viscosity(&self) -> (f64, f64) {
         (self.alpha, self.beta)
+    }
+}
+
+/// Monaghan's viscosity with per-particle coefficients (a viscosity switch,
+/// `material::MorrisMonaghanSwitch`): `Π_ij` as [`MonaghanViscosity`]'s with
+///
+/// $$\alpha_{ij} = \tfrac12 (\alpha_i + \alpha_j), \qquad \beta_{ij} = b \alpha_{ij},$$
+///
+/// the α of each particle read from [`super::Fields::alpha`] (the switched material's state; a
+/// ghost's is its source's), `b` the β/α ratio (Morris & Monaghan: 2). With `ENERGY = true`
+/// the same heating. Symmetric under i ↔ j, so each fluid pair is visited once.
+///
+/// Derivation: [docs: shocks.md §5](sph-docs:shocks.html#5-viscosity-switches).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SwitchedViscosity<const ENERGY: bool = false> {
+    alpha_max: f64,
+    beta_ratio: f64,
+}
+
+impl<const ENERGY: bool> SwitchedViscosity<ENERGY> {
+    /// Validated constructor: the largest α the switch reaches (`α_max > 0`, for the time
+    /// step) and the ratio `β/α ≥ 0`.
+    pub fn new(alpha_max: f64, beta_ratio: f64) -> Result<Self> {
+        Ok(Self {
+            alpha_max: crate::error::positive("alpha_max", alpha_max)?,
+            beta_ratio: non_negative("beta_ratio", beta_ratio)?,
+        })
+    }
+    /// The pair's `(α_ij, β_ij)` on every lane.
+    #[inline(always)]
+    fn coefficients<V: Vector, S: Real>(&self, p: &Pairs<'_, V, S>) -> (S, S) {
+        let alpha = S::splat(0.5) * (S::splat(p.f.alpha[p.i]) + p.gather(p.f.alpha));
+        (alpha, S::splat(self.beta_ratio) * alpha)
+    }
+}
+
+impl<V: Vector, const ENERGY: bool> PairTerm<V> for SwitchedViscosity<ENERGY> {
+    const TWO_SIDED: bool = true;
+    const NEEDS_ALPHA: bool = true;
+    #[inline(always)]
+    fn pair<S: Real>(&self, p: &Pairs<'_, V, S>, acc: &mut Rates<S>) {
+        let v_ij = p.v_ij_viscous();
+        let pi_ij = pi_with(p, &v_ij, self.coefficients(p));
+        add_viscosity::<V, S, ENERGY>(p, (&v_ij, pi_ij), acc, None);
+    }
+    /// `α_ij` is symmetric too: j gets `+m_i Π_ij ∇_i W_ij`, as with fixed coefficients.
+    #[inline(always)]
+    fn pair_both<S: Real>(&self, p: &Pairs<'_, V, S>, acc_i: &mut Rates<S>, acc_j: &mut Rates<S>) {
+        let v_ij = p.v_ij;
+        let pi_ij = pi_with(p, &v_ij, self.coefficients(p));
+        add_viscosity::<V, S, ENERGY>(p, (&v_ij, pi_ij), acc_i, Some(acc_j));
+    }
+    /// The largest coefficients the switch allows, for the time step.
+    fn artificial_viscosity(&self) -> (f64, f64) {
+        (self.alpha_max, self.beta_ratio * self.alpha_max)
     }
 }

@@ -57,6 +57,9 @@ pub struct Fields<'a, V: Vector> {
     /// The Gray–Monaghan–Swift artificial stress of every particle (empty unless a term asks,
     /// [`super::PairTerm::NEEDS_ARTIFICIAL_STRESS`]).
     pub artificial_stress: &'a [V::Matrix],
+    /// The artificial-viscosity coefficient α of every particle, fluid and ghosts, from the
+    /// state of a switched material (empty unless a term asks, [`super::PairTerm::NEEDS_ALPHA`]).
+    pub alpha: &'a [f64],
     /// Particle kinds (fluid or ghost), for terms that treat boundary pairs differently.
     pub kind: &'a [ParticleKind],
     /// Every particle's [`SingleRecord`] (empty unless the terms run in single precision,

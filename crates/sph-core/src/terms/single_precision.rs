@@ -24,6 +24,7 @@ impl<V: Vector, T: PairTerm<V>> PairTerm<V> for SinglePrecision<T> {
     const NEEDS_STRESS: bool = T::NEEDS_STRESS;
     const NEEDS_ARTIFICIAL_STRESS: bool = T::NEEDS_ARTIFICIAL_STRESS;
     const NEEDS_RECONSTRUCTION: bool = T::NEEDS_RECONSTRUCTION;
+    const NEEDS_ALPHA: bool = T::NEEDS_ALPHA;
     const INTEGRATES_DENSITY: bool = T::INTEGRATES_DENSITY;
     const TWO_SIDED: bool = T::TWO_SIDED;
     const BOTH_READS_GRAD_J: bool = T::BOTH_READS_GRAD_J;
