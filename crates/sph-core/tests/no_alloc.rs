@@ -10,9 +10,10 @@ use glam::DVec2;
 use sph_core::eos::Tait;
 use sph_core::kernel::WendlandC2;
 use sph_core::lattice;
+use sph_core::material::{Inviscid, Material, MorrisMonaghanSwitch};
 use sph_core::shifting::ParticleShifting;
 use sph_core::terms::{AntuonoDiffusion, Continuity, MonaghanViscosity, PairTerm, Pressure, SigmaTwo, SinglePrecision};
-use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig};
+use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, SmoothingLength, Solver, SolverConfig};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -78,9 +79,27 @@ fn allocations_of_warm_steps<T: PairTerm<DVec2>>(
     warm: usize,
     steps: usize,
 ) -> [u64; 4] {
+    allocations_of_warm_steps_of(config, (terms, Inviscid), warm, steps)
+}
+
+/// [`allocations_of_warm_steps`] with the material given.
+fn allocations_of_warm_steps_of<T: PairTerm<DVec2>, M: Material<DVec2>>(
+    config: SolverConfig<DVec2>,
+    (terms, material): (T, M),
+    warm: usize,
+    steps: usize,
+) -> [u64; 4] {
     let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let eos = Tait::new(1000.0, 20.0, 7.0, 0.0).unwrap();
-    let mut s = Solver::<DVec2, WendlandC2, _, _, NoGhosts>::new(particles(40), config, eos, terms, NoGhosts).unwrap();
+    let mut s = Solver::<DVec2, WendlandC2, _, _, NoGhosts, M>::with_material(
+        particles(40),
+        config,
+        eos,
+        terms,
+        NoGhosts,
+        material,
+    )
+    .unwrap();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
     pool.install(|| {
         let start = ALLOCATIONS.load(Ordering::SeqCst);
@@ -133,4 +152,19 @@ fn warm_single_precision_step_allocates_nothing() {
     let terms = SinglePrecision((Continuity(SigmaTwo), Pressure::<SigmaTwo, false>(SigmaTwo), av()));
     let n = allocations_of_warm_steps(config, terms, 12, 25);
     assert_eq!(n[2..], [0, 0], "allocations in four batches of 25 warm single-precision steps: {n:?}");
+}
+
+/// The viscosity switch (a material with state α, read by the pair pass) with smoothing
+/// lengths iterated to their summation densities allocates nothing once warm.
+#[test]
+fn warm_switched_step_with_consistent_smoothing_allocates_nothing() {
+    let config = SolverConfig {
+        domain: Domain::periodic_box(DVec2::ZERO, DVec2::ONE).unwrap(),
+        smoothing: SmoothingLength::Consistent { eta: 1.3, tolerance: 1e-3 },
+        ..Default::default()
+    };
+    let switch = MorrisMonaghanSwitch::new(0.1, 1.0, 0.1).unwrap();
+    let terms = (Pressure::<SigmaTwo, false>(SigmaTwo), switch.viscosity::<false>(2.0).unwrap());
+    let n = allocations_of_warm_steps_of(config, (terms, switch), 12, 25);
+    assert_eq!(n[2..], [0, 0], "allocations in four batches of 25 warm switched steps: {n:?}");
 }
