@@ -147,6 +147,13 @@ fn sod_sweep(quick: bool) -> Problem {
             push(&mut points, format!("cubic riemann-muscl {}", integ.name()), n, r);
             let r = sod::run_sod_terms::<QuinticSpline, _>(n, 1.2, integ, 0.5, muscl).map(|r| (r.wall_s, r.l1));
             push(&mut points, format!("quintic riemann-muscl {}", integ.name()), n, r);
+            // Morris & Monaghan's switch with consistent smoothing lengths (docs shocks.md §5),
+            // at the η of the study (cubic 2) and the quintic's best (1).
+            let consistent = |eta| SmoothingLength::Consistent { eta, tolerance: 1e-3 };
+            let r = sod::run_sod_switched::<CubicSpline>(n, consistent(2.0), (integ, 0.5)).map(|r| (r.wall_s, r.l1));
+            push(&mut points, format!("cubic switch η=2 {}", integ.name()), n, r);
+            let r = sod::run_sod_switched::<QuinticSpline>(n, consistent(1.0), (integ, 0.5)).map(|r| (r.wall_s, r.l1));
+            push(&mut points, format!("quintic switch η=1 {}", integ.name()), n, r);
         }
     }
     finish("core/sod", "L1 density error at t = 0.2", points)
