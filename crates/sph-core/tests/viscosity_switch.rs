@@ -186,3 +186,38 @@ fn bad_switches_and_tolerances_are_refused_by_name() {
     let e = Solver::<f64, CubicSpline, _, _, _>::new(p, config, eos, terms, NoGhosts).err().unwrap().to_string();
     assert!(e.contains("tolerance") && e.contains("1.5"), "{e}");
 }
+
+/// A switched run with consistent smoothing lengths (iterations to a tolerance, a maximum over
+/// the particles) gives the same bits on any number of threads.
+#[test]
+fn a_switched_run_with_consistent_lengths_has_the_same_bits_on_any_thread_count() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let eos = IdealGas::new(1.4).unwrap();
+            let switch = MorrisMonaghanSwitch::new(0.1, 1.0, 0.1).unwrap();
+            let terms = (Pressure::<SigmaTwo, true>(SigmaTwo), switch.viscosity::<true>(2.0).unwrap());
+            let mut p = particles::<DVec2>(0.04, 1.3);
+            p.u.iter_mut().for_each(|u| *u = 2.5);
+            let config = SolverConfig::<DVec2> {
+                domain: Domain::periodic_box(DVec2::ZERO, DVec2::ONE).unwrap(),
+                smoothing: SmoothingLength::Consistent { eta: 1.3, tolerance: 1e-6 },
+                ..Default::default()
+            };
+            let mut s = Solver::<DVec2, WendlandC2, _, _, _, _>::with_material(p, config, eos, terms, NoGhosts, switch)
+                .unwrap();
+            for _ in 0..20 {
+                s.step(None).unwrap();
+            }
+            let p = s.particles();
+            let n = p.n_fluid();
+            let mut b: Vec<u64> =
+                (0..n).flat_map(|k| [p.x[k].x.to_bits(), p.h[k].to_bits(), p.u[k].to_bits()]).collect();
+            b.extend(s.state()[..n].iter().map(|st| st.alpha.to_bits()));
+            b
+        })
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(3));
+}

@@ -6,9 +6,9 @@
 use crate::studies::axisym_noh::Geometry;
 use crate::studies::{axisym_hydrostatic, axisym_interpolation, axisym_noh, sod, taylor_green, walls_hydrostatic};
 use serde::Serialize;
-use sph_core::{Integrator, SmoothingLength};
 use sph_core::kernel::{CubicSpline, QuinticSpline, WendlandC2, WendlandC4};
 use sph_core::terms::{RiemannPressure, SigmaOne, SigmaTwo};
+use sph_core::{Integrator, SmoothingLength};
 use std::time::Instant;
 
 /// One run of one configuration.
