@@ -186,7 +186,6 @@ where
     ) -> Result<Option<f64>> {
         const MOST_ITERATIONS: usize = 32;
         let nf = self.particles.n_fluid();
-        let inv_d = 1.0 / V::DIM as f64;
         let mut change = f64::INFINITY;
         for _ in 0..MOST_ITERATIONS {
             let p = &mut self.particles;
@@ -194,8 +193,8 @@ where
             change = p.h[..nf]
                 .par_iter_mut()
                 .zip(p.m[..nf].par_iter().zip(rho.par_iter()))
-                .map(|(h, (m, r))| {
-                    let new = eta * (m / r).powf(inv_d);
+                .map(|(h, (&m, &r))| {
+                    let new = step_phases::smoothing_length::<V>(eta, m, r);
                     let c = ((new - *h) / *h).abs();
                     *h = new;
                     c

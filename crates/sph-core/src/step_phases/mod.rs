@@ -32,11 +32,16 @@ const PHASE_CHUNK: usize = 2048;
 
 /// `h = η (m/ρ)^{1/d}` for the first `nf` particles (the fluid).
 pub(crate) fn adapt_smoothing<V: Vector>(p: &mut Particles<V>, nf: usize, eta: f64) {
-    let inv_d = 1.0 / V::DIM as f64;
     p.h[..nf]
         .par_iter_mut()
         .zip(p.m[..nf].par_iter().zip(p.rho[..nf].par_iter()))
-        .for_each(|(h, (m, rho))| *h = eta * (m / rho).powf(inv_d));
+        .for_each(|(h, (&m, &rho))| *h = smoothing_length::<V>(eta, m, rho));
+}
+
+/// `h = η (m/ρ)^{1/d}`: one body for [`adapt_smoothing`] and the consistent lengths' iteration.
+#[inline(always)]
+pub(crate) fn smoothing_length<V: Vector>(eta: f64, m: f64, rho: f64) -> f64 {
+    eta * (m / rho).powf(1.0 / V::DIM as f64)
 }
 
 /// Summation density `ρ_i = Σ_j m_j W_ij` of the first `rho.len()` particles over the cell
