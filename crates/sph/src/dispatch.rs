@@ -195,9 +195,19 @@ pub fn dispatch<J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> 
         return crate::gas::dispatch(scene, job);
     }
     match scene.file.scene.dimension {
+        // The validation refuses a 1D liquid (or solid) before it is built.
+        Dimension::One => Err(scene.error(one_d_is_a_gas())),
         Dimension::Two => kernel::<DVec2, J>(scene, job),
         Dimension::Three => kernel::<DVec3, J>(scene, job),
         Dimension::Rz => crate::rz::dispatch(scene, job),
+    }
+}
+
+/// What a 1D scene of a liquid or a solid is told.
+pub(crate) fn one_d_is_a_gas() -> Invalid {
+    Invalid {
+        path: At::root().key("scene").key("dimension").0,
+        message: "a 1D scene is a `[gas]` scene (a shock tube); liquids and solids run in 2D, 3D and r–z".into(),
     }
 }
 

@@ -18,6 +18,7 @@ pub const ALL: &[(&str, &str)] = &[
     ("sedov-blast-rz.toml", include_str!("../scenes/sedov-blast-rz.toml")),
     ("noh-implosion-rz.toml", include_str!("../scenes/noh-implosion-rz.toml")),
     ("sedov-blast-2d.toml", include_str!("../scenes/sedov-blast-2d.toml")),
+    ("sod-shock-tube-1d.toml", include_str!("../scenes/sod-shock-tube-1d.toml")),
 ];
 
 /// The example named `name` (with or without `.toml`).

@@ -4,40 +4,45 @@
 //! σ = 2 pressure gradient with its compression work, Monaghan's viscosity with its heating,
 //! Price's artificial conductivity where the file asks; in r–z the ring forms of sph-axisym.
 //!
-//! The kernel (cubic spline or Wendland C2 in 2D and 3D, the ring kernel in r–z) and the
-//! conductivity are types: 2 × 2 × 2 + 2 = 10 instantiations. The smoothing length that follows
-//! the density ([`SmoothingRule`]) is applied by the run between steps, as the studies' driver
-//! applies it, not inside the solver.
+//! The kernel (cubic spline or Wendland C2 in 1D, 2D and 3D, the ring kernel in r–z), the
+//! viscosity (Monaghan's, or with Morris & Monaghan's switch in 1D, 2D and 3D) and the
+//! conductivity are types: 3 × 2 × 2 × 2 + 2 = 26 instantiations. The smoothing length that
+//! follows the density is either applied by the run between steps ([`SmoothingRule`]), as the
+//! Sedov and Noh studies' driver applies it, or made consistent with the density inside the
+//! solver's evaluation (`adaptive_h.consistent`, as `core/sod` runs the switch).
 
 use crate::build::{Built, WallDim, build};
 use crate::dispatch::{Job, Medium, Parts, SceneWalls};
 use crate::load::{Scene, SceneError};
-use crate::spec::{DiffusionModel, Dimension, GasSpec, KernelName, SceneFile};
+use crate::snapshot_fields::StateArrays;
+use crate::spec::{AdaptiveHSpec, DiffusionModel, Dimension, GasSpec, KernelName, SceneFile, SwitchSpec};
 use crate::validate::{At, Invalid};
 use sph_axisym::{RingArtificialConductivity, RingKernel, RingMonaghanViscosity, RingPressure};
 use sph_core::eos::IdealGas;
 use sph_core::glam::{DVec2, DVec3};
 use sph_core::kernel::{CubicSpline, Kernel, WendlandC2};
-use sph_core::terms::{ArtificialConductivity, MonaghanViscosity, PairTerm, Pressure, SigmaTwo};
-use sph_core::{HealthLimits, NoGhosts, Particles, Solver, Vector};
+use sph_core::material::{Inviscid, Material, MorrisMonaghanSwitch};
+use sph_core::terms::{ArtificialConductivity, MonaghanViscosity, PairTerm, Pressure, SigmaTwo, SwitchedViscosity};
+use sph_core::{HealthLimits, NoGhosts, Particles, SmoothingLength, Solver, Vector};
 use sph_walls::WallBody;
 
 /// The terms of a Cartesian gas scene: the σ = 2 pressure gradient with the compression
-/// work `du/dt`, Monaghan's viscosity with its heating, and the conductivity `C` (`()` where
-/// the file asks for none).
+/// work `du/dt`, the artificial viscosity `A` with its heating (Monaghan's, or switched), and
+/// the conductivity `C` (`()` where the file asks for none).
 ///
 /// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
-pub type GasTerms<C> = (Pressure<SigmaTwo, true>, MonaghanViscosity<true>, C);
+pub type GasTerms<A, C> = (Pressure<SigmaTwo, true>, A, C);
 
 /// The terms of an r–z gas scene: their ring forms.
 ///
 /// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
 pub type RzGasTerms<C> = (RingPressure<true>, RingMonaghanViscosity<true>, C);
 
-/// A Cartesian gas scene's solver (no walls yet: periodic axes and open space).
+/// A Cartesian gas scene's solver (no walls yet: periodic axes and open space), its material
+/// the viscosity's (the switch's per-particle α, or none).
 ///
 /// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
-pub type GasSolver<V, K, C> = Solver<V, K, IdealGas, GasTerms<C>, NoGhosts>;
+pub type GasSolver<V, K, A, C> = Solver<V, K, IdealGas, GasTerms<A, C>, NoGhosts, <A as FromGasViscosity<V>>::Material>;
 
 /// An r–z gas scene's solver (the axis is the domain's mirror, as for every r–z scene).
 ///
@@ -51,7 +56,8 @@ impl<V: Vector> SceneWalls<V> for NoGhosts {
 }
 
 /// How a gas scene's smoothing lengths follow the density after every step
-/// (`scheme.adaptive_h`): `h = η (m/ρ)^(1/d)` in 2D and 3D, `h = η √(m/(2π r ρ))` for a
+/// (`scheme.adaptive_h` without `consistent`): `h = η (m/ρ)^(1/d)` in 1D, 2D and 3D,
+/// `h = η √(m/(2π r ρ))` for a
 /// ring (r floored at `10⁻³ dx`), with `η = h/dx`, kept within `[min, max]`.
 ///
 /// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
@@ -68,15 +74,16 @@ pub struct SmoothingRule {
 }
 
 impl SmoothingRule {
-    /// The file's rule, if it asks for one.
+    /// The file's rule, if it asks for one applied between steps (a consistent h is the
+    /// solver's: [`SmoothingLength::Consistent`]).
     pub fn of(s: &SceneFile) -> Option<Self> {
-        let a = s.scheme.adaptive_h?;
+        let a = s.scheme.adaptive_h.filter(|a| !a.consistent)?;
         let h0 = s.scheme.h_over_dx * s.scheme.dx;
         let ring = s.scene.dimension == Dimension::Rz;
         Some(Self {
             eta: s.scheme.h_over_dx,
-            min: a.min * h0,
-            max: a.max * h0,
+            min: a.min() * h0,
+            max: a.max() * h0,
             ring_floor: ring.then_some(1e-3 * s.scheme.dx),
         })
     }
@@ -104,6 +111,71 @@ impl SmoothingRule {
 
 fn at_gas() -> At {
     At::root().key("gas")
+}
+
+/// `scheme.adaptive_h`: bounds for the lagged rule, a tolerance for the consistent one.
+fn adaptive_h(s: &SceneFile, a: &AdaptiveHSpec) -> Result<(), Invalid> {
+    let at = At::root().key("scheme").key("adaptive_h");
+    if a.consistent {
+        if s.scene.dimension == Dimension::Rz {
+            return at.key("consistent").fail(
+                "the ring's smoothing length is not iterated yet: an r–z scene sets it from the last step (leave `consistent` out)",
+            );
+        }
+        for (key, given) in [("min", a.min.is_some()), ("max", a.max.is_some())] {
+            if given {
+                return at.key(key).fail(
+                    "a consistent smoothing length has no bounds (it is the density's own, and the cell list follows the largest): leave `min` and `max` out",
+                );
+            }
+        }
+        if let Some(t) = a.tolerance
+            && !(t > 0.0 && t < 1.0)
+        {
+            return at.key("tolerance").fail(format!("{t}: give a relative change in (0, 1), such as 1e-6"));
+        }
+        return Ok(());
+    }
+    if a.tolerance.is_some() {
+        return at
+            .key("tolerance")
+            .fail("the tolerance is the consistent iteration's: give `consistent = true`, or leave it out");
+    }
+    let (min, max) = (a.min(), a.max());
+    at.key("min").non_negative(min)?;
+    at.key("max").positive(max)?;
+    if min > max {
+        return at.key("min").fail(format!("{min} lies above `max` = {max}"));
+    }
+    if max > 4.0 {
+        return at.key("max").fail(format!(
+            "{max}: the smoothing length may grow at most 4 times (the cell list's cells follow the largest h, and each pair pass grows with its square)"
+        ));
+    }
+    Ok(())
+}
+
+/// `scheme.viscosity.switch`: Cartesian only, below the viscosity's α, and never with
+/// smoothing lengths that lag the density.
+fn switch(s: &SceneFile, sw: &SwitchSpec) -> Result<(), Invalid> {
+    let at = At::root().key("scheme").key("viscosity").key("switch");
+    if s.scene.dimension == Dimension::Rz {
+        return at.fail("the ring viscosity has no switch yet: an r–z gas scene runs with a fixed `alpha`");
+    }
+    let alpha = s.scheme.viscosity.alpha.unwrap_or(0.0);
+    if sw.alpha_min >= alpha {
+        return at.key("alpha_min").fail(format!(
+            "{} lies at or above the viscosity's `alpha` = {alpha}, the switch's largest α",
+            sw.alpha_min
+        ));
+    }
+    MorrisMonaghanSwitch::new(sw.alpha_min, alpha, sw.decay).or_else(|e| at.fail(e.to_string()))?;
+    if s.scheme.adaptive_h.is_some_and(|a| !a.consistent) {
+        return At::root().key("scheme").key("adaptive_h").fail(
+            "with the viscosity switch, smoothing lengths set from the last step's densities drive a grid-scale instability where α is small (docs shocks.md §5): give `consistent = true`",
+        );
+    }
+    Ok(())
 }
 
 /// The checks a gas scene needs: the gas's values, and what it cannot have yet refused by
@@ -143,18 +215,19 @@ pub fn validate(s: &SceneFile, gas: &GasSpec) -> Result<(), Invalid> {
         scheme.key("conductivity").non_negative(c)?;
     }
     if let Some(a) = &s.scheme.adaptive_h {
-        let at = scheme.key("adaptive_h");
-        at.key("min").non_negative(a.min)?;
-        at.key("max").positive(a.max)?;
-        if a.min > a.max {
-            return at.key("min").fail(format!("{} lies above `max` = {}", a.min, a.max));
-        }
-        if a.max > 4.0 {
-            return at.key("max").fail(format!(
-                "{}: the smoothing length may grow at most 4 times (the cell list's cells follow the largest h, and each pair pass grows with its square)",
-                a.max
-            ));
-        }
+        adaptive_h(s, a)?;
+    }
+    if let Some(sw) = &s.scheme.viscosity.switch {
+        switch(s, sw)?;
+    }
+    if s.scene.dimension == Dimension::Rz
+        && let Some(k) = s.blocks.iter().position(|b| b.spacing.is_some())
+    {
+        return At::root()
+            .key("block")
+            .index(k)
+            .key("spacing")
+            .fail("an r–z scene's rings lie on one lattice: a block's own spacing is for 1D, 2D and 3D gas scenes");
     }
     let unused = [
         (
@@ -224,13 +297,54 @@ impl FromGas<DVec2> for RingArtificialConductivity {
     }
 }
 
-/// The one dispatch of a gas scene: its dimension, kernel and conductivity become the
-/// solver's types.
+/// The artificial viscosity of a Cartesian gas scene with the material that carries what it
+/// reads: Monaghan's with the file's fixed (α, β) over an inviscid gas, or the switched one
+/// over Morris & Monaghan's switch (each particle's α its state, β = (β/α) α).
+///
+/// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
+pub trait FromGasViscosity<V: Vector>: PairTerm<V> + Sized {
+    /// The gas's material.
+    type Material: Material<V, State: StateArrays<V>>;
+    /// The term and the material from the file.
+    fn from_gas(s: &SceneFile) -> Result<(Self, Self::Material), Invalid>;
+}
+
+fn at_viscosity() -> At {
+    At::root().key("scheme").key("viscosity")
+}
+
+impl<V: Vector> FromGasViscosity<V> for MonaghanViscosity<true> {
+    type Material = Inviscid;
+    fn from_gas(s: &SceneFile) -> Result<(Self, Inviscid), Invalid> {
+        let v = &s.scheme.viscosity;
+        let av = MonaghanViscosity::new(v.alpha.unwrap_or(0.0), v.beta.unwrap_or(0.0))
+            .or_else(|x| at_viscosity().fail(x.to_string()))?;
+        Ok((av, Inviscid))
+    }
+}
+
+impl<V: Vector> FromGasViscosity<V> for SwitchedViscosity<true> {
+    type Material = MorrisMonaghanSwitch;
+    fn from_gas(s: &SceneFile) -> Result<(Self, MorrisMonaghanSwitch), Invalid> {
+        let v = &s.scheme.viscosity;
+        let at = at_viscosity().key("switch");
+        let Some(sw) = v.switch else { return at.fail("the switched viscosity needs `switch`") };
+        let alpha = v.alpha.unwrap_or(0.0);
+        let switch = MorrisMonaghanSwitch::new(sw.alpha_min, alpha, sw.decay).or_else(|x| at.fail(x.to_string()))?;
+        let av =
+            switch.viscosity::<true>(v.beta.unwrap_or(0.0) / alpha).or_else(|x| at_viscosity().fail(x.to_string()))?;
+        Ok((av, switch))
+    }
+}
+
+/// The one dispatch of a gas scene: its dimension, kernel, viscosity and conductivity
+/// become the solver's types.
 ///
 /// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
 pub fn dispatch<J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> {
     let c = scene.file.scheme.conductivity.is_some();
     match scene.file.scene.dimension {
+        Dimension::One => kernel::<f64, J>(scene, job),
         Dimension::Two => kernel::<DVec2, J>(scene, job),
         Dimension::Three => kernel::<DVec3, J>(scene, job),
         Dimension::Rz if c => {
@@ -246,18 +360,29 @@ pub fn dispatch<J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> 
 
 fn kernel<V: WallDim, J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> {
     match scene.file.scheme.kernel(scene.file.scene.dimension) {
-        KernelName::CubicSpline => conducting::<V, CubicSpline, J>(scene, job),
+        KernelName::CubicSpline => switched::<V, CubicSpline, J>(scene, job),
         // The validation refuses every other kernel.
-        _ => conducting::<V, WendlandC2, J>(scene, job),
+        _ => switched::<V, WendlandC2, J>(scene, job),
     }
 }
 
-fn conducting<V: WallDim, K: Kernel, J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> {
+fn switched<V: WallDim, K: Kernel, J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> {
+    if scene.file.scheme.viscosity.switch.is_some() {
+        conducting::<V, K, SwitchedViscosity<true>, J>(scene, job)
+    } else {
+        conducting::<V, K, MonaghanViscosity<true>, J>(scene, job)
+    }
+}
+
+fn conducting<V: WallDim, K: Kernel, A: FromGasViscosity<V>, J: Job>(
+    scene: &Scene,
+    job: J,
+) -> Result<J::Output, SceneError> {
     if scene.file.scheme.conductivity.is_some() {
-        let (solver, parts) = gas_solver::<V, K, ArtificialConductivity>(scene)?;
+        let (solver, parts) = gas_solver::<V, K, A, ArtificialConductivity>(scene)?;
         Ok(job.run_medium(scene, solver, parts))
     } else {
-        let (solver, parts) = gas_solver::<V, K, ()>(scene)?;
+        let (solver, parts) = gas_solver::<V, K, A, ()>(scene)?;
         Ok(job.run_medium(scene, solver, parts))
     }
 }
@@ -305,24 +430,26 @@ fn parts(scene: &Scene, counts: Vec<usize>, kernel: &'static str) -> Parts {
     Parts { counts, outlines: Vec::new(), kernel, medium: Medium::Gas, smoothing: SmoothingRule::of(&scene.file) }
 }
 
-/// The Cartesian gas solver of `scene` with the conductivity `C` (public so that a test can
-/// compare it with the same scene built in Rust).
+/// The Cartesian gas solver of `scene` with the viscosity `A` and the conductivity `C`
+/// (public so that a test can compare it with the same scene built in Rust).
 ///
 /// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
-pub fn gas_solver<V: WallDim, K: Kernel, C: FromGas<V>>(
+pub fn gas_solver<V: WallDim, K: Kernel, A: FromGasViscosity<V>, C: FromGas<V>>(
     scene: &Scene,
-) -> Result<(GasSolver<V, K, C>, Parts), SceneError> {
+) -> Result<(GasSolver<V, K, A, C>, Parts), SceneError> {
     let Built { mut particles, counts, mut config, .. } = build::<V, K>(scene)?;
     let e = |i: Invalid| scene.error(i);
-    let (eos, (alpha, beta)) = eos(scene)?;
-    let h = scene.file.scheme.h_over_dx * scene.file.scheme.dx;
+    let (eos, _) = eos(scene)?;
+    let s = &scene.file;
+    let h = s.scheme.h_over_dx * s.scheme.dx;
     deposit(scene, &mut particles, |r| K::value::<V, f64>(r, h))?;
-    let av = MonaghanViscosity::<true>::new(alpha, beta)
-        .or_else(|x| At::root().key("scheme").key("viscosity").fail(x.to_string()))
-        .map_err(e)?;
-    let terms = (Pressure::<SigmaTwo, true>(SigmaTwo), av, C::from_gas(&scene.file).map_err(e)?);
+    let (av, material) = A::from_gas(s).map_err(e)?;
+    let terms = (Pressure::<SigmaTwo, true>(SigmaTwo), av, C::from_gas(s).map_err(e)?);
     config.health = finite_only();
-    let solver = Solver::new(particles, config, eos, terms, NoGhosts)
+    if let Some(a) = s.scheme.adaptive_h.filter(|a| a.consistent) {
+        config.smoothing = SmoothingLength::Consistent { eta: s.scheme.h_over_dx, tolerance: a.tolerance() };
+    }
+    let solver = Solver::with_material(particles, config, eos, terms, NoGhosts, material)
         .map_err(|x| e(Invalid { path: vec![], message: x.to_string() }))?;
     Ok((solver, parts(scene, counts, <K as Kernel>::NAME)))
 }

@@ -4,7 +4,7 @@
 use crate::build::BlockEnds;
 use crate::spec::FieldName;
 use crate::vtk::Array;
-use sph_core::material::{SolidState, State};
+use sph_core::material::{SolidState, State, SwitchState};
 use sph_core::{Particles, Vector};
 
 /// Every field, in the order a snapshot holds them, with its VTK type and components.
@@ -30,8 +30,8 @@ const TABLE: [(FieldName, &str, &str, usize); 10] = [
 #[derive(Clone, Debug, PartialEq)]
 pub struct SnapshotFields {
     fields: Vec<FieldName>,
-    /// The material state's arrays (`stress`), chosen or by default.
-    stress: bool,
+    /// The material state's fields chosen (`stress`, `alpha`), or all by default.
+    state: Vec<FieldName>,
     /// Whether `energy` is chosen (or all are): written only where the scene integrates
     /// it ([`SnapshotFields::energy`]).
     energy: bool,
@@ -50,9 +50,12 @@ impl SnapshotFields {
             .filter(|f| *f != FieldName::Energy)
             .collect();
         let ends = BlockEnds::new(counts);
-        let stress = chosen.is_none_or(|c| c.contains(&FieldName::Stress));
+        let state = [FieldName::Stress, FieldName::Alpha]
+            .into_iter()
+            .filter(|f| chosen.is_none_or(|c| c.contains(f)))
+            .collect();
         let energy = chosen.is_none_or(|c| c.contains(&FieldName::Energy));
-        Self { fields, ends, rank, stress, energy }
+        Self { fields, ends, rank, state, energy }
     }
 
     /// With the specific internal energy `energy`, if chosen, where the scene integrates it
@@ -87,15 +90,16 @@ impl SnapshotFields {
                     FieldName::Mass => Array::F64("mass", p.m[..n].to_vec()),
                     FieldName::SmoothingLength => Array::F64("smoothing_length", p.h[..n].to_vec()),
                     // The material's arrays ([`SnapshotFields::state_arrays`]).
-                    FieldName::Stress => return None,
+                    FieldName::Stress | FieldName::Alpha => return None,
                 })
             })
             .collect()
     }
 
-    /// The material state's arrays (`stress`: a solid's, nothing for a fluid's `()`).
+    /// The material state's arrays, where its field is chosen (`stress`: a solid's; `alpha`:
+    /// a switch's; nothing for a fluid's `()`).
     pub fn state_arrays<V: Vector, S: StateArrays<V>>(&self, state: &[S]) -> Vec<Array<'static>> {
-        if self.stress { S::arrays(state) } else { Vec::new() }
+        if self.state.contains(&S::FIELD) { S::arrays(state) } else { Vec::new() }
     }
 
     /// Writes the fluid of `p` with these arrays, and its material's `state` (one record a
@@ -125,21 +129,25 @@ impl SnapshotFields {
 }
 
 /// A material state's point arrays in a snapshot: none for a fluid, a solid's deviatoric
-/// stress components, von Mises stress and plastic strain.
+/// stress components, von Mises stress and plastic strain, a viscosity switch's α.
 ///
 /// [docs: scene-files.md §3](sph-docs:scene-files.html#3-output-what-paraview-opens).
 pub trait StateArrays<V: Vector>: State<V> {
+    /// The `output.fields` name that chooses them.
+    const FIELD: FieldName;
     /// The arrays of `state` (one record a particle).
     fn arrays(state: &[Self]) -> Vec<Array<'static>>;
 }
 
 impl<V: Vector> StateArrays<V> for () {
+    const FIELD: FieldName = FieldName::Stress;
     fn arrays(_state: &[Self]) -> Vec<Array<'static>> {
         Vec::new()
     }
 }
 
 impl<V: Vector> StateArrays<V> for SolidState<V> {
+    const FIELD: FieldName = FieldName::Stress;
     fn arrays(state: &[Self]) -> Vec<Array<'static>> {
         let fields = <Self as State<V>>::FIELDS;
         let mut out: Vec<Array<'static>> = fields
@@ -149,5 +157,12 @@ impl<V: Vector> StateArrays<V> for SolidState<V> {
             .collect();
         out.push(Array::F64("von_mises", state.iter().map(|s| s.equivalent_stress()).collect()));
         out
+    }
+}
+
+impl<V: Vector> StateArrays<V> for SwitchState {
+    const FIELD: FieldName = FieldName::Alpha;
+    fn arrays(state: &[Self]) -> Vec<Array<'static>> {
+        vec![Array::F64("alpha", state.iter().map(|s| s.alpha).collect())]
     }
 }

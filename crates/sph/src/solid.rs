@@ -265,6 +265,7 @@ impl<V: Vector, K: Kernel> FromSolid<V> for ArtificialStress<K> {
 /// [docs: scene-files.md §8](sph-docs:scene-files.html#8-solids).
 pub fn dispatch<J: Job>(scene: &Scene, job: J) -> Result<J::Output, SceneError> {
     match scene.file.scene.dimension {
+        Dimension::One => Err(scene.error(crate::dispatch::one_d_is_a_gas())),
         Dimension::Two => kernel::<DVec2, J>(scene, job),
         Dimension::Three => kernel::<DVec3, J>(scene, job),
         Dimension::Rz => {

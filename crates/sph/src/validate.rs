@@ -131,6 +131,9 @@ pub fn validate(s: &SceneFile, dir: &Path) -> Result<(), Invalid> {
         }
     }
     if s.gas.is_none() {
+        if s.scene.dimension == Dimension::One {
+            return Err(crate::dispatch::one_d_is_a_gas());
+        }
         let scheme = root.key("scheme");
         if s.scheme.conductivity.is_some() {
             return scheme
@@ -142,6 +145,13 @@ pub fn validate(s: &SceneFile, dir: &Path) -> Result<(), Invalid> {
                 "smoothing lengths that follow the density are for `[gas]` scenes (a liquid's and a solid's density stays near its reference)",
             );
         }
+        if s.scheme.viscosity.switch.is_some() {
+            return scheme
+                .key("viscosity")
+                .key("switch")
+                .fail("the viscosity switch is for `[gas]` scenes (their shocks; a liquid's or a solid's α is fixed)");
+        }
+
         for (k, b) in s.blocks.iter().enumerate() {
             let at = root.key("block").index(k);
             if b.density.is_some() {
@@ -149,6 +159,11 @@ pub fn validate(s: &SceneFile, dir: &Path) -> Result<(), Invalid> {
             }
             if b.pressure.is_some() {
                 return at.key("pressure").fail("a block's own pressure is for a `[gas]` scene");
+            }
+            if b.spacing.is_some() {
+                return at
+                    .key("spacing")
+                    .fail("a block's own spacing is for a `[gas]` scene (its particles' masses follow it)");
             }
         }
     }
@@ -205,6 +220,15 @@ pub fn validate(s: &SceneFile, dir: &Path) -> Result<(), Invalid> {
         && s.gas.is_none()
     {
         return out.key("fields").index(k).fail("`energy` is a gas's internal energy: for `[gas]` scenes");
+    }
+    if let Some(fields) = &s.output.fields
+        && let Some(k) = fields.iter().position(|f| *f == FieldName::Alpha)
+        && s.scheme.viscosity.switch.is_none()
+    {
+        return out
+            .key("fields")
+            .index(k)
+            .fail("`alpha` is the viscosity switch's per-particle α: give `scheme.viscosity.switch`");
     }
     if s.output.checkpoint_every == 0 {
         return out.key("checkpoint_every").fail("0: give at least 1");
@@ -298,6 +322,9 @@ fn scheme(at: &At, s: &SchemeSpec) -> Result<(), Invalid> {
 
 fn block(at: &At, b: &BlockSpec, dim: usize, dir: &Path) -> Result<(), Invalid> {
     let shape = b.shape().or_else(|m| at.fail(m))?;
+    if let Some(d) = b.spacing {
+        at.key("spacing").positive(d)?;
+    }
     let s = at.key(shape.key());
     match shape {
         BlockShape::Box(x) => s.boxed(&x.min, &x.max, dim)?,
@@ -306,6 +333,11 @@ fn block(at: &At, b: &BlockSpec, dim: usize, dir: &Path) -> Result<(), Invalid> 
             s.key("radius").positive(x.radius)?;
         }
         BlockShape::Cylinder(x) => {
+            if dim < 2 {
+                return s.fail(
+                    "a cylinder block is 2D (an annulus) or 3D; a 1D block is a `box` or a `sphere` (an interval)",
+                );
+            }
             s.key("centre").vector(&x.centre, dim)?;
             s.key("radius").positive(x.radius)?;
             s.key("inner_radius").non_negative(x.inner_radius)?;

@@ -1,7 +1,8 @@
 //! Gas scene files (`[gas]`, docs page `scene-files.md` §9): the shipped Sedov blasts and
 //! Noh implosion are the studies' set-ups written in Rust against sph-core and sph-axisym, a
 //! gas run writes its internal energy and resumes bitwise with its smoothing lengths following
-//! the density, and what a gas cannot have is refused at its line.
+//! the density, the shipped shock tube is a 1D double tube with the viscosity switch written in
+//! Rust (and resumes bitwise with its α), and what a gas cannot have is refused at its line.
 
 mod common;
 
@@ -15,9 +16,13 @@ use sph_axisym::{
 };
 use sph_core::eos::IdealGas;
 use sph_core::glam::DVec2;
-use sph_core::kernel::{Kernel, WendlandC2};
-use sph_core::terms::{ArtificialConductivity, MonaghanViscosity, PairTerm, Pressure, SigmaTwo};
-use sph_core::{Domain, Integrator, NoGhosts, ParticleInit, Particles, Solver, SolverConfig, TimeStepControl, lattice};
+use sph_core::kernel::{CubicSpline, Kernel, WendlandC2};
+use sph_core::material::MorrisMonaghanSwitch;
+use sph_core::terms::{ArtificialConductivity, MonaghanViscosity, PairTerm, Pressure, SigmaTwo, SwitchedViscosity};
+use sph_core::{
+    Domain, HealthLimits, Integrator, NoGhosts, ParticleInit, Particles, SmoothingLength, Solver, SolverConfig,
+    TimeStepControl, lattice,
+};
 use std::path::{Path, PathBuf};
 
 const GAMMA: f64 = 1.4;
@@ -164,7 +169,8 @@ fn the_example_2d_blast_is_the_study_set_up() {
     let theirs = move |m: f64, rho: f64, _: DVec2| (1.3 * (m / rho).sqrt()).clamp(0.5 * h, 2.0 * h);
     let text = examples::get("sedov-blast-2d").unwrap();
     let file = load_str(text, "sedov-blast-2d.toml", Path::new("."), &[format!("scheme.dx={dx}")]).unwrap();
-    let (mut ours, parts) = gas_solver::<DVec2, WendlandC2, ArtificialConductivity>(&file).unwrap();
+    let (mut ours, parts) =
+        gas_solver::<DVec2, WendlandC2, MonaghanViscosity<true>, ArtificialConductivity>(&file).unwrap();
     assert_eq!(parts.kernel, "wendland-c2");
     let worst = compare((&mut ours, parts.smoothing.unwrap()), (&mut rust, &theirs), 30, dx);
     eprintln!("worst difference {worst:e}");
@@ -312,4 +318,155 @@ fn bad_gases_are_refused_at_their_line() {
         let (line, message) = refused(&text);
         assert_eq!(line, line_of(&text, key), "{key}: {message}");
     }
+}
+
+/// The shipped shock tube at `dx` (the right block at `8 dx`: equal masses).
+fn shock_tube_text(dx: f64) -> String {
+    examples::get("sod-shock-tube-1d")
+        .unwrap()
+        .replace("dx = 0.000375 ", &format!("dx = {dx} "))
+        .replace("spacing = 0.003", &format!("spacing = {}", 8.0 * dx))
+}
+
+/// The shock tube of `sod-shock-tube-1d.toml` written in Rust against sph-core: the periodic
+/// double tube over [−1, 1], equal masses, the switched viscosity over Morris & Monaghan's
+/// switch, consistent smoothing lengths, leapfrog at CFL 0.5.
+fn shock_tube_in_rust(
+    dx: f64,
+) -> Solver<f64, CubicSpline, IdealGas, impl PairTerm<f64>, NoGhosts, MorrisMonaghanSwitch> {
+    let eos = IdealGas::new(GAMMA).unwrap();
+    let (nl, dxr) = ((1.0 / dx).round() as usize, 8.0 * dx);
+    let nr = (1.0 / dxr).round() as usize;
+    let left = |k: usize| ParticleInit {
+        x: -1.0 + (k as f64 + 0.5) * dx,
+        v: 0.0,
+        m: dx,
+        rho: 1.0,
+        h: 2.0 * dx,
+        u: eos.energy(1.0, 1.0),
+    };
+    let right = |k: usize| ParticleInit {
+        x: (k as f64 + 0.5) * dxr,
+        v: 0.0,
+        m: 0.125 * dxr,
+        rho: 0.125,
+        h: 2.0 * dxr,
+        u: eos.energy(0.125, 0.1),
+    };
+    let init: Vec<_> = (0..nl).map(left).chain((0..nr).map(right)).collect();
+    let switch = MorrisMonaghanSwitch::new(0.1, 1.0, 0.1).unwrap();
+    let terms = (Pressure::<SigmaTwo, true>(SigmaTwo), switch.viscosity::<true>(2.0).unwrap());
+    let config = SolverConfig::<f64> {
+        domain: Domain::OPEN.with_periodic_axis(0, -1.0, 1.0).unwrap(),
+        smoothing: SmoothingLength::Consistent { eta: 2.0, tolerance: 1e-6 },
+        integrator: Integrator::Leapfrog,
+        timestep: TimeStepControl { cfl: 0.5, ..Default::default() },
+        resort_interval: 10,
+        health: HealthLimits { density_band: None, max_speed: None },
+        ..Default::default()
+    };
+    Solver::with_material(Particles::from_init(&init).unwrap(), config, eos, terms, NoGhosts, switch).unwrap()
+}
+
+/// Each particle's id, x, ρ, u, h and α, by id.
+fn tube_record<T: PairTerm<f64>>(
+    s: &Solver<f64, CubicSpline, IdealGas, T, NoGhosts, MorrisMonaghanSwitch>,
+) -> Vec<(u64, f64, f64, f64, f64, f64)> {
+    let p = s.particles();
+    let mut r: Vec<_> =
+        (0..p.n_fluid()).map(|k| (p.id[k], p.x[k], p.rho[k], p.u[k], p.h[k], s.state()[k].alpha)).collect();
+    r.sort_by_key(|e| e.0);
+    r
+}
+
+#[test]
+fn the_example_shock_tube_is_the_double_tube_in_rust() {
+    // At dx = 0.0025 (450 particles), 60 steps: the shock has formed and the switch has
+    // raised α there; positions, densities, energies, smoothing lengths and α agree.
+    let dx = 0.0025;
+    let file = scene(&shock_tube_text(dx));
+    let (mut ours, parts) = gas_solver::<f64, CubicSpline, SwitchedViscosity<true>, ()>(&file).unwrap();
+    assert_eq!(parts.kernel, "cubic-spline");
+    assert!(parts.smoothing.is_none(), "a consistent h is the solver's, not the run's");
+    let mut rust = shock_tube_in_rust(dx);
+    assert_eq!(ours.particles().n_fluid(), rust.particles().n_fluid());
+    for _ in 0..60 {
+        ours.step(None).unwrap();
+        rust.step(None).unwrap();
+    }
+    assert!((ours.time() - rust.time()).abs() < 1e-12 * rust.time());
+    let (a, b) = (tube_record(&ours), tube_record(&rust));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| {
+            ((x.1 - y.1).abs() / dx)
+                .max((x.2 - y.2).abs())
+                .max((x.3 - y.3).abs() / 2.5)
+                .max((x.4 - y.4).abs() / dx)
+                .max((x.5 - y.5).abs())
+        })
+        .fold(0.0, f64::max);
+    eprintln!("worst difference {worst:e}");
+    assert!(worst < 1e-11, "the file's tube and the Rust one differ by {worst}");
+    let alpha_max = b.iter().map(|e| e.5).fold(0.0, f64::max);
+    assert!(alpha_max > 0.3, "the switch never rose at the shock (largest α {alpha_max}): the test would not reach it");
+}
+
+#[test]
+fn a_switched_tube_writes_alpha_and_resumes_bitwise() {
+    // The tube at dx = 0.005 to t = 0.04, a snapshot every 0.01: α is in the snapshots, and
+    // a run cut after 6 steps (of about 13) and resumed writes the same bytes (α, its rate and the
+    // consistent h travel in the checkpoint).
+    let text = shock_tube_text(0.005)
+        .replace("end_time = 0.2", "end_time = 0.04")
+        .replace("interval = 0.02", "interval = 0.01");
+    let file = scene(&text);
+    let whole = out_dir("tube-whole");
+    assert!(matches!(run(&file, Mode::Run, &whole, None), Outcome::Finished { .. }));
+    let (n, arrays) = vtk::read_particles(&whole.join("particles_00004.vtu")).unwrap();
+    assert_eq!(n, 200 + 25);
+    let alpha = arrays.iter().find(|a| a.0 == "alpha").map(|a| a.2.clone()).expect("no alpha array");
+    let top = alpha.iter().cloned().fold(0.0, f64::max);
+    assert!(top > 0.3 && top <= 1.0, "largest α {top}");
+    assert!(alpha.iter().all(|&a| a >= 0.1), "α below its floor");
+    let cut = out_dir("tube-cut");
+    let Outcome::Interrupted { .. } = run(&file, Mode::Run, &cut, Some(6)) else { panic!("not interrupted") };
+    let saved = std::fs::read_to_string(cut.join("scene.toml")).unwrap();
+    let again = load_str(&saved, "scene.toml", &cut, &[]).unwrap();
+    assert!(matches!(run(&again, Mode::Resume, &cut, None), Outcome::Finished { .. }));
+    let read = |d: &Path, f: &str| std::fs::read(d.join(f)).unwrap();
+    for k in 0..5 {
+        let f = format!("particles_{k:05}.vtu");
+        assert!(read(&whole, &f) == read(&cut, &f), "{f} differs after the resume");
+    }
+    assert_eq!(read(&whole, "series.csv"), read(&cut, "series.csv"));
+}
+
+#[test]
+fn bad_shock_tubes_are_refused_at_their_line() {
+    let base = shock_tube_text(0.005);
+    let cases: [(&str, &str, &str); 8] = [
+        ("alpha_min = 0.1", "alpha_min = 1.5", "switch = {"),
+        ("decay = 0.1", "decay = 0.0", "switch = {"),
+        ("{ consistent = true }", "{ consistent = true, max = 2.0 }", "adaptive_h"),
+        ("{ consistent = true }", "{ consistent = true, tolerance = 2.0 }", "adaptive_h"),
+        ("{ consistent = true }", "{ max = 2.0 }", "adaptive_h"),
+        ("spacing = 0.04", "spacing = -0.04", "spacing = "),
+        ("box = { min = [-1.0], max = [0.0] }", "cylinder = { centre = [0.0], radius = 0.5 }", "cylinder"),
+        ("[gas]\ngamma = 1.4\nrho0 = 1.0\npressure = 1.0", "[liquid]\nrho0 = 1.0\nc0 = 10.0", "dimension ="),
+    ];
+    for (from, to, key) in cases {
+        let text = base.replace(from, to);
+        assert_ne!(text, base, "{from}");
+        let (line, message) = refused(&text);
+        assert_eq!(line, line_of(&text, key), "{key}: {message}");
+    }
+    // The switch in r–z, and `alpha` output without a switch.
+    let rz = examples::get("sedov-blast-rz").unwrap();
+    let switched = rz.replacen("beta = 2.0 }", "beta = 2.0, switch = { alpha_min = 0.1 } }", 1);
+    assert_ne!(switched, rz);
+    assert_eq!(refused(&switched).0, line_of(&switched, "switch = {"));
+    let blast = small_blast().replace("[output]\n", "[output]\nfields = [\"density\", \"alpha\"]\n");
+    assert_eq!(refused(&blast).0, line_of(&blast, "fields"));
 }

@@ -209,9 +209,11 @@ fn config<V: Vector, K: PairKernel<V>>(scene: &Scene, gravity: V) -> Result<Solv
     let s = &scene.file;
     let mut domain = Domain::OPEN;
     if let Some(p) = &s.periodic {
-        // The largest smoothing length the run may reach (a gas's h may grow).
-        let growth = s.scheme.adaptive_h.map_or(1.0, |a| a.max.max(1.0));
-        let reach = 3.0 * K::CUTOFF * s.scheme.h_over_dx * s.scheme.dx * growth;
+        // The largest smoothing length the run may reach (a gas's h may grow, and a gas
+        // block may have a wider spacing than `dx`).
+        let growth = s.scheme.adaptive_h.map_or(1.0, |a| a.max().max(1.0));
+        let widest = s.blocks.iter().filter_map(|b| b.spacing).fold(s.scheme.dx, f64::max);
+        let reach = 3.0 * K::CUTOFF * s.scheme.h_over_dx * widest * growth;
         for (k, &a) in p.axes.iter().enumerate() {
             let length = p.max[a] - p.min[a];
             let at = At::root().key("periodic").key("axes").index(k);

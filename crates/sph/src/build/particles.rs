@@ -13,14 +13,15 @@ use std::path::Path;
 ///
 /// [docs: scene-files.md §2.4](sph-docs:scene-files.html#24-block-fluid-particles).
 pub fn particles<V: Vector>(s: &SceneFile, dir: &Path) -> Result<(Vec<ParticleInit<V>>, Vec<usize>), Invalid> {
-    let dx = s.scheme.dx;
-    let h = s.scheme.h_over_dx * dx;
     let rings = s.scene.dimension == Dimension::Rz;
     let mut all = Vec::new();
     let mut counts = Vec::new();
     for (k, b) in s.blocks.iter().enumerate() {
         let at = At::root().key("block").index(k);
         let shape = b.shape().or_else(|m| at.fail(m))?;
+        // A gas block may have its own spacing (equal masses across a density jump).
+        let dx = b.spacing.unwrap_or(s.scheme.dx);
+        let h = s.scheme.h_over_dx * dx;
         let mut points = points::<V>(&at.key(shape.key()), shape, dx, dir)?;
         if let Some(w) = &b.within {
             points.retain(|x| (0..V::DIM).all(|a| x.get(a) >= w.min[a] && x.get(a) <= w.max[a]));
@@ -79,7 +80,7 @@ pub fn particles<V: Vector>(s: &SceneFile, dir: &Path) -> Result<(Vec<ParticleIn
             ParticleInit { x, v: velocity(x), m: rho * volume, rho, h, u }
         }));
     }
-    no_overlap::<V>(&all, &counts, dx)?;
+    no_overlap::<V>(&all, &counts, s.scheme.dx)?;
     Ok((all, counts))
 }
 
@@ -219,7 +220,7 @@ fn no_overlap<V: Vector>(all: &[ParticleInit<V>], counts: &[usize], dx: f64) -> 
     for (k, p) in all.iter().enumerate() {
         let c = cell(p.x);
         for dz in if V::DIM == 3 { -reach..=reach } else { 0..=0 } {
-            for dy in -reach..=reach {
+            for dy in if V::DIM >= 2 { -reach..=reach } else { 0..=0 } {
                 for dxc in -reach..=reach {
                     let Some(list) = cells.get(&[c[0] + dxc, c[1] + dy, c[2] + dz]) else { continue };
                     for &j in list {

@@ -61,6 +61,23 @@ fn seg(at: &At, name: &str, a: DVec2, b: DVec2, n: DVec2) -> Result<Surface<DVec
     Ok((Box::new(s), Outline::Line(vec![p3(a), p3(b)])))
 }
 
+/// A 1D scene has no wall bodies: its validation refuses every `[[wall]]` (a 1D scene is a
+/// gas scene, and gases have no walls yet), so neither is ever called with a wall.
+impl WallDim for f64 {
+    fn surfaces(at: &At, _name: &str, _shape: WallShape<'_>) -> Result<Surfaces<f64>, Invalid> {
+        at.fail("a 1D scene has no walls: bound it with `[periodic]` or leave its ends free")
+    }
+
+    fn rotation(
+        _centre: f64,
+        _axis: Option<&[f64]>,
+        _angle: impl Fn(f64) -> (f64, f64, f64) + Send + Sync + 'static,
+    ) -> Motion<f64> {
+        // A line has no rotation: the body stays where it is.
+        Motion::fixed()
+    }
+}
+
 impl WallDim for DVec2 {
     fn surfaces(at: &At, name: &str, shape: WallShape<'_>) -> Result<Vec<Surface<DVec2>>, Invalid> {
         let v = |p: &[f64]| DVec2::new(p[0], p[1]);

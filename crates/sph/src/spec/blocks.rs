@@ -40,6 +40,11 @@ pub struct BlockSpec {
     /// A gas block's pressure (≥ 0; default the gas's `pressure`).
     #[serde(default)]
     pub pressure: Option<f64>,
+    /// A gas block's own lattice spacing (> 0; default the scheme's `dx`): its particles'
+    /// mass is `density × spacing^d` and their first h `h_over_dx × spacing`, so a block of
+    /// density ρ at `dx (ρ0/ρ)^(1/d)` has the particles of equal mass a shock tube wants.
+    #[serde(default)]
+    pub spacing: Option<f64>,
     /// Hold the block's particles in place (a solid's clamped root, as of a cantilever):
     /// they stay in every sum, their acceleration is zero and their velocity stays zero.
     #[serde(default)]

@@ -43,21 +43,44 @@ pub struct BlastSpec {
 
 /// `adaptive_h = { min = 0.5, max = 2.0 }`: each particle's smoothing length follows its
 /// density after every step, `h = (h/dx) (m/ρ)^(1/d)` (in r–z the ring's
-/// `h = (h/dx) √(m/(2π r ρ))`), kept between `min` and `max` times the initial `h`.
+/// `h = (h/dx) √(m/(2π r ρ))`), kept between `min` and `max` times the initial `h`; or
+/// `adaptive_h = { consistent = true }`: in 1D, 2D and 3D the same `h` computed with the
+/// density it gives, at the current positions, iterated to `tolerance` inside every
+/// evaluation (no bounds: the cell list follows the largest h).
 ///
 /// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct AdaptiveHSpec {
-    /// The smallest h over the initial one (≥ 0, default 0: no floor).
+    /// The smallest h over the initial one (≥ 0, default 0: no floor; not with `consistent`).
     #[serde(default)]
-    pub min: f64,
+    pub min: Option<f64>,
     /// The largest h over the initial one (≥ `min`, ≥ 1 unless the gas only compresses;
-    /// default 2: the cell list's cells are sized for it).
-    #[serde(default = "default_max")]
-    pub max: f64,
+    /// default 2: the cell list's cells are sized for it; not with `consistent`).
+    #[serde(default)]
+    pub max: Option<f64>,
+    /// Smoothing lengths consistent with their densities inside each evaluation (default
+    /// false: set from the last step's densities, a step behind; with the viscosity switch
+    /// that lag drives a grid-scale instability, docs shocks.md §5).
+    #[serde(default)]
+    pub consistent: bool,
+    /// The largest relative change of any h in the consistent iteration's last pass (in
+    /// (0, 1); default 1e-6; with `consistent` only).
+    #[serde(default)]
+    pub tolerance: Option<f64>,
 }
 
-fn default_max() -> f64 {
-    2.0
+impl AdaptiveHSpec {
+    /// The smallest h over the initial one.
+    pub fn min(&self) -> f64 {
+        self.min.unwrap_or(0.0)
+    }
+    /// The largest h over the initial one.
+    pub fn max(&self) -> f64 {
+        self.max.unwrap_or(2.0)
+    }
+    /// The consistent iteration's tolerance.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance.unwrap_or(1e-6)
+    }
 }

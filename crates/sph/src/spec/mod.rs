@@ -101,7 +101,8 @@ pub struct SceneMeta {
     /// One line on what the scene is.
     #[serde(default)]
     pub description: Option<String>,
-    /// `"2d"`, `"3d"` or `"rz"` (axisymmetric: the meridional half-plane, vectors `[r, z]`).
+    /// `"1d"` (gas scenes), `"2d"`, `"3d"` or `"rz"` (axisymmetric: the meridional
+    /// half-plane, vectors `[r, z]`).
     pub dimension: Dimension,
     /// Simulated end time (> 0).
     pub end_time: f64,
@@ -115,6 +116,9 @@ pub struct SceneMeta {
 /// [docs: scene-files.md §2](sph-docs:scene-files.html#2-the-file-table-by-table).
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 pub enum Dimension {
+    /// One dimension (x): a gas scene's shock tube.
+    #[serde(rename = "1d")]
+    One,
     /// Two dimensions (x, y; gravity usually along −y).
     #[serde(rename = "2d")]
     Two,
@@ -131,6 +135,7 @@ impl Dimension {
     /// The number of axes.
     pub fn axes(self) -> usize {
         match self {
+            Dimension::One => 1,
             Dimension::Two | Dimension::Rz => 2,
             Dimension::Three => 3,
         }
@@ -173,7 +178,7 @@ pub struct SchemeSpec {
     /// Smoothing length over spacing, h/dx (> 0; 1.2–1.5 is usual).
     #[serde(default = "default_h_over_dx")]
     pub h_over_dx: f64,
-    /// The kernel (default: Wendland C2 in 2D and 3D, the ring kernel in r–z, its only one).
+    /// The kernel (default: Wendland C2 in 1D, 2D and 3D, the ring kernel in r–z, its only one).
     #[serde(default)]
     pub kernel: Option<KernelName>,
     /// Viscosity: Monaghan's artificial viscosity, Morris's laminar one, or both.
@@ -215,7 +220,7 @@ impl SchemeSpec {
     pub fn kernel(&self, dimension: Dimension) -> KernelName {
         self.kernel.unwrap_or(match dimension {
             Dimension::Rz => KernelName::Ring,
-            Dimension::Two | Dimension::Three => KernelName::WendlandC2,
+            Dimension::One | Dimension::Two | Dimension::Three => KernelName::WendlandC2,
         })
     }
 }
@@ -276,6 +281,36 @@ pub struct ViscositySpec {
     /// Kinematic viscosity ν of Morris's laminar term (≥ 0).
     #[serde(default)]
     pub nu: Option<f64>,
+    /// Morris & Monaghan's switch (a gas's, in 1D, 2D and 3D): each particle's α moves
+    /// between `alpha_min` and `alpha` (its largest), β staying `beta/alpha` times it
+    /// (default: none, α fixed).
+    #[serde(default)]
+    pub switch: Option<SwitchSpec>,
+}
+
+/// `switch = { alpha_min = 0.1, decay = 0.1 }`: the per-particle viscosity α of Morris &
+/// Monaghan (1997), `dα/dt = −(α − α_min) ℓ c/h + max(−∇·v, 0) (α_max − α)` with
+/// `α_max` the viscosity's `alpha`; it starts at `alpha_min`.
+///
+/// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SwitchSpec {
+    /// The smallest α (≥ 0, below `alpha`; default 0.1).
+    #[serde(default = "default_alpha_min")]
+    pub alpha_min: f64,
+    /// The decay constant ℓ (> 0; default 0.1: α relaxes over about ten smoothing lengths
+    /// of sound travel).
+    #[serde(default = "default_decay")]
+    pub decay: f64,
+}
+
+fn default_alpha_min() -> f64 {
+    0.1
+}
+
+fn default_decay() -> f64 {
+    0.1
 }
 
 /// `density_diffusion = { model = …, delta = … }`.

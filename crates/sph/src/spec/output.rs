@@ -76,6 +76,8 @@ pub enum FieldName {
     /// components included) and the effective plastic strain `plastic_strain` (a fluid has
     /// none of these).
     Stress,
+    /// The viscosity switch's per-particle α (a gas scene with `scheme.viscosity.switch`).
+    Alpha,
 }
 
 fn default_one() -> u32 {
