@@ -132,7 +132,7 @@ fn adaptive_h(s: &SceneFile, a: &AdaptiveHSpec) -> Result<(), Invalid> {
         if let Some(t) = a.tolerance
             && !(t > 0.0 && t < 1.0)
         {
-            return at.key("tolerance").fail(format!("{t}: give a relative change in (0, 1), such as 1e-6"));
+            return at.key("tolerance").fail(format!("{t}: give a relative change in (0, 1), such as 1e-3"));
         }
         return Ok(());
     }

@@ -358,7 +358,7 @@ fn shock_tube_in_rust(
     let terms = (Pressure::<SigmaTwo, true>(SigmaTwo), switch.viscosity::<true>(2.0).unwrap());
     let config = SolverConfig::<f64> {
         domain: Domain::OPEN.with_periodic_axis(0, -1.0, 1.0).unwrap(),
-        smoothing: SmoothingLength::Consistent { eta: 2.0, tolerance: 1e-6 },
+        smoothing: SmoothingLength::Consistent { eta: 2.0, tolerance: 1e-3 },
         integrator: Integrator::Leapfrog,
         timestep: TimeStepControl { cfl: 0.5, ..Default::default() },
         resort_interval: 10,

@@ -9,14 +9,14 @@ use sph_core::terms::{
     ArtificialConductivity, MonaghanViscosity, PairTerm, Pressure, RiemannPressure, SigmaForm, SigmaTwo,
 };
 use sph_core::{
-    GhostImage, GhostSource, Integrator, ParticleInit, Particles, SmoothingLength, Solver, SolverConfig,
-    TimeStepControl,
+    Domain, GhostImage, GhostSource, Integrator, NoGhosts, ParticleInit, Particles, SmoothingLength, Solver,
+    SolverConfig, TimeStepControl,
 };
 use std::time::Instant;
 
 pub const STUDY: Study = Study {
     id: "core/sod",
-    description: "Sod shock tube (1D ideal gas γ = 1.4, Monaghan viscosity α = 1, β = 2, summation density, adaptive h, energy equation) at t = 0.2 against the exact Riemann solution: volume-weighted L1 density error over [−0.5, 0.5], expected order about 1; and the same with Morris & Monaghan's viscosity switch (α ∈ [0.1, 1]) and consistent smoothing lengths, held to L1 ≤ 1e-3 at N = 1600.",
+    description: "Sod shock tube (1D ideal gas γ = 1.4, Monaghan viscosity α = 1, β = 2, summation density, adaptive h, energy equation) at t = 0.2 against the exact Riemann solution: volume-weighted L1 density error over [−0.5, 0.5], expected order about 1; and the same with Morris & Monaghan's viscosity switch (α ∈ [0.1, 1]) and consistent smoothing lengths, held to L1 ≤ 1e-3 at N = 1600, and so the shipped scene sod-shock-tube-1d.toml's set-up (a periodic double tube) at N ≈ 1500.",
     full_only: false,
     run,
 };
@@ -190,9 +190,57 @@ pub fn run_sod_material<K: Kernel, T: PairTerm<f64> + 'static, M: Material<f64>>
         ..Default::default()
     };
     let buffer = FixedBuffer(buffer, Vec::new());
-    let mut solver =
-        Solver::<f64, K, _, _, FixedBuffer, M>::with_material(particles, config, eos, terms, buffer, material)
+    let solver = Solver::<f64, K, _, _, FixedBuffer, M>::with_material(particles, config, eos, terms, buffer, material)
+        .map_err(|e| e.to_string())?;
+    finish(solver)
+}
+
+/// The set-up of the shipped scene `sod-shock-tube-1d.toml` at spacing `dx` (its test in
+/// `crates/sph/tests/gas_scenes.rs` holds the file to this set-up written again): the
+/// periodic double tube over [−1, 1], the left state on [−1, 0] and the right on [0, 1] at
+/// spacing 8 dx (equal masses), so a mirrored problem starts at x = ±1 whose waves stay
+/// outside [−0.5, 0.5] until t = 0.2; the switch ([`sod_switch`]) with consistent h
+/// (tolerance 1e-3), cubic spline η = 2, leapfrog, CFL 0.5.
+pub fn run_sod_double_tube(dx: f64) -> Result<SodRun, String> {
+    let eos = IdealGas::new(GAMMA).map_err(|e| e.to_string())?;
+    let dxr = 8.0 * dx;
+    let (nl, nr) = ((1.0 / dx).round() as usize, (1.0 / dxr).round() as usize);
+    let at = |x: f64, spacing: f64, rho: f64, p: f64| ParticleInit {
+        x,
+        v: 0.0,
+        m: rho * spacing,
+        rho,
+        h: 2.0 * spacing,
+        u: eos.energy(rho, p),
+    };
+    let init: Vec<_> = (0..nl)
+        .map(|k| at(-1.0 + (k as f64 + 0.5) * dx, dx, 1.0, 1.0))
+        .chain((0..nr).map(|k| at((k as f64 + 0.5) * dxr, dxr, 0.125, 0.1)))
+        .collect();
+    let switch = sod_switch()?;
+    let terms = (Pressure::<SigmaTwo, true>(SigmaTwo), switch.viscosity::<true>(2.0).map_err(|e| e.to_string())?);
+    let config = SolverConfig::<f64> {
+        domain: Domain::OPEN.with_periodic_axis(0, -1.0, 1.0).map_err(|e| e.to_string())?,
+        smoothing: SmoothingLength::Consistent { eta: 2.0, tolerance: 1e-3 },
+        integrator: Integrator::Leapfrog,
+        timestep: TimeStepControl { cfl: 0.5, ..Default::default() },
+        ..Default::default()
+    };
+    let particles = Particles::from_init(&init).map_err(|e| e.to_string())?;
+    let solver =
+        Solver::<f64, CubicSpline, _, _, NoGhosts, _>::with_material(particles, config, eos, terms, NoGhosts, switch)
             .map_err(|e| e.to_string())?;
+    finish(solver)
+}
+
+/// Runs a Sod solver to t = 0.2 and measures it against the exact solution in [−0.5, 0.5].
+fn finish<K, T, G, M>(mut solver: Solver<f64, K, IdealGas, T, G, M>) -> Result<SodRun, String>
+where
+    K: Kernel,
+    T: PairTerm<f64>,
+    G: GhostSource<f64>,
+    M: Material<f64>,
+{
     let t0 = Instant::now();
     solver.run_until(T_END, |_| {}).map_err(|e| e.to_string())?;
     // Density at the final positions (summation density of the final state).
@@ -280,6 +328,22 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     let errs_lagged = reported(&ns, &mut notes, "switch, lagged h (SmoothingLength::Adaptive), cubic η = 2", |n| {
         run_sod_switched::<CubicSpline>(n, SmoothingLength::Adaptive { eta: 2.0 }, LEAPFROG_05)
     })?;
+    // The shipped scene's set-up (`sod-shock-tube-1d.toml`): the periodic double tube, the
+    // issue's N ≈ 1500 at its own dx = 3.75e-4 (1333 + 167 particles in [−0.5, 0.5]).
+    let tube_dx = [1.5e-3, 7.5e-4, 3.75e-4];
+    let mut tube_n = Vec::new();
+    let mut errs_tube = Vec::new();
+    for &dx in &tube_dx {
+        let r = run_sod_double_tube(dx)?;
+        let n = (0.5 / dx).round() + (0.5 / (8.0 * dx)).round();
+        notes.push(format!(
+            "sod-shock-tube-1d.toml's set-up (periodic double tube, switch, consistent h), dx = {dx:e}, N = {n} in [−0.5, 0.5] ({} in the tube): L1 = {:.4e}, {} steps, {:.3} s",
+            r.particles, r.l1, r.steps, r.wall_s
+        ));
+        tube_n.push(n);
+        errs_tube.push(r.l1);
+    }
+    let tube_finest = *errs_tube.last().unwrap_or(&f64::NAN);
     let res: Vec<f64> = ns.iter().map(|&n| n as f64).collect();
     let at_1600 = |e: &[f64]| ns.iter().position(|&n| n == 1600).map(|k| e[k]).unwrap_or(f64::NAN);
     let (finest_1600, switch_1600) = (at_1600(&errs), at_1600(&errs_switch));
@@ -300,6 +364,7 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
                 0.7,
             ),
             Series::informational("the switch with lagged h (unstable at N = 1600)", res.clone(), errs_lagged),
+            Series::ordered("the shipped sod-shock-tube-1d.toml's set-up (periodic)", tube_n, errs_tube, 1.0, 0.7),
         ]
         .into_iter()
         .chain(ctx.full.then(|| {
@@ -310,6 +375,7 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
             Check::at_most("L1 density error at N = 1600", finest_1600, 2.5e-3),
             Check::at_most("L1 density error at N = 1600, switch and consistent h", switch_1600, 1.0e-3),
             Check::at_most("the same over the switch with lagged h (the lag's instability)", quiet, 0.5),
+            Check::at_most("L1 density error at N ≈ 1500, sod-shock-tube-1d.toml's set-up", tube_finest, 1.0e-3),
             Check::at_most("wall seconds of the finest quick run", last_wall, 5.0),
         ],
         notes,

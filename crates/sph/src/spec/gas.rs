@@ -65,7 +65,7 @@ pub struct AdaptiveHSpec {
     #[serde(default)]
     pub consistent: bool,
     /// The largest relative change of any h in the consistent iteration's last pass (in
-    /// (0, 1); default 1e-6; with `consistent` only).
+    /// (0, 1); default 1e-3, as `core/sod` runs it; with `consistent` only).
     #[serde(default)]
     pub tolerance: Option<f64>,
 }
@@ -81,6 +81,6 @@ impl AdaptiveHSpec {
     }
     /// The consistent iteration's tolerance.
     pub fn tolerance(&self) -> f64 {
-        self.tolerance.unwrap_or(1e-6)
+        self.tolerance.unwrap_or(1e-3)
     }
 }
