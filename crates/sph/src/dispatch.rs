@@ -5,7 +5,7 @@
 //! types compiles to: a term the file leaves out is `()` in the tuple, which adds nothing and
 //! costs nothing. The combinations are 2 dimensions × 5 kernels × 3 viscosities × 3
 //! diffusions = 90 instantiations in 2D and 3D, 2 viscosities × 2 diffusions = 4 in r–z
-//! ([`crate::rz`]), 9 for solids ([`crate::solid`]) and 10 for gases ([`crate::gas`]), all
+//! ([`crate::rz`]), 9 for solids ([`crate::solid`]) and 26 for gases ([`crate::gas`]), all
 //! compiled into the `sph` binary
 //! (docs page `scene-files.md`, "What the file chooses, and what it costs").
 

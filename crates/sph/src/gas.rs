@@ -24,7 +24,7 @@ use sph_core::kernel::{CubicSpline, Kernel, WendlandC2};
 use sph_core::material::{Inviscid, Material, MorrisMonaghanSwitch};
 use sph_core::terms::{ArtificialConductivity, MonaghanViscosity, PairTerm, Pressure, SigmaTwo, SwitchedViscosity};
 use sph_core::{HealthLimits, NoGhosts, Particles, SmoothingLength, Solver, Vector};
-use sph_walls::WallBody;
+use sph_walls::{WallBody, Walls};
 
 /// The terms of a Cartesian gas scene: the σ = 2 pressure gradient with the compression
 /// work `du/dt`, the artificial viscosity `A` with its heating (Monaghan's, or switched), and
@@ -38,11 +38,12 @@ pub type GasTerms<A, C> = (Pressure<SigmaTwo, true>, A, C);
 /// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
 pub type RzGasTerms<C> = (RingPressure<true>, RingMonaghanViscosity<true>, C);
 
-/// A Cartesian gas scene's solver (no walls yet: periodic axes and open space), its material
-/// the viscosity's (the switch's per-particle α, or none).
+/// A Cartesian gas scene's solver: its walls (mirror ghosts that carry the gas's density,
+/// energy and, for the switch, α across the wall; none where the file has no `[[wall]]`), its
+/// material the viscosity's (the switch's per-particle α, or none).
 ///
 /// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
-pub type GasSolver<V, K, A, C> = Solver<V, K, IdealGas, GasTerms<A, C>, NoGhosts, <A as FromGasViscosity<V>>::Material>;
+pub type GasSolver<V, K, A, C> = Solver<V, K, IdealGas, GasTerms<A, C>, Walls<V>, <A as FromGasViscosity<V>>::Material>;
 
 /// An r–z gas scene's solver (the axis is the domain's mirror, as for every r–z scene).
 ///
@@ -179,7 +180,7 @@ fn switch(s: &SceneFile, sw: &SwitchSpec) -> Result<(), Invalid> {
 }
 
 /// The checks a gas scene needs: the gas's values, and what it cannot have yet refused by
-/// name (walls, density diffusion, shifting, laminar viscosity, the wall guard force,
+/// name (walls in r–z, density diffusion, shifting, laminar viscosity, the wall guard force,
 /// hydrostatic blocks; kernels other than the verified ones).
 ///
 /// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
@@ -236,7 +237,11 @@ pub fn validate(s: &SceneFile, gas: &GasSpec) -> Result<(), Invalid> {
             "δ-SPH diffuses a liquid's density; a gas's density is summed",
         ),
         ("shifting", s.scheme.shifting.is_some(), "shifting moves a liquid's particles; a gas's are its mass"),
-        ("wall_repulsion", s.scheme.wall_repulsion.is_some(), "a gas scene has no walls yet"),
+        (
+            "wall_repulsion",
+            s.scheme.wall_repulsion.is_some(),
+            "a gas is held off its walls by its ghosts' pressure, with no guard force",
+        ),
     ];
     if let Some((key, _, why)) = unused.iter().find(|u| u.1) {
         return scheme.key(key).fail(format!("not for a gas scene: {why}"));
@@ -248,9 +253,9 @@ pub fn validate(s: &SceneFile, gas: &GasSpec) -> Result<(), Invalid> {
             kernel.key()
         ));
     }
-    if !s.walls.is_empty() {
+    if !s.walls.is_empty() && s.scene.dimension == Dimension::Rz {
         return At::root().key("wall").index(0).fail(
-            "a gas scene has no walls yet (their ghosts would need the gas's energy mirrored): bound it with `[periodic]` axes, or leave its edge free",
+            "an r–z gas scene has no walls yet (1D, 2D and 3D gases have): bound it with a `[periodic]` z, or leave its edge free",
         );
     }
     for (k, b) in s.blocks.iter().enumerate() {
@@ -437,7 +442,7 @@ fn parts(scene: &Scene, counts: Vec<usize>, kernel: &'static str) -> Parts {
 pub fn gas_solver<V: WallDim, K: Kernel, A: FromGasViscosity<V>, C: FromGas<V>>(
     scene: &Scene,
 ) -> Result<(GasSolver<V, K, A, C>, Parts), SceneError> {
-    let Built { mut particles, counts, mut config, .. } = build::<V, K>(scene)?;
+    let Built { mut particles, counts, mut config, walls, outlines, .. } = build::<V, K>(scene)?;
     let e = |i: Invalid| scene.error(i);
     let (eos, _) = eos(scene)?;
     let s = &scene.file;
@@ -449,9 +454,10 @@ pub fn gas_solver<V: WallDim, K: Kernel, A: FromGasViscosity<V>, C: FromGas<V>>(
     if let Some(a) = s.scheme.adaptive_h.filter(|a| a.consistent) {
         config.smoothing = SmoothingLength::Consistent { eta: s.scheme.h_over_dx, tolerance: a.tolerance() };
     }
-    let solver = Solver::with_material(particles, config, eos, terms, NoGhosts, material)
+    let solver = Solver::with_material(particles, config, eos, terms, walls, material)
         .map_err(|x| e(Invalid { path: vec![], message: x.to_string() }))?;
-    Ok((solver, parts(scene, counts, <K as Kernel>::NAME)))
+    let parts = Parts { outlines, ..parts(scene, counts, <K as Kernel>::NAME) };
+    Ok((solver, parts))
 }
 
 /// The r–z gas solver of `scene` with the conductivity `C`.

@@ -181,7 +181,7 @@ pub enum RunError {
 }
 
 /// Runs `scene` in `mode`: the one dispatch of `sph run`, `sph resume` and `sph check`, and
-/// the one place its 113 solver types are instantiated (a caller in another crate, the binary
+/// the one place its 129 solver types are instantiated (a caller in another crate, the binary
 /// or a test, calls this plain function and compiles none of them again). The outer error is
 /// a scene that cannot be built, the inner one a run that failed.
 ///

@@ -422,6 +422,9 @@ fn wall(at: &At, w: &WallSpec, dim: usize, dir: &Path) -> Result<(), Invalid> {
             }
         }
         WallShape::Circle(x) => {
+            if dim < 2 {
+                return s.fail("a circle is a 2D wall (a cylinder in 3D); a 1D wall is a `box`, a wall at each end");
+            }
             s.key("centre").vector(&x.centre, dim)?;
             s.key("radius").positive(x.radius)?;
             match (dim, x.length) {
@@ -474,6 +477,7 @@ pub fn angular_frequency(at: &At, frequency: Option<f64>, omega: Option<f64>) ->
 
 fn rotation_axis(at: &At, axis: Option<&[f64]>, dim: usize) -> Result<(), Invalid> {
     match (dim, axis) {
+        (1, _) => at.fail("a line has no rotation: a 1D wall translates, oscillates or follows a table"),
         (3, Some(a)) => at.key("axis").unit(a, 3),
         (3, None) => at.fail("a 3D rotation needs an `axis`"),
         (_, Some(_)) => at.key("axis").fail("a 2D rotation is about z and has no axis"),

@@ -78,8 +78,8 @@ fn rz_blast_in_rust(n: usize) -> (Gas<RingKernel, impl PairTerm<DVec2>>, Box<HRu
 /// Steps both solvers `steps` times, each followed by its smoothing rule, and returns the
 /// largest difference of positions (over `dx`), densities and energies (relative to their
 /// largest), by particle id; and whether the blast's energy has moved particles.
-fn compare<K1, K2, T1, T2>(
-    (ours, rule): (&mut Gas<K1, T1>, SmoothingRule),
+fn compare<K1, K2, T1, T2, G1>(
+    (ours, rule): (&mut Solver<DVec2, K1, IdealGas, T1, G1>, SmoothingRule),
     (rust, theirs): (&mut Gas<K2, T2>, &HRule),
     steps: usize,
     dx: f64,
@@ -89,6 +89,7 @@ where
     K2: sph_core::kernel::PairKernel<DVec2>,
     T1: PairTerm<DVec2>,
     T2: PairTerm<DVec2>,
+    G1: sph_core::GhostSource<DVec2>,
 {
     assert_eq!(ours.particles().n_fluid(), rust.particles().n_fluid());
     for _ in 0..steps {
@@ -272,7 +273,7 @@ fn sph_check_reports_the_gas() {
 #[test]
 fn bad_gases_are_refused_at_their_line() {
     let base = small_blast();
-    let cases: [(&str, &str, &str); 11] = [
+    let cases: [(&str, &str, &str); 10] = [
         ("gamma = 1.4", "gamma = 1.0", "gamma"),
         ("rho0 = 1.0", "rho0 = -1.0", "rho0"),
         ("pressure = 1e-6", "pressure = -1.0", "pressure ="),
@@ -283,7 +284,6 @@ fn bad_gases_are_refused_at_their_line() {
         ("{ alpha = 1.0, beta = 2.0 }", "{ alpha = 1.0, nu = 1e-3 }", "viscosity"),
         ("kernel = \"wendland-c2\"", "kernel = \"quintic-spline\"", "kernel"),
         ("viscosity = {", "shifting = { a = 2.0 }\nviscosity = {", "shifting"),
-        ("[periodic]", "[[wall]]\ntank = { min = [-0.6, -0.6], max = [0.6, 0.6] }\n\n[periodic]", "[[wall]]"),
     ];
     for (from, to, key) in cases {
         let text = base.replace(from, to);
@@ -369,8 +369,8 @@ fn shock_tube_in_rust(
 }
 
 /// Each particle's id, x, ρ, u, h and α, by id.
-fn tube_record<T: PairTerm<f64>>(
-    s: &Solver<f64, CubicSpline, IdealGas, T, NoGhosts, MorrisMonaghanSwitch>,
+fn tube_record<T: PairTerm<f64>, G: sph_core::GhostSource<f64>>(
+    s: &Solver<f64, CubicSpline, IdealGas, T, G, MorrisMonaghanSwitch>,
 ) -> Vec<(u64, f64, f64, f64, f64, f64)> {
     let p = s.particles();
     let mut r: Vec<_> =
@@ -462,11 +462,138 @@ fn bad_shock_tubes_are_refused_at_their_line() {
         let (line, message) = refused(&text);
         assert_eq!(line, line_of(&text, key), "{key}: {message}");
     }
-    // The switch in r–z, and `alpha` output without a switch.
+    // A rotating 1D wall; a wall in an r–z gas.
+    let walled = base.replace("[periodic]", "[[wall]]\nbox = { min = [-1.2], max = [1.2] }\nmotion = { kind = \"rotation\", centre = [0.0], omega = 1.0 }\n\n[periodic]");
+    assert_eq!(refused(&walled).0, line_of(&walled, "motion ="));
     let rz = examples::get("sedov-blast-rz").unwrap();
+    let walled = format!("{rz}\n[[wall]]\ntank = {{ min = [0.0, -0.6], max = [0.6, 0.6] }}\n");
+    assert_eq!(refused(&walled).0, line_of(&walled, "[[wall]]"));
+    // The switch in r–z, and `alpha` output without a switch.
     let switched = rz.replacen("beta = 2.0 }", "beta = 2.0, switch = { alpha_min = 0.1 } }", 1);
     assert_ne!(switched, rz);
     assert_eq!(refused(&switched).0, line_of(&switched, "switch = {"));
     let blast = small_blast().replace("[output]\n", "[output]\nfields = [\"density\", \"alpha\"]\n");
     assert_eq!(refused(&blast).0, line_of(&blast, "fields"));
+}
+
+/// A cold gas slab on [0, 1.2] driven at unit speed into a wall at x = 0 (the set-up of the
+/// study `core/noh-wall`), from a file: a 1D `box` wall, whose far end at x = 2 no particle
+/// reaches.
+const NOH_WALL_1D: &str = r#"
+[scene]
+name = "noh-wall-1d"
+dimension = "1d"
+end_time = 0.6
+
+[gas]
+gamma = 1.6666666666666667
+rho0 = 1.0
+
+[scheme]
+dx = 0.01
+h_over_dx = 2.0
+kernel = "cubic-spline"
+viscosity = { alpha = 1.0, beta = 2.0 }
+adaptive_h = { consistent = true }
+integrator = "leapfrog"
+cfl = 0.5
+
+[[block]]
+box = { min = [0.0], max = [1.2] }
+velocity = [-1.0]
+
+[[wall]]
+box = { min = [0.0], max = [2.0] }
+"#;
+
+#[test]
+fn a_gas_driven_into_a_1d_wall_is_the_study_set_up() {
+    // The file against `core/noh-wall`'s set-up written again in Rust: 120 particles, 150
+    // steps (the reflected shock well formed, ghosts in every step), to round-off.
+    use sph_walls::{GhostDensity, Motion, PointWall, Slip, WallBody, Walls};
+    let dx = 0.01;
+    let init: Vec<ParticleInit<f64>> = (0..120)
+        .map(|k| ParticleInit { x: (k as f64 + 0.5) * dx, v: -1.0, m: dx, rho: 1.0, h: 2.0 * dx, u: 0.0 })
+        .collect();
+    let walls = Walls::new(2.0, 0.0, GhostDensity::Mirror).unwrap().with_body(
+        WallBody::new("wall", Motion::fixed(), Slip::FreeSlip).with_wall(PointWall::new("wall", 0.0, 1.0).unwrap()),
+    );
+    let config = SolverConfig::<f64> {
+        smoothing: SmoothingLength::Consistent { eta: 2.0, tolerance: 1e-3 },
+        integrator: Integrator::Leapfrog,
+        timestep: TimeStepControl { cfl: 0.5, ..Default::default() },
+        resort_interval: 10,
+        health: HealthLimits { density_band: None, max_speed: None },
+        ..Default::default()
+    };
+    let terms = (Pressure::<SigmaTwo, true>(SigmaTwo), MonaghanViscosity::<true>::new(1.0, 2.0).unwrap());
+    let eos = IdealGas::new(5.0 / 3.0).unwrap();
+    let mut rust =
+        Solver::<f64, CubicSpline, _, _, _>::new(Particles::from_init(&init).unwrap(), config, eos, terms, walls)
+            .unwrap();
+    let file = scene(NOH_WALL_1D);
+    let (mut ours, parts) = gas_solver::<f64, CubicSpline, MonaghanViscosity<true>, ()>(&file).unwrap();
+    assert_eq!(parts.outlines.len(), 1, "the wall body's outline");
+    for _ in 0..150 {
+        ours.step(None).unwrap();
+        rust.step(None).unwrap();
+    }
+    assert!((ours.time() - rust.time()).abs() < 1e-12 * rust.time());
+    let record = |p: &Particles<f64>| {
+        let mut r: Vec<_> = (0..p.n_fluid()).map(|k| (p.id[k], p.x[k], p.v[k], p.rho[k], p.u[k])).collect();
+        r.sort_by_key(|e| e.0);
+        r
+    };
+    let (a, b) = (record(ours.particles()), record(rust.particles()));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| ((x.1 - y.1).abs() / dx).max((x.2 - y.2).abs()).max((x.3 - y.3).abs()).max((x.4 - y.4).abs()))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-11, "the file's gas and the study's differ by {worst}");
+    // The wall has stopped the gas next to it, and a plateau of shocked gas (ρ = 4 exactly;
+    // the wall heating leaves a hot, thinner layer at the wall itself) has formed.
+    let first = b.iter().min_by(|p, q| p.1.total_cmp(&q.1)).unwrap();
+    let densest = b.iter().map(|e| e.3).fold(0.0, f64::max);
+    assert!(first.2.abs() < 0.2 && densest > 3.0, "the gas at the wall: v = {}; densest ρ = {densest}", first.2);
+}
+
+#[test]
+fn a_gas_at_rest_in_a_closed_box_stays_at_rest() {
+    // 2D: 20 × 20 particles of a uniform gas (ρ = 1, P = 1) in a closed box wall; mirror
+    // ghosts continue the lattice across every side and corner, so nothing moves.
+    let text = r#"
+[scene]
+name = "gas-in-a-box"
+dimension = "2d"
+end_time = 0.05
+
+[gas]
+gamma = 1.4
+rho0 = 1.0
+pressure = 1.0
+
+[scheme]
+dx = 0.05
+kernel = "wendland-c2"
+viscosity = { alpha = 1.0, beta = 2.0 }
+
+[[block]]
+box = { min = [0.0, 0.0], max = [1.0, 1.0] }
+
+[[wall]]
+box = { min = [0.0, 0.0], max = [1.0, 1.0] }
+"#;
+    let file = scene(text);
+    let (mut solver, parts) = gas_solver::<DVec2, WendlandC2, MonaghanViscosity<true>, ()>(&file).unwrap();
+    assert_eq!(parts.outlines.len(), 1);
+    for _ in 0..40 {
+        solver.step(None).unwrap();
+    }
+    let p = solver.particles();
+    assert!(p.len() > p.n_fluid(), "no ghosts were made");
+    let fastest = (0..p.n_fluid()).map(|k| p.v[k].length()).fold(0.0, f64::max);
+    let (lo, hi) = (0..p.n_fluid()).fold((f64::INFINITY, 0.0f64), |m, k| (m.0.min(p.rho[k]), m.1.max(p.rho[k])));
+    assert!(fastest < 1e-10, "the gas moved: {fastest}");
+    assert!(hi - lo < 1e-12 * hi, "the density is not uniform: {lo} to {hi}");
 }

@@ -2,16 +2,19 @@
 //! headlessly from the scene's own output.
 //!
 //! Each scene of `crates/sph/scenes/` runs through the `sph` command this workspace builds,
-//! as shipped (`sph run SCENE.toml`, about three minutes for all fourteen on two cores), and its
+//! as shipped (`sph run SCENE.toml`, about three minutes for all fifteen on two cores), and its
 //! VTK output is read back and drawn: four output times per scene, the
 //! particles coloured by speed or pressure, the walls at their positions of that time, the
 //! time in each panel's corner, the colour bar and the command and commit at the bottom. The
 //! 2D dam break and the flap are also drawn as animations (GIF), the dam break's front is
 //! plotted against Martin & Moyce's measurements, and the r–z column collapse
-//! (`column-collapse-rz.toml`) is drawn as its meridional section and revolved into 3D. The book's gallery page shows them all; the tidy test
+//! (`column-collapse-rz.toml`) is drawn as its meridional section and revolved into 3D, and the
+//! 1D shock tube (`sod-shock-tube-1d.toml`) as its profiles against the exact solution
+//! ([`tube`]). The book's gallery page shows them all; the tidy test
 //! `the_gallery_shows_every_shipped_scene` keeps the page and the scenes in step.
 
 mod raster;
+mod tube;
 mod view;
 
 use crate::verify::plot::{Line, xy_plot};
@@ -210,7 +213,8 @@ pub fn run(out: &Path, stamp: &str) -> Result<(), String> {
             front_plot(&dir, &out.join("dam-break-2d-front.svg"))?;
         }
     }
-    column_collapse(&sph, &root, out, stamp)
+    column_collapse(&sph, &root, out, stamp)?;
+    tube::shock_tube(&sph, &root, out, stamp).map(|_| ())
 }
 
 /// Builds the `sph` command in release and returns its path.

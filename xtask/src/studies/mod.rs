@@ -14,6 +14,7 @@ pub(crate) mod gradients;
 mod interpolation;
 mod kernel_moments;
 pub(crate) mod lattice_field;
+mod noh_wall;
 pub mod sedov;
 mod single_precision;
 pub mod sod;
@@ -43,6 +44,7 @@ pub fn all() -> Vec<Study> {
         gradients::DIFFERENCE,
         gradients::RENORMALISED,
         sod::STUDY,
+        noh_wall::STUDY,
         sedov::CARTESIAN,
         taylor_green::STUDY,
         single_precision::STUDY,

@@ -5,7 +5,7 @@ use crate::spec::{MotionSpec, Side, SlipName, WallShape, WallSpec};
 use crate::validate::{At, Invalid, angular_frequency};
 use sph_core::Vector;
 use sph_core::glam::{DVec2, DVec3};
-use sph_walls::{Circle, Cylinder, Motion, MotionState, Rectangle, Segment, Slip, WallBody, WallGeometry};
+use sph_walls::{Circle, Cylinder, Motion, MotionState, PointWall, Rectangle, Segment, Slip, WallBody, WallGeometry};
 use std::path::Path;
 
 /// A wall surface's outline in the body frame: a polyline (2D) or polygons (3D), for the
@@ -61,11 +61,24 @@ fn seg(at: &At, name: &str, a: DVec2, b: DVec2, n: DVec2) -> Result<Surface<DVec
     Ok((Box::new(s), Outline::Line(vec![p3(a), p3(b)])))
 }
 
-/// A 1D scene has no wall bodies: its validation refuses every `[[wall]]` (a 1D scene is a
-/// gas scene, and gases have no walls yet), so neither is ever called with a wall.
+/// A 1D scene's walls are points: a `box` (or a `tank`: a line has no open top) is a wall at
+/// each end with the gas between them, an `obstacle` the same with the gas outside; the
+/// outline is a short tick across the line at each wall, for ParaView.
 impl WallDim for f64 {
-    fn surfaces(at: &At, _name: &str, _shape: WallShape<'_>) -> Result<Surfaces<f64>, Invalid> {
-        at.fail("a 1D scene has no walls: bound it with `[periodic]` or leave its ends free")
+    fn surfaces(at: &At, name: &str, shape: WallShape<'_>) -> Result<Surfaces<f64>, Invalid> {
+        let at = &at.key(shape.key());
+        let (b, inside) = match shape {
+            WallShape::Tank(b) | WallShape::Box(b) => (b, 1.0),
+            WallShape::Obstacle(b) => (b, -1.0),
+            _ => return at.fail("a 2D or 3D wall shape in a 1D scene: give a `box` (a wall at each end)"),
+        };
+        let (lo, hi) = (b.min[0], b.max[0]);
+        let tick = 0.05 * (hi - lo);
+        let point = |end: &str, x: f64, normal: f64| -> Result<Surface<f64>, Invalid> {
+            let w = PointWall::new(format!("{name}/{end}"), x, normal).or_else(|e| wall_err(at, e))?;
+            Ok((Box::new(w), Outline::Line(vec![[x, -tick, 0.0], [x, tick, 0.0]])))
+        };
+        Ok(vec![point("x0", lo, inside)?, point("x1", hi, -inside)?])
     }
 
     fn rotation(
@@ -73,7 +86,8 @@ impl WallDim for f64 {
         _axis: Option<&[f64]>,
         _angle: impl Fn(f64) -> (f64, f64, f64) + Send + Sync + 'static,
     ) -> Motion<f64> {
-        // A line has no rotation: the body stays where it is.
+        // A line has no rotation: the validation refuses a rotating 1D wall, and a body
+        // given one would stay where it is.
         Motion::fixed()
     }
 }
