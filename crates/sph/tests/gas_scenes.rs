@@ -329,16 +329,16 @@ fn shock_tube_text(dx: f64) -> String {
 }
 
 /// The shock tube of `sod-shock-tube-1d.toml` written in Rust against sph-core: the periodic
-/// double tube over [−1, 1], equal masses, the switched viscosity over Morris & Monaghan's
+/// double tube over [−1.2, 1.2], equal masses, the switched viscosity over Morris & Monaghan's
 /// switch, consistent smoothing lengths, leapfrog at CFL 0.5.
 fn shock_tube_in_rust(
     dx: f64,
 ) -> Solver<f64, CubicSpline, IdealGas, impl PairTerm<f64>, NoGhosts, MorrisMonaghanSwitch> {
     let eos = IdealGas::new(GAMMA).unwrap();
-    let (nl, dxr) = ((1.0 / dx).round() as usize, 8.0 * dx);
-    let nr = (1.0 / dxr).round() as usize;
+    let (nl, dxr) = ((1.2 / dx).round() as usize, 8.0 * dx);
+    let nr = (1.2 / dxr).round() as usize;
     let left = |k: usize| ParticleInit {
-        x: -1.0 + (k as f64 + 0.5) * dx,
+        x: -1.2 + (k as f64 + 0.5) * dx,
         v: 0.0,
         m: dx,
         rho: 1.0,
@@ -357,7 +357,7 @@ fn shock_tube_in_rust(
     let switch = MorrisMonaghanSwitch::new(0.1, 1.0, 0.1).unwrap();
     let terms = (Pressure::<SigmaTwo, true>(SigmaTwo), switch.viscosity::<true>(2.0).unwrap());
     let config = SolverConfig::<f64> {
-        domain: Domain::OPEN.with_periodic_axis(0, -1.0, 1.0).unwrap(),
+        domain: Domain::OPEN.with_periodic_axis(0, -1.2, 1.2).unwrap(),
         smoothing: SmoothingLength::Consistent { eta: 2.0, tolerance: 1e-3 },
         integrator: Integrator::Leapfrog,
         timestep: TimeStepControl { cfl: 0.5, ..Default::default() },
@@ -381,7 +381,7 @@ fn tube_record<T: PairTerm<f64>, G: sph_core::GhostSource<f64>>(
 
 #[test]
 fn the_example_shock_tube_is_the_double_tube_in_rust() {
-    // At dx = 0.0025 (450 particles), 60 steps: the shock has formed and the switch has
+    // At dx = 0.0025 (540 particles), 60 steps: the shock has formed and the switch has
     // raised α there; positions, densities, energies, smoothing lengths and α agree.
     let dx = 0.0025;
     let file = scene(&shock_tube_text(dx));
@@ -425,7 +425,7 @@ fn a_switched_tube_writes_alpha_and_resumes_bitwise() {
     let whole = out_dir("tube-whole");
     assert!(matches!(run(&file, Mode::Run, &whole, None), Outcome::Finished { .. }));
     let (n, arrays) = vtk::read_particles(&whole.join("particles_00004.vtu")).unwrap();
-    assert_eq!(n, 200 + 25);
+    assert_eq!(n, 240 + 30);
     let alpha = arrays.iter().find(|a| a.0 == "alpha").map(|a| a.2.clone()).expect("no alpha array");
     let top = alpha.iter().cloned().fold(0.0, f64::max);
     assert!(top > 0.3 && top <= 1.0, "largest α {top}");
@@ -453,7 +453,7 @@ fn bad_shock_tubes_are_refused_at_their_line() {
         ("{ consistent = true }", "{ consistent = true, tolerance = 2.0 }", "adaptive_h"),
         ("{ consistent = true }", "{ max = 2.0 }", "adaptive_h"),
         ("spacing = 0.04", "spacing = -0.04", "spacing = "),
-        ("box = { min = [-1.0], max = [0.0] }", "cylinder = { centre = [0.0], radius = 0.5 }", "cylinder"),
+        ("box = { min = [-1.2], max = [0.0] }", "cylinder = { centre = [0.0], radius = 0.5 }", "cylinder"),
         ("[gas]\ngamma = 1.4\nrho0 = 1.0\npressure = 1.0", "[liquid]\nrho0 = 1.0\nc0 = 10.0", "dimension ="),
     ];
     for (from, to, key) in cases {
@@ -463,7 +463,7 @@ fn bad_shock_tubes_are_refused_at_their_line() {
         assert_eq!(line, line_of(&text, key), "{key}: {message}");
     }
     // A rotating 1D wall; a wall in an r–z gas.
-    let walled = base.replace("[periodic]", "[[wall]]\nbox = { min = [-1.2], max = [1.2] }\nmotion = { kind = \"rotation\", centre = [0.0], omega = 1.0 }\n\n[periodic]");
+    let walled = base.replace("[periodic]", "[[wall]]\nbox = { min = [-1.5], max = [1.5] }\nmotion = { kind = \"rotation\", centre = [0.0], omega = 1.0 }\n\n[periodic]");
     assert_eq!(refused(&walled).0, line_of(&walled, "motion ="));
     let rz = examples::get("sedov-blast-rz").unwrap();
     let walled = format!("{rz}\n[[wall]]\ntank = {{ min = [0.0, -0.6], max = [0.6, 0.6] }}\n");

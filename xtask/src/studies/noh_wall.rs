@@ -13,7 +13,7 @@ use std::time::Instant;
 
 pub const STUDY: Study = Study {
     id: "core/noh-wall",
-    description: "Planar Noh problem in 1D: an ideal gas (γ = 5/3, ρ = 1, P = 0) streaming at unit speed into a wall (mirror ghosts carrying ρ and u), cubic spline η = 2 with consistent smoothing lengths, Monaghan viscosity α = 1, β = 2 with heating, leapfrog CFL 0.5, to t = 0.6: the L1 density error over [0, 0.4] against the exact solution (ρ = 4 behind the shock at x = t/3), expected order 1; the plateau density and the shock position at the finest resolution; the same with Price's conductivity α_u = 1 (the wall heating).",
+    description: "Planar Noh problem in 1D: an ideal gas (γ = 5/3, ρ = 1, P = 0) streaming at unit speed into a wall (mirror ghosts carrying ρ and u), cubic spline η = 2 with consistent smoothing lengths, Monaghan viscosity α = 1, β = 2 with heating, leapfrog CFL 0.5, to t = 0.6: the L1 density error over [0, 0.4] against the exact solution (ρ = 4 behind the shock at x = t/3), expected order 1; the shock position's error, expected order 1; the plateau density at the finest resolution within 5%; the same with Price's conductivity α_u = 1 (the wall heating).",
     full_only: false,
     run,
 };
@@ -88,6 +88,9 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
     let dxs: Vec<f64> = if ctx.full { vec![0.01, 0.005, 0.0025, 0.00125] } else { vec![0.01, 0.005, 0.0025] };
     let res: Vec<f64> = dxs.iter().map(|dx| 1.0 / dx).collect();
     let mut notes = Vec::new();
+    let exact_plateau = (GAMMA + 1.0) / (GAMMA - 1.0);
+    let exact_shock = T_END * (GAMMA - 1.0) / 2.0;
+    let mut shock_errs = Vec::new();
     let mut series = |label: &str, conductive: bool| -> Result<(Vec<f64>, Run), String> {
         let mut errs = Vec::new();
         let mut last = None;
@@ -108,29 +111,28 @@ fn run(ctx: &Ctx) -> Result<Outcome, String> {
                 r.wall_s
             ));
             errs.push(r.l1);
+            if !conductive {
+                shock_errs.push((r.shock / exact_shock - 1.0).abs());
+            }
             last = Some(r);
         }
         Ok((errs, last.ok_or("no resolution")?))
     };
     let (errs, finest) = series("Monaghan α = 1, β = 2", false)?;
     let (errs_ac, finest_ac) = series("with conductivity α_u = 1", true)?;
-    let exact_plateau = (GAMMA + 1.0) / (GAMMA - 1.0);
-    let exact_shock = T_END * (GAMMA - 1.0) / 2.0;
     Ok(Outcome {
         series: vec![
             Series::ordered("Monaghan α = 1, β = 2, consistent h", res.clone(), errs, 1.0, 0.7),
-            Series::informational("with Price's conductivity α_u = 1", res, errs_ac),
+            Series::informational("with Price's conductivity α_u = 1", res.clone(), errs_ac),
+            // The midpoint crossing sits about two spacings ahead of the exact front (the
+            // smeared jump), so its error falls with dx.
+            Series::ordered("shock position error (relative), Monaghan α = 1", res, shock_errs, 1.0, 0.7),
         ],
         checks: vec![
             Check::at_most(
                 "plateau density error at the finest resolution (relative)",
                 (finest.plateau / exact_plateau - 1.0).abs(),
                 0.05,
-            ),
-            Check::at_most(
-                "shock position error at the finest resolution (relative)",
-                (finest.shock / exact_shock - 1.0).abs(),
-                0.01,
             ),
             Check::at_most(
                 "the same with the conductivity: plateau density error",

@@ -197,14 +197,14 @@ pub fn run_sod_material<K: Kernel, T: PairTerm<f64> + 'static, M: Material<f64>>
 
 /// The set-up of the shipped scene `sod-shock-tube-1d.toml` at spacing `dx` (its test in
 /// `crates/sph/tests/gas_scenes.rs` holds the file to this set-up written again): the
-/// periodic double tube over [−1, 1], the left state on [−1, 0] and the right on [0, 1] at
-/// spacing 8 dx (equal masses), so a mirrored problem starts at x = ±1 whose waves stay
-/// outside [−0.5, 0.5] until t = 0.2; the switch ([`sod_switch`]) with consistent h
+/// periodic double tube over [−1.2, 1.2], the left state on [−1.2, 0] and the right on
+/// [0, 1.2] at spacing 8 dx (equal masses), so a mirrored problem starts at x = ±1.2 whose
+/// waves stay outside [−0.5, 0.5] until after t = 0.2; the switch ([`sod_switch`]) with consistent h
 /// (tolerance 1e-3), cubic spline η = 2, leapfrog, CFL 0.5.
 pub fn run_sod_double_tube(dx: f64) -> Result<SodRun, String> {
     let eos = IdealGas::new(GAMMA).map_err(|e| e.to_string())?;
     let dxr = 8.0 * dx;
-    let (nl, nr) = ((1.0 / dx).round() as usize, (1.0 / dxr).round() as usize);
+    let (nl, nr) = ((1.2 / dx).round() as usize, (1.2 / dxr).round() as usize);
     let at = |x: f64, spacing: f64, rho: f64, p: f64| ParticleInit {
         x,
         v: 0.0,
@@ -214,13 +214,13 @@ pub fn run_sod_double_tube(dx: f64) -> Result<SodRun, String> {
         u: eos.energy(rho, p),
     };
     let init: Vec<_> = (0..nl)
-        .map(|k| at(-1.0 + (k as f64 + 0.5) * dx, dx, 1.0, 1.0))
+        .map(|k| at(-1.2 + (k as f64 + 0.5) * dx, dx, 1.0, 1.0))
         .chain((0..nr).map(|k| at((k as f64 + 0.5) * dxr, dxr, 0.125, 0.1)))
         .collect();
     let switch = sod_switch()?;
     let terms = (Pressure::<SigmaTwo, true>(SigmaTwo), switch.viscosity::<true>(2.0).map_err(|e| e.to_string())?);
     let config = SolverConfig::<f64> {
-        domain: Domain::OPEN.with_periodic_axis(0, -1.0, 1.0).map_err(|e| e.to_string())?,
+        domain: Domain::OPEN.with_periodic_axis(0, -1.2, 1.2).map_err(|e| e.to_string())?,
         smoothing: SmoothingLength::Consistent { eta: 2.0, tolerance: 1e-3 },
         integrator: Integrator::Leapfrog,
         timestep: TimeStepControl { cfl: 0.5, ..Default::default() },
