@@ -45,6 +45,11 @@ pub type RzGasTerms<C> = (RingPressure<true>, RingMonaghanViscosity<true>, C);
 /// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
 pub type GasSolver<V, K, A, C> = Solver<V, K, IdealGas, GasTerms<A, C>, Walls<V>, <A as FromGasViscosity<V>>::Material>;
 
+/// A Cartesian gas scene's solver and its other parts.
+///
+/// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
+pub type GasParts<V, K, A, C> = (GasSolver<V, K, A, C>, Parts);
+
 /// An r–z gas scene's solver (the axis is the domain's mirror, as for every r–z scene).
 ///
 /// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
@@ -441,7 +446,7 @@ fn parts(scene: &Scene, counts: Vec<usize>, kernel: &'static str) -> Parts {
 /// [docs: scene-files.md §9](sph-docs:scene-files.html#9-gases).
 pub fn gas_solver<V: WallDim, K: Kernel, A: FromGasViscosity<V>, C: FromGas<V>>(
     scene: &Scene,
-) -> Result<(GasSolver<V, K, A, C>, Parts), SceneError> {
+) -> Result<GasParts<V, K, A, C>, SceneError> {
     let Built { mut particles, counts, mut config, walls, outlines, .. } = build::<V, K>(scene)?;
     let e = |i: Invalid| scene.error(i);
     let (eos, _) = eos(scene)?;

@@ -64,19 +64,27 @@ pub fn shock_tube(sph: &Path, root: &Path, out: &Path, stamp: &str) -> Result<f6
             samples.push(Sample { x, values: [rho[k], v[3 * k], p[k], u[k]], alpha: alpha[k] });
         }
     }
-    let energy = |s: State| s.p / ((GAMMA - 1.0) * s.rho);
-    let curves: [(&str, fn(&State) -> f64); 3] = [("density", |s| s.rho), ("velocity", |s| s.u), ("pressure", |s| s.p)];
-    let mut panels: Vec<Canvas> = curves
+    let labels = ["density", "velocity", "pressure", "internal energy"];
+    let mut panels: Vec<Canvas> = labels
         .iter()
         .enumerate()
-        .map(|(k, (label, of))| panel(&samples, k, label, |x| of(&exact.sample(x / t))))
+        .map(|(k, label)| panel(&samples, k, label, |x| field(&exact.sample(x / t), k)))
         .collect();
-    panels.push(panel(&samples, 3, "internal energy", |x| energy(exact.sample(x / t))));
     panels[0].text(6, 18, &format!("t = {t:.2}, L1 density error {l1:.2e}"), BLACK, 1);
     let picture = grid(&panels, "alpha", (0.0, 1.0), stamp);
     write(&out.join(format!("{name}.png")), &picture.png()?)?;
     eprintln!("gallery: {name} at t = {t}: L1 density error over [-0.5, 0.5] = {l1:.4e} ({} particles)", samples.len());
     Ok(l1)
+}
+
+/// The `k`-th of ρ, v, P and u of an exact state.
+fn field(s: &State, k: usize) -> f64 {
+    match k {
+        0 => s.rho,
+        1 => s.u,
+        2 => s.p,
+        _ => s.p / ((GAMMA - 1.0) * s.rho),
+    }
 }
 
 /// A panel of the `field`-th value against x ∈ [−0.5, 0.5]: the exact profile as a black
