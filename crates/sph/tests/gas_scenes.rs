@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{line_of, refused, scene};
+use common::{each_refused_at_its_line, line_of, refused, scene};
 use sph::gas::{SmoothingRule, gas_solver, rz_gas_solver};
 use sph::{examples, load_str, run::Mode, run::Outcome, run::RunOptions, run::run_scene, vtk};
 use sph_axisym::setup::ring_smoothing_length;
@@ -285,12 +285,7 @@ fn bad_gases_are_refused_at_their_line() {
         ("kernel = \"wendland-c2\"", "kernel = \"quintic-spline\"", "kernel"),
         ("viscosity = {", "shifting = { a = 2.0 }\nviscosity = {", "shifting"),
     ];
-    for (from, to, key) in cases {
-        let text = base.replace(from, to);
-        assert_ne!(text, base, "{from}");
-        let (line, message) = refused(&text);
-        assert_eq!(line, line_of(&text, key), "{key}: {message}");
-    }
+    each_refused_at_its_line(&base, &cases);
     // A blast with no particle within 2h of its centre.
     let far = base.replace("blast = { centre = [0.0, 0.0]", "blast = { centre = [3.0, 3.0]");
     let (line, message) = refused(&far);
@@ -456,12 +451,7 @@ fn bad_shock_tubes_are_refused_at_their_line() {
         ("box = { min = [-1.2], max = [0.0] }", "cylinder = { centre = [0.0], radius = 0.5 }", "cylinder"),
         ("[gas]\ngamma = 1.4\nrho0 = 1.0\npressure = 1.0", "[liquid]\nrho0 = 1.0\nc0 = 10.0", "dimension ="),
     ];
-    for (from, to, key) in cases {
-        let text = base.replace(from, to);
-        assert_ne!(text, base, "{from}");
-        let (line, message) = refused(&text);
-        assert_eq!(line, line_of(&text, key), "{key}: {message}");
-    }
+    each_refused_at_its_line(&base, &cases);
     // A rotating 1D wall; a wall in an r–z gas.
     let walled = base.replace("[periodic]", "[[wall]]\nbox = { min = [-1.5], max = [1.5] }\nmotion = { kind = \"rotation\", centre = [0.0], omega = 1.0 }\n\n[periodic]");
     assert_eq!(refused(&walled).0, line_of(&walled, "motion ="));

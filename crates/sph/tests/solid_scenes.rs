@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{line_of, refused, scene};
+use common::{each_refused_at_its_line, line_of, refused, scene};
 use sph::solid::{SceneFlow, rz_solid_solver, solid_solver};
 use sph::{examples, load_str, run::Mode, run::Outcome, run::RunOptions, run::run_scene, vtk};
 use sph_axisym::{
@@ -298,12 +298,7 @@ fn bad_solids_are_refused_at_their_line() {
         ("velocity = [0.0, -5.0]", "velocity = [0.0, -5.0]\nhydrostatic = true", "hydrostatic"),
         ("kernel = \"cubic-spline\"", "kernel = \"quintic-spline\"", "kernel"),
     ];
-    for (from, to, key) in cases {
-        let text = BASE.replace(from, to);
-        assert_ne!(text, BASE, "{from}");
-        let (line, message) = refused(&text);
-        assert_eq!(line, line_of(&text, key), "{key}: {message}");
-    }
+    each_refused_at_its_line(BASE, &cases);
     // A wall-force probe reads a liquid's pressure.
     let text = format!("{BASE}\n[[output.probe]]\nkind = \"wall-force\"\nname = \"load\"\nwall = \"floor\"\n");
     let (line, message) = refused(&text);

@@ -149,12 +149,7 @@ pub fn run(out: &Path, stamp: &str) -> Result<(), String> {
         let name = shot.file.trim_end_matches(".toml");
         let dir = out.join("run").join(name);
         let started = std::time::Instant::now();
-        let mut cmd = Command::new(&sph);
-        cmd.arg("run").arg(root.join("crates/sph/scenes").join(shot.file)).arg("--out").arg(&dir).arg("--quiet");
-        let status = cmd.status().map_err(|e| format!("{}: {e}", sph.display()))?;
-        if !status.success() {
-            return Err(format!("sph run {} failed", shot.file));
-        }
+        run_sph(&sph, &root.join("crates/sph/scenes").join(shot.file), &[], &dir)?;
         eprintln!("gallery: {name} run in {:.1} s", started.elapsed().as_secs_f64());
         let mut frames = read_run(&dir, name, shot.field)?;
         if let View::Section { dx } = shot.view {
@@ -215,6 +210,20 @@ pub fn run(out: &Path, stamp: &str) -> Result<(), String> {
     }
     column_collapse(&sph, &root, out, stamp)?;
     tube::shock_tube(&sph, &root, out, stamp).map(|_| ())
+}
+
+/// `sph run FILE --set SETS… --out DIR --quiet`, an error if it fails.
+fn run_sph(sph: &Path, file: &Path, sets: &[String], dir: &Path) -> Result<(), String> {
+    let mut cmd = Command::new(sph);
+    cmd.arg("run").arg(file);
+    for s in sets {
+        cmd.args(["--set", s]);
+    }
+    let status = cmd.arg("--out").arg(dir).arg("--quiet").status().map_err(|e| format!("{}: {e}", sph.display()))?;
+    if !status.success() {
+        return Err(format!("sph run {} failed", file.display()));
+    }
+    Ok(())
 }
 
 /// Builds the `sph` command in release and returns its path.
@@ -424,17 +433,7 @@ fn column_collapse(sph: &Path, root: &Path, out: &Path, stamp: &str) -> Result<(
     // The file's spacing, given again so that the drawn ring size is the run's (a ring's
     // m/ρ is its whole volume, 2π r dx², not dx²).
     let dx = 0.05;
-    let status = Command::new(sph)
-        .arg("run")
-        .arg(&file)
-        .args(["--set", &format!("scheme.dx={dx}"), "--out"])
-        .arg(&dir)
-        .arg("--quiet")
-        .status()
-        .map_err(|e| format!("{}: {e}", sph.display()))?;
-    if !status.success() {
-        return Err(format!("sph run {} failed", file.display()));
-    }
+    run_sph(sph, &file, &[format!("scheme.dx={dx}")], &dir)?;
     let a = 1.0;
     let mut frames = read_run(&dir, name, "speed")?;
     for f in &mut frames {

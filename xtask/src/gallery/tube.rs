@@ -5,10 +5,9 @@
 //! set-up built in Rust).
 
 use super::raster::{self, BLACK, Canvas, GREY};
-use super::{PANEL, array, grid, vtk, write};
+use super::{PANEL, array, grid, run_sph, vtk, write};
 use crate::exact::riemann::{Riemann, State};
 use std::path::Path;
-use std::process::Command;
 
 /// The file's problem: Sod's states, γ = 1.4, the diaphragm at x = 0.
 const GAMMA: f64 = 1.4;
@@ -28,17 +27,7 @@ pub fn shock_tube(sph: &Path, root: &Path, out: &Path, stamp: &str) -> Result<f6
     let dir = out.join("run").join(name);
     let file = root.join("crates/sph/scenes").join(format!("{name}.toml"));
     let started = std::time::Instant::now();
-    let status = Command::new(sph)
-        .arg("run")
-        .arg(&file)
-        .arg("--out")
-        .arg(&dir)
-        .arg("--quiet")
-        .status()
-        .map_err(|e| format!("{}: {e}", sph.display()))?;
-    if !status.success() {
-        return Err(format!("sph run {} failed", file.display()));
-    }
+    run_sph(sph, &file, &[], &dir)?;
     eprintln!("gallery: {name} run in {:.1} s", started.elapsed().as_secs_f64());
     let entries = vtk::read_collection(&dir.join(format!("{name}.pvd")))?;
     let (t, last, _) = entries.last().ok_or_else(|| format!("{}: no snapshots", dir.display()))?.clone();

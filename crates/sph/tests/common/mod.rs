@@ -37,3 +37,14 @@ pub fn refused(text: &str) -> (usize, String) {
 pub fn line_of(text: &str, needle: &str) -> usize {
     text.lines().position(|l| l.contains(needle)).map(|k| k + 1).unwrap_or_else(|| panic!("no `{needle}`"))
 }
+
+/// Each `(from, to, key)` edit of `base` (every `from` replaced by `to`) is refused at the
+/// first line that holds `key`.
+pub fn each_refused_at_its_line(base: &str, cases: &[(&str, &str, &str)]) {
+    for (from, to, key) in cases {
+        let text = base.replace(from, to);
+        assert_ne!(text, base, "{from}");
+        let (line, message) = refused(&text);
+        assert_eq!(line, line_of(&text, key), "{key}: {message}");
+    }
+}
