@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{each_refused_at_its_line, line_of, refused, scene};
+use common::{cut_and_resumed_is_whole, each_refused_at_its_line, line_of, refused, run, scene};
 use sph::gas::{SmoothingRule, gas_solver, rz_gas_solver};
 use sph::{examples, load_str, run::Mode, run::Outcome, run::RunOptions, run::run_scene, vtk};
 use sph_axisym::setup::ring_smoothing_length;
@@ -201,11 +201,6 @@ fn out_dir(name: &str) -> PathBuf {
     d
 }
 
-fn run(scene: &sph::Scene, mode: Mode, out: &Path, stop_after: Option<u64>) -> Outcome {
-    let options = RunOptions { out: out.to_path_buf(), progress: false, interrupt: Default::default(), stop_after };
-    run_scene(scene, mode, options).unwrap_or_else(|e| panic!("{e}")).unwrap_or_else(|e| panic!("{e}"))
-}
-
 /// The 2D blast, small and short: 20 × 20 particles to t = 0.01, a snapshot every 0.0025.
 fn small_blast() -> String {
     examples::get("sedov-blast-2d")
@@ -232,16 +227,7 @@ fn a_blast_writes_its_energy_and_resumes_bitwise() {
     assert!(u_max.is_finite() && u_max > 10.0 * P_AMBIENT, "{u_max}");
     assert!(h_max > 1.3 * 0.05 * 1.01, "no smoothing length grew: {h_max}");
     let cut = out_dir("cut");
-    let Outcome::Interrupted { .. } = run(&file, Mode::Run, &cut, Some(4)) else { panic!("not interrupted") };
-    let text = std::fs::read_to_string(cut.join("scene.toml")).unwrap();
-    let again = load_str(&text, "scene.toml", &cut, &[]).unwrap();
-    assert!(matches!(run(&again, Mode::Resume, &cut, None), Outcome::Finished { .. }));
-    let read = |d: &Path, f: &str| std::fs::read(d.join(f)).unwrap();
-    for k in 0..5 {
-        let f = format!("particles_{k:05}.vtu");
-        assert!(read(&whole, &f) == read(&cut, &f), "{f} differs after the resume");
-    }
-    assert_eq!(read(&whole, "series.csv"), read(&cut, "series.csv"));
+    cut_and_resumed_is_whole(&file, &whole, &cut, 4, 5);
 }
 
 #[test]
@@ -426,16 +412,7 @@ fn a_switched_tube_writes_alpha_and_resumes_bitwise() {
     assert!(top > 0.3 && top <= 1.0, "largest α {top}");
     assert!(alpha.iter().all(|&a| a >= 0.1), "α below its floor");
     let cut = out_dir("tube-cut");
-    let Outcome::Interrupted { .. } = run(&file, Mode::Run, &cut, Some(6)) else { panic!("not interrupted") };
-    let saved = std::fs::read_to_string(cut.join("scene.toml")).unwrap();
-    let again = load_str(&saved, "scene.toml", &cut, &[]).unwrap();
-    assert!(matches!(run(&again, Mode::Resume, &cut, None), Outcome::Finished { .. }));
-    let read = |d: &Path, f: &str| std::fs::read(d.join(f)).unwrap();
-    for k in 0..5 {
-        let f = format!("particles_{k:05}.vtu");
-        assert!(read(&whole, &f) == read(&cut, &f), "{f} differs after the resume");
-    }
-    assert_eq!(read(&whole, "series.csv"), read(&cut, "series.csv"));
+    cut_and_resumed_is_whole(&file, &whole, &cut, 6, 5);
 }
 
 #[test]

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{each_refused_at_its_line, line_of, refused, scene};
+use common::{cut_and_resumed_is_whole, each_refused_at_its_line, line_of, refused, run, scene};
 use sph::solid::{SceneFlow, rz_solid_solver, solid_solver};
 use sph::{examples, load_str, run::Mode, run::Outcome, run::RunOptions, run::run_scene, vtk};
 use sph_axisym::{
@@ -55,11 +55,6 @@ fn out_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("sph-solid-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     d
-}
-
-fn run(scene: &sph::Scene, mode: Mode, out: &Path, stop_after: Option<u64>) -> Outcome {
-    let options = RunOptions { out: out.to_path_buf(), progress: false, interrupt: Default::default(), stop_after };
-    run_scene(scene, mode, options).unwrap_or_else(|e| panic!("{e}")).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Kamoulakos's copper bar as the study `axisym/taylor-bar` sets it: length, radius, speed,
@@ -180,16 +175,7 @@ fn a_struck_elastic_block_writes_its_stress_and_resumes_bitwise() {
     // The impact has stressed the block.
     assert!(get("von_mises").iter().cloned().fold(0.0, f64::max) > 1e3, "no stress");
     let cut = out_dir("cut");
-    let Outcome::Interrupted { .. } = run(&file, Mode::Run, &cut, Some(12)) else { panic!("not interrupted") };
-    let text = std::fs::read_to_string(cut.join("scene.toml")).unwrap();
-    let again = load_str(&text, "scene.toml", &cut, &[]).unwrap();
-    assert!(matches!(run(&again, Mode::Resume, &cut, None), Outcome::Finished { .. }));
-    let read = |d: &Path, f: &str| std::fs::read(d.join(f)).unwrap();
-    for k in 0..5 {
-        let f = format!("particles_{k:05}.vtu");
-        assert!(read(&whole, &f) == read(&cut, &f), "{f} differs after the resume");
-    }
-    assert_eq!(read(&whole, "series.csv"), read(&cut, "series.csv"));
+    cut_and_resumed_is_whole(&file, &whole, &cut, 12, 5);
 }
 
 /// The 3D run of the study `axisym/taylor-bar` (its function `run_3d`, written again here):

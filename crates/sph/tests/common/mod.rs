@@ -2,7 +2,7 @@
 //! (when loaded, or when built as `sph check` builds it) at its line.
 #![allow(dead_code)]
 
-use sph::run::{Mode, RunOptions, run_scene};
+use sph::run::{Mode, Outcome, RunOptions, run_scene};
 use sph::{SceneError, load_str};
 use std::path::Path;
 
@@ -47,4 +47,26 @@ pub fn each_refused_at_its_line(base: &str, cases: &[(&str, &str, &str)]) {
         let (line, message) = refused(&text);
         assert_eq!(line, line_of(&text, key), "{key}: {message}");
     }
+}
+
+/// Runs `scene` (`mode`) into `out`, stopping after `stop_after` steps if given.
+pub fn run(scene: &sph::Scene, mode: Mode, out: &Path, stop_after: Option<u64>) -> Outcome {
+    let options = RunOptions { out: out.to_path_buf(), progress: false, interrupt: Default::default(), stop_after };
+    run_scene(scene, mode, options).unwrap_or_else(|e| panic!("{e}")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Runs `scene` into `cut`, interrupted after `stop_after` steps, resumes it from its own
+/// copy of the scene there, and asserts that its first `snapshots` snapshots and its series
+/// are the bytes of the uninterrupted run already in `whole`.
+pub fn cut_and_resumed_is_whole(scene: &sph::Scene, whole: &Path, cut: &Path, stop_after: u64, snapshots: usize) {
+    let Outcome::Interrupted { .. } = run(scene, Mode::Run, cut, Some(stop_after)) else { panic!("not interrupted") };
+    let text = std::fs::read_to_string(cut.join("scene.toml")).unwrap();
+    let again = load_str(&text, "scene.toml", cut, &[]).unwrap();
+    assert!(matches!(run(&again, Mode::Resume, cut, None), Outcome::Finished { .. }));
+    let read = |d: &Path, f: &str| std::fs::read(d.join(f)).unwrap();
+    for k in 0..snapshots {
+        let f = format!("particles_{k:05}.vtu");
+        assert!(read(whole, &f) == read(cut, &f), "{f} differs after the resume");
+    }
+    assert_eq!(read(whole, "series.csv"), read(cut, "series.csv"));
 }
